@@ -1,0 +1,10 @@
+// One clear line per error: PETSc's traceback is kept for internal errors only.
+#pragma once
+#include <petscsys.h>
+
+namespace icepd {
+// Install the handler (after PetscInitialize).
+PetscErrorCode push_error_handler();
+// Print the recorded error as one line on rank 0 (all ranks for internal errors); returns the exit code.
+int report_error(MPI_Comm comm, PetscErrorCode ierr);
+} // namespace icepd

@@ -1,0 +1,241 @@
+#include "app/options.hpp"
+
+#include <petscviewer.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <dirent.h>
+#include <fstream>
+#include <sstream>
+
+namespace icepd {
+
+const char *const kBCTypeNames[] = {"fixed", "velocity", "initial_velocity", "body_force", "BCType", "BC_", nullptr};
+
+static constexpr int kMaxNumbered = 64; // regions, boundary regions, probes
+
+std::string options_dir() {
+  const char *env = std::getenv("ICEPD_OPTIONS_DIR");
+  return env && *env ? env : ICEPD_OPTIONS_DIR;
+}
+
+std::vector<std::string> available_scenes() {
+  std::vector<std::string> names;
+  if (DIR *d = opendir(options_dir().c_str())) {
+    while (dirent *e = readdir(d)) {
+      std::string f = e->d_name;
+      if (f.size() > 5 && f.compare(f.size() - 5, 5, ".opts") == 0) names.push_back(f.substr(0, f.size() - 5));
+    }
+    closedir(d);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+static std::string join(const std::vector<std::string> &v) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+  return s;
+}
+
+// PETSc's reader accepts almost anything; a preset must be lines of "-option [value ...]" or comments.
+static PetscErrorCode check_options_file(MPI_Comm comm, const std::string &path) {
+  PetscFunctionBeginUser;
+  std::ifstream in(path);
+  PetscCheck(in.good(), comm, PETSC_ERR_FILE_OPEN, "cannot read scene file %s", path.c_str());
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    size_t a = line.find_first_not_of(" \t\r");
+    if (a == std::string::npos || line[a] == '#') continue;
+    PetscCheck(line[a] == '-' && a + 1 < line.size() && std::isalpha((unsigned char)line[a + 1]), comm,
+               PETSC_ERR_FILE_UNEXPECTED, "%s:%d: malformed line '%s' (expected '-option [value]' or a # comment)",
+               path.c_str(), n, line.c_str());
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode load_scene_preset(MPI_Comm comm, int argc, char **argv, std::string &scene) {
+  char name[PETSC_MAX_PATH_LEN] = "bar_tension";
+  PetscBool set;
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsGetString(NULL, NULL, "-scene", name, sizeof(name), &set));
+  PetscCheck(!set || name[0], comm, PETSC_ERR_USER_INPUT, "-scene: missing value; available scenes: %s",
+             join(available_scenes()).c_str());
+  scene = name;
+  const std::vector<std::string> known = available_scenes();
+  PetscCheck(std::find(known.begin(), known.end(), scene) != known.end(), comm, PETSC_ERR_USER_INPUT,
+             "-scene %s: unknown scene; available: %s (presets in %s)", name, join(known).c_str(), options_dir().c_str());
+  const std::string path = options_dir() + "/" + scene + ".opts";
+  PetscCall(check_options_file(comm, path));
+  PetscCall(PetscOptionsInsertFile(comm, NULL, path.c_str(), PETSC_TRUE));
+  PetscCall(PetscOptionsInsertArgs(NULL, argc, argv)); // the command line overrides the preset
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode read_box(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, const char *name, const char *help,
+                               Box &b, PetscBool *set) {
+  PetscReal v[6] = {0, 0, 0, 0, 0, 0};
+  PetscInt n = 6;
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsRealArray(name, help, NULL, v, &n, set));
+  if (!*set) PetscFunctionReturn(0);
+  PetscCheck(n == 6, comm, PETSC_ERR_USER_INPUT, "%s: expected 6 numbers xmin,ymin,zmin,xmax,ymax,zmax (m), got %d", name,
+             (int)n);
+  for (int a = 0; a < 3; ++a) {
+    PetscCheck(v[a] < v[a + 3], comm, PETSC_ERR_USER_INPUT, "%s: min %g must be below max %g in direction %c", name,
+               (double)v[a], (double)v[a + 3], "xyz"[a]);
+    b.lo[a] = v[a];
+    b.hi[a] = v[a + 3];
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode read_vec3(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, const char *name, const char *help,
+                                double out[3], PetscBool *set) {
+  PetscReal v[3] = {out[0], out[1], out[2]};
+  PetscInt n = 3;
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsRealArray(name, help, NULL, v, &n, set));
+  if (*set) {
+    PetscCheck(n == 3, comm, PETSC_ERR_USER_INPUT, "%s: expected 3 numbers x,y,z, got %d", name, (int)n);
+    for (int a = 0; a < 3; ++a) out[a] = v[a];
+  }
+  PetscFunctionReturn(0);
+}
+
+#define ICEPD_CHECK_RANGE(cond, name, val, range)                                                                      \
+  PetscCheck(cond, comm, PETSC_ERR_USER_INPUT, "%s %g: out of range; allowed: %s", name, (double)(val), range)
+
+PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
+  PetscBool set;
+  char buf[PETSC_MAX_PATH_LEN];
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, NULL, "IcePD: bond-based peridynamics (PMB) for ice broken by rigid structures", NULL);
+  {
+    const std::string scenes = "Scene preset (options/NAME.opts); available: " + join(available_scenes());
+    PetscCall(PetscOptionsString("-scene", scenes.c_str(), NULL, o.scene.c_str(), buf, sizeof(buf), NULL));
+    const std::string def_out = "output/" + o.scene;
+    PetscCall(PetscStrncpy(buf, def_out.c_str(), sizeof(buf)));
+    PetscCall(PetscOptionsString("-output_dir", "Folder for energy.csv, load.csv, probe.csv, fields.h5", NULL, buf, buf,
+                                 sizeof(buf), &set));
+    PetscCheck(!set || buf[0], comm, PETSC_ERR_USER_INPUT, "-output_dir: missing value (a folder path)");
+    o.output_dir = buf;
+
+    // Material: seed Table 1
+    PetscCall(PetscOptionsReal("-pd_E", "Young's modulus E (Pa)", NULL, o.E, &o.E, NULL));
+    PetscCall(PetscOptionsReal("-pd_rho", "Density rho (kg/m^3)", NULL, o.rho, &o.rho, NULL));
+    PetscCall(PetscOptionsReal("-pd_nu", "Poisson's ratio (must be 1/4 in 3-D bond-based PD)", NULL, o.nu, &o.nu, NULL));
+    PetscBool s0set;
+    PetscCall(PetscOptionsReal("-pd_s0", "Critical stretch s0 (dimensionless, seed Eq. 6)", NULL, o.s0, &o.s0, &s0set));
+    PetscCall(PetscOptionsReal("-pd_G0", "Fracture energy G0 (J/m^2); sets s0 by seed Eq. 7", NULL, o.G0, &o.G0, &set));
+    o.G0_set = set;
+    PetscCheck(!(s0set && o.G0_set), comm, PETSC_ERR_USER_INPUT,
+               "-pd_s0 %g and -pd_G0 %g both given: give one (s0 follows from G0 by seed Eq. 7)", o.s0, o.G0);
+
+    // Discretisation
+    PetscCall(PetscOptionsReal("-pd_dx", "Lattice spacing dx (m)", NULL, o.dx, &o.dx, NULL));
+    PetscCall(PetscOptionsReal("-pd_horizon_factor", "Horizon over spacing m = delta/dx (1)", NULL, o.m, &o.m, NULL));
+    PetscCall(read_vec3(PetscOptionsObject, comm, "-pd_lattice_origin", "Lattice origin: points at origin + (i+1/2) dx (m)",
+                        o.origin, &set));
+    for (int r = 0; r < kMaxNumbered; ++r) {
+      char name[64];
+      Box b;
+      PetscCall(PetscSNPrintf(name, sizeof(name), "-region_%d_box", r));
+      PetscCall(read_box(PetscOptionsObject, comm, name, "Ice region: lattice points in xmin,ymin,zmin,xmax,ymax,zmax (m)", b,
+                         &set));
+      if (!set) break;
+      o.regions.push_back(b);
+    }
+    for (int r = 0; r < kMaxNumbered; ++r) {
+      char name[64], tname[64], vname[64];
+      BCSpec bc;
+      PetscCall(PetscSNPrintf(name, sizeof(name), "-bc_%d_box", r));
+      PetscCall(PetscSNPrintf(tname, sizeof(tname), "-bc_%d_type", r));
+      PetscCall(PetscSNPrintf(vname, sizeof(vname), "-bc_%d_value", r));
+      PetscCall(read_box(PetscOptionsObject, comm, name, "Boundary region: points in xmin,ymin,zmin,xmax,ymax,zmax (m)", bc.box,
+                         &set));
+      if (!set) break;
+      PetscCall(PetscOptionsEnum(tname, "Boundary condition type", NULL, kBCTypeNames, (PetscEnum)bc.type,
+                                 (PetscEnum *)&bc.type, NULL));
+      PetscCall(read_vec3(PetscOptionsObject, comm, vname,
+                          "Boundary value: velocity (m/s) for velocity/initial_velocity, force density (N/m^3) for body_force",
+                          bc.value, &set));
+      PetscCheck(set || bc.type == BCType::fixed, comm, PETSC_ERR_USER_INPUT, "%s %s needs %s vx,vy,vz", tname,
+                 kBCTypeNames[(int)bc.type], vname);
+      o.bcs.push_back(bc);
+    }
+    PetscCall(read_vec3(PetscOptionsObject, comm, "-pd_gravity", "Gravity acceleration gx,gy,gz (m/s^2); off in the seed",
+                        o.gravity, &set));
+    PetscCall(PetscOptionsReal("-ic_sine_amplitude", "Initial velocity A sin(pi s) over the ice bounding box (m/s)", NULL,
+                               o.ic_sine_amplitude, &o.ic_sine_amplitude, NULL));
+    PetscCall(PetscOptionsInt("-ic_sine_component", "Velocity component of the sine field (0,1,2 = x,y,z)", NULL,
+                              o.ic_sine_component, &o.ic_sine_component, NULL));
+    PetscCall(PetscOptionsInt("-ic_sine_axis", "Axis along which the sine field varies (0,1,2 = x,y,z)", NULL, o.ic_sine_axis,
+                              &o.ic_sine_axis, NULL));
+
+    // Time stepping (the -ts_* options are PETSc's own)
+    PetscCall(PetscOptionsReal("-pd_mass_scale", "Mass (density) scaling factor S >= 1 for quasi-static loading (1)", NULL,
+                               o.mass_scale, &o.mass_scale, NULL));
+    PetscCall(PetscOptionsReal("-pd_dt_safety", "Default time step as a fraction of the stable limit (1)", NULL, o.dt_safety,
+                               &o.dt_safety, NULL));
+    PetscCall(PetscOptionsBool("-pd_allow_unstable_dt", "Accept a -ts_dt above the stable limit (stability studies)", NULL,
+                               o.allow_unstable_dt, &o.allow_unstable_dt, NULL));
+    PetscCall(PetscOptionsReal("-pd_energy_guard",
+                               "Divergence guard: stop when kinetic energy exceeds this factor times (initial energy + "
+                               "external work) (1)",
+                               NULL, o.energy_guard, &o.energy_guard, NULL));
+
+    // Monitors and output
+    PetscCall(PetscOptionsBool("-monitor_energy", "Write energy.csv (kinetic, strain, external work, broken bonds)", NULL,
+                               o.monitor_energy, &o.monitor_energy, NULL));
+    PetscCall(PetscOptionsInt("-monitor_energy_every", "Energy row every k steps (steps)", NULL, o.energy_every,
+                              &o.energy_every, NULL));
+    PetscCall(PetscOptionsBool("-monitor_progress", "Print progress (percent of end time, steps/s, time left)", NULL,
+                               o.monitor_progress, &o.monitor_progress, NULL));
+    PetscCall(PetscOptionsReal("-monitor_progress_interval", "Seconds of wall time between progress lines (s)", NULL,
+                               o.progress_interval, &o.progress_interval, NULL));
+    for (int r = 0; r < kMaxNumbered; ++r) {
+      char name[64];
+      ProbeSpec p;
+      PetscCall(PetscSNPrintf(name, sizeof(name), "-probe_%d_box", r));
+      PetscCall(read_box(PetscOptionsObject, comm, name,
+                         "Probe: mean displacement and velocity of the points in xmin,ymin,zmin,xmax,ymax,zmax (m) to probe.csv",
+                         p.box, &set));
+      if (!set) break;
+      o.probes.push_back(p);
+    }
+    PetscCall(PetscOptionsInt("-monitor_probe_every", "Probe row every k steps (steps)", NULL, o.probe_every, &o.probe_every,
+                              NULL));
+    PetscCall(PetscOptionsBool("-write_fields", "Write the final fields (damage, displacement, ...) to fields.h5", NULL,
+                               o.write_fields, &o.write_fields, NULL));
+  }
+  PetscOptionsEnd();
+
+  // Ranges: the message names the option, the value and what is allowed.
+  ICEPD_CHECK_RANGE(o.E > 0, "-pd_E", o.E, "> 0 Pa");
+  ICEPD_CHECK_RANGE(o.rho > 0, "-pd_rho", o.rho, "> 0 kg/m^3");
+  PetscCheck(std::fabs(o.nu - 0.25) < 1e-12, comm, PETSC_ERR_USER_INPUT,
+             "-pd_nu %g: bond-based peridynamics in 3-D fixes Poisson's ratio at 1/4; only 0.25 is allowed", o.nu);
+  ICEPD_CHECK_RANGE(o.s0 > 0 && o.s0 < 1, "-pd_s0", o.s0, "0 < s0 < 1");
+  if (o.G0_set) ICEPD_CHECK_RANGE(o.G0 > 0, "-pd_G0", o.G0, "> 0 J/m^2");
+  ICEPD_CHECK_RANGE(o.dx > 0, "-pd_dx", o.dx, "> 0 m");
+  ICEPD_CHECK_RANGE(o.m >= 1 && o.m <= 15, "-pd_horizon_factor", o.m, "1 <= m <= 15");
+  ICEPD_CHECK_RANGE(o.mass_scale >= 1, "-pd_mass_scale", o.mass_scale, ">= 1");
+  ICEPD_CHECK_RANGE(o.dt_safety > 0 && o.dt_safety <= 1, "-pd_dt_safety", o.dt_safety, "0 < safety <= 1");
+  ICEPD_CHECK_RANGE(o.energy_guard > 1, "-pd_energy_guard", o.energy_guard, "> 1");
+  ICEPD_CHECK_RANGE(o.energy_every >= 1, "-monitor_energy_every", o.energy_every, ">= 1 step");
+  ICEPD_CHECK_RANGE(o.probe_every >= 1, "-monitor_probe_every", o.probe_every, ">= 1 step");
+  ICEPD_CHECK_RANGE(o.progress_interval > 0, "-monitor_progress_interval", o.progress_interval, "> 0 s");
+  ICEPD_CHECK_RANGE(o.ic_sine_component >= 0 && o.ic_sine_component <= 2, "-ic_sine_component", o.ic_sine_component,
+                    "0, 1 or 2");
+  ICEPD_CHECK_RANGE(o.ic_sine_axis >= 0 && o.ic_sine_axis <= 2, "-ic_sine_axis", o.ic_sine_axis, "0, 1 or 2");
+  PetscCheck(!o.regions.empty(), comm, PETSC_ERR_USER_INPUT,
+             "no ice: give at least -region_0_box xmin,ymin,zmin,xmax,ymax,zmax (m), or a -scene");
+  PetscFunctionReturn(0);
+}
+
+} // namespace icepd

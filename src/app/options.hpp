@@ -1,0 +1,58 @@
+// Every runtime option of IcePD, with its default, in one place (read_app_options).
+#pragma once
+#include "bonds/lattice.hpp"
+
+#include <petscsys.h>
+#include <string>
+#include <vector>
+
+namespace icepd {
+
+enum class BCType { fixed, velocity, initial_velocity, body_force };
+extern const char *const kBCTypeNames[]; // PetscOptionsEnum table
+
+struct BCSpec {
+  BCType type = BCType::fixed;
+  Box box{};
+  double value[3] = {0, 0, 0}; // m/s for velocities, N/m^3 for a body force
+};
+
+struct ProbeSpec {
+  Box box{}; // the probe reports the mean displacement and velocity of the points in it
+};
+
+struct AppOptions {
+  std::string scene, output_dir;
+  // material (seed Table 1)
+  double E = 5.0e9, rho = 900.0, nu = 0.25, s0 = 0.0015, G0 = 0;
+  bool G0_set = false;
+  // discretisation
+  double dx = 0.02, m = 4.0;
+  double origin[3] = {0, 0, 0};
+  std::vector<Box> regions;
+  std::vector<BCSpec> bcs;
+  double gravity[3] = {0, 0, 0};
+  // initial velocity field v_comp = A sin(pi (x_axis - lo) / L) over the bounding box
+  double ic_sine_amplitude = 0;
+  PetscInt ic_sine_component = 2, ic_sine_axis = 0;
+  // time stepping
+  double mass_scale = 1.0, dt_safety = 0.8, energy_guard = 10.0;
+  PetscBool allow_unstable_dt = PETSC_FALSE;
+  // monitors and output
+  PetscBool monitor_energy = PETSC_TRUE, monitor_progress = PETSC_TRUE, write_fields = PETSC_TRUE;
+  PetscInt energy_every = 10, probe_every = 1;
+  double progress_interval = 5.0;
+  std::vector<ProbeSpec> probes;
+};
+
+// Reads and checks every IcePD option; errors name the option, the value and the allowed range.
+PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o);
+
+// -scene NAME: insert options/NAME.opts under the command line (the command line wins).
+PetscErrorCode load_scene_preset(MPI_Comm comm, int argc, char **argv, std::string &scene);
+
+// Names of the scene presets found in the options folder.
+std::vector<std::string> available_scenes();
+std::string options_dir();
+
+} // namespace icepd

@@ -1,0 +1,592 @@
+#include "app/simulation.hpp"
+
+#include "integrate/pdverlet.hpp"
+#include "io/fields_h5.hpp"
+#include "monitors/monitors.hpp"
+
+#include <petsc/private/tsimpl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sys/resource.h>
+
+namespace icepd {
+
+Events g_ev;
+
+PetscErrorCode register_log_events() {
+  PetscClassId cid;
+  PetscFunctionBeginUser;
+  PetscCall(PetscClassIdRegister("IcePD", &cid));
+  PetscCall(PetscLogStageRegister("PD setup", &g_ev.setup));
+  PetscCall(PetscLogStageRegister("PD bond build", &g_ev.bonds));
+  PetscCall(PetscLogStageRegister("PD solve", &g_ev.solve));
+  PetscCall(PetscLogEventRegister("PDBondForce", cid, &g_ev.force));
+  PetscCall(PetscLogEventRegister("PDPack", cid, &g_ev.pack));
+  PetscCall(PetscLogEventRegister("PDBondCommit", cid, &g_ev.commit));
+  PetscCall(PetscLogEventRegister("PDEnergy", cid, &g_ev.energy));
+  PetscCall(PetscLogEventRegister("PDOutput", cid, &g_ev.output));
+  PetscCall(PetscLogEventRegister("PDBondBuild", cid, &g_ev.build));
+  PetscFunctionReturn(0);
+}
+
+static bool in_box(const Box &b, const double p[3], double tol) {
+  for (int a = 0; a < 3; ++a)
+    if (p[a] < b.lo[a] - tol || p[a] > b.hi[a] + tol) return false;
+  return true;
+}
+
+PetscErrorCode sim_pack_positions(Simulation &s, const PetscScalar *x) {
+  PetscReal *X0;
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(g_ev.pack, 0, 0, 0, 0));
+  PetscCall(DMSwarmGetField(s.sw, "X0", NULL, NULL, (void **)&X0));
+  for (size_t i = 0; i < s.n_own; ++i)
+    for (int a = 0; a < 3; ++a) s.y4[4 * i + a] = X0[3 * i + a] + x[6 * i + a];
+  PetscCall(DMSwarmRestoreField(s.sw, "X0", NULL, NULL, (void **)&X0));
+  PetscCall(PetscLogEventEnd(g_ev.pack, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+// First-order form of Eq. 1: d/dt (u, v) = (v, a(u)), a = (bond forces + body force) / (S rho V).
+// No side effects on the state or the bonds: the bonds that reached s0 and the forces on
+// constrained points are scratch outputs, committed once a step in sim_poststep.
+static PetscErrorCode sim_rhs(TS, PetscReal, Vec X, Vec G, void *ctx) {
+  Simulation &s = *(Simulation *)ctx;
+  const PetscScalar *x;
+  PetscScalar *gv;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(VecGetArray(G, &gv));
+  PetscCall(sim_pack_positions(s, x));
+  std::fill(s.f4.begin(), s.f4.end(), 0.0);
+  s.over.clear();
+  PetscCall(PetscLogEventBegin(g_ev.force, 0, 0, 0, 0));
+  pmb_bond_forces(s.n_own, s.g, s.kp, s.y4.data(), s.f4.data(), &s.over);
+  PetscCall(PetscLogEventEnd(g_ev.force, 0, 0, 0, 0));
+  PetscCall(PetscLogFlops(30.0 * (double)s.g.nbr.size()));
+  const double *bf = s.body_force.empty() ? nullptr : s.body_force.data();
+  for (size_t i = 0; i < s.n_own; ++i) {
+    const double inv_m = 1.0 / (s.rho_inertia * s.y4[4 * i + 3]);
+    for (int a = 0; a < 3; ++a) {
+      gv[6 * i + a] = x[6 * i + 3 + a];
+      gv[6 * i + 3 + a] = s.constrained[i] ? 0.0 : (s.f4[4 * i + a] + (bf ? bf[3 * i + a] : 0.0)) * inv_m;
+    }
+  }
+  for (size_t k = 0; k < s.cons_pts.size(); ++k)
+    for (int a = 0; a < 3; ++a) s.reaction[3 * k + a] = s.f4[4 * s.cons_pts[k] + a];
+  PetscCall(VecRestoreArray(G, &gv));
+  PetscCall(VecRestoreArrayRead(X, &x));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode sim_kinetic_energy(Simulation &s, const PetscScalar *x, double *ke, PetscInt *imax, double *v2max) {
+  PetscReal *vol;
+  PetscFunctionBeginUser;
+  PetscCall(DMSwarmGetField(s.sw, "vol", NULL, NULL, (void **)&vol));
+  double k = 0, vm = -1;
+  PetscInt im = -1;
+  for (size_t i = 0; i < s.n_own; ++i) {
+    const double v2 = x[6 * i + 3] * x[6 * i + 3] + x[6 * i + 4] * x[6 * i + 4] + x[6 * i + 5] * x[6 * i + 5];
+    k += 0.5 * s.rho_inertia * vol[i] * v2;
+    if (!(v2 <= vm)) { // also catches NaN
+      vm = v2;
+      im = (PetscInt)i;
+    }
+    for (int a = 0; a < 3; ++a)
+      if (!std::isfinite(x[6 * i + a])) {
+        vm = NAN;
+        im = (PetscInt)i;
+      }
+  }
+  PetscCall(DMSwarmRestoreField(s.sw, "vol", NULL, NULL, (void **)&vol));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &k, 1, MPI_DOUBLE, MPI_SUM, s.comm));
+  *ke = k;
+  if (imax) *imax = im;
+  if (v2max) *v2max = vm;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode sim_strain_energy(Simulation &s, Vec X, double *se) {
+  const PetscScalar *x;
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(g_ev.energy, 0, 0, 0, 0));
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(sim_pack_positions(s, x));
+  double w = pmb_strain_energy(s.n_own, s.g, s.kp, s.y4.data());
+  PetscCall(VecRestoreArrayRead(X, &x));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &w, 1, MPI_DOUBLE, MPI_SUM, s.comm));
+  *se = w;
+  PetscCall(PetscLogEventEnd(g_ev.energy, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+// Power of the external actions on the ice (W): prescribed-velocity supports (their reaction
+// is minus the internal force on the constrained points) and body forces.
+static PetscErrorCode external_power(Simulation &s, const PetscScalar *x, double *P) {
+  PetscFunctionBeginUser;
+  double p = 0;
+  for (size_t k = 0; k < s.cons_pts.size(); ++k)
+    for (int a = 0; a < 3; ++a) p -= s.reaction[3 * k + a] * x[6 * s.cons_pts[k] + 3 + a];
+  if (!s.body_force.empty())
+    for (size_t i = 0; i < s.n_own; ++i)
+      for (int a = 0; a < 3; ++a) p += s.body_force[3 * i + a] * x[6 * i + 3 + a];
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &p, 1, MPI_DOUBLE, MPI_SUM, s.comm));
+  *P = p;
+  PetscFunctionReturn(0);
+}
+
+// Once per accepted step: commit broken bonds (Eq. 6 is irreversible), update damage (Eq. 8),
+// account external work, and stop a diverging run.
+static PetscErrorCode sim_poststep(TS ts) {
+  Simulation *sp;
+  PetscReal t;
+  PetscInt step;
+  Vec X;
+  PetscBool verlet;
+  PetscFunctionBeginUser;
+  PetscCall(TSGetApplicationContext(ts, &sp));
+  Simulation &s = *sp;
+  PetscCall(TSGetTime(ts, &t));
+  PetscCall(TSGetStepNumber(ts, &step));
+  PetscCall(TSGetSolution(ts, &X));
+  // The default integrator's one force evaluation per step is at the end-of-step positions,
+  // so its scratch outputs are already those of the committed state; other methods evaluate again.
+  PetscCall(PetscObjectTypeCompare((PetscObject)ts, TSPDVERLET, &verlet));
+  if (!verlet) PetscCall(TSComputeRHSFunction(ts, t, X, s.G_scratch));
+
+  if (!s.over.empty()) {
+    PetscReal *vol, *dmg, *fam, *brk;
+    PetscInt *mask;
+    PetscCall(PetscLogEventBegin(g_ev.commit, 0, 0, 0, 0));
+    PetscCall(DMSwarmGetField(s.sw, "vol", NULL, NULL, (void **)&vol));
+    PetscCall(DMSwarmGetField(s.sw, "damage", NULL, NULL, (void **)&dmg));
+    PetscCall(DMSwarmGetField(s.sw, "famvol", NULL, NULL, (void **)&fam));
+    PetscCall(DMSwarmGetField(s.sw, "brokenvol", NULL, NULL, (void **)&brk));
+    PetscCall(DMSwarmGetField(s.sw, "bmask", NULL, NULL, (void **)&mask));
+    std::vector<uint32_t> touched;
+    touched.reserve(2 * s.over.size());
+    for (const BondRef &r : s.over) {
+      touched.push_back(r.i);
+      if (s.g.nbr[r.b] < s.n_own) touched.push_back(s.g.nbr[r.b]);
+    }
+    s.broken_total += commit_broken_bonds(s.st, s.n_own, s.ijk.data(), vol, s.over, s.g, (uint32_t *)mask, brk);
+    for (uint32_t i : touched) {
+      dmg[i] = fam[i] > 0 ? brk[i] / fam[i] : 0.0; // Eq. 8
+      s.max_damage = std::max(s.max_damage, (double)dmg[i]);
+    }
+    PetscCall(DMSwarmRestoreField(s.sw, "bmask", NULL, NULL, (void **)&mask));
+    PetscCall(DMSwarmRestoreField(s.sw, "brokenvol", NULL, NULL, (void **)&brk));
+    PetscCall(DMSwarmRestoreField(s.sw, "famvol", NULL, NULL, (void **)&fam));
+    PetscCall(DMSwarmRestoreField(s.sw, "damage", NULL, NULL, (void **)&dmg));
+    PetscCall(DMSwarmRestoreField(s.sw, "vol", NULL, NULL, (void **)&vol));
+    PetscCall(PetscLogEventEnd(g_ev.commit, 0, 0, 0, 0));
+  }
+
+  const PetscScalar *x;
+  double P, ke, v2max;
+  PetscInt imax;
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(external_power(s, x, &P));
+  s.W_ext += 0.5 * (t - s.t_prev) * (s.P_prev + P); // trapezoid rule
+  s.P_prev = P;
+  s.t_prev = t;
+  PetscCall(sim_kinetic_energy(s, x, &ke, &imax, &v2max));
+  PetscCall(VecRestoreArrayRead(X, &x));
+
+  // Divergence guard: the kinetic energy cannot exceed what the body started with plus what was
+  // put in; an unstable step makes it grow exponentially.
+  const double budget = s.ke0 + s.se0 + std::fabs(s.W_ext);
+  const double floor_J = 1e-12 * s.c * std::pow(s.opt.dx, 8) * (double)s.n_global; // tiny: c s^2 dx^8 at s ~ 1e-6
+  if (!std::isfinite(ke) || !std::isfinite(v2max) || ke > s.opt.energy_guard * budget + floor_J) {
+    PetscReal *X0;
+    double p[3] = {0, 0, 0};
+    PetscCall(DMSwarmGetField(s.sw, "X0", NULL, NULL, (void **)&X0));
+    if (imax >= 0)
+      for (int a = 0; a < 3; ++a) p[a] = X0[3 * imax + a];
+    PetscCall(DMSwarmRestoreField(s.sw, "X0", NULL, NULL, (void **)&X0));
+    SETERRQ(s.comm, PETSC_ERR_NOT_CONVERGED,
+            "divergence guard tripped at step %d, t = %.6g s: kinetic energy %.4g J %s (limit %g x (initial energy + "
+            "|external work|) = %.4g J); fastest point at (%.4g, %.4g, %.4g) m. The time step %.4g s vs stable limit "
+            "%.4g s: reduce -ts_dt or drop -pd_allow_unstable_dt",
+            (int)step, (double)t, ke, std::isfinite(ke) && std::isfinite(v2max) ? "is too large" : "is not finite",
+            s.opt.energy_guard, s.opt.energy_guard * budget, p[0], p[1], p[2], s.dt, s.dt_crit);
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode create_swarm(Simulation &s, const std::vector<Ijk> &pts) {
+  const int W = s.st.words();
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(s.comm, &rank));
+  PetscCall(DMCreate(s.comm, &s.sw));
+  PetscCall(DMSetType(s.sw, DMSWARM));
+  PetscCall(DMSetDimension(s.sw, 3));
+  PetscCall(DMSwarmSetType(s.sw, DMSWARM_BASIC));
+  PetscCall(DMSwarmInitializeFieldRegister(s.sw));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "X0", 3, PETSC_REAL));       // reference position (m)
+  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "uv", 6, PETSC_REAL));       // displacement (m), velocity (m/s)
+  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "vol", 1, PETSC_REAL));      // volume (m^3)
+  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "damage", 1, PETSC_REAL));   // Eq. 8
+  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "famvol", 1, PETSC_REAL));   // family volume (m^3)
+  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "brokenvol", 1, PETSC_REAL)); // broken part of it (m^3)
+  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "ijk", 3, PETSC_INT));       // lattice index
+  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "bmask", W, PETSC_INT));     // broken-bond bits over the stencil
+  PetscCall(DMSwarmFinalizeFieldRegister(s.sw));
+  // All points start on rank 0; distribution over ranks is the parallel layer's job.
+  const PetscInt n = rank == 0 ? (PetscInt)pts.size() : 0;
+  PetscCall(DMSwarmSetLocalSizes(s.sw, n, 0));
+  PetscReal *X0, *uv, *vol, *dmg, *fam, *brk;
+  PetscInt *ijk, *mask;
+  PetscCall(DMSwarmGetField(s.sw, "X0", NULL, NULL, (void **)&X0));
+  PetscCall(DMSwarmGetField(s.sw, "uv", NULL, NULL, (void **)&uv));
+  PetscCall(DMSwarmGetField(s.sw, "vol", NULL, NULL, (void **)&vol));
+  PetscCall(DMSwarmGetField(s.sw, "damage", NULL, NULL, (void **)&dmg));
+  PetscCall(DMSwarmGetField(s.sw, "famvol", NULL, NULL, (void **)&fam));
+  PetscCall(DMSwarmGetField(s.sw, "brokenvol", NULL, NULL, (void **)&brk));
+  PetscCall(DMSwarmGetField(s.sw, "ijk", NULL, NULL, (void **)&ijk));
+  PetscCall(DMSwarmGetField(s.sw, "bmask", NULL, NULL, (void **)&mask));
+  const double dx = s.opt.dx;
+  for (PetscInt i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      ijk[3 * i + a] = pts[i][a];
+      X0[3 * i + a] = s.opt.origin[a] + (pts[i][a] + 0.5) * dx;
+    }
+    for (int a = 0; a < 6; ++a) uv[6 * i + a] = 0;
+    vol[i] = dx * dx * dx;
+    dmg[i] = fam[i] = brk[i] = 0;
+    for (int w = 0; w < W; ++w) mask[(size_t)i * W + w] = 0;
+  }
+  PetscCall(DMSwarmRestoreField(s.sw, "bmask", NULL, NULL, (void **)&mask));
+  PetscCall(DMSwarmRestoreField(s.sw, "ijk", NULL, NULL, (void **)&ijk));
+  PetscCall(DMSwarmRestoreField(s.sw, "brokenvol", NULL, NULL, (void **)&brk));
+  PetscCall(DMSwarmRestoreField(s.sw, "famvol", NULL, NULL, (void **)&fam));
+  PetscCall(DMSwarmRestoreField(s.sw, "damage", NULL, NULL, (void **)&dmg));
+  PetscCall(DMSwarmRestoreField(s.sw, "vol", NULL, NULL, (void **)&vol));
+  PetscCall(DMSwarmRestoreField(s.sw, "uv", NULL, NULL, (void **)&uv));
+  PetscCall(DMSwarmRestoreField(s.sw, "X0", NULL, NULL, (void **)&X0));
+  s.n_own = (size_t)n;
+  PetscFunctionReturn(0);
+}
+
+// Boundary regions and initial conditions, applied in the order given (a later region wins).
+static PetscErrorCode apply_conditions(Simulation &s) {
+  PetscReal *X0, *uv, *vol;
+  PetscFunctionBeginUser;
+  const size_t n = s.n_own;
+  const double tol = kGeomTol * s.opt.dx;
+  s.constrained.assign(n, 0);
+  std::vector<int> bc_of(n, -1);
+  bool any_body = s.opt.gravity[0] != 0 || s.opt.gravity[1] != 0 || s.opt.gravity[2] != 0;
+  for (const BCSpec &b : s.opt.bcs) any_body |= b.type == BCType::body_force;
+  if (any_body) s.body_force.assign(3 * n, 0.0);
+  PetscCall(DMSwarmGetField(s.sw, "X0", NULL, NULL, (void **)&X0));
+  PetscCall(DMSwarmGetField(s.sw, "uv", NULL, NULL, (void **)&uv));
+  PetscCall(DMSwarmGetField(s.sw, "vol", NULL, NULL, (void **)&vol));
+  // initial velocity field
+  if (s.opt.ic_sine_amplitude != 0) {
+    double lo = 1e300, hi = -1e300;
+    const int ax = (int)s.opt.ic_sine_axis;
+    for (size_t i = 0; i < n; ++i) {
+      lo = std::min(lo, (double)X0[3 * i + ax] - 0.5 * s.opt.dx);
+      hi = std::max(hi, (double)X0[3 * i + ax] + 0.5 * s.opt.dx);
+    }
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &lo, 1, MPI_DOUBLE, MPI_MIN, s.comm));
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &hi, 1, MPI_DOUBLE, MPI_MAX, s.comm));
+    for (size_t i = 0; i < n; ++i)
+      uv[6 * i + 3 + s.opt.ic_sine_component] = s.opt.ic_sine_amplitude * std::sin(M_PI * (X0[3 * i + ax] - lo) / (hi - lo));
+  }
+  std::vector<size_t> count(s.opt.bcs.size(), 0);
+  for (size_t i = 0; i < n; ++i) {
+    if (any_body)
+      for (int a = 0; a < 3; ++a) s.body_force[3 * i + a] = s.opt.rho * s.opt.gravity[a] * vol[i]; // weight uses the real mass
+    for (size_t k = 0; k < s.opt.bcs.size(); ++k) {
+      const BCSpec &b = s.opt.bcs[k];
+      if (!in_box(b.box, &X0[3 * i], tol)) continue;
+      ++count[k];
+      switch (b.type) {
+      case BCType::fixed:
+      case BCType::velocity:
+        s.constrained[i] = 1;
+        bc_of[i] = (int)k;
+        for (int a = 0; a < 3; ++a) uv[6 * i + 3 + a] = b.type == BCType::fixed ? 0.0 : b.value[a];
+        break;
+      case BCType::initial_velocity:
+        for (int a = 0; a < 3; ++a) uv[6 * i + 3 + a] = b.value[a];
+        break;
+      case BCType::body_force:
+        for (int a = 0; a < 3; ++a) s.body_force[3 * i + a] += b.value[a] * vol[i];
+        break;
+      }
+    }
+  }
+  PetscCall(DMSwarmRestoreField(s.sw, "vol", NULL, NULL, (void **)&vol));
+  PetscCall(DMSwarmRestoreField(s.sw, "uv", NULL, NULL, (void **)&uv));
+  PetscCall(DMSwarmRestoreField(s.sw, "X0", NULL, NULL, (void **)&X0));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, count.data(), (int)count.size(), MPI_UNSIGNED_LONG, MPI_SUM, s.comm));
+  for (size_t k = 0; k < count.size(); ++k)
+    PetscCheck(count[k] > 0, s.comm, PETSC_ERR_USER_INPUT, "-bc_%d_box: contains no material point; check it against the ice regions",
+               (int)k);
+  s.cons_pts.clear();
+  s.cons_bc.clear();
+  for (size_t i = 0; i < n; ++i)
+    if (s.constrained[i]) {
+      s.cons_pts.push_back((uint32_t)i);
+      s.cons_bc.push_back(bc_of[i]);
+    }
+  s.reaction.assign(3 * s.cons_pts.size(), 0.0);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode build_bonds(Simulation &s) {
+  PetscReal *vol, *fam, *brk;
+  PetscInt *mask;
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(g_ev.build, 0, 0, 0, 0));
+  PetscCall(DMSwarmGetField(s.sw, "vol", NULL, NULL, (void **)&vol));
+  PetscCall(DMSwarmGetField(s.sw, "famvol", NULL, NULL, (void **)&fam));
+  PetscCall(DMSwarmGetField(s.sw, "brokenvol", NULL, NULL, (void **)&brk));
+  PetscCall(DMSwarmGetField(s.sw, "bmask", NULL, NULL, (void **)&mask));
+  const FamilyStats fs = build_bond_family(s.st, s.n_own, s.ijk, vol, (const uint32_t *)mask, s.g, fam, brk);
+  std::vector<double> ksum(s.n_own);
+  pmb_stiffness_sum(s.n_own, s.g, s.kp, vol, ksum.data());
+  // Silling-Askari (2005): dt_i = sqrt(2 rho / sum_j V_j c / |xi_j|), with the inertia actually used.
+  double dtmin = 1e300;
+  PetscInt imin = -1;
+  for (size_t i = 0; i < s.n_own; ++i) {
+    const double d = ksum[i] > 0 ? std::sqrt(2.0 * s.rho_inertia / ksum[i]) : 1e300;
+    if (d < dtmin) {
+      dtmin = d;
+      imin = (PetscInt)i;
+    }
+  }
+  PetscCall(DMSwarmRestoreField(s.sw, "bmask", NULL, NULL, (void **)&mask));
+  PetscCall(DMSwarmRestoreField(s.sw, "brokenvol", NULL, NULL, (void **)&brk));
+  PetscCall(DMSwarmRestoreField(s.sw, "famvol", NULL, NULL, (void **)&fam));
+  PetscCall(DMSwarmRestoreField(s.sw, "vol", NULL, NULL, (void **)&vol));
+  PetscCall(PetscLogEventEnd(g_ev.build, 0, 0, 0, 0));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &dtmin, 1, MPI_DOUBLE, MPI_MIN, s.comm));
+  s.dt_crit = dtmin;
+  (void)imin;
+
+  unsigned long np = fs.points, nb = fs.pairs;
+  int fmin = fs.min_family, fmax = fs.max_family;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &np, 1, MPI_UNSIGNED_LONG, MPI_SUM, s.comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &nb, 1, MPI_UNSIGNED_LONG, MPI_SUM, s.comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &fmin, 1, MPI_INT, MPI_MIN, s.comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &fmax, 1, MPI_INT, MPI_MAX, s.comm));
+  s.n_global = np;
+  PetscCheck(np > 0, s.comm, PETSC_ERR_USER_INPUT, "the ice regions contain no lattice point at -pd_dx %g m", s.opt.dx);
+  // Memory per point: what this code keeps per point and per bond (bytes).
+  const int W = s.st.words();
+  const double swarm_b = (3 + 6 + 4) * sizeof(PetscReal) + (3 + W) * sizeof(PetscInt) + 2 * sizeof(PetscInt); // + pid, rank
+  const double bond_b = (double)nb / np * (sizeof(uint32_t) + sizeof(uint8_t)) + 2 * sizeof(uint32_t);
+  const double work_b = 8 * sizeof(double) + sizeof(Ijk) + 1 + 6 * sizeof(PetscScalar); // y4, f4, ijk, flag, RHS vector
+  PetscCall(PetscPrintf(s.comm,
+                        "IcePD bonds: %lu points, %lu bonds (pairs), family size min/mean/max %d/%.1f/%d (delta = %g m = %g dx)\n"
+                        "IcePD memory per point: %.0f B bond storage + %.0f B swarm fields + %.0f B work arrays = %.0f B\n",
+                        np, nb, fmin, fs.mean_family, fmax, s.delta, s.opt.m, bond_b, swarm_b, work_b,
+                        bond_b + swarm_b + work_b));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode setup_ts(Simulation &s) {
+  PetscFunctionBeginUser;
+  PetscCall(TSCreate(s.comm, &s.ts));
+  PetscCall(TSSetApplicationContext(s.ts, &s));
+  PetscCall(TSSetProblemType(s.ts, TS_NONLINEAR));
+  PetscCall(TSSetType(s.ts, TSPDVERLET));
+  PetscCall(TSSetRHSFunction(s.ts, NULL, sim_rhs, &s));
+  PetscCall(TSSetSolution(s.ts, s.X));
+  PetscCall(TSSetTimeStep(s.ts, s.opt.dt_safety * s.dt_crit));
+  PetscCall(TSSetMaxTime(s.ts, 1e-3));
+  PetscCall(TSSetMaxSteps(s.ts, PETSC_MAX_INT));
+  PetscCall(TSSetExactFinalTime(s.ts, TS_EXACTFINALTIME_MATCHSTEP));
+  PetscCall(TSSetPostStep(s.ts, sim_poststep));
+  {
+    TSAdapt adapt;
+    PetscCall(TSGetAdapt(s.ts, &adapt));
+    PetscCall(TSAdaptSetType(adapt, TSADAPTNONE)); // fixed step unless -ts_adapt_type says otherwise
+  }
+  PetscCall(monitors_attach(s));
+  PetscCall(TSSetFromOptions(s.ts));
+
+  PetscReal dt, tmax;
+  PetscInt smax;
+  PetscBool dt_set;
+  PetscCall(TSGetTimeStep(s.ts, &dt));
+  PetscCall(TSGetMaxTime(s.ts, &tmax));
+  PetscCall(TSGetMaxSteps(s.ts, &smax));
+  PetscCall(PetscOptionsHasName(NULL, NULL, "-ts_dt", &dt_set));
+  PetscCheck(dt > 0, s.comm, PETSC_ERR_USER_INPUT, "-ts_dt %g: out of range; allowed: 0 < dt <= %g s (stable limit)", (double)dt,
+             s.dt_crit);
+  PetscCheck(tmax > 0, s.comm, PETSC_ERR_USER_INPUT, "-ts_max_time %g: out of range; allowed: > 0 s", (double)tmax);
+  PetscCheck(smax > 0, s.comm, PETSC_ERR_USER_INPUT, "-ts_max_steps %d: out of range; allowed: >= 1", (int)smax);
+  if (dt > s.dt_crit && !s.opt.allow_unstable_dt) {
+    const double S_needed = s.opt.mass_scale * (dt / s.dt_crit) * (dt / s.dt_crit);
+    SETERRQ(s.comm, PETSC_ERR_USER_INPUT,
+            "-ts_dt %g s is above the stable limit %.4g s (Silling-Askari bound at -pd_dx %g m, -pd_mass_scale %g); allowed: "
+            "0 < dt <= %.4g s. Remedies: omit -ts_dt (uses -pd_dt_safety %g x the limit), lower it, raise -pd_mass_scale to "
+            "%.3g or more for this dt (quasi-static loading only), or add -pd_allow_unstable_dt to run anyway",
+            (double)dt, s.dt_crit, s.opt.dx, s.opt.mass_scale, s.dt_crit, s.opt.dt_safety, S_needed);
+  }
+  (void)dt_set;
+  s.dt = dt;
+  TSType type;
+  PetscCall(TSGetType(s.ts, &type));
+  PetscCall(PetscPrintf(s.comm,
+                        "IcePD time step: stable limit %.4g s (Silling-Askari, rho x %g), using %.4g s (%.3f of it) with TS %s; "
+                        "end time %g s\n",
+                        s.dt_crit, s.opt.mass_scale, (double)dt, dt / s.dt_crit, type, (double)tmax));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode warn_unused_options(MPI_Comm comm) {
+  PetscInt n;
+  char **names, **values;
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
+  for (PetscInt k = 0; k < n; ++k) {
+    if (!std::strcmp(names[k], "scene") || !std::strncmp(names[k], "log", 3) || !std::strncmp(names[k], "options_", 8) ||
+        !std::strncmp(names[k], "malloc", 6) || !std::strcmp(names[k], "help") || !std::strcmp(names[k], "info"))
+      continue;
+    PetscCall(PetscPrintf(comm, "IcePD warning: option -%s was not used (a typo? -help lists the options)\n", names[k]));
+  }
+  PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode sim_setup(Simulation &s) {
+  PetscBool help;
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogStagePush(g_ev.setup));
+  AppOptions &o = s.opt;
+  PetscCall(read_app_options(s.comm, o));
+  s.delta = o.m * o.dx;
+  s.c = pmb_micromodulus(o.E, o.nu, s.delta);
+  if (o.G0_set) o.s0 = pmb_critical_stretch(o.G0, o.E, o.nu, s.delta);
+  s.s0 = o.s0;
+  s.rho_inertia = o.mass_scale * o.rho;
+  s.st = Stencil::make(o.m);
+  s.xi_tab.assign(s.st.max_d2 + 1, 0.0);
+  s.inv_xi_tab.assign(s.st.max_d2 + 1, 0.0);
+  for (int k = 1; k <= s.st.max_d2; ++k) {
+    s.xi_tab[k] = o.dx * std::sqrt((double)k);
+    s.inv_xi_tab[k] = 1.0 / s.xi_tab[k];
+  }
+  s.kp.c = s.c;
+  s.kp.s0 = s.s0;
+  s.kp.xi = s.xi_tab.data();
+  s.kp.inv_xi = s.inv_xi_tab.data();
+  PetscCall(PetscOptionsHasName(NULL, NULL, "-help", &help));
+
+  // material points
+  std::vector<Ijk> pts;
+  for (size_t r = 0; r < o.regions.size(); ++r) {
+    const Box &b = o.regions[r];
+    const size_t before = pts.size();
+    lattice_points_in_box(b, o.dx, o.origin, pts);
+    for (int a = 0; a < 3; ++a) {
+      const double L = b.hi[a] - b.lo[a], n = std::round(L / o.dx);
+      if (std::fabs(n * o.dx - L) > 1e-6 * o.dx)
+        PetscCall(PetscPrintf(s.comm, "IcePD note: -region_%d_box extent %g m in %c is not a multiple of -pd_dx %g m\n", (int)r,
+                              L, "xyz"[a], o.dx));
+    }
+    PetscCheck(pts.size() > before, s.comm, PETSC_ERR_USER_INPUT, "-region_%d_box: holds no lattice point at -pd_dx %g m", (int)r,
+               o.dx);
+  }
+  order_lattice_points(pts);
+  PetscCall(PetscPrintf(s.comm,
+                        "IcePD scene %s: E = %g Pa, rho = %g kg/m^3, nu = %g, s0 = %.5g%s, dx = %g m, delta = %g m, c = %.5g N/m^6\n",
+                        o.scene.c_str(), o.E, o.rho, o.nu, s.s0, o.G0_set ? " (from -pd_G0, Eq. 7)" : "", o.dx, s.delta, s.c));
+  PetscCall(create_swarm(s, pts));
+  s.ijk.assign(pts.begin(), pts.begin() + s.n_own);
+  pts.clear();
+  pts.shrink_to_fit();
+  PetscCall(apply_conditions(s));
+  s.y4.assign(4 * s.n_own, 0.0);
+  s.f4.assign(4 * s.n_own, 0.0);
+  {
+    PetscReal *vol;
+    PetscCall(DMSwarmGetField(s.sw, "vol", NULL, NULL, (void **)&vol));
+    for (size_t i = 0; i < s.n_own; ++i) s.y4[4 * i + 3] = vol[i];
+    PetscCall(DMSwarmRestoreField(s.sw, "vol", NULL, NULL, (void **)&vol));
+  }
+  PetscCall(PetscLogStagePop());
+
+  PetscCall(PetscLogStagePush(g_ev.bonds));
+  PetscCall(build_bonds(s));
+  PetscCall(PetscLogStagePop());
+
+  PetscCall(PetscLogStagePush(g_ev.setup));
+  PetscCall(DMSwarmCreateGlobalVectorFromField(s.sw, "uv", &s.X));
+  PetscCall(VecDuplicate(s.X, &s.G_scratch));
+  PetscCall(setup_ts(s));
+  PetscCall(monitors_prepare(s));
+  if (!help) PetscCall(warn_unused_options(s.comm));
+  PetscCall(PetscLogStagePop());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode sim_run(Simulation &s) {
+  PetscBool help;
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsHasName(NULL, NULL, "-help", &help));
+  if (help) PetscFunctionReturn(0); // -help is the manual; it runs nothing and writes nothing
+  // Everything the user asked for has been checked; only now is anything written.
+  PetscCall(ensure_output_dir(s.comm, s.opt.output_dir));
+  PetscCall(monitors_open_files(s));
+
+  // initial state: energies and the forces on constrained points
+  PetscCall(TSComputeRHSFunction(s.ts, 0.0, s.X, s.G_scratch));
+  s.over.clear(); // nothing is stretched past s0 in the reference configuration
+  {
+    const PetscScalar *x;
+    PetscCall(VecGetArrayRead(s.X, &x));
+    PetscCall(sim_kinetic_energy(s, x, &s.ke0, NULL, NULL));
+    PetscCall(external_power(s, x, &s.P_prev));
+    PetscCall(VecRestoreArrayRead(s.X, &x));
+    PetscCall(sim_strain_energy(s, s.X, &s.se0));
+  }
+  PetscCall(PetscTime(&s.t_wall0));
+  PetscCall(PetscLogStagePush(g_ev.solve));
+  PetscCall(TSSolve(s.ts, s.X));
+  PetscCall(PetscLogStagePop());
+
+  TSConvergedReason reason;
+  PetscCall(TSGetConvergedReason(s.ts, &reason));
+  PetscCheck(reason == TS_CONVERGED_TIME || reason == TS_CONVERGED_ITS, s.comm, PETSC_ERR_NOT_CONVERGED,
+             "the run stopped before -ts_max_time or -ts_max_steps: %s", TSConvergedReasons[reason]);
+  PetscLogDouble t1;
+  PetscInt steps;
+  PetscCall(PetscTime(&t1));
+  PetscCall(TSGetStepNumber(s.ts, &steps));
+  PetscCall(PetscLogEventBegin(g_ev.output, 0, 0, 0, 0));
+  if (s.opt.write_fields) PetscCall(write_fields_h5(s, s.opt.output_dir + "/fields.h5"));
+  PetscCall(monitors_commit_files(s));
+  PetscCall(PetscLogEventEnd(g_ev.output, 0, 0, 0, 0));
+  const double wall = t1 - s.t_wall0;
+  const double pairs = (double)s.g.intact(); // bonds still intact at the end
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  PetscCall(PetscPrintf(s.comm,
+                        "IcePD done: %d steps in %.3f s wall (%.1f ms/step), %.3g pair-bond updates/s, %lu bonds broken, "
+                        "max damage %.3f, peak RSS %.0f B/point; output in %s\n",
+                        (int)steps, wall, 1e3 * wall / std::max<PetscInt>(steps, 1), pairs * steps / std::max(wall, 1e-9),
+                        (unsigned long)s.broken_total, s.max_damage, 1024.0 * ru.ru_maxrss / std::max<size_t>(s.n_global, 1),
+                        s.opt.output_dir.c_str()));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode sim_destroy(Simulation &s) {
+  PetscFunctionBeginUser;
+  PetscCall(TSDestroy(&s.ts));
+  PetscCall(VecDestroy(&s.G_scratch));
+  if (s.X) PetscCall(DMSwarmDestroyGlobalVectorFromField(s.sw, "uv", &s.X));
+  PetscCall(DMDestroy(&s.sw));
+  PetscFunctionReturn(0);
+}
+
+} // namespace icepd

@@ -1,0 +1,75 @@
+// The application context: material points on a DMSwarm, bond storage, the TS that
+// advances them, and what the monitors need.  Physics lives in physics/ and bonds/.
+#pragma once
+#include "app/options.hpp"
+#include "bonds/family.hpp"
+#include "io/files.hpp"
+#include "physics/pmb.hpp"
+
+#include <petscdmswarm.h>
+#include <petscts.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace icepd {
+
+struct Events {
+  PetscLogStage setup, bonds, solve;
+  PetscLogEvent force, pack, commit, energy, output, build;
+};
+extern Events g_ev;
+PetscErrorCode register_log_events();
+
+struct Simulation {
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  AppOptions opt;
+
+  // derived constants
+  double delta = 0, c = 0, s0 = 0, rho_inertia = 0; // rho_inertia = mass_scale * rho
+  Stencil st;
+  std::vector<double> xi_tab, inv_xi_tab; // by bond class |xi|^2/dx^2
+  PMBKernelParams kp;
+
+  // material points: DMSwarm fields (persistent) ...
+  DM sw = nullptr;
+  Vec X = nullptr; // TS state: the swarm field "uv" (u then v per point, block size 6)
+  TS ts = nullptr;
+  size_t n_own = 0, n_global = 0;
+  // ... and working arrays for the kernels (local numbering: owned, then ghosts)
+  std::vector<Ijk> ijk;
+  BondCSR g;
+  std::vector<double> y4, f4;
+  std::vector<uint8_t> constrained;   // 1 where the velocity is prescribed (fixed or velocity BC)
+  std::vector<double> body_force;     // N per point (3 per owned point), empty when there is none
+  std::vector<uint32_t> cons_pts;     // owned points with prescribed velocity
+  std::vector<int> cons_bc;           // their boundary-region index
+
+  // scratch outputs of the last right-hand-side evaluation (not state)
+  std::vector<BondRef> over;     // bonds that reached s0
+  std::vector<double> reaction;  // internal force on cons_pts (N)
+  Vec G_scratch = nullptr;       // for re-evaluating at the end of a step (multi-stage methods)
+
+  // time step and energy bookkeeping
+  double dt_crit = 0, dt = 0;
+  double ke0 = 0, se0 = 0, W_ext = 0, P_prev = 0, t_prev = 0;
+  size_t broken_total = 0;
+  double max_damage = 0;
+  PetscLogDouble t_wall0 = 0;
+
+  // output
+  std::unique_ptr<PartialFile> energy_csv, probe_csv, reaction_csv;
+  std::vector<std::vector<uint32_t>> probe_pts;
+};
+
+PetscErrorCode sim_setup(Simulation &s);
+PetscErrorCode sim_run(Simulation &s);
+PetscErrorCode sim_destroy(Simulation &s);
+
+// Helpers used by monitors and tests
+PetscErrorCode sim_pack_positions(Simulation &s, const PetscScalar *x); // y4 = X0 + u (owned)
+PetscErrorCode sim_kinetic_energy(Simulation &s, const PetscScalar *x, double *ke, PetscInt *imax, double *v2max);
+PetscErrorCode sim_strain_energy(Simulation &s, Vec X, double *se);
+
+} // namespace icepd

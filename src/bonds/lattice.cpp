@@ -1,0 +1,63 @@
+#include "bonds/lattice.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace icepd {
+
+Stencil Stencil::make(double m) {
+  Stencil s;
+  s.m = m;
+  s.reach = (int)std::floor(m * (1 + kGeomTol));
+  s.max_d2 = (int)std::floor(m * m * (1 + kGeomTol));
+  const int w = 2 * s.reach + 1;
+  s.index.assign((size_t)w * w * w, -1);
+  for (int k = -s.reach; k <= s.reach; ++k)
+    for (int j = -s.reach; j <= s.reach; ++j)
+      for (int i = -s.reach; i <= s.reach; ++i) {
+        const int d2 = i * i + j * j + k * k;
+        if (d2 == 0 || d2 > s.max_d2) continue;
+        s.index[((size_t)(k + s.reach) * w + (j + s.reach)) * w + (i + s.reach)] = (int)s.offsets.size();
+        s.offsets.push_back({i, j, k});
+      }
+  return s;
+}
+
+int Stencil::lookup(const Ijk &d) const {
+  if (std::abs(d[0]) > reach || std::abs(d[1]) > reach || std::abs(d[2]) > reach) return -1;
+  const int w = 2 * reach + 1;
+  return index[((size_t)(d[2] + reach) * w + (d[1] + reach)) * w + (d[0] + reach)];
+}
+
+void lattice_points_in_box(const Box &b, double dx, const double origin[3], std::vector<Ijk> &out) {
+  int lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    // centre (i + 1/2) dx + origin in [lo, hi)
+    lo[a] = (int)std::ceil((b.lo[a] - origin[a]) / dx - 0.5 - kGeomTol);
+    hi[a] = (int)std::ceil((b.hi[a] - origin[a]) / dx - 0.5 - kGeomTol); // exclusive
+  }
+  for (int k = lo[2]; k < hi[2]; ++k)
+    for (int j = lo[1]; j < hi[1]; ++j)
+      for (int i = lo[0]; i < hi[0]; ++i) out.push_back({i, j, k});
+}
+
+void order_lattice_points(std::vector<Ijk> &pts) {
+  if (pts.empty()) return;
+  Ijk mn = pts[0], mx = pts[0];
+  for (const Ijk &p : pts)
+    for (int a = 0; a < 3; ++a) {
+      mn[a] = std::min(mn[a], p[a]);
+      mx[a] = std::max(mx[a], p[a]);
+    }
+  int ax[3] = {0, 1, 2}; // ax[0] slowest
+  std::sort(ax, ax + 3, [&](int a, int b) { return mx[a] - mn[a] > mx[b] - mn[b]; });
+  std::sort(pts.begin(), pts.end(), [&](const Ijk &p, const Ijk &q) {
+    for (int a : ax)
+      if (p[a] != q[a]) return p[a] < q[a];
+    return false;
+  });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+}
+
+} // namespace icepd

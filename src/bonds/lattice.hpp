@@ -1,0 +1,46 @@
+// Simple cubic lattice of spacing dx shared by every ice region, and the bond stencil.
+// Every material point sits at a cell centre origin + (ijk + 1/2) dx, so a bond's
+// reference vector is dx times an integer offset and |xi|^2/dx^2 is an integer.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace icepd {
+
+using Ijk = std::array<int32_t, 3>;
+
+struct Box {
+  double lo[3], hi[3];
+};
+
+// The one tolerance for "inside the horizon" (|xi| <= delta) and "inside a box".
+constexpr double kGeomTol = 1e-9;
+
+// Offsets d != 0 with |d| <= m (m = delta/dx), in a fixed order, and a lookup
+// from an offset to its position in that order.
+struct Stencil {
+  double m = 0;
+  int reach = 0;                 // ceil(m): the largest |d_k|
+  int max_d2 = 0;                // largest integer |d|^2 inside the horizon
+  std::vector<Ijk> offsets;      // full stencil (both directions)
+  std::vector<int> index;        // (2 reach + 1)^3 table, -1 outside the horizon
+  int words() const { return (int)((offsets.size() + 31) / 32); } // 32-bit words of a broken-bond mask
+  int lookup(const Ijk &d) const;
+  static Stencil make(double m);
+};
+
+// Lattice cells whose centre lies in [lo, hi) (within kGeomTol dx).  Appends to out.
+void lattice_points_in_box(const Box &b, double dx, const double origin[3], std::vector<Ijk> &out);
+
+// Sort and deduplicate (regions may overlap), ordering points for locality: the
+// longest axis of the bounding box varies slowest, so a bond's two ends are close in memory.
+void order_lattice_points(std::vector<Ijk> &pts);
+
+// A bond d points "forward" when it is lexicographically positive; an owned-owned pair is
+// stored once, at the end from which it points forward.
+inline bool forward(const Ijk &d) {
+  return d[2] > 0 || (d[2] == 0 && (d[1] > 0 || (d[1] == 0 && d[0] > 0)));
+}
+
+} // namespace icepd

@@ -1,0 +1,28 @@
+// Output files are written whole: rows go to NAME.partial, which is renamed to NAME only
+// when the run ends as asked, so a crash never leaves a truncated file that looks complete.
+#pragma once
+#include <petscsys.h>
+
+#include <cstdio>
+#include <string>
+
+namespace icepd {
+
+// Create the folder (and parents) and check it is writable; nothing is left in it.
+PetscErrorCode ensure_output_dir(MPI_Comm comm, const std::string &dir);
+
+class PartialFile {
+public:
+  PetscErrorCode open(MPI_Comm comm, const std::string &path); // rank 0 writes
+  FILE *fp() const { return fp_; }
+  PetscErrorCode commit(); // close and rename to the final name
+  ~PartialFile();          // a file never committed stays as NAME.partial
+  const std::string &path() const { return path_; }
+
+private:
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  FILE *fp_ = nullptr;
+  std::string path_;
+};
+
+} // namespace icepd

@@ -1,0 +1,32 @@
+// icepd: bond-based peridynamics (PMB) for ice broken by rigid structures.
+// Run `icepd -help` for the scenes and every option with its unit and default.
+#include "app/errors.hpp"
+#include "app/simulation.hpp"
+#include "integrate/pdverlet.hpp"
+
+static const char help[] = "IcePD: bond-based peridynamics for ice broken by rigid structures.\n"
+                           "  icepd -scene NAME [options]   (scene presets live in options/NAME.opts)\n\n";
+
+static PetscErrorCode run(int argc, char **argv) {
+  icepd::Simulation s;
+  PetscFunctionBeginUser;
+  PetscCall(icepd::register_log_events());
+  PetscCall(icepd::register_pdverlet());
+  PetscCall(icepd::load_scene_preset(PETSC_COMM_WORLD, argc, argv, s.opt.scene));
+  PetscErrorCode ierr = icepd::sim_setup(s);
+  if (!ierr) ierr = icepd::sim_run(s);
+  PetscCall(icepd::sim_destroy(s));
+  PetscCall(ierr);
+  PetscFunctionReturn(0);
+}
+
+int main(int argc, char **argv) {
+  PetscErrorCode ierr = PetscInitialize(&argc, &argv, NULL, help);
+  if (ierr) return 1;
+  icepd::push_error_handler();
+  ierr = run(argc, argv);
+  const int code = icepd::report_error(PETSC_COMM_WORLD, ierr);
+  PetscPopErrorHandler();
+  PetscFinalize();
+  return code;
+}

@@ -1,0 +1,172 @@
+#include "monitors/monitors.hpp"
+
+#include "app/simulation.hpp"
+
+#include <petsc/private/tsimpl.h>
+
+#include <cmath>
+
+namespace icepd {
+
+namespace {
+
+bool last_step(TS ts) { return ts->reason != TS_CONVERGED_ITERATING; }
+
+PetscErrorCode energy_monitor(TS ts, PetscInt step, PetscReal t, Vec X, void *ctx) {
+  Simulation &s = *(Simulation *)ctx;
+  PetscFunctionBeginUser;
+  if (!s.energy_csv || (step % s.opt.energy_every && !last_step(ts))) PetscFunctionReturn(0);
+  double ke, se;
+  const PetscScalar *x;
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(sim_kinetic_energy(s, x, &ke, NULL, NULL));
+  PetscCall(VecRestoreArrayRead(X, &x));
+  PetscCall(sim_strain_energy(s, X, &se));
+  if (FILE *f = s.energy_csv->fp()) {
+    const double balance = ke + se - s.ke0 - s.se0 - s.W_ext;
+    // kinetic over strain energy: "inf" while the body holds (almost) no strain energy
+    const double ratio = se > 1e-12 * (ke + se) ? ke / se : INFINITY;
+    std::fprintf(f, "%d,%.9e,%.9e,%.9e,%.9e,%.9e,%.6e,%lu,%.6f\n", (int)step, (double)t, ke, se, s.W_ext, balance, ratio,
+                 (unsigned long)s.broken_total, s.max_damage);
+  }
+  // reactions of the constrained boundary regions (N): minus the internal force on their points
+  if (s.reaction_csv && s.reaction_csv->fp()) {
+    std::vector<double> R(3 * s.opt.bcs.size(), 0.0);
+    for (size_t k = 0; k < s.cons_pts.size(); ++k)
+      for (int a = 0; a < 3; ++a) R[3 * s.cons_bc[k] + a] -= s.reaction[3 * k + a];
+    std::fprintf(s.reaction_csv->fp(), "%d,%.9e", (int)step, (double)t);
+    for (double r : R) std::fprintf(s.reaction_csv->fp(), ",%.9e", r);
+    std::fprintf(s.reaction_csv->fp(), "\n");
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode probe_monitor(TS ts, PetscInt step, PetscReal t, Vec X, void *ctx) {
+  Simulation &s = *(Simulation *)ctx;
+  PetscFunctionBeginUser;
+  if (!s.probe_csv || (step % s.opt.probe_every && !last_step(ts))) PetscFunctionReturn(0);
+  const PetscScalar *x;
+  PetscCall(VecGetArrayRead(X, &x));
+  std::vector<double> m(7 * s.probe_pts.size(), 0.0);
+  for (size_t p = 0; p < s.probe_pts.size(); ++p) {
+    for (uint32_t i : s.probe_pts[p])
+      for (int a = 0; a < 6; ++a) m[7 * p + a] += x[6 * i + a];
+    m[7 * p + 6] = (double)s.probe_pts[p].size();
+  }
+  PetscCall(VecRestoreArrayRead(X, &x));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, m.data(), (int)m.size(), MPI_DOUBLE, MPI_SUM, s.comm));
+  if (FILE *f = s.probe_csv->fp()) {
+    std::fprintf(f, "%d,%.9e", (int)step, (double)t);
+    for (size_t p = 0; p < s.probe_pts.size(); ++p)
+      for (int a = 0; a < 6; ++a) std::fprintf(f, ",%.9e", m[7 * p + a] / m[7 * p + 6]);
+    std::fprintf(f, "\n");
+  }
+  PetscFunctionReturn(0);
+}
+
+struct Progress {
+  PetscLogDouble start = 0, last = 0;
+  PetscInt last_step = 0;
+};
+Progress g_progress;
+
+PetscErrorCode progress_monitor(TS ts, PetscInt step, PetscReal t, Vec, void *ctx) {
+  Simulation &s = *(Simulation *)ctx;
+  PetscLogDouble now;
+  PetscFunctionBeginUser;
+  PetscCall(PetscTime(&now));
+  Progress &p = g_progress;
+  if (step == 0) {
+    p.start = p.last = now;
+    p.last_step = 0;
+    PetscFunctionReturn(0);
+  }
+  if (now - p.last < s.opt.progress_interval && !last_step(ts)) PetscFunctionReturn(0);
+  PetscReal tmax;
+  PetscInt smax;
+  PetscCall(TSGetMaxTime(ts, &tmax));
+  PetscCall(TSGetMaxSteps(ts, &smax));
+  const double frac = std::min(1.0, std::max(t / tmax, (double)step / smax));
+  const double rate = (step - p.last_step) / std::max(now - p.last, 1e-9);
+  const double left = frac > 0 ? (now - p.start) * (1 - frac) / frac : 0;
+  PetscCall(PetscPrintf(s.comm, "IcePD progress: t = %.5g s (%5.1f%%), step %d, %.1f steps/s, %.3g s of simulated time per wall second, about %.0f s left\n",
+                        (double)t, 100 * frac, (int)step, rate, t / std::max(now - p.start, 1e-9), left));
+  p.last = now;
+  p.last_step = step;
+  PetscFunctionReturn(0);
+}
+
+} // namespace
+
+PetscErrorCode monitors_attach(Simulation &s) {
+  PetscFunctionBeginUser;
+  if (s.opt.monitor_energy) PetscCall(TSMonitorSet(s.ts, energy_monitor, &s, NULL));
+  if (!s.opt.probes.empty()) PetscCall(TSMonitorSet(s.ts, probe_monitor, &s, NULL));
+  if (s.opt.monitor_progress) PetscCall(TSMonitorSet(s.ts, progress_monitor, &s, NULL));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode monitors_prepare(Simulation &s) {
+  PetscFunctionBeginUser;
+  if (!s.opt.probes.empty()) {
+    PetscReal *X0;
+    s.probe_pts.assign(s.opt.probes.size(), {});
+    PetscCall(DMSwarmGetField(s.sw, "X0", NULL, NULL, (void **)&X0));
+    for (size_t p = 0; p < s.opt.probes.size(); ++p) {
+      const Box &b = s.opt.probes[p].box;
+      for (size_t i = 0; i < s.n_own; ++i) {
+        bool in = true;
+        for (int a = 0; a < 3; ++a) in = in && X0[3 * i + a] >= b.lo[a] && X0[3 * i + a] <= b.hi[a];
+        if (in) s.probe_pts[p].push_back((uint32_t)i);
+      }
+    }
+    PetscCall(DMSwarmRestoreField(s.sw, "X0", NULL, NULL, (void **)&X0));
+    for (size_t p = 0; p < s.opt.probes.size(); ++p) {
+      unsigned long n = s.probe_pts[p].size();
+      PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_UNSIGNED_LONG, MPI_SUM, s.comm));
+      PetscCheck(n > 0, s.comm, PETSC_ERR_USER_INPUT, "-probe_%d_box: contains no material point", (int)p);
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode monitors_open_files(Simulation &s) {
+  PetscFunctionBeginUser;
+  const std::string &dir = s.opt.output_dir;
+  if (s.opt.monitor_energy) {
+    s.energy_csv = std::make_unique<PartialFile>();
+    PetscCall(s.energy_csv->open(s.comm, dir + "/energy.csv"));
+    if (FILE *f = s.energy_csv->fp())
+      std::fprintf(f, "step,time_s,kinetic_J,strain_J,external_work_J,balance_J,kinetic_over_strain,broken_bonds,max_damage\n");
+    if (!s.opt.bcs.empty()) {
+      s.reaction_csv = std::make_unique<PartialFile>();
+      PetscCall(s.reaction_csv->open(s.comm, dir + "/reactions.csv"));
+      if (FILE *f = s.reaction_csv->fp()) {
+        std::fprintf(f, "step,time_s");
+        for (size_t k = 0; k < s.opt.bcs.size(); ++k) std::fprintf(f, ",bc%zu_Fx_N,bc%zu_Fy_N,bc%zu_Fz_N", k, k, k);
+        std::fprintf(f, "\n");
+      }
+    }
+  }
+  if (!s.opt.probes.empty()) {
+    s.probe_csv = std::make_unique<PartialFile>();
+    PetscCall(s.probe_csv->open(s.comm, dir + "/probe.csv"));
+    if (FILE *f = s.probe_csv->fp()) {
+      std::fprintf(f, "step,time_s");
+      for (size_t p = 0; p < s.opt.probes.size(); ++p)
+        std::fprintf(f, ",p%zu_ux_m,p%zu_uy_m,p%zu_uz_m,p%zu_vx_m/s,p%zu_vy_m/s,p%zu_vz_m/s", p, p, p, p, p, p);
+      std::fprintf(f, "\n");
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode monitors_commit_files(Simulation &s) {
+  PetscFunctionBeginUser;
+  if (s.energy_csv) PetscCall(s.energy_csv->commit());
+  if (s.reaction_csv) PetscCall(s.reaction_csv->commit());
+  if (s.probe_csv) PetscCall(s.probe_csv->commit());
+  PetscFunctionReturn(0);
+}
+
+} // namespace icepd

@@ -1,0 +1,97 @@
+#include "physics/pmb.hpp"
+
+#include <cmath>
+
+namespace icepd {
+
+double bulk_modulus(double E, double nu) { return E / (3.0 * (1.0 - 2.0 * nu)); }
+
+double pmb_micromodulus(double E, double nu, double delta) {
+  return 18.0 * bulk_modulus(E, nu) / (M_PI * std::pow(delta, 4)); // Eq. 5
+}
+
+double pmb_critical_stretch(double G0, double E, double nu, double delta) {
+  return std::sqrt(5.0 * G0 / (9.0 * bulk_modulus(E, nu) * delta)); // Eq. 7
+}
+
+size_t BondCSR::intact() const {
+  size_t s = 0;
+  for (uint32_t c : count) s += c;
+  return s;
+}
+
+void pmb_bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *__restrict y4,
+                     double *__restrict f4, std::vector<BondRef> *over) {
+  const uint32_t *__restrict nbr = g.nbr.data();
+  const uint8_t *__restrict cls = g.cls.data();
+  const double *__restrict inv_xi = p.inv_xi;
+  const double s0 = p.s0;
+  for (size_t i = 0; i < n; ++i) {
+    const double xi = y4[4 * i], yi = y4[4 * i + 1], zi = y4[4 * i + 2];
+    const double cVi = p.c * y4[4 * i + 3];
+    double fx = 0, fy = 0, fz = 0;
+    const uint32_t b0 = g.start[i], b1 = b0 + g.count[i];
+    for (uint32_t b = b0; b < b1; ++b) {
+      const uint32_t j = nbr[b];
+      const double dx = y4[4 * j] - xi, dy = y4[4 * j + 1] - yi, dz = y4[4 * j + 2] - zi;
+      const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double s = r * inv_xi[cls[b]] - 1.0; // Eq. 4
+      double t = cVi * y4[4 * j + 3] * s / r;    // Eq. 2 times V_i V_j, over |eta + xi|
+      if (s >= s0) {                             // Eq. 6: no force once s reaches s0
+        t = 0;
+        over->push_back({(uint32_t)i, b});
+      }
+      fx += t * dx;
+      fy += t * dy;
+      fz += t * dz;
+      f4[4 * j] -= t * dx;
+      f4[4 * j + 1] -= t * dy;
+      f4[4 * j + 2] -= t * dz;
+    }
+    f4[4 * i] += fx;
+    f4[4 * i + 1] += fy;
+    f4[4 * i + 2] += fz;
+  }
+}
+
+double pmb_strain_energy(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4) {
+  double w = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double Vi = y4[4 * i + 3];
+    double wi = 0;
+    for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b) {
+      const uint32_t j = g.nbr[b];
+      const double dx = y4[4 * j] - y4[4 * i], dy = y4[4 * j + 1] - y4[4 * i + 1], dz = y4[4 * j + 2] - y4[4 * i + 2];
+      const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double s = r * p.inv_xi[g.cls[b]] - 1.0;
+      if (s < p.s0) wi += s * s * p.xi[g.cls[b]] * y4[4 * j + 3]; // Eq. 3
+    }
+    w += 0.5 * p.c * Vi * wi;
+  }
+  return w;
+}
+
+double pmb_max_stretch(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4) {
+  double smax = -1e300;
+  for (size_t i = 0; i < n; ++i)
+    for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b) {
+      const uint32_t j = g.nbr[b];
+      const double dx = y4[4 * j] - y4[4 * i], dy = y4[4 * j + 1] - y4[4 * i + 1], dz = y4[4 * j + 2] - y4[4 * i + 2];
+      const double s = std::sqrt(dx * dx + dy * dy + dz * dz) * p.inv_xi[g.cls[b]] - 1.0;
+      if (s > smax) smax = s;
+    }
+  return smax;
+}
+
+void pmb_stiffness_sum(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *vol, double *sum) {
+  for (size_t i = 0; i < n; ++i) sum[i] = 0;
+  for (size_t i = 0; i < n; ++i)
+    for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b) {
+      const uint32_t j = g.nbr[b];
+      const double k = p.c * p.inv_xi[g.cls[b]];
+      sum[i] += k * vol[j];
+      if (j < n) sum[j] += k * vol[i]; // a ghost partner's own sum is its owner's business
+    }
+}
+
+} // namespace icepd

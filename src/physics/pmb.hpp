@@ -1,0 +1,57 @@
+// PMB bond-based peridynamics: constants (seed Eqs. 5, 7) and the bond kernels (Eqs. 1-4, 6).
+// Plain functions on plain arrays: no PETSc in here.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace icepd {
+
+// Seed Eq. 5: c = 18 k / (pi delta^4), k = E / (3 (1 - 2 nu)).  Units N/m^6.
+double pmb_micromodulus(double E, double nu, double delta);
+// Bulk modulus k = E / (3 (1 - 2 nu)) (Pa).
+double bulk_modulus(double E, double nu);
+// Seed Eq. 7: s0 = sqrt(5 G0 / (9 k delta)) (dimensionless).
+double pmb_critical_stretch(double G0, double E, double nu, double delta);
+
+// Bond graph of the owned points in compressed-row form, each pair stored once
+// (at its owner end; see bonds/family.hpp for who stores what).
+struct BondCSR {
+  std::vector<uint32_t> start; // first bond of point i
+  std::vector<uint32_t> count; // intact bonds of point i (broken ones are swapped past the end)
+  std::vector<uint32_t> nbr;   // partner's local index (owned or ghost)
+  std::vector<uint8_t> cls;    // |xi|^2 / dx^2, an integer on the lattice: indexes PMBKernelParams::inv_xi
+  size_t intact() const;
+};
+
+struct PMBKernelParams {
+  double c = 0;               // micromodulus (N/m^6)
+  double s0 = 0;              // critical stretch
+  const double *inv_xi = nullptr; // 1/|xi| (1/m) by bond class
+  const double *xi = nullptr;     // |xi| (m) by bond class
+};
+
+// A bond whose stretch reached s0 in an evaluation: point i, slot b in its row.
+struct BondRef {
+  uint32_t i, b;
+};
+
+// Pairwise forces (Eqs. 2, 4, 6) for points [0, n): f4 += sum of c s e V_i V_j (N),
+// equal and opposite on the partner.  y4 holds (x, y, z, V) per point (deformed
+// position, volume), f4 (fx, fy, fz, unused).  A bond whose stretch is >= s0 carries
+// no force (Eq. 6 at t' = t) and is appended to *over; the caller commits it once a step.
+void pmb_bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4, double *f4,
+                     std::vector<BondRef> *over);
+
+// Strain energy of the intact bonds (J): sum over pairs of (c s^2 |xi| / 2) V_i V_j (Eq. 3).
+double pmb_strain_energy(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4);
+
+// Largest stretch over intact bonds (for monitors and tests).
+double pmb_max_stretch(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4);
+
+// Silling-Askari (2005) stiffness sum per point: sum_j V_j c / |xi_j| over the whole
+// family (both directions, so ghost and owned partners are all counted).
+// dt_crit_i = sqrt(2 rho_i / sum_i).
+void pmb_stiffness_sum(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *vol, double *sum);
+
+} // namespace icepd
