@@ -4,7 +4,7 @@ add_library(icepd_kernels STATIC
   bonds/lattice.cpp
   bonds/family.cpp)
 target_include_directories(icepd_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_options(icepd_kernels PRIVATE -O3)
+target_compile_options(icepd_kernels PRIVATE -O3 -fopenmp-simd -fno-math-errno)
 
 # PETSc plumbing: DMSwarm, TS, monitors, output, options.
 add_library(icepd_app STATIC
@@ -24,3 +24,7 @@ target_include_directories(icepd_app SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 add_executable(icepd main.cpp)
 target_link_libraries(icepd PRIVATE icepd_app)
 set_target_properties(icepd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(kernel_bench ${CMAKE_SOURCE_DIR}/bench/kernel_bench.cpp)
+target_link_libraries(kernel_bench PRIVATE icepd_kernels)
+set_target_properties(kernel_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

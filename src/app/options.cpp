@@ -14,6 +14,8 @@ namespace icepd {
 
 const char *const kBCTypeNames[] = {"fixed", "velocity", "initial_velocity", "body_force", "BCType", "BC_", nullptr};
 
+const char *const kPartialVolumeNames[] = {"none", "lammps", "PartialVolume", "PV_", nullptr};
+
 static constexpr int kMaxNumbered = 64; // regions, boundary regions, probes
 
 std::string options_dir() {
@@ -139,6 +141,9 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
     // Discretisation
     PetscCall(PetscOptionsReal("-pd_dx", "Lattice spacing dx (m)", NULL, o.dx, &o.dx, NULL));
     PetscCall(PetscOptionsReal("-pd_horizon_factor", "Horizon over spacing m = delta/dx (1)", NULL, o.m, &o.m, NULL));
+    PetscCall(PetscOptionsEnum("-pd_partial_volume",
+                               "Partner volume near the horizon edge: none (whole cells, seed) or lammps ((delta-|xi|)/dx+1/2)",
+                               NULL, kPartialVolumeNames, (PetscEnum)o.partial_volume, (PetscEnum *)&o.partial_volume, NULL));
     PetscCall(read_vec3(PetscOptionsObject, comm, "-pd_lattice_origin", "Lattice origin: points at origin + (i+1/2) dx (m)",
                         o.origin, &set));
     for (int r = 0; r < kMaxNumbered; ++r) {

@@ -17,6 +17,9 @@ struct BCSpec {
   double value[3] = {0, 0, 0}; // m/s for velocities, N/m^3 for a body force
 };
 
+enum class PartialVolume { none, lammps };
+extern const char *const kPartialVolumeNames[];
+
 struct ProbeSpec {
   Box box{}; // the probe reports the mean displacement and velocity of the points in it
 };
@@ -28,6 +31,7 @@ struct AppOptions {
   bool G0_set = false;
   // discretisation
   double dx = 0.02, m = 4.0;
+  PartialVolume partial_volume = PartialVolume::none;
   double origin[3] = {0, 0, 0};
   std::vector<Box> regions;
   std::vector<BCSpec> bcs;

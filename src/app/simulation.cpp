@@ -476,7 +476,9 @@ PetscErrorCode sim_setup(Simulation &s) {
     s.xi_tab[k] = o.dx * std::sqrt((double)k);
     s.inv_xi_tab[k] = 1.0 / s.xi_tab[k];
   }
-  s.kp.c = s.c;
+  s.cb_tab = partial_volume_weights(s.st.max_d2, o.m, o.partial_volume == PartialVolume::lammps);
+  for (double &w : s.cb_tab) w *= s.c;
+  s.kp.cb = s.cb_tab.data();
   s.kp.s0 = s.s0;
   s.kp.xi = s.xi_tab.data();
   s.kp.inv_xi = s.inv_xi_tab.data();

@@ -29,7 +29,7 @@ struct Simulation {
   // derived constants
   double delta = 0, c = 0, s0 = 0, rho_inertia = 0; // rho_inertia = mass_scale * rho
   Stencil st;
-  std::vector<double> xi_tab, inv_xi_tab; // by bond class |xi|^2/dx^2
+  std::vector<double> xi_tab, inv_xi_tab, cb_tab; // by bond class |xi|^2/dx^2
   PMBKernelParams kp;
 
   // material points: DMSwarm fields (persistent) ...

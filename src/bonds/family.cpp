@@ -36,22 +36,14 @@ FamilyStats build_bond_family(const Stencil &st, size_t n_own, const std::vector
   }
 
   const int W = st.words();
-  g.start.assign(n_own, 0);
-  g.count.assign(n_own, 0);
-  g.nbr.clear();
-  g.cls.clear();
   FamilyStats stats;
   stats.points = n_own;
   stats.min_family = std::numeric_limits<int>::max();
   double fam_sum = 0;
-  std::vector<std::pair<uint32_t, uint8_t>> row;
-  for (size_t i = 0; i < n_own; ++i) {
+  // Visit the partners of owned point i: f(j, d, stencil index) for every partner in the horizon.
+  auto for_partners = [&](size_t i, auto &&f) {
     const Ijk &p = ijk[i];
     const int cx = (p[0] - mn[0]) / h, cy = (p[1] - mn[1]) / h, cz = (p[2] - mn[2]) / h;
-    row.clear();
-    int fam = 0;
-    family_vol[i] = 0;
-    broken_vol[i] = 0;
     for (int kz = std::max(0, cz - 1); kz <= std::min(nc[2] - 1, cz + 1); ++kz)
       for (int ky = std::max(0, cy - 1); ky <= std::min(nc[1] - 1, cy + 1); ++ky)
         for (int kx = std::max(0, cx - 1); kx <= std::min(nc[0] - 1, cx + 1); ++kx) {
@@ -61,33 +53,50 @@ FamilyStats build_bond_family(const Stencil &st, size_t n_own, const std::vector
             if (j == i) continue;
             const Ijk d = {ijk[j][0] - p[0], ijk[j][1] - p[1], ijk[j][2] - p[2]};
             const int s = st.lookup(d);
-            if (s < 0) continue; // outside the horizon
-            ++fam;
-            family_vol[i] += vol[j];
-            if (mask[i * W + s / 32] >> (s % 32) & 1u) {
-              broken_vol[i] += vol[j];
-              continue;
-            }
-            if (j < n_own && !forward(d)) continue; // stored at j
-            row.push_back({j, (uint8_t)(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])});
+            if (s >= 0) f(j, d, s);
           }
         }
-    std::sort(row.begin(), row.end()); // partners in memory order
-    g.start[i] = (uint32_t)g.nbr.size();
-    g.count[i] = (uint32_t)row.size();
-    for (auto &e : row) {
-      g.nbr.push_back(e.first);
-      g.cls.push_back(e.second);
-    }
-    stats.pairs += row.size();
+  };
+  auto stored = [&](size_t i, uint32_t j, const Ijk &d, int s) {
+    return !(mask[i * W + s / 32] >> (s % 32) & 1u) && (j >= n_own || forward(d));
+  };
+  // Pass 1: row sizes, family volumes, statistics; pass 2 fills rows of exactly that size
+  // (no growing vectors: the peak memory is the final memory).
+  g.start.assign(n_own + 1, 0);
+  g.count.assign(n_own, 0);
+  for (size_t i = 0; i < n_own; ++i) {
+    int fam = 0, row = 0;
+    family_vol[i] = broken_vol[i] = 0;
+    for_partners(i, [&](uint32_t j, const Ijk &d, int s) {
+      ++fam;
+      family_vol[i] += vol[j];
+      if (mask[i * W + s / 32] >> (s % 32) & 1u) broken_vol[i] += vol[j];
+      row += stored(i, j, d, s);
+    });
+    g.count[i] = (uint32_t)row;
+    g.start[i + 1] = g.start[i] + row;
     stats.min_family = std::min(stats.min_family, fam);
     stats.max_family = std::max(stats.max_family, fam);
     fam_sum += fam;
   }
+  stats.pairs = g.start[n_own];
+  g.nbr.assign(stats.pairs, 0);
+  g.cls.assign(stats.pairs, 0);
+  std::vector<std::pair<uint32_t, uint8_t>> row;
+  for (size_t i = 0; i < n_own; ++i) {
+    row.clear();
+    for_partners(i, [&](uint32_t j, const Ijk &d, int s) {
+      if (stored(i, j, d, s)) row.push_back({j, (uint8_t)(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])});
+    });
+    std::sort(row.begin(), row.end()); // partners in memory order
+    for (size_t k = 0; k < row.size(); ++k) {
+      g.nbr[g.start[i] + k] = row[k].first;
+      g.cls[g.start[i] + k] = row[k].second;
+    }
+  }
+  g.start.pop_back();
   if (n_own == 0) stats.min_family = 0;
   stats.mean_family = n_own ? fam_sum / n_own : 0;
-  g.nbr.shrink_to_fit();
-  g.cls.shrink_to_fit();
   return stats;
 }
 

@@ -14,6 +14,16 @@ double pmb_critical_stretch(double G0, double E, double nu, double delta) {
   return std::sqrt(5.0 * G0 / (9.0 * bulk_modulus(E, nu) * delta)); // Eq. 7
 }
 
+std::vector<double> partial_volume_weights(int max_d2, double m, bool lammps) {
+  std::vector<double> w(max_d2 + 1, 1.0);
+  if (lammps)
+    for (int k = 1; k <= max_d2; ++k) {
+      const double r = std::sqrt((double)k); // |xi| / dx
+      if (r > m - 0.5) w[k] = m - r + 0.5;
+    }
+  return w;
+}
+
 size_t BondCSR::intact() const {
   size_t s = 0;
   for (uint32_t c : count) s += c;
@@ -28,29 +38,38 @@ void pmb_bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, const
   const double s0 = p.s0;
   for (size_t i = 0; i < n; ++i) {
     const double xi = y4[4 * i], yi = y4[4 * i + 1], zi = y4[4 * i + 2];
-    const double cVi = p.c * y4[4 * i + 3];
+    const double Vi = y4[4 * i + 3];
     double fx = 0, fy = 0, fz = 0;
-    const uint32_t b0 = g.start[i], b1 = b0 + g.count[i];
-    for (uint32_t b = b0; b < b1; ++b) {
-      const uint32_t j = nbr[b];
-      const double dx = y4[4 * j] - xi, dy = y4[4 * j + 1] - yi, dz = y4[4 * j + 2] - zi;
+    int nover = 0;
+    const int b0 = (int)g.start[i], b1 = b0 + (int)g.count[i];
+    // A row's partners are distinct, so its bonds are independent: the loop vectorises
+    // (gather the partners, scatter their reactions).
+#pragma omp simd reduction(+ : fx, fy, fz, nover)
+    for (int b = b0; b < b1; ++b) {
+      const int j4 = 4 * (int)nbr[b]; // signed: lets the compiler gather
+      const double dx = y4[j4] - xi, dy = y4[j4 + 1] - yi, dz = y4[j4 + 2] - zi;
       const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double s = r * inv_xi[cls[b]] - 1.0; // Eq. 4
-      double t = cVi * y4[4 * j + 3] * s / r;    // Eq. 2 times V_i V_j, over |eta + xi|
-      if (s >= s0) {                             // Eq. 6: no force once s reaches s0
-        t = 0;
-        over->push_back({(uint32_t)i, b});
-      }
+      const double ix = inv_xi[cls[b]];
+      const double s = r * ix - 1.0;                                        // Eq. 4
+      const bool intact = s < s0;                                           // Eq. 6: no force once s reaches s0
+      const double t = intact ? p.cb[cls[b]] * Vi * y4[j4 + 3] * (ix - 1.0 / r) : 0.0; // Eq. 2 times V_i V_j, over |eta + xi|
+      nover += !intact;
       fx += t * dx;
       fy += t * dy;
       fz += t * dz;
-      f4[4 * j] -= t * dx;
-      f4[4 * j + 1] -= t * dy;
-      f4[4 * j + 2] -= t * dz;
+      f4[j4] -= t * dx;
+      f4[j4 + 1] -= t * dy;
+      f4[j4 + 2] -= t * dz;
     }
     f4[4 * i] += fx;
     f4[4 * i + 1] += fy;
     f4[4 * i + 2] += fz;
+    if (nover) // rare: name the bonds that reached s0, for the post-step to commit
+      for (int b = b0; b < b1; ++b) {
+        const uint32_t j = nbr[b];
+        const double dx = y4[4 * j] - xi, dy = y4[4 * j + 1] - yi, dz = y4[4 * j + 2] - zi;
+        if (std::sqrt(dx * dx + dy * dy + dz * dz) * inv_xi[cls[b]] - 1.0 >= s0) over->push_back({(uint32_t)i, (uint32_t)b});
+      }
   }
 }
 
@@ -64,9 +83,9 @@ double pmb_strain_energy(size_t n, const BondCSR &g, const PMBKernelParams &p, c
       const double dx = y4[4 * j] - y4[4 * i], dy = y4[4 * j + 1] - y4[4 * i + 1], dz = y4[4 * j + 2] - y4[4 * i + 2];
       const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
       const double s = r * p.inv_xi[g.cls[b]] - 1.0;
-      if (s < p.s0) wi += s * s * p.xi[g.cls[b]] * y4[4 * j + 3]; // Eq. 3
+      if (s < p.s0) wi += p.cb[g.cls[b]] * s * s * p.xi[g.cls[b]] * y4[4 * j + 3]; // Eq. 3
     }
-    w += 0.5 * p.c * Vi * wi;
+    w += 0.5 * Vi * wi;
   }
   return w;
 }
@@ -88,7 +107,7 @@ void pmb_stiffness_sum(size_t n, const BondCSR &g, const PMBKernelParams &p, con
   for (size_t i = 0; i < n; ++i)
     for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b) {
       const uint32_t j = g.nbr[b];
-      const double k = p.c * p.inv_xi[g.cls[b]];
+      const double k = p.cb[g.cls[b]] * p.inv_xi[g.cls[b]];
       sum[i] += k * vol[j];
       if (j < n) sum[j] += k * vol[i]; // a ghost partner's own sum is its owner's business
     }

@@ -25,11 +25,16 @@ struct BondCSR {
 };
 
 struct PMBKernelParams {
-  double c = 0;               // micromodulus (N/m^6)
-  double s0 = 0;              // critical stretch
+  double s0 = 0;                  // critical stretch
+  const double *cb = nullptr;     // by bond class: micromodulus c (Eq. 5) times the partner's volume fraction (N/m^6)
   const double *inv_xi = nullptr; // 1/|xi| (1/m) by bond class
   const double *xi = nullptr;     // |xi| (m) by bond class
 };
+
+// Partial-volume weights by bond class |xi|^2/dx^2 = k: none (every partner counts whole, the
+// seed's Eq. 1 quadrature) or the LAMMPS peri weighting, (delta - |xi|)/dx + 1/2 for
+// |xi| > delta - dx/2.  Returns the weight for each class 0..max_d2.
+std::vector<double> partial_volume_weights(int max_d2, double m, bool lammps);
 
 // A bond whose stretch reached s0 in an evaluation: point i, slot b in its row.
 struct BondRef {

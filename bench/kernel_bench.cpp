@@ -1,0 +1,54 @@
+// Bond-loop micro benchmark: the PMB force kernel alone on a box lattice, no PETSc.
+//   kernel_bench NX NY NZ [M] [REPEATS]    (defaults: the dx = 0.02 beam, 216 18 20, m = 4, 50)
+// Prints pair-bond updates per second and ns per pair for the kernel as built.
+#include "bonds/family.hpp"
+#include "physics/pmb.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+using namespace icepd;
+
+int main(int argc, char **argv) {
+  const int nx = argc > 1 ? atoi(argv[1]) : 216, ny = argc > 2 ? atoi(argv[2]) : 18, nz = argc > 3 ? atoi(argv[3]) : 20;
+  const double m = argc > 4 ? atof(argv[4]) : 4.0;
+  const int reps = argc > 5 ? atoi(argv[5]) : 50;
+  const double dx = 0.02, origin[3] = {0, 0, 0};
+  std::vector<Ijk> pts;
+  lattice_points_in_box({{0, 0, 0}, {nx * dx, ny * dx, nz * dx}}, dx, origin, pts);
+  order_lattice_points(pts);
+  const size_t n = pts.size();
+  Stencil st = Stencil::make(m);
+  std::vector<double> vol(n, dx * dx * dx), fam(n), brk(n);
+  std::vector<uint32_t> mask(n * st.words(), 0);
+  BondCSR g;
+  build_bond_family(st, n, pts, vol.data(), mask.data(), g, fam.data(), brk.data());
+  std::vector<double> xi(st.max_d2 + 1), ixi(st.max_d2 + 1);
+  for (int k = 1; k <= st.max_d2; ++k) ixi[k] = 1 / (xi[k] = dx * std::sqrt(k));
+  PMBKernelParams p;
+  std::vector<double> cb(st.max_d2 + 1, pmb_micromodulus(5e9, 0.25, m * dx));
+  p.cb = cb.data();
+  p.s0 = 0.1;
+  p.xi = xi.data();
+  p.inv_xi = ixi.data();
+  std::vector<double> y4(4 * n), f4(4 * n);
+  for (size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) y4[4 * i + a] = (pts[i][a] + 0.5) * dx * (1 + 1e-4 * std::sin(0.1 * i + a));
+    y4[4 * i + 3] = vol[i];
+  }
+  std::vector<BondRef> over;
+  double best = 1e300;
+  for (int r = 0; r < reps; ++r) {
+    std::fill(f4.begin(), f4.end(), 0.0);
+    auto t0 = std::chrono::steady_clock::now();
+    pmb_bond_forces(n, g, p, y4.data(), f4.data(), &over);
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = std::min(best, dt);
+  }
+  const double pairs = (double)g.nbr.size();
+  std::printf("kernel_bench: %zu points, %.0f pairs, best of %d: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f ns/pair\n",
+              n, pairs, reps, 1e3 * best, pairs / best / 1e6, 1e9 * best / pairs);
+  return 0;
+}
