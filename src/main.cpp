@@ -4,6 +4,10 @@
 #include "app/simulation.hpp"
 #include "integrate/pdverlet.hpp"
 
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
 static const char help[] = "IcePD: bond-based peridynamics for ice broken by rigid structures.\n"
                            "  icepd -scene NAME [options]   (scene presets live in options/NAME.opts)\n\n";
 
@@ -21,6 +25,17 @@ static PetscErrorCode run(int argc, char **argv) {
 }
 
 int main(int argc, char **argv) {
+  // PETSc reads -options_file inside PetscInitialize and answers a bad file with a traceback;
+  // check it first so the user gets one line.
+  for (int k = 1; k < argc; ++k)
+    if (!std::strcmp(argv[k], "-options_file")) {
+      const std::string problem = k + 1 < argc ? icepd::options_file_problem(argv[k + 1]) : "missing value (a file path)";
+      if (!problem.empty()) {
+        const char *r = std::getenv("OMPI_COMM_WORLD_RANK");
+        if (!r || !std::strcmp(r, "0")) std::fprintf(stderr, "icepd: error: -options_file: %s\n", problem.c_str());
+        return 1;
+      }
+    }
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) return 1;
   icepd::push_error_handler();

@@ -33,10 +33,12 @@ int report_error(MPI_Comm comm, PetscErrorCode ierr) {
   int rank = 0;
   if (!ierr) return 0;
   MPI_Comm_rank(comm, &rank);
-  const bool user = g_err.code == PETSC_ERR_USER_INPUT || g_err.code == PETSC_ERR_ARG_OUTOFRANGE ||
-                    g_err.code == PETSC_ERR_ARG_WRONG || g_err.code == PETSC_ERR_FILE_OPEN ||
-                    g_err.code == PETSC_ERR_FILE_WRITE || g_err.code == PETSC_ERR_NOT_CONVERGED ||
-                    g_err.code == PETSC_ERR_FILE_UNEXPECTED || g_err.code == PETSC_ERR_ARG_INCOMP;
+  // Internal failures keep where they happened; everything else is about the input or the run.
+  const PetscErrorCode c = g_err.code;
+  const bool internal = c == PETSC_ERR_MEM || c == PETSC_ERR_SIG || c == PETSC_ERR_PLIB || c == PETSC_ERR_LIB ||
+                        c == PETSC_ERR_MEMC || c == PETSC_ERR_FP || c == PETSC_ERR_COR || c == PETSC_ERR_POINTER ||
+                        c == PETSC_ERR_MPI || c == PETSC_ERR_SUP || c == PETSC_ERR_ORDER || c == PETSC_ERR_INT_OVERFLOW;
+  const bool user = !internal;
   if (rank == 0 || !user) {
     std::string m = g_err.have ? g_err.msg : "unknown failure";
     while (!m.empty() && (m.back() == '\n' || m.back() == ' ')) m.pop_back();

@@ -9,6 +9,8 @@
 #include <dirent.h>
 #include <fstream>
 #include <sstream>
+#include <cstring>
+#include <cstdio>
 
 namespace icepd {
 
@@ -42,22 +44,19 @@ static std::string join(const std::vector<std::string> &v) {
   return s;
 }
 
-// PETSc's reader accepts almost anything; a preset must be lines of "-option [value ...]" or comments.
-static PetscErrorCode check_options_file(MPI_Comm comm, const std::string &path) {
-  PetscFunctionBeginUser;
+std::string options_file_problem(const std::string &path) {
   std::ifstream in(path);
-  PetscCheck(in.good(), comm, PETSC_ERR_FILE_OPEN, "cannot read scene file %s", path.c_str());
+  if (!in.good()) return "cannot read " + path;
   std::string line;
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
     size_t a = line.find_first_not_of(" \t\r");
-    if (a == std::string::npos || line[a] == '#') continue;
-    PetscCheck(line[a] == '-' && a + 1 < line.size() && std::isalpha((unsigned char)line[a + 1]), comm,
-               PETSC_ERR_FILE_UNEXPECTED, "%s:%d: malformed line '%s' (expected '-option [value]' or a # comment)",
-               path.c_str(), n, line.c_str());
+    if (a == std::string::npos || line[a] == '#' || line.compare(a, 6, "alias ") == 0) continue;
+    if (!(line[a] == '-' && a + 1 < line.size() && std::isalpha((unsigned char)line[a + 1])))
+      return path + ":" + std::to_string(n) + ": malformed line '" + line + "' (expected '-option [value]' or a # comment)";
   }
-  PetscFunctionReturn(0);
+  return "";
 }
 
 PetscErrorCode load_scene_preset(MPI_Comm comm, int argc, char **argv, std::string &scene) {
@@ -72,10 +71,69 @@ PetscErrorCode load_scene_preset(MPI_Comm comm, int argc, char **argv, std::stri
   PetscCheck(std::find(known.begin(), known.end(), scene) != known.end(), comm, PETSC_ERR_USER_INPUT,
              "-scene %s: unknown scene; available: %s (presets in %s)", name, join(known).c_str(), options_dir().c_str());
   const std::string path = options_dir() + "/" + scene + ".opts";
-  PetscCall(check_options_file(comm, path));
+  const std::string problem = options_file_problem(path);
+  PetscCheck(problem.empty(), comm, PETSC_ERR_FILE_UNEXPECTED, "-scene %s: %s", name, problem.c_str());
   PetscCall(PetscOptionsInsertFile(comm, NULL, path.c_str(), PETSC_TRUE));
   PetscCall(PetscOptionsInsertArgs(NULL, argc, argv)); // the command line overrides the preset
   PetscFunctionReturn(0);
+}
+
+// Every option is looked up as text first, so a missing or malformed value gets an error that
+// names the option (PETSc's own parser does not say which option it was reading).
+enum class Kind { real, integer, real_list, boolean };
+
+static bool parses(const char *tok, Kind k) {
+  char *end = nullptr;
+  if (k == Kind::integer) std::strtol(tok, &end, 10);
+  else std::strtod(tok, &end);
+  return end != tok && *end == 0;
+}
+
+static PetscErrorCode check_value(MPI_Comm comm, const char *name, const char *help, Kind k) {
+  char buf[PETSC_MAX_PATH_LEN];
+  PetscBool has;
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsGetString(NULL, NULL, name, buf, sizeof(buf), &has));
+  if (!has) PetscFunctionReturn(0);
+  if (k == Kind::boolean) {
+    std::string v = buf;
+    for (char &ch : v) ch = (char)std::tolower((unsigned char)ch);
+    const bool ok = v.empty() || v == "1" || v == "0" || v == "true" || v == "false" || v == "yes" || v == "no" || v == "on" ||
+                    v == "off";
+    PetscCheck(ok, comm, PETSC_ERR_USER_INPUT, "%s %s: not a yes/no value; allowed: true, false, 1, 0 (%s)", name, buf, help);
+    PetscFunctionReturn(0);
+  }
+  PetscCheck(buf[0], comm, PETSC_ERR_USER_INPUT, "%s: missing value; expected %s (%s)", name,
+             k == Kind::real_list ? "comma-separated numbers" : "a number", help);
+  std::string v = buf;
+  std::stringstream ss(v);
+  std::string tok;
+  while (std::getline(ss, tok, k == Kind::real_list ? ',' : '\0'))
+    PetscCheck(parses(tok.c_str(), k), comm, PETSC_ERR_USER_INPUT, "%s %s: '%s' is not %s (%s)", name, buf, tok.c_str(),
+               k == Kind::integer ? "a whole number" : "a number", help);
+  PetscFunctionReturn(0);
+}
+
+#define OPT_REAL(name, help, v, set)                                                                                   \
+  do {                                                                                                                 \
+    PetscCall(check_value(comm, name, help, Kind::real));                                                              \
+    PetscCall(PetscOptionsReal(name, help, NULL, *(v), v, set));                                                       \
+  } while (0)
+#define OPT_INT(name, help, v, set)                                                                                    \
+  do {                                                                                                                 \
+    PetscCall(check_value(comm, name, help, Kind::integer));                                                           \
+    PetscCall(PetscOptionsInt(name, help, NULL, *(v), v, set));                                                        \
+  } while (0)
+#define OPT_BOOL(name, help, v, set)                                                                                   \
+  do {                                                                                                                 \
+    PetscCall(check_value(comm, name, help, Kind::boolean));                                                           \
+    PetscCall(PetscOptionsBool(name, help, NULL, *(v), v, set));                                                       \
+  } while (0)
+
+static std::string num(double v) { // %g without PETSc's trailing dot
+  char b[64];
+  std::snprintf(b, sizeof(b), "%g", v);
+  return b;
 }
 
 static PetscErrorCode read_box(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, const char *name, const char *help,
@@ -83,6 +141,7 @@ static PetscErrorCode read_box(PetscOptionItems *PetscOptionsObject, MPI_Comm co
   PetscReal v[6] = {0, 0, 0, 0, 0, 0};
   PetscInt n = 6;
   PetscFunctionBeginUser;
+  PetscCall(check_value(comm, name, help, Kind::real_list));
   PetscCall(PetscOptionsRealArray(name, help, NULL, v, &n, set));
   if (!*set) PetscFunctionReturn(0);
   PetscCheck(n == 6, comm, PETSC_ERR_USER_INPUT, "%s: expected 6 numbers xmin,ymin,zmin,xmax,ymax,zmax (m), got %d", name,
@@ -101,6 +160,7 @@ static PetscErrorCode read_vec3(PetscOptionItems *PetscOptionsObject, MPI_Comm c
   PetscReal v[3] = {out[0], out[1], out[2]};
   PetscInt n = 3;
   PetscFunctionBeginUser;
+  PetscCall(check_value(comm, name, help, Kind::real_list));
   PetscCall(PetscOptionsRealArray(name, help, NULL, v, &n, set));
   if (*set) {
     PetscCheck(n == 3, comm, PETSC_ERR_USER_INPUT, "%s: expected 3 numbers x,y,z, got %d", name, (int)n);
@@ -110,7 +170,7 @@ static PetscErrorCode read_vec3(PetscOptionItems *PetscOptionsObject, MPI_Comm c
 }
 
 #define ICEPD_CHECK_RANGE(cond, name, val, range)                                                                      \
-  PetscCheck(cond, comm, PETSC_ERR_USER_INPUT, "%s %g: out of range; allowed: %s", name, (double)(val), range)
+  PetscCheck(cond, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: %s", name, num((double)(val)).c_str(), range)
 
 PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
   PetscBool set;
@@ -128,19 +188,20 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
     o.output_dir = buf;
 
     // Material: seed Table 1
-    PetscCall(PetscOptionsReal("-pd_E", "Young's modulus E (Pa)", NULL, o.E, &o.E, NULL));
-    PetscCall(PetscOptionsReal("-pd_rho", "Density rho (kg/m^3)", NULL, o.rho, &o.rho, NULL));
-    PetscCall(PetscOptionsReal("-pd_nu", "Poisson's ratio (must be 1/4 in 3-D bond-based PD)", NULL, o.nu, &o.nu, NULL));
+    OPT_REAL("-pd_E", "Young's modulus E (Pa)", &o.E, NULL);
+    OPT_REAL("-pd_rho", "Density rho (kg/m^3)", &o.rho, NULL);
+    OPT_REAL("-pd_nu", "Poisson's ratio (must be 1/4 in 3-D bond-based PD)", &o.nu, NULL);
     PetscBool s0set;
-    PetscCall(PetscOptionsReal("-pd_s0", "Critical stretch s0 (dimensionless, seed Eq. 6)", NULL, o.s0, &o.s0, &s0set));
-    PetscCall(PetscOptionsReal("-pd_G0", "Fracture energy G0 (J/m^2); sets s0 by seed Eq. 7", NULL, o.G0, &o.G0, &set));
+    OPT_REAL("-pd_s0", "Critical stretch s0 (dimensionless, seed Eq. 6)", &o.s0, &s0set);
+    OPT_REAL("-pd_G0", "Fracture energy G0 (J/m^2); sets s0 by seed Eq. 7", &o.G0, &set);
     o.G0_set = set;
     PetscCheck(!(s0set && o.G0_set), comm, PETSC_ERR_USER_INPUT,
-               "-pd_s0 %g and -pd_G0 %g both given: give one (s0 follows from G0 by seed Eq. 7)", o.s0, o.G0);
+               "-pd_s0 %s and -pd_G0 %s both given: give one (s0 follows from G0 by seed Eq. 7)", num(o.s0).c_str(),
+               num(o.G0).c_str());
 
     // Discretisation
-    PetscCall(PetscOptionsReal("-pd_dx", "Lattice spacing dx (m)", NULL, o.dx, &o.dx, NULL));
-    PetscCall(PetscOptionsReal("-pd_horizon_factor", "Horizon over spacing m = delta/dx (1)", NULL, o.m, &o.m, NULL));
+    OPT_REAL("-pd_dx", "Lattice spacing dx (m)", &o.dx, NULL);
+    OPT_REAL("-pd_horizon_factor", "Horizon over spacing m = delta/dx (1)", &o.m, NULL);
     PetscCall(PetscOptionsEnum("-pd_partial_volume",
                                "Partner volume near the horizon edge: none (whole cells, seed) or lammps ((delta-|xi|)/dx+1/2)",
                                NULL, kPartialVolumeNames, (PetscEnum)o.partial_volume, (PetscEnum *)&o.partial_volume, NULL));
@@ -175,34 +236,22 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
     }
     PetscCall(read_vec3(PetscOptionsObject, comm, "-pd_gravity", "Gravity acceleration gx,gy,gz (m/s^2); off in the seed",
                         o.gravity, &set));
-    PetscCall(PetscOptionsReal("-ic_sine_amplitude", "Initial velocity A sin(pi s) over the ice bounding box (m/s)", NULL,
-                               o.ic_sine_amplitude, &o.ic_sine_amplitude, NULL));
-    PetscCall(PetscOptionsInt("-ic_sine_component", "Velocity component of the sine field (0,1,2 = x,y,z)", NULL,
-                              o.ic_sine_component, &o.ic_sine_component, NULL));
-    PetscCall(PetscOptionsInt("-ic_sine_axis", "Axis along which the sine field varies (0,1,2 = x,y,z)", NULL, o.ic_sine_axis,
-                              &o.ic_sine_axis, NULL));
+    OPT_REAL("-ic_sine_amplitude", "Initial velocity A sin(pi s) over the ice bounding box (m/s)", &o.ic_sine_amplitude, NULL);
+    OPT_INT("-ic_sine_component", "Velocity component of the sine field (0,1,2 = x,y,z)", &o.ic_sine_component, NULL);
+    OPT_INT("-ic_sine_axis", "Axis along which the sine field varies (0,1,2 = x,y,z)", &o.ic_sine_axis, NULL);
 
     // Time stepping (the -ts_* options are PETSc's own)
-    PetscCall(PetscOptionsReal("-pd_mass_scale", "Mass (density) scaling factor S >= 1 for quasi-static loading (1)", NULL,
-                               o.mass_scale, &o.mass_scale, NULL));
-    PetscCall(PetscOptionsReal("-pd_dt_safety", "Default time step as a fraction of the stable limit (1)", NULL, o.dt_safety,
-                               &o.dt_safety, NULL));
-    PetscCall(PetscOptionsBool("-pd_allow_unstable_dt", "Accept a -ts_dt above the stable limit (stability studies)", NULL,
-                               o.allow_unstable_dt, &o.allow_unstable_dt, NULL));
-    PetscCall(PetscOptionsReal("-pd_energy_guard",
-                               "Divergence guard: stop when kinetic energy exceeds this factor times (initial energy + "
-                               "external work) (1)",
-                               NULL, o.energy_guard, &o.energy_guard, NULL));
+    OPT_REAL("-pd_mass_scale", "Mass (density) scaling factor S >= 1 for quasi-static loading (1)", &o.mass_scale, NULL);
+    OPT_REAL("-pd_dt_safety", "Default time step as a fraction of the stable limit (1)", &o.dt_safety, NULL);
+    OPT_BOOL("-pd_allow_unstable_dt", "Accept a -ts_dt above the stable limit (stability studies)", &o.allow_unstable_dt, NULL);
+    OPT_REAL("-pd_energy_guard", "Divergence guard: stop when kinetic energy exceeds this factor times (initial energy + "
+                               "external work) (1)", &o.energy_guard, NULL);
 
     // Monitors and output
-    PetscCall(PetscOptionsBool("-monitor_energy", "Write energy.csv (kinetic, strain, external work, broken bonds)", NULL,
-                               o.monitor_energy, &o.monitor_energy, NULL));
-    PetscCall(PetscOptionsInt("-monitor_energy_every", "Energy row every k steps (steps)", NULL, o.energy_every,
-                              &o.energy_every, NULL));
-    PetscCall(PetscOptionsBool("-monitor_progress", "Print progress (percent of end time, steps/s, time left)", NULL,
-                               o.monitor_progress, &o.monitor_progress, NULL));
-    PetscCall(PetscOptionsReal("-monitor_progress_interval", "Seconds of wall time between progress lines (s)", NULL,
-                               o.progress_interval, &o.progress_interval, NULL));
+    OPT_BOOL("-monitor_energy", "Write energy.csv (kinetic, strain, external work, broken bonds)", &o.monitor_energy, NULL);
+    OPT_INT("-monitor_energy_every", "Energy row every k steps (steps)", &o.energy_every, NULL);
+    OPT_BOOL("-monitor_progress", "Print progress (percent of end time, steps/s, time left)", &o.monitor_progress, NULL);
+    OPT_REAL("-monitor_progress_interval", "Seconds of wall time between progress lines (s)", &o.progress_interval, NULL);
     for (int r = 0; r < kMaxNumbered; ++r) {
       char name[64];
       ProbeSpec p;
@@ -213,10 +262,8 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
       if (!set) break;
       o.probes.push_back(p);
     }
-    PetscCall(PetscOptionsInt("-monitor_probe_every", "Probe row every k steps (steps)", NULL, o.probe_every, &o.probe_every,
-                              NULL));
-    PetscCall(PetscOptionsBool("-write_fields", "Write the final fields (damage, displacement, ...) to fields.h5", NULL,
-                               o.write_fields, &o.write_fields, NULL));
+    OPT_INT("-monitor_probe_every", "Probe row every k steps (steps)", &o.probe_every, NULL);
+    OPT_BOOL("-write_fields", "Write the final fields (damage, displacement, ...) to fields.h5", &o.write_fields, NULL);
   }
   PetscOptionsEnd();
 

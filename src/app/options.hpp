@@ -55,6 +55,9 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o);
 // -scene NAME: insert options/NAME.opts under the command line (the command line wins).
 PetscErrorCode load_scene_preset(MPI_Comm comm, int argc, char **argv, std::string &scene);
 
+// "" when an options file is lines of "-option [value]" and # comments, else what is wrong (file:line).
+std::string options_file_problem(const std::string &path);
+
 // Names of the scene presets found in the options folder.
 std::vector<std::string> available_scenes();
 std::string options_dir();

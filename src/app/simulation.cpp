@@ -209,7 +209,7 @@ static PetscErrorCode sim_poststep(TS ts) {
     SETERRQ(s.comm, PETSC_ERR_NOT_CONVERGED,
             "divergence guard tripped at step %d, t = %.6g s: kinetic energy %.4g J %s (limit %g x (initial energy + "
             "|external work|) = %.4g J); fastest point at (%.4g, %.4g, %.4g) m. The time step %.4g s vs stable limit "
-            "%.4g s: reduce -ts_dt or drop -pd_allow_unstable_dt",
+            "%.4g s: reduce -ts_dt to at most the stable limit",
             (int)step, (double)t, ke, std::isfinite(ke) && std::isfinite(v2max) ? "is too large" : "is not finite",
             s.opt.energy_guard, s.opt.energy_guard * budget, p[0], p[1], p[2], s.dt, s.dt_crit);
   }
@@ -411,6 +411,19 @@ static PetscErrorCode setup_ts(Simulation &s) {
     PetscCall(TSAdaptSetType(adapt, TSADAPTNONE)); // fixed step unless -ts_adapt_type says otherwise
   }
   PetscCall(monitors_attach(s));
+  {
+    // the explicit methods that work on the first-order form; implicit ones would need a Jacobian
+    const char *offered[] = {TSPDVERLET, TSRK, TSSSP, TSEULER};
+    char type[64];
+    PetscBool set, ok = PETSC_FALSE;
+    PetscCall(PetscOptionsGetString(NULL, NULL, "-ts_type", type, sizeof(type), &set));
+    if (set)
+      for (const char *t : offered) ok = (PetscBool)(ok || !std::strcmp(type, t));
+    PetscCheck(!set || ok, s.comm, PETSC_ERR_USER_INPUT,
+               "-ts_type %s: not offered; allowed: pdverlet (default, velocity Verlet, one force evaluation a step), rk, ssp, "
+               "euler (explicit methods on the first-order form)",
+               type);
+  }
   PetscCall(TSSetFromOptions(s.ts));
 
   PetscReal dt, tmax;
@@ -420,9 +433,9 @@ static PetscErrorCode setup_ts(Simulation &s) {
   PetscCall(TSGetMaxTime(s.ts, &tmax));
   PetscCall(TSGetMaxSteps(s.ts, &smax));
   PetscCall(PetscOptionsHasName(NULL, NULL, "-ts_dt", &dt_set));
-  PetscCheck(dt > 0, s.comm, PETSC_ERR_USER_INPUT, "-ts_dt %g: out of range; allowed: 0 < dt <= %g s (stable limit)", (double)dt,
-             s.dt_crit);
-  PetscCheck(tmax > 0, s.comm, PETSC_ERR_USER_INPUT, "-ts_max_time %g: out of range; allowed: > 0 s", (double)tmax);
+  PetscCheck(dt > 0, s.comm, PETSC_ERR_USER_INPUT, "-ts_dt %.6g: out of range; allowed: 0 < dt <= %.6g s (stable limit)",
+             (double)dt, s.dt_crit);
+  PetscCheck(tmax > 0, s.comm, PETSC_ERR_USER_INPUT, "-ts_max_time %.6g: out of range; allowed: > 0 s", (double)tmax);
   PetscCheck(smax > 0, s.comm, PETSC_ERR_USER_INPUT, "-ts_max_steps %d: out of range; allowed: >= 1", (int)smax);
   if (dt > s.dt_crit && !s.opt.allow_unstable_dt) {
     const double S_needed = s.opt.mass_scale * (dt / s.dt_crit) * (dt / s.dt_crit);

@@ -22,12 +22,14 @@ PetscErrorCode energy_monitor(TS ts, PetscInt step, PetscReal t, Vec X, void *ct
   PetscCall(sim_kinetic_energy(s, x, &ke, NULL, NULL));
   PetscCall(VecRestoreArrayRead(X, &x));
   PetscCall(sim_strain_energy(s, X, &se));
+  double smax = pmb_max_stretch(s.n_own, s.g, s.kp, s.y4.data()); // y4 packed by sim_strain_energy
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &smax, 1, MPI_DOUBLE, MPI_MAX, s.comm));
   if (FILE *f = s.energy_csv->fp()) {
     const double balance = ke + se - s.ke0 - s.se0 - s.W_ext;
     // kinetic over strain energy: "inf" while the body holds (almost) no strain energy
     const double ratio = se > 1e-12 * (ke + se) ? ke / se : INFINITY;
-    std::fprintf(f, "%d,%.9e,%.9e,%.9e,%.9e,%.9e,%.6e,%lu,%.6f\n", (int)step, (double)t, ke, se, s.W_ext, balance, ratio,
-                 (unsigned long)s.broken_total, s.max_damage);
+    std::fprintf(f, "%d,%.9e,%.9e,%.9e,%.9e,%.9e,%.6e,%lu,%.6f,%.6e\n", (int)step, (double)t, ke, se, s.W_ext, balance,
+                 ratio, (unsigned long)s.broken_total, s.max_damage, smax);
   }
   // reactions of the constrained boundary regions (N): minus the internal force on their points
   if (s.reaction_csv && s.reaction_csv->fp()) {
@@ -137,7 +139,7 @@ PetscErrorCode monitors_open_files(Simulation &s) {
     s.energy_csv = std::make_unique<PartialFile>();
     PetscCall(s.energy_csv->open(s.comm, dir + "/energy.csv"));
     if (FILE *f = s.energy_csv->fp())
-      std::fprintf(f, "step,time_s,kinetic_J,strain_J,external_work_J,balance_J,kinetic_over_strain,broken_bonds,max_damage\n");
+      std::fprintf(f, "step,time_s,kinetic_J,strain_J,external_work_J,balance_J,kinetic_over_strain,broken_bonds,max_damage,max_stretch\n");
     if (!s.opt.bcs.empty()) {
       s.reaction_csv = std::make_unique<PartialFile>();
       PetscCall(s.reaction_csv->open(s.comm, dir + "/reactions.csv"));

@@ -1,0 +1,195 @@
+#!/usr/bin/env python3
+"""IcePD against LAMMPS peri/pmb on the same lattice, material and time step, in one run.
+
+    python3 bench/compare_lammps.py [--steps 200] [--warmup 20] [--ranks 1,2] [--nx 216 --ny 18 --nz 20]
+
+The dx = 0.02 m beam lattice (216 x 18 x 20 = 77,760 points, delta = 4 dx), Table 1 ice,
+no bond failure, initial velocity v_z = 0.1 sin(pi x / L) m/s, velocity Verlet in both
+codes (LAMMPS fix nve, IcePD TS pdverlet).  IcePD runs with -pd_partial_volume lammps so
+that both codes integrate the same equations; the displacement history of one point is
+compared to check it.  Prints one table (ms per step, pair-bond updates per second, memory
+per point) with the IcePD / LAMMPS ratios.  Speed is a measurement on a shared machine:
+compare the ratios, which come from one run.
+"""
+import argparse, math, os, re, shutil, subprocess, sys, tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+E, NU, RHO, DX, M = 5.0e9, 0.25, 900.0, 0.02, 4.0
+
+
+def sh(cmd, **kw):
+    return subprocess.run(cmd, check=True, text=True, capture_output=True, **kw)
+
+
+def timed(cmd, cwd=None):
+    """Run under GNU time; return (stdout+stderr, max RSS in bytes)."""
+    p = subprocess.run(["/usr/bin/time", "-v"] + cmd, text=True, capture_output=True, cwd=cwd)
+    if p.returncode:
+        sys.exit("command failed: %s\n%s%s" % (" ".join(cmd), p.stdout[-3000:], p.stderr[-3000:]))
+    rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stderr).group(1)) * 1024
+    return p.stdout + p.stderr, rss
+
+
+def mpi(n):
+    if n == 1:
+        return []
+    extra = ["--allow-run-as-root", "--oversubscribe"] if os.geteuid() == 0 else ["--oversubscribe"]
+    return ["mpiexec", "-n", str(n)] + extra
+
+
+def ensure_lammps():
+    if shutil.which("lmp"):
+        return
+    print("LAMMPS not found: installing the Debian package 'lammps'", flush=True)
+    sudo = [] if os.geteuid() == 0 else ["sudo"]
+    subprocess.run(sudo + ["apt-get", "install", "-y", "-q", "lammps"], check=True)
+
+
+def ensure_icepd(build):
+    exe = os.path.join(build, "bin", "icepd")
+    subprocess.run(["cmake", "-S", ROOT, "-B", build, "-DCMAKE_BUILD_TYPE=Release"], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(["cmake", "--build", build, "-j2", "--target", "icepd"], check=True, stdout=subprocess.DEVNULL)
+    return exe
+
+
+def lammps_input(nx, ny, nz, dt, steps, warmup, probe, every):
+    k = E / (3 * (1 - 2 * NU))
+    delta = M * DX
+    c = 18 * k / (math.pi * delta ** 4)
+    L = nx * DX
+    return f"""units si
+atom_style peri
+atom_modify map array
+boundary s s s
+lattice sc {DX} origin 0.5 0.5 0.5
+region box block 0 {nx} 0 {ny} 0 {nz}
+create_box 1 box
+create_atoms 1 box
+# c = 18 k / (pi delta^4); cut-off 4 dx (1 + 1e-6) so the neighbours at exactly 4 dx are in
+pair_style peri/pmb
+pair_coeff * * {c:.9e} {delta * (1 + 1e-6):.9e} 0.0015 0.0
+set group all density {RHO}
+set group all volume {DX ** 3:.9e}
+variable vz atom 0.1*sin(PI*x/{L})
+velocity all set 0.0 0.0 v_vz
+region p block {probe[0]} {probe[3]} {probe[1]} {probe[4]} {probe[2]} {probe[5]} units box
+group probe region p
+compute u probe displace/atom
+compute ru probe reduce ave c_u[3]
+fix 1 all nve
+timestep {dt}
+thermo_style custom step time c_ru
+thermo_modify format float %.12e
+thermo {every}
+run {warmup}
+run {steps}
+"""
+
+
+def run_lammps(n, args, dt, probe, work):
+    with open(os.path.join(work, "in.beam"), "w") as f:
+        f.write(lammps_input(args.nx, args.ny, args.nz, dt, args.steps, args.warmup, probe, args.every))
+    out, rss = timed(mpi(n) + ["lmp", "-in", "in.beam", "-log", "none"], cwd=work)
+    loops = re.findall(r"Loop time of ([\d.eE+-]+) on \d+ procs for (\d+) steps", out)
+    t, s = float(loops[-1][0]), int(loops[-1][1])
+    mem = re.findall(r"Per MPI rank memory allocation \(min/avg/max\) = [\d.]+ \| ([\d.]+) \|", out)
+    hist = {int(a): float(b) for a, b in re.findall(r"^\s+(\d+)\s+\S+\s+(\S+)\s*$", out, re.M)}
+    return dict(ms=1e3 * t / s, rss=rss, mem_rank=float(mem[-1]) * 2 ** 20 if mem else float("nan"), hist=hist)
+
+
+def run_icepd(exe, n, args, dt, probe, work):
+    out_dir = os.path.join(work, "icepd")
+    box = ",".join("%.6g" % v for v in probe)
+    cmd = mpi(n) + [exe, "-scene", "bench_beam", "-region_0_box", f"0,0,0,{args.nx * DX},{args.ny * DX},{args.nz * DX}",
+                    "-pd_partial_volume", "lammps", "-ts_dt", str(dt), "-ts_max_steps", str(args.steps + args.warmup),
+                    "-pd_s0", "0.0015", "-monitor_energy", "0", "-monitor_progress", "0", "-output_dir", out_dir,
+                    "-probe_0_box", box, "-monitor_probe_every", str(args.every), "-log_view"]
+    out, rss = timed(cmd)
+    steps = int(re.search(r"IcePD done: (\d+) steps", out).group(1))
+    ms = float(re.search(r"\(([\d.]+) ms/step\)", out).group(1))
+    pairs = int(re.search(r"(\d+) bonds \(pairs\)", out).group(1))
+    points = int(re.search(r"IcePD bonds: (\d+) points", out).group(1))
+    own = float(re.search(r"= (\d+) B\n", out).group(1))
+    # force evaluations inside the solve stage, from -log_view
+    m = re.search(r"--- Event Stage \d+: PD solve\n(?:(?!--- Event Stage).*\n)*?PDBondForce\s+(\d+)", out)
+    evals = int(m.group(1)) if m else -1
+    hist = {}
+    with open(os.path.join(out_dir, "probe.csv")) as f:
+        next(f)
+        for line in f:
+            c = line.split(",")
+            hist[int(c[0])] = float(c[4])
+    return dict(ms=ms, rss=rss, steps=steps, pairs=pairs, points=points, own=own, evals=evals, hist=hist)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--nx", type=int, default=216)
+    ap.add_argument("--ny", type=int, default=18)
+    ap.add_argument("--nz", type=int, default=20)
+    ap.add_argument("--steps", type=int, default=200)
+    ap.add_argument("--warmup", type=int, default=20)
+    ap.add_argument("--every", type=int, default=20)
+    ap.add_argument("--ranks", default="1,2")
+    ap.add_argument("--dt", type=float, default=8.0e-6, help="time step (s); 0.79 of the Silling-Askari bound at dx = 0.02")
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "output", "bench", "compare_lammps.md"))
+    args = ap.parse_args()
+    ensure_lammps()
+    exe = ensure_icepd(args.build)
+    i, j, k = args.nx // 2, args.ny // 2, args.nz - 1  # a top-face point at mid-span
+    probe = [i * DX, j * DX, k * DX, (i + 1) * DX, (j + 1) * DX, (k + 1) * DX]
+    ranks = [int(r) for r in args.ranks.split(",")]
+    work = tempfile.mkdtemp(prefix="icepd-bench-")
+    tiny = argparse.Namespace(**{**vars(args), "nx": 8, "ny": 8, "nz": 8, "steps": 2, "warmup": 1})
+    base_l = run_lammps(1, tiny, args.dt, probe, work)["rss"]   # process baseline: libraries, MPI
+    base_i = run_icepd(exe, 1, tiny, args.dt, [0, 0, 0, DX, DX, DX], work)["rss"]
+    rows, agree = [], None
+    for n in ranks:
+        L = run_lammps(n, args, args.dt, probe, work)
+        I = run_icepd(exe, n, args, args.dt, probe, work)
+        npts, pairs = I["points"], I["pairs"]
+        if n == 1:
+            common = sorted(set(L["hist"]) & set(I["hist"]))
+            umax = max(abs(L["hist"][s]) for s in common)
+            agree = max(abs(L["hist"][s] - I["hist"][s]) for s in common) / umax
+            base = (L, I)
+        rows.append((n, L, I, npts, pairs))
+    lines = []
+    lines.append(f"Lattice {args.nx} x {args.ny} x {args.nz} = {rows[0][3]:,} points, {rows[0][4]:,} bonds (pairs), "
+                 f"delta = 4 dx, dt = {args.dt:g} s, {args.steps} timed steps after {args.warmup} warm-up (LAMMPS), "
+                 f"{args.steps + args.warmup} steps (IcePD, whole run).")
+    lines.append("")
+    lines.append("| code | ranks | ms/step | pair-bond updates/s | per core | RSS per point | memory per point (RSS above a tiny run) |")
+    lines.append("|---|---|---|---|---|---|---|")
+    for n, L, I, npts, pairs in rows:
+        for name, R, base_rss in (("LAMMPS peri/pmb", L, base_l), ("IcePD", I, base_i)):
+            rate = pairs / (R["ms"] * 1e-3)
+            rss = R["rss"] / npts if n == 1 else float("nan")
+            inc = (R["rss"] - base_rss) / npts if n == 1 else float("nan")
+            lines.append(f"| {name} | {n} | {R['ms']:.1f} | {rate / 1e6:.1f} M | {rate / n / 1e6:.1f} M | "
+                         + ("%.0f B" % rss if n == 1 else "-") + " | " + ("%.0f B" % inc if n == 1 else "-") + " |")
+    lines.append("")
+    for n, L, I, npts, pairs in rows:
+        lines.append(f"- {n} rank(s): IcePD / LAMMPS speed = {L['ms'] / I['ms']:.2f}x")
+    L1, I1 = base
+    lines.append(f"- memory per point, RSS above a tiny run: IcePD / LAMMPS = {(I1['rss'] - base_i) / (L1['rss'] - base_l):.2f} "
+                 f"(IcePD's own count of its arrays: {I1['own']:.0f} B; LAMMPS's own report: {L1['mem_rank'] / rows[0][3]:.0f} B)")
+    lines.append(f"- IcePD bond-force evaluations in the solve stage: {I1['evals']} for {I1['steps']} steps "
+                 "(one per step, plus the first step's start-up evaluation)")
+    lines.append(f"- same motion: max |uz_IcePD - uz_LAMMPS| / max |uz| at the probe point = {agree:.2e} (tolerance 1e-6)")
+    if any(n > 1 for n in ranks):
+        lines.append("- IcePD at 2 ranks: the points are not yet distributed over ranks (the parallel issue), so rank 0 does "
+                     "all the work; the row shows that, not a parallel result.")
+    text = "\n".join(lines)
+    print(text)
+    os.makedirs(os.path.dirname(args.out), exist_ok=True)
+    with open(args.out, "w") as f:
+        f.write(text + "\n")
+    shutil.rmtree(work, ignore_errors=True)
+    if agree is not None and agree > 1e-6:
+        sys.exit("the two codes did not move the same way (relative difference %.2e > 1e-6)" % agree)
+
+
+if __name__ == "__main__":
+    main()

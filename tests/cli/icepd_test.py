@@ -1,0 +1,51 @@
+"""Helpers for the command-line tests: run icepd, read its CSV files, check with reasons."""
+import csv, os, subprocess, sys, tempfile
+
+ICEPD = os.environ.get("ICEPD", "icepd")
+failures = []
+
+
+def run(*args, expect_ok=True, env=None, timeout=300):
+    cmd = [ICEPD] + [str(a) for a in args]
+    e = dict(os.environ, **(env or {}))
+    p = subprocess.run(cmd, text=True, capture_output=True, env=e, timeout=timeout)
+    if expect_ok and p.returncode != 0:
+        print("command failed:", " ".join(cmd), "\n", p.stdout[-2000:], p.stderr[-2000:])
+        sys.exit(1)
+    return p
+
+
+def outdir(name):
+    return tempfile.mkdtemp(prefix="icepd-%s-" % name)
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+
+
+def crossing_time(t, v, level):
+    """First time v reaches level, by linear interpolation between samples."""
+    for k in range(1, len(v)):
+        if v[k] >= level > v[k - 1]:
+            return t[k - 1] + (level - v[k - 1]) * (t[k] - t[k - 1]) / (v[k] - v[k - 1])
+    return None
+
+
+def check(what, ok, detail=""):
+    print("%s %s %s" % ("PASS" if ok else "FAIL", what, detail))
+    if not ok:
+        failures.append(what)
+
+
+def close(what, got, want, rel_tol, why):
+    err = abs(got - want) / abs(want)
+    check(what, err <= rel_tol, "got %.6g want %.6g rel.err %.2e (tol %.1e: %s)" % (got, want, err, rel_tol, why))
+
+
+def finish():
+    if failures:
+        print("FAILED:", ", ".join(failures))
+        sys.exit(1)
+    print("all checks passed")

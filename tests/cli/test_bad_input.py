@@ -1,0 +1,54 @@
+"""Bad input: one error line that names the option (and what is allowed), a non-zero exit,
+and nothing written.  Each case runs with -output_dir pointing at a folder that does not exist
+yet; afterwards it must still not exist."""
+import os, shutil, tempfile
+from icepd_test import *
+
+tmp = tempfile.mkdtemp(prefix="icepd-bad-")
+bad_opts = os.path.join(tmp, "bad_options.txt")
+with open(bad_opts, "w") as f:
+    f.write("-pd_dx 0.02\npd_E 5e9\n")
+preset_dir = os.path.join(tmp, "presets")
+os.makedirs(preset_dir)
+with open(os.path.join(preset_dir, "broken.opts"), "w") as f:
+    f.write("# a preset with a line that is not an option\n-region_0_box 0,0,0,1,1,1\nregion_1_box 0,0,0,1,1,1\n")
+notdir = os.path.join(tmp, "a_file")
+open(notdir, "w").close()
+
+# (what, arguments, text the one error line must contain, environment)
+CASES = [
+    ("unknown scene", ["-scene", "nosuch"], ["-scene nosuch", "available:"], None),
+    ("missing scene name", ["-scene"], ["-scene", "missing value"], None),
+    ("missing value", ["-pd_dx"], ["-pd_dx", "missing value"], None),
+    ("negative value", ["-pd_dx", "-0.01"], ["-pd_dx -0.01", "allowed: > 0 m"], None),
+    ("negative density", ["-pd_rho", "-900"], ["-pd_rho -900", "allowed: > 0"], None),
+    ("not a number", ["-pd_E", "five"], ["-pd_E five", "not a number"], None),
+    ("Poisson's ratio other than 1/4", ["-pd_nu", "0.3"], ["-pd_nu 0.3", "only 0.25"], None),
+    ("s0 and G0 both", ["-pd_s0", "0.001", "-pd_G0", "3"], ["-pd_s0", "-pd_G0"], None),
+    ("wrong count in a box", ["-region_0_box", "0,0,0,1"], ["-region_0_box", "expected 6 numbers"], None),
+    ("unknown boundary type", ["-bc_0_type", "sideways"], ["sideways", "-bc_0_type", "fixed"], None),
+    ("horizon factor out of range", ["-pd_horizon_factor", "0.5"], ["-pd_horizon_factor 0.5", "1 <= m <= 15"], None),
+    ("the seed's dt above the stable limit at dx = 0.02", ["-pd_dx", "0.02", "-ts_dt", "5e-5"],
+     ["-ts_dt 5e-05 s is above the stable limit", "-pd_mass_scale", "-pd_allow_unstable_dt"], None),
+    ("non-positive end time", ["-ts_max_time", "-1"], ["-ts_max_time -1", "allowed: > 0 s"], None),
+    ("implicit TS type", ["-ts_type", "beuler"], ["-ts_type beuler", "allowed: pdverlet"], None),
+    ("unwritable output folder", ["-output_dir", "/proc/icepd-test/out"], ["-output_dir /proc/icepd-test/out", "cannot create"], None),
+    ("output folder under a file", ["-output_dir", notdir + "/out"], ["-output_dir", "is not a folder"], None),
+    ("malformed -options_file", ["-options_file", bad_opts], ["-options_file", "bad_options.txt:2", "malformed line"], None),
+    ("malformed scene preset", ["-scene", "broken"], ["-scene broken", "broken.opts:3", "malformed line"],
+     {"ICEPD_OPTIONS_DIR": preset_dir}),
+    ("boundary box with no point", ["-bc_0_box", "5,5,5,6,6,6"], ["-bc_0_box", "no material point"], None),
+]
+
+for k, (what, args, needles, env) in enumerate(CASES):
+    out = os.path.join(tmp, "out%d" % k)
+    extra = [] if any(a == "-output_dir" for a in args) else ["-output_dir", out]
+    p = run(*args, *extra, expect_ok=False, env=env)
+    lines = [l for l in p.stderr.splitlines() if l.strip()]
+    one = len(lines) == 1 and lines[0].startswith("icepd: error: ")
+    named = one and all(n in lines[0] for n in needles)
+    check(what + ": non-zero exit", p.returncode != 0, "exit %d" % p.returncode)
+    check(what + ": one error line naming the option", one and named, repr(lines[:3]))
+    check(what + ": nothing written", not os.path.exists(out))
+shutil.rmtree(tmp, ignore_errors=True)
+finish()

@@ -1,0 +1,48 @@
+"""Energy of an undamaged elastic body under velocity Verlet, and the divergence guard.
+
+block_vibration: 1,000 free points with a smooth initial velocity field, 10,000 steps.
+* At 0.8 of the Silling-Askari bound the total energy (kinetic + strain) must stay within
+  5e-3 of its initial value (measured 2.9e-3; Verlet conserves a nearby "shadow" energy, so the
+  true energy oscillates by O((omega dt)^2) and does not drift), and the mean over the last
+  tenth of the run may differ from that over the first tenth by at most 1e-3 (no drift).
+* The deviation is second order: at 0.4 of the bound it must be 3 to 5 times smaller (4 in
+  the limit).
+* At 2.5 times the bound (above the true limit, about 2.07 times the bound on this lattice)
+  with -pd_allow_unstable_dt, the guard stops the run: non-zero exit, one error line naming
+  the step, and no energy.csv passed off as a result (only energy.csv.partial).
+"""
+import os
+from icepd_test import *
+
+
+def energy_error(safety):
+    d = outdir("energy")
+    run("-scene", "block_vibration", "-output_dir", d, "-monitor_progress", "0", "-pd_dt_safety", safety,
+        "-ts_max_steps", int(10000 * 0.8 / safety))
+    e = read_csv(d + "/energy.csv")
+    E = [k + s for k, s in zip(e["kinetic_J"], e["strain_J"])]
+    n = len(E) // 10
+    dev = max(abs(x - E[0]) for x in E) / E[0]
+    drift = abs(sum(E[-n:]) / n - sum(E[:n]) / n) / E[0]
+    return dev, drift, len(E)
+
+
+dev8, drift8, rows = energy_error(0.8)
+print("dt = 0.8 dt_SA: max |E - E0| / E0 = %.3e, drift = %.3e over %d rows" % (dev8, drift8, rows))
+check("energy deviation at 0.8 dt_SA below 5e-3", dev8 < 5e-3, "%.3e" % dev8)
+check("no drift at 0.8 dt_SA (first vs last tenth) below 1e-3", drift8 < 1e-3, "%.3e" % drift8)
+dev4, drift4, _ = energy_error(0.4)
+print("dt = 0.4 dt_SA: max |E - E0| / E0 = %.3e" % dev4)
+check("second order: deviation ratio 0.8 / 0.4 between 3 and 5", 3 <= dev8 / dev4 <= 5, "ratio %.2f" % (dev8 / dev4))
+
+d = outdir("unstable")
+p = run("-scene", "block_vibration", "-output_dir", d, "-monitor_progress", "0", "-ts_dt", "5.04e-5",
+        "-pd_allow_unstable_dt", expect_ok=False)
+err = [l for l in p.stderr.splitlines() if l.strip()]
+print("stderr:", err)
+check("unstable dt: non-zero exit", p.returncode != 0)
+check("unstable dt: one error line from the divergence guard",
+      len(err) == 1 and err[0].startswith("icepd: error: divergence guard tripped at step"))
+check("unstable dt: no energy.csv, only energy.csv.partial",
+      not os.path.exists(d + "/energy.csv") and os.path.exists(d + "/energy.csv.partial"))
+finish()

@@ -1,0 +1,46 @@
+"""A bar pulled apart breaks where the stretch passes s0, and the damage field shows the crack.
+
+bar_tension (60 x 10 x 10 points, both ends pulled at 0.5 m/s, s0 = 0.0015), energy row every step.
+* While no bond is broken the largest stretch stays below s0, and in the step before the
+  first break it is within 10 % of s0 (the stretch grows by about 6 % of s0 per step here),
+  so the breaking starts where Eq. 6 says.
+* The count then climbs past one full cut of the cross-section: 186 bonds cross a plane per
+  lattice cell at m = 4, so 18,600 for the 10 x 10 section.  (The first few breaks come at the
+  corners where the grips end and arrest; the through-crack follows some 50 steps later.)
+* fields.h5: the largest jump of mean displacement between neighbouring layers is at least
+  20 times the median jump (the bar has come apart there), and the points on both sides of
+  that plane have mean damage above 0.4 (a point beside a full cut loses about half its family).
+"""
+import h5py, numpy as np
+from icepd_test import *
+
+S0 = 0.0015
+d = outdir("failure")
+run("-scene", "bar_tension", "-output_dir", d, "-monitor_progress", "0", "-monitor_energy_every", "1")
+e = read_csv(d + "/energy.csv")
+first = next(k for k, b in enumerate(e["broken_bonds"]) if b > 0)
+print("first broken bonds at step %d, t = %.4e s; stretch the step before: %.4e" % (
+    e["step"][first], e["time_s"][first], e["max_stretch"][first - 1]))
+check("no bond breaks while the largest stretch is below s0",
+      all(s < S0 for s, b in zip(e["max_stretch"], e["broken_bonds"]) if b == 0))
+check("the step before the first break is within 10 % of s0", e["max_stretch"][first - 1] >= 0.9 * S0,
+      "%.4e" % e["max_stretch"][first - 1])
+CUT = 186 * 10 * 10
+past = next((k for k, b in enumerate(e["broken_bonds"]) if b >= CUT), None)
+check("the broken-bond count climbs past one cut of the cross-section (18,600)", past is not None,
+      "final %d" % e["broken_bonds"][-1])
+if past is not None:
+    print("one cross-section's worth of bonds broken by step %d, t = %.4e s" % (e["step"][past], e["time_s"][past]))
+
+with h5py.File(d + "/fields.h5") as f:
+    X, U, D = f["reference_position"][:], f["displacement"][:], f["damage"][:]
+xs = np.unique(np.round(X[:, 0], 9))
+ux = np.array([U[np.abs(X[:, 0] - x) < 1e-9, 0].mean() for x in xs])
+dm = np.array([D[np.abs(X[:, 0] - x) < 1e-9].mean() for x in xs])
+jump = np.abs(np.diff(ux))
+k = int(np.argmax(jump))
+print("largest layer-to-layer jump %.3e m between x = %.3f and %.3f (median %.3e); mean damage %.2f, %.2f" % (
+    jump[k], xs[k], xs[k + 1], np.median(jump), dm[k], dm[k + 1]))
+check("the bar has come apart at one plane", jump[k] > 20 * np.median(jump))
+check("damage on both sides of that plane above 0.4", dm[k] > 0.4 and dm[k + 1] > 0.4)
+finish()
