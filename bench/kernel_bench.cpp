@@ -39,16 +39,25 @@ int main(int argc, char **argv) {
     y4[4 * i + 3] = vol[i];
   }
   std::vector<BondRef> over;
-  double best = 1e300;
-  for (int r = 0; r < reps; ++r) {
-    std::fill(f4.begin(), f4.end(), 0.0);
-    auto t0 = std::chrono::steady_clock::now();
-    pmb_bond_forces(n, g, p, y4.data(), f4.data(), &over);
-    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    best = std::min(best, dt);
-  }
-  const double pairs = (double)g.nbr.size();
+  auto time_it = [&]() {
+    double best = 1e300;
+    for (int r = 0; r < reps; ++r) {
+      std::fill(f4.begin(), f4.end(), 0.0);
+      auto t0 = std::chrono::steady_clock::now();
+      pmb_bond_forces(n, g, p, y4.data(), f4.data(), &over);
+      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    return best;
+  };
+  const double best = time_it(), pairs = (double)g.intact();
   std::printf("kernel_bench: %zu points, %.0f pairs, best of %d: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f ns/pair\n",
               n, pairs, reps, 1e3 * best, pairs / best / 1e6, 1e9 * best / pairs);
+  // Broken bonds cost nothing: commit half of every row's bonds as broken and time again.
+  for (size_t i = 0; i < n; ++i)
+    for (uint32_t b = g.start[i] + g.count[i] / 2; b < g.start[i] + g.count[i]; ++b) over.push_back({(uint32_t)i, b});
+  commit_broken_bonds(st, n, pts.data(), vol.data(), over, g, mask.data(), brk.data());
+  const double half = time_it();
+  std::printf("kernel_bench: with %.0f of the bonds broken: %.2f ms per evaluation (%.2f of the intact time)\n",
+              pairs - (double)g.intact(), 1e3 * half, half / best);
   return 0;
 }

@@ -182,7 +182,7 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
     PetscCall(PetscOptionsString("-scene", scenes.c_str(), NULL, o.scene.c_str(), buf, sizeof(buf), NULL));
     const std::string def_out = "output/" + o.scene;
     PetscCall(PetscStrncpy(buf, def_out.c_str(), sizeof(buf)));
-    PetscCall(PetscOptionsString("-output_dir", "Folder for energy.csv, load.csv, probe.csv, fields.h5", NULL, buf, buf,
+    PetscCall(PetscOptionsString("-output_dir", "Output folder for energy.csv, reactions.csv, probe.csv, fields.h5", NULL, buf, buf,
                                  sizeof(buf), &set));
     PetscCheck(!set || buf[0], comm, PETSC_ERR_USER_INPUT, "-output_dir: missing value (a folder path)");
     o.output_dir = buf;

@@ -1,0 +1,57 @@
+#!/usr/bin/env python3
+"""Plot a run's histories: energies and broken bonds (energy.csv), and the reaction forces of the
+boundary regions (reactions.csv) if there are any.  No physics here: it only draws the files.
+
+    python3 postprocess/plot_history.py OUTPUT_DIR      -> OUTPUT_DIR/history.png
+"""
+import csv, os, sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+
+def read(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    d = sys.argv[1]
+    e = read(os.path.join(d, "energy.csv"))
+    rpath = os.path.join(d, "reactions.csv")
+    r = read(rpath) if os.path.exists(rpath) else None
+    n = 3 if r else 2
+    fig, ax = plt.subplots(n, 1, figsize=(8, 2.6 * n), sharex=True)
+    t = [1e3 * x for x in e["time_s"]]
+    ax[0].plot(t, e["kinetic_J"], label="kinetic")
+    ax[0].plot(t, e["strain_J"], label="strain")
+    ax[0].plot(t, e["external_work_J"], label="external work")
+    ax[0].plot(t, e["balance_J"], "k:", label="kinetic + strain - initial - work")
+    ax[0].set_ylabel("energy (J)")
+    ax[0].legend(fontsize=8)
+    ax[1].plot(t, e["broken_bonds"], color="C3")
+    ax[1].set_ylabel("broken bonds")
+    if r:
+        tr = [1e3 * x for x in r["time_s"]]
+        for k in sorted({c.split("_")[0] for c in r if c.startswith("bc")}):
+            fx = r[k + "_Fx_N"]
+            if any(abs(v) > 0 for v in fx):
+                ax[2].plot(tr, [v / 1e3 for v in fx], label=k + " Fx")
+        ax[2].set_ylabel("reaction (kN)")
+        ax[2].legend(fontsize=8)
+    ax[-1].set_xlabel("time (ms)")
+    fig.suptitle(os.path.basename(os.path.normpath(d)))
+    fig.tight_layout()
+    out = os.path.join(d, "history.png")
+    fig.savefig(out + ".partial.png", dpi=110)
+    os.replace(out + ".partial.png", out)
+    print("wrote", out)
+
+
+if __name__ == "__main__":
+    main()
