@@ -2,8 +2,11 @@
 add_library(icepd_kernels STATIC
   physics/pmb.cpp
   bonds/lattice.cpp
-  bonds/family.cpp)
+  bonds/family.cpp
+  structures/shape.cpp
+  structures/contact.cpp)
 target_include_directories(icepd_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(icepd_kernels PUBLIC Eigen3::Eigen)
 target_compile_options(icepd_kernels PRIVATE -O3 -fopenmp-simd -fno-math-errno)
 
 # PETSc plumbing: DMSwarm, TS, monitors, output, options.

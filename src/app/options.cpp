@@ -18,6 +18,8 @@ const char *const kBCTypeNames[] = {"fixed", "velocity", "initial_velocity", "bo
 
 const char *const kPartialVolumeNames[] = {"none", "lammps", "PartialVolume", "PV_", nullptr};
 
+const char *const kShapeTypeNames[] = {"cylinder", "sphere", "box", "halfspace", "ShapeType", "SHAPE_", nullptr};
+
 static constexpr int kMaxNumbered = 64; // regions, boundary regions, probes
 
 std::string options_dir() {
@@ -169,6 +171,56 @@ static PetscErrorCode read_vec3(PetscOptionItems *PetscOptionsObject, MPI_Comm c
   PetscFunctionReturn(0);
 }
 
+// One analytic part of a structure; prefix is "-body_N_" or "-body_N_part_K_".  *set: it exists.
+static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, const std::string &pre, PartSpec &p,
+                                PetscBool *set) {
+  PetscBool has;
+  PetscFunctionBeginUser;
+  const std::string shape = pre + "shape";
+  PetscCall(PetscOptionsEnum(shape.c_str(), "Structure shape (choose one of the list)", NULL, kShapeTypeNames, (PetscEnum)p.type,
+                             (PetscEnum *)&p.type, set));
+  if (!*set) PetscFunctionReturn(0);
+  auto need = [&](const std::string &name, const char *what) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    PetscCheck(has, comm, PETSC_ERR_USER_INPUT, "%s %s needs %s (%s)", shape.c_str(), kShapeTypeNames[(int)p.type], name.c_str(),
+               what);
+    PetscFunctionReturn(0);
+  };
+  const std::string c = pre + "center", r = pre + "radius", l = pre + "length", ax = pre + "axis", nm = pre + "normal",
+                    bx = pre + "box";
+  switch (p.type) {
+  case ShapeType::cylinder:
+  case ShapeType::sphere:
+    PetscCall(read_vec3(PetscOptionsObject, comm, c.c_str(), "Centre x,y,z (m)", p.center, &has));
+    PetscCall(need(c, "x,y,z in m"));
+    PetscCall(check_value(comm, r.c_str(), "radius (m)", Kind::real));
+    PetscCall(PetscOptionsReal(r.c_str(), "Radius (m)", NULL, p.radius, &p.radius, &has));
+    PetscCall(need(r, "m"));
+    PetscCheck(p.radius > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: > 0 m", r.c_str(), num(p.radius).c_str());
+    if (p.type == ShapeType::sphere) break;
+    PetscCall(read_vec3(PetscOptionsObject, comm, ax.c_str(), "Cylinder axis direction x,y,z (1)", p.axis, &has));
+    PetscCall(need(ax, "a direction x,y,z"));
+    PetscCheck(std::fabs(p.axis[0]) + std::fabs(p.axis[1]) + std::fabs(p.axis[2]) > 0, comm, PETSC_ERR_USER_INPUT,
+               "%s: the axis must not be zero", ax.c_str());
+    PetscCall(check_value(comm, l.c_str(), "length (m)", Kind::real));
+    PetscCall(PetscOptionsReal(l.c_str(), "Cylinder length along its axis (m)", NULL, p.length, &p.length, &has));
+    PetscCall(need(l, "m"));
+    PetscCheck(p.length > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: > 0 m", l.c_str(), num(p.length).c_str());
+    break;
+  case ShapeType::box:
+    PetscCall(read_box(PetscOptionsObject, comm, bx.c_str(), "Box xmin,ymin,zmin,xmax,ymax,zmax (m)", p.box, &has));
+    PetscCall(need(bx, "xmin,ymin,zmin,xmax,ymax,zmax in m"));
+    break;
+  case ShapeType::halfspace:
+    PetscCall(read_vec3(PetscOptionsObject, comm, c.c_str(), "A point on the plane x,y,z (m)", p.center, &has));
+    PetscCall(need(c, "a point on the plane, x,y,z in m"));
+    PetscCall(read_vec3(PetscOptionsObject, comm, nm.c_str(), "Outward normal of the half-space x,y,z (1)", p.normal, &has));
+    PetscCall(need(nm, "the outward normal x,y,z"));
+    break;
+  }
+  PetscFunctionReturn(0);
+}
+
 #define ICEPD_CHECK_RANGE(cond, name, val, range)                                                                      \
   PetscCheck(cond, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: %s", name, num((double)(val)).c_str(), range)
 
@@ -263,6 +315,54 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
       o.probes.push_back(p);
     }
     OPT_INT("-monitor_probe_every", "Probe row every k steps (steps)", &o.probe_every, NULL);
+    // Rigid structures: -body_N_* is part 0 of structure N, -body_N_part_K_* further parts (their union)
+    for (int b = 0; b < kMaxNumbered; ++b) {
+      BodySpec body;
+      char pre[64];
+      PetscCall(PetscSNPrintf(pre, sizeof(pre), "-body_%d_", b));
+      for (int k = 0; k < kMaxNumbered; ++k) {
+        char ppre[96];
+        if (k == 0) PetscCall(PetscStrncpy(ppre, pre, sizeof(ppre)));
+        else PetscCall(PetscSNPrintf(ppre, sizeof(ppre), "-body_%d_part_%d_", b, k));
+        PartSpec part;
+        PetscCall(read_part(PetscOptionsObject, comm, ppre, part, &set));
+        if (!set) break;
+        body.parts.push_back(part);
+      }
+      if (body.parts.empty()) break;
+      const std::string vname = std::string(pre) + "velocity", fname = std::string(pre) + "friction";
+      PetscReal hist[4 * 64] = {0, 0, 0};
+      PetscInt nh = 4 * 64;
+      PetscBool hset;
+      PetscCall(check_value(comm, vname.c_str(), "vx,vy,vz or t0,vx0,vy0,vz0,t1,... (m/s, s)", Kind::real_list));
+      PetscCall(PetscOptionsRealArray(vname.c_str(),
+                                      "Velocity: constant vx,vy,vz (m/s), or a piecewise-linear history t0,vx0,vy0,vz0,t1,... (s, m/s)",
+                                      NULL, hist, &nh, &hset));
+      if (!hset || nh == 3) {
+        body.t.push_back(0);
+        body.v.push_back({hist[0], hist[1], hist[2]});
+      } else {
+        PetscCheck(nh >= 4 && nh % 4 == 0, comm, PETSC_ERR_USER_INPUT,
+                   "%s: expected vx,vy,vz or groups of 4 numbers t,vx,vy,vz (s, m/s), got %d numbers", vname.c_str(), (int)nh);
+        for (int k = 0; k < nh / 4; ++k) {
+          PetscCheck(k == 0 || hist[4 * k] > hist[4 * k - 4], comm, PETSC_ERR_USER_INPUT,
+                     "%s: times must increase (%s after %s)", vname.c_str(), num(hist[4 * k]).c_str(), num(hist[4 * k - 4]).c_str());
+          body.t.push_back(hist[4 * k]);
+          body.v.push_back({hist[4 * k + 1], hist[4 * k + 2], hist[4 * k + 3]});
+        }
+      }
+      PetscCall(check_value(comm, fname.c_str(), "Coulomb coefficient (1)", Kind::real));
+      PetscCall(PetscOptionsReal(fname.c_str(), "Coulomb friction coefficient between ice and structure (1)", NULL, body.friction,
+                                 &body.friction, NULL));
+      PetscCheck(body.friction >= 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: >= 0", fname.c_str(),
+                 num(body.friction).c_str());
+      o.bodies.push_back(std::move(body));
+    }
+    OPT_REAL("-contact_stiffness_factor",
+             "Penalty stiffness per point as a fraction of an interior point's bond stiffness V sum c V_j/|xi_j| (1)",
+             &o.contact_factor, NULL);
+    OPT_REAL("-contact_friction_slip", "Slip speed above which friction reaches its Coulomb value (m/s)", &o.friction_slip, NULL);
+    OPT_INT("-monitor_load_every", "Load row (load.csv) every k steps (steps)", &o.load_every, NULL);
     OPT_BOOL("-write_fields", "Write the final fields (damage, displacement, ...) to fields.h5", &o.write_fields, NULL);
   }
   PetscOptionsEnd();
@@ -279,6 +379,9 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
   ICEPD_CHECK_RANGE(o.mass_scale >= 1, "-pd_mass_scale", o.mass_scale, ">= 1");
   ICEPD_CHECK_RANGE(o.dt_safety > 0 && o.dt_safety <= 1, "-pd_dt_safety", o.dt_safety, "0 < safety <= 1");
   ICEPD_CHECK_RANGE(o.energy_guard > 1, "-pd_energy_guard", o.energy_guard, "> 1");
+  ICEPD_CHECK_RANGE(o.contact_factor > 0, "-contact_stiffness_factor", o.contact_factor, "> 0");
+  ICEPD_CHECK_RANGE(o.friction_slip > 0, "-contact_friction_slip", o.friction_slip, "> 0 m/s");
+  ICEPD_CHECK_RANGE(o.load_every >= 1, "-monitor_load_every", o.load_every, ">= 1 step");
   ICEPD_CHECK_RANGE(o.energy_every >= 1, "-monitor_energy_every", o.energy_every, ">= 1 step");
   ICEPD_CHECK_RANGE(o.probe_every >= 1, "-monitor_probe_every", o.probe_every, ">= 1 step");
   ICEPD_CHECK_RANGE(o.progress_interval > 0, "-monitor_progress_interval", o.progress_interval, "> 0 s");

@@ -3,6 +3,7 @@
 #include "bonds/lattice.hpp"
 
 #include <petscsys.h>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,23 @@ extern const char *const kPartialVolumeNames[];
 
 struct ProbeSpec {
   Box box{}; // the probe reports the mean displacement and velocity of the points in it
+};
+
+enum class ShapeType { cylinder, sphere, box, halfspace };
+extern const char *const kShapeTypeNames[];
+
+struct PartSpec { // one analytic piece of a structure, in its frame at t = 0 (m)
+  ShapeType type = ShapeType::cylinder;
+  double center[3] = {0, 0, 0}, axis[3] = {0, 1, 0}, normal[3] = {0, 0, 1};
+  double radius = 0, length = 0;
+  Box box{};
+};
+
+struct BodySpec {
+  std::vector<PartSpec> parts;           // the structure is their union
+  std::vector<double> t;                 // velocity history breakpoints (s)
+  std::vector<std::array<double, 3>> v;  // velocity at each (m/s)
+  double friction = 0;
 };
 
 struct AppOptions {
@@ -47,6 +65,10 @@ struct AppOptions {
   PetscInt energy_every = 10, probe_every = 1;
   double progress_interval = 5.0;
   std::vector<ProbeSpec> probes;
+  // rigid structures and contact
+  std::vector<BodySpec> bodies;
+  double contact_factor = 0.25, friction_slip = 1e-3;
+  PetscInt load_every = 10;
 };
 
 // Reads and checks every IcePD option; errors name the option, the value and the allowed range.

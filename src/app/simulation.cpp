@@ -28,6 +28,7 @@ PetscErrorCode register_log_events() {
   PetscCall(PetscLogEventRegister("PDEnergy", cid, &g_ev.energy));
   PetscCall(PetscLogEventRegister("PDOutput", cid, &g_ev.output));
   PetscCall(PetscLogEventRegister("PDBondBuild", cid, &g_ev.build));
+  PetscCall(PetscLogEventRegister("PDContact", cid, &g_ev.contact));
   PetscFunctionReturn(0);
 }
 
@@ -52,7 +53,7 @@ PetscErrorCode sim_pack_positions(Simulation &s, const PetscScalar *x) {
 // First-order form of Eq. 1: d/dt (u, v) = (v, a(u)), a = (bond forces + body force) / (S rho V).
 // No side effects on the state or the bonds: the bonds that reached s0 and the forces on
 // constrained points are scratch outputs, committed once a step in sim_poststep.
-static PetscErrorCode sim_rhs(TS, PetscReal, Vec X, Vec G, void *ctx) {
+static PetscErrorCode sim_rhs(TS, PetscReal t, Vec X, Vec G, void *ctx) {
   Simulation &s = *(Simulation *)ctx;
   const PetscScalar *x;
   PetscScalar *gv;
@@ -66,6 +67,11 @@ static PetscErrorCode sim_rhs(TS, PetscReal, Vec X, Vec G, void *ctx) {
   pmb_bond_forces(s.n_own, s.g, s.kp, s.y4.data(), s.f4.data(), &s.over);
   PetscCall(PetscLogEventEnd(g_ev.force, 0, 0, 0, 0));
   PetscCall(PetscLogFlops(30.0 * (double)s.g.nbr.size()));
+  if (!s.bodies.empty()) {
+    PetscCall(PetscLogEventBegin(g_ev.contact, 0, 0, 0, 0));
+    s.touching = contact_forces(s.n_own, s.y4.data(), x, t, s.bodies, s.cp, s.f4.data(), s.load.data());
+    PetscCall(PetscLogEventEnd(g_ev.contact, 0, 0, 0, 0));
+  }
   const double *bf = s.body_force.empty() ? nullptr : s.body_force.data();
   for (size_t i = 0; i < s.n_own; ++i) {
     const double inv_m = 1.0 / (s.rho_inertia * s.y4[4 * i + 3]);
@@ -124,9 +130,13 @@ PetscErrorCode sim_strain_energy(Simulation &s, Vec X, double *se) {
 
 // Power of the external actions on the ice (W): prescribed-velocity supports (their reaction
 // is minus the internal force on the constrained points) and body forces.
-static PetscErrorCode external_power(Simulation &s, const PetscScalar *x, double *P) {
+static PetscErrorCode external_power(Simulation &s, const PetscScalar *x, double t, double *P) {
   PetscFunctionBeginUser;
   double p = 0;
+  for (size_t b = 0; b < s.bodies.size(); ++b) { // a structure pushes the ice with minus its load
+    const Vec3 V = s.bodies[b].motion.velocity(t);
+    for (int a = 0; a < 3; ++a) p -= s.load[3 * b + a] * V[a];
+  }
   for (size_t k = 0; k < s.cons_pts.size(); ++k)
     for (int a = 0; a < 3; ++a) p -= s.reaction[3 * k + a] * x[6 * s.cons_pts[k] + 3 + a];
   if (!s.body_force.empty())
@@ -134,6 +144,13 @@ static PetscErrorCode external_power(Simulation &s, const PetscScalar *x, double
       for (int a = 0; a < 3; ++a) p += s.body_force[3 * i + a] * x[6 * i + 3 + a];
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &p, 1, MPI_DOUBLE, MPI_SUM, s.comm));
   *P = p;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode sim_body_loads(Simulation &s, std::vector<double> &F) {
+  PetscFunctionBeginUser;
+  F = s.load;
+  if (!F.empty()) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, F.data(), (int)F.size(), MPI_DOUBLE, MPI_SUM, s.comm));
   PetscFunctionReturn(0);
 }
 
@@ -184,11 +201,22 @@ static PetscErrorCode sim_poststep(TS ts) {
     PetscCall(PetscLogEventEnd(g_ev.commit, 0, 0, 0, 0));
   }
 
+  if (!s.bodies.empty()) { // the peak load is tracked every step, not only on load.csv rows
+    std::vector<double> F;
+    PetscCall(sim_body_loads(s, F));
+    for (size_t b = 0; b < s.bodies.size(); ++b) {
+      const double m = std::sqrt(F[3 * b] * F[3 * b] + F[3 * b + 1] * F[3 * b + 1] + F[3 * b + 2] * F[3 * b + 2]);
+      if (m > s.load_peak[b]) {
+        s.load_peak[b] = m;
+        s.load_peak_t[b] = t;
+      }
+    }
+  }
   const PetscScalar *x;
   double P, ke, v2max;
   PetscInt imax;
   PetscCall(VecGetArrayRead(X, &x));
-  PetscCall(external_power(s, x, &P));
+  PetscCall(external_power(s, x, t, &P));
   s.W_ext += 0.5 * (t - s.t_prev) * (s.P_prev + P); // trapezoid rule
   s.P_prev = P;
   s.t_prev = t;
@@ -352,11 +380,21 @@ static PetscErrorCode build_bonds(Simulation &s) {
   const FamilyStats fs = build_bond_family(s.st, s.n_own, s.ijk, vol, (const uint32_t *)mask, s.g, fam, brk);
   std::vector<double> ksum(s.n_own);
   pmb_stiffness_sum(s.n_own, s.g, s.kp, vol, ksum.data());
-  // Silling-Askari (2005): dt_i = sqrt(2 rho / sum_j V_j c / |xi_j|), with the inertia actually used.
+  // Contact: one penalty stiffness for every point, a fraction of the stiffest point's bond
+  // stiffness V_i sum_j c V_j / |xi_j| (N/m).  It adds to that sum in the time-step bound.
+  double kmax = 0;
+  for (size_t i = 0; i < s.n_own; ++i) kmax = std::max(kmax, vol[i] * ksum[i]);
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &kmax, 1, MPI_DOUBLE, MPI_MAX, s.comm));
+  s.cp.k = s.bodies.empty() ? 0.0 : s.opt.contact_factor * kmax;
+  s.cp.v_slip = s.opt.friction_slip;
+  s.cp.radius = 0.5 * s.opt.dx; // a point is a cell of size dx
+  // Silling-Askari (2005): dt_i = sqrt(2 rho / sum_j V_j c / |xi_j|), with the inertia actually used;
+  // with contact, sqrt(2 m_i / (V_i sum_j V_j c/|xi_j| + k_contact)).
   double dtmin = 1e300;
   PetscInt imin = -1;
   for (size_t i = 0; i < s.n_own; ++i) {
-    const double d = ksum[i] > 0 ? std::sqrt(2.0 * s.rho_inertia / ksum[i]) : 1e300;
+    const double kk = vol[i] * ksum[i] + s.cp.k;
+    const double d = kk > 0 ? std::sqrt(2.0 * s.rho_inertia * vol[i] / kk) : 1e300;
     if (d < dtmin) {
       dtmin = d;
       imin = (PetscInt)i;
@@ -384,6 +422,9 @@ static PetscErrorCode build_bonds(Simulation &s) {
   const double swarm_b = (3 + 6 + 4) * sizeof(PetscReal) + (3 + W) * sizeof(PetscInt) + 2 * sizeof(PetscInt); // + pid, rank
   const double bond_b = (double)nb / np * (sizeof(uint32_t) + sizeof(uint8_t)) + 2 * sizeof(uint32_t);
   const double work_b = 8 * sizeof(double) + sizeof(Ijk) + 1 + 6 * sizeof(PetscScalar); // y4, f4, ijk, flag, RHS vector
+  if (!s.bodies.empty())
+    PetscCall(PetscPrintf(s.comm, "IcePD contact: %zu structure(s), penalty stiffness %.4g N/m per point (%g x the stiffest point's bonds)\n",
+                          s.bodies.size(), s.cp.k, s.opt.contact_factor));
   PetscCall(PetscPrintf(s.comm,
                         "IcePD bonds: %lu points, %lu bonds (pairs), family size min/mean/max %d/%.1f/%d (delta = %g m = %g dx)\n"
                         "IcePD memory per point: %.0f B bond storage + %.0f B swarm fields + %.0f B work arrays = %.0f B\n",
@@ -497,6 +538,33 @@ PetscErrorCode sim_setup(Simulation &s) {
   s.kp.inv_xi = s.inv_xi_tab.data();
   PetscCall(PetscOptionsHasName(NULL, NULL, "-help", &help));
 
+  // rigid structures
+  for (const BodySpec &bs : o.bodies) {
+    RigidBody B;
+    B.shape = std::make_unique<Union>();
+    for (const PartSpec &p : bs.parts) {
+      const Vec3 c(p.center[0], p.center[1], p.center[2]);
+      switch (p.type) {
+      case ShapeType::cylinder:
+        B.shape->add(std::make_unique<Cylinder>(c, Vec3(p.axis[0], p.axis[1], p.axis[2]), p.radius, p.length));
+        break;
+      case ShapeType::sphere: B.shape->add(std::make_unique<Sphere>(c, p.radius)); break;
+      case ShapeType::box:
+        B.shape->add(std::make_unique<BoxShape>(Vec3(p.box.lo[0], p.box.lo[1], p.box.lo[2]), Vec3(p.box.hi[0], p.box.hi[1], p.box.hi[2])));
+        break;
+      case ShapeType::halfspace: B.shape->add(std::make_unique<HalfSpace>(c, Vec3(p.normal[0], p.normal[1], p.normal[2]))); break;
+      }
+    }
+    B.shape->bounds(B.lo, B.hi);
+    B.motion.t = bs.t;
+    for (const auto &v : bs.v) B.motion.v.push_back(Vec3(v[0], v[1], v[2]));
+    B.friction = bs.friction;
+    s.bodies.push_back(std::move(B));
+  }
+  s.load.assign(3 * s.bodies.size(), 0.0);
+  s.load_peak.assign(s.bodies.size(), 0.0);
+  s.load_peak_t.assign(s.bodies.size(), 0.0);
+
   // material points
   std::vector<Ijk> pts;
   for (size_t r = 0; r < o.regions.size(); ++r) {
@@ -513,6 +581,21 @@ PetscErrorCode sim_setup(Simulation &s) {
                o.dx);
   }
   order_lattice_points(pts);
+  if (!s.bodies.empty()) { // a structure's initial volume holds no ice
+    const size_t before = pts.size();
+    pts.erase(std::remove_if(pts.begin(), pts.end(),
+                             [&](const Ijk &q) {
+                               const Vec3 x(o.origin[0] + (q[0] + 0.5) * o.dx, o.origin[1] + (q[1] + 0.5) * o.dx,
+                                            o.origin[2] + (q[2] + 0.5) * o.dx);
+                               Vec3 n;
+                               for (const RigidBody &B : s.bodies)
+                                 if (B.shape->sdf(x, &n) < 0) return true;
+                               return false;
+                             }),
+              pts.end());
+    if (pts.size() < before)
+      PetscCall(PetscPrintf(s.comm, "IcePD: %zu points inside the structures at t = 0 removed\n", before - pts.size()));
+  }
   PetscCall(PetscPrintf(s.comm,
                         "IcePD scene %s: E = %g Pa, rho = %g kg/m^3, nu = %g, s0 = %.5g%s, dx = %g m, delta = %g m, c = %.5g N/m^6\n",
                         o.scene.c_str(), o.E, o.rho, o.nu, s.s0, o.G0_set ? " (from -pd_G0, Eq. 7)" : "", o.dx, s.delta, s.c));
@@ -561,7 +644,7 @@ PetscErrorCode sim_run(Simulation &s) {
     const PetscScalar *x;
     PetscCall(VecGetArrayRead(s.X, &x));
     PetscCall(sim_kinetic_energy(s, x, &s.ke0, NULL, NULL));
-    PetscCall(external_power(s, x, &s.P_prev));
+    PetscCall(external_power(s, x, 0.0, &s.P_prev));
     PetscCall(VecRestoreArrayRead(s.X, &x));
     PetscCall(sim_strain_energy(s, s.X, &s.se0));
   }
@@ -582,6 +665,8 @@ PetscErrorCode sim_run(Simulation &s) {
   if (s.opt.write_fields) PetscCall(write_fields_h5(s, s.opt.output_dir + "/fields.h5"));
   PetscCall(monitors_commit_files(s));
   PetscCall(PetscLogEventEnd(g_ev.output, 0, 0, 0, 0));
+  for (size_t b = 0; b < s.bodies.size(); ++b)
+    PetscCall(PetscPrintf(s.comm, "IcePD load: structure %zu peak |F| = %.6g N at t = %.6g s\n", b, s.load_peak[b], s.load_peak_t[b]));
   const double wall = t1 - s.t_wall0;
   const double pairs = (double)s.g.intact(); // bonds still intact at the end
   struct rusage ru;

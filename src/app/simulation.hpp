@@ -5,6 +5,7 @@
 #include "bonds/family.hpp"
 #include "io/files.hpp"
 #include "physics/pmb.hpp"
+#include "structures/contact.hpp"
 
 #include <petscdmswarm.h>
 #include <petscts.h>
@@ -17,7 +18,7 @@ namespace icepd {
 
 struct Events {
   PetscLogStage setup, bonds, solve;
-  PetscLogEvent force, pack, commit, energy, output, build;
+  PetscLogEvent force, pack, commit, energy, output, build, contact;
 };
 extern Events g_ev;
 PetscErrorCode register_log_events();
@@ -46,7 +47,14 @@ struct Simulation {
   std::vector<uint32_t> cons_pts;     // owned points with prescribed velocity
   std::vector<int> cons_bc;           // their boundary-region index
 
+  // rigid structures
+  std::vector<RigidBody> bodies;
+  ContactParams cp;
+  std::vector<double> load_peak, load_peak_t; // largest |F| on each structure over the run (N, s)
+
   // scratch outputs of the last right-hand-side evaluation (not state)
+  std::vector<double> load;      // force on each structure (N), 3 per structure, this rank's points
+  size_t touching = 0;           // points in contact
   std::vector<BondRef> over;     // bonds that reached s0
   std::vector<double> reaction;  // internal force on cons_pts (N)
   Vec G_scratch = nullptr;       // for re-evaluating at the end of a step (multi-stage methods)
@@ -59,7 +67,7 @@ struct Simulation {
   PetscLogDouble t_wall0 = 0;
 
   // output
-  std::unique_ptr<PartialFile> energy_csv, probe_csv, reaction_csv;
+  std::unique_ptr<PartialFile> energy_csv, probe_csv, reaction_csv, load_csv;
   std::vector<std::vector<uint32_t>> probe_pts;
 };
 
@@ -71,5 +79,6 @@ PetscErrorCode sim_destroy(Simulation &s);
 PetscErrorCode sim_pack_positions(Simulation &s, const PetscScalar *x); // y4 = X0 + u (owned)
 PetscErrorCode sim_kinetic_energy(Simulation &s, const PetscScalar *x, double *ke, PetscInt *imax, double *v2max);
 PetscErrorCode sim_strain_energy(Simulation &s, Vec X, double *se);
+PetscErrorCode sim_body_loads(Simulation &s, std::vector<double> &F); // summed over ranks (N)
 
 } // namespace icepd

@@ -66,6 +66,24 @@ PetscErrorCode probe_monitor(TS ts, PetscInt step, PetscReal t, Vec X, void *ctx
   PetscFunctionReturn(0);
 }
 
+// The ice load on each structure (N) and the structure's displacement (m): load.csv.
+PetscErrorCode load_monitor(TS ts, PetscInt step, PetscReal t, Vec, void *ctx) {
+  Simulation &s = *(Simulation *)ctx;
+  PetscFunctionBeginUser;
+  if (!s.load_csv || (step % s.opt.load_every && !last_step(ts))) PetscFunctionReturn(0);
+  std::vector<double> F;
+  PetscCall(sim_body_loads(s, F));
+  if (FILE *f = s.load_csv->fp()) {
+    std::fprintf(f, "%d,%.9e", (int)step, (double)t);
+    for (size_t b = 0; b < s.bodies.size(); ++b) {
+      const Vec3 u = s.bodies[b].motion.displacement(t);
+      std::fprintf(f, ",%.9e,%.9e,%.9e,%.9e,%.9e,%.9e", F[3 * b], F[3 * b + 1], F[3 * b + 2], u[0], u[1], u[2]);
+    }
+    std::fprintf(f, "\n");
+  }
+  PetscFunctionReturn(0);
+}
+
 struct Progress {
   PetscLogDouble start = 0, last = 0;
   PetscInt last_step = 0;
@@ -104,6 +122,7 @@ PetscErrorCode monitors_attach(Simulation &s) {
   PetscFunctionBeginUser;
   if (s.opt.monitor_energy) PetscCall(TSMonitorSet(s.ts, energy_monitor, &s, NULL));
   if (!s.opt.probes.empty()) PetscCall(TSMonitorSet(s.ts, probe_monitor, &s, NULL));
+  if (!s.opt.bodies.empty()) PetscCall(TSMonitorSet(s.ts, load_monitor, &s, NULL));
   if (s.opt.monitor_progress) PetscCall(TSMonitorSet(s.ts, progress_monitor, &s, NULL));
   PetscFunctionReturn(0);
 }
@@ -150,6 +169,16 @@ PetscErrorCode monitors_open_files(Simulation &s) {
       }
     }
   }
+  if (!s.bodies.empty()) {
+    s.load_csv = std::make_unique<PartialFile>();
+    PetscCall(s.load_csv->open(s.comm, dir + "/load.csv"));
+    if (FILE *f = s.load_csv->fp()) {
+      std::fprintf(f, "step,time_s");
+      for (size_t b = 0; b < s.bodies.size(); ++b)
+        std::fprintf(f, ",body%zu_Fx_N,body%zu_Fy_N,body%zu_Fz_N,body%zu_ux_m,body%zu_uy_m,body%zu_uz_m", b, b, b, b, b, b);
+      std::fprintf(f, "\n");
+    }
+  }
   if (!s.opt.probes.empty()) {
     s.probe_csv = std::make_unique<PartialFile>();
     PetscCall(s.probe_csv->open(s.comm, dir + "/probe.csv"));
@@ -168,6 +197,7 @@ PetscErrorCode monitors_commit_files(Simulation &s) {
   if (s.energy_csv) PetscCall(s.energy_csv->commit());
   if (s.reaction_csv) PetscCall(s.reaction_csv->commit());
   if (s.probe_csv) PetscCall(s.probe_csv->commit());
+  if (s.load_csv) PetscCall(s.load_csv->commit());
   PetscFunctionReturn(0);
 }
 

@@ -1,0 +1,38 @@
+#include "structures/contact.hpp"
+
+#include <cmath>
+
+namespace icepd {
+
+size_t contact_forces(size_t n, const double *y4, const double *uv, double t, const std::vector<RigidBody> &bodies,
+                      const ContactParams &cp, double *f4, double *load) {
+  size_t touching = 0;
+  for (size_t b = 0; b < bodies.size(); ++b) {
+    const RigidBody &B = bodies[b];
+    const Vec3 off = B.motion.displacement(t), V = B.motion.velocity(t);
+    const Vec3 lo = B.lo + off - Vec3::Constant(cp.radius), hi = B.hi + off + Vec3::Constant(cp.radius);
+    Vec3 F = Vec3::Zero();
+    for (size_t i = 0; i < n; ++i) {
+      const double *p = y4 + 4 * i;
+      if (p[0] < lo[0] || p[0] > hi[0] || p[1] < lo[1] || p[1] > hi[1] || p[2] < lo[2] || p[2] > hi[2]) continue;
+      Vec3 nrm;
+      const double d = B.shape->sdf(Vec3(p[0], p[1], p[2]) - off, &nrm);
+      if (d >= cp.radius) continue;
+      ++touching;
+      const double fn = cp.k * (cp.radius - d); // > 0, along the outward normal
+      Vec3 f = fn * nrm;
+      if (B.friction > 0) {
+        const Vec3 vrel = Vec3(uv[6 * i + 3], uv[6 * i + 4], uv[6 * i + 5]) - V;
+        const Vec3 vt = vrel - vrel.dot(nrm) * nrm;
+        const double s = vt.norm();
+        if (s > 0) f -= B.friction * fn * std::min(1.0, s / cp.v_slip) * (vt / s);
+      }
+      for (int a = 0; a < 3; ++a) f4[4 * i + a] += f[a];
+      F -= f;
+    }
+    for (int a = 0; a < 3; ++a) load[3 * b + a] = F[a];
+  }
+  return touching;
+}
+
+} // namespace icepd

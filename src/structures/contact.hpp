@@ -1,0 +1,34 @@
+// Penalty contact between ice points and rigid structures.  A point stands for a cell of size dx,
+// so it touches a structure when its centre comes within the contact radius r (dx/2) of the
+// surface; it is then pushed out along the surface normal with force k (r - distance) (optional
+// regularised Coulomb friction).  The structure takes exactly minus the sum (action equals reaction).
+#pragma once
+#include "structures/shape.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace icepd {
+
+struct RigidBody {
+  std::string name;
+  std::unique_ptr<Union> shape; // in the body frame: world = body + displacement(t)
+  Motion motion;
+  double friction = 0; // Coulomb coefficient (1)
+  Vec3 lo, hi;         // bounds of the shape in the body frame
+};
+
+struct ContactParams {
+  double k = 0;          // penalty stiffness per point (N/m)
+  double radius = 0;     // contact radius of a point (m)
+  double v_slip = 1e-3;  // friction regularisation speed (m/s): full Coulomb force above it
+};
+
+// Adds contact forces at time t to f4 (4 per point) for points [0, n) with deformed positions y4
+// (4 per point) and state uv (6 per point: u, v).  load[3 b + a] = force on body b (N).
+// Returns the number of points in contact.
+size_t contact_forces(size_t n, const double *y4, const double *uv, double t, const std::vector<RigidBody> &bodies,
+                      const ContactParams &cp, double *f4, double *load);
+
+} // namespace icepd
