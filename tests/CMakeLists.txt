@@ -12,3 +12,9 @@ foreach(t wave ts_types energy failure bad_input eval_count)
   add_test(NAME cli.${t} COMMAND ${ICEPD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_${t}.py)
   set_tests_properties(cli.${t} PROPERTIES ENVIRONMENT "${cli_env}" LABELS "cli" TIMEOUT 120)
 endforeach()
+
+# Four-point bending, elastic check against beam theory, without and with the surface correction
+foreach(mode none directional)
+  add_test(NAME cli.fpb_elastic_${mode} COMMAND ${ICEPD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_fpb_elastic.py ${mode})
+  set_tests_properties(cli.fpb_elastic_${mode} PROPERTIES ENVIRONMENT "${cli_env}" LABELS "cli;fpb" TIMEOUT 300)
+endforeach()

@@ -17,6 +17,7 @@ namespace icepd {
 const char *const kBCTypeNames[] = {"fixed", "velocity", "initial_velocity", "body_force", "BCType", "BC_", nullptr};
 
 const char *const kPartialVolumeNames[] = {"none", "lammps", "PartialVolume", "PV_", nullptr};
+const char *const kSurfaceCorrectionNames[] = {"none", "directional", "SurfaceCorrection", "SC_", nullptr};
 
 const char *const kShapeTypeNames[] = {"cylinder", "sphere", "box", "halfspace", "ShapeType", "SHAPE_", nullptr};
 
@@ -257,6 +258,11 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
     PetscCall(PetscOptionsEnum("-pd_partial_volume",
                                "Partner volume near the horizon edge: none (whole cells, seed) or lammps ((delta-|xi|)/dx+1/2)",
                                NULL, kPartialVolumeNames, (PetscEnum)o.partial_volume, (PetscEnum *)&o.partial_volume, NULL));
+    PetscCall(PetscOptionsEnum("-pd_surface_correction",
+                               "Bond stiffness correction near free faces: none (seed) or directional (uniaxial-strain energy "
+                               "made classical per point and axis, Madenci and Oterkus 2014)",
+                               NULL, kSurfaceCorrectionNames, (PetscEnum)o.surface_correction, (PetscEnum *)&o.surface_correction,
+                               NULL));
     PetscCall(read_vec3(PetscOptionsObject, comm, "-pd_lattice_origin", "Lattice origin: points at origin + (i+1/2) dx (m)",
                         o.origin, &set));
     for (int r = 0; r < kMaxNumbered; ++r) {

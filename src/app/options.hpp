@@ -20,6 +20,8 @@ struct BCSpec {
 
 enum class PartialVolume { none, lammps };
 extern const char *const kPartialVolumeNames[];
+enum class SurfaceCorrection { none, directional };
+extern const char *const kSurfaceCorrectionNames[];
 
 struct ProbeSpec {
   Box box{}; // the probe reports the mean displacement and velocity of the points in it
@@ -50,6 +52,7 @@ struct AppOptions {
   // discretisation
   double dx = 0.02, m = 4.0;
   PartialVolume partial_volume = PartialVolume::none;
+  SurfaceCorrection surface_correction = SurfaceCorrection::none;
   double origin[3] = {0, 0, 0};
   std::vector<Box> regions;
   std::vector<BCSpec> bcs;

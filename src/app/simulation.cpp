@@ -74,7 +74,7 @@ static PetscErrorCode sim_rhs(TS, PetscReal t, Vec X, Vec G, void *ctx) {
   }
   const double *bf = s.body_force.empty() ? nullptr : s.body_force.data();
   for (size_t i = 0; i < s.n_own; ++i) {
-    const double inv_m = 1.0 / (s.rho_inertia * s.y4[4 * i + 3]);
+    const double inv_m = s.inv_mass[i];
     for (int a = 0; a < 3; ++a) {
       gv[6 * i + a] = x[6 * i + 3 + a];
       gv[6 * i + 3 + a] = s.constrained[i] ? 0.0 : (s.f4[4 * i + a] + (bf ? bf[3 * i + a] : 0.0)) * inv_m;
@@ -378,12 +378,21 @@ static PetscErrorCode build_bonds(Simulation &s) {
   PetscCall(DMSwarmGetField(s.sw, "brokenvol", NULL, NULL, (void **)&brk));
   PetscCall(DMSwarmGetField(s.sw, "bmask", NULL, NULL, (void **)&mask));
   const FamilyStats fs = build_bond_family(s.st, s.n_own, s.ijk, vol, (const uint32_t *)mask, s.g, fam, brk);
+  std::vector<double> w(vol, vol + s.n_own);
+  for (size_t i = 0; i < s.n_own; ++i) s.y4[4 * i + 3] = w[i];
+  if (s.opt.surface_correction == SurfaceCorrection::directional) {
+    double gmin, gmax;
+    pmb_surface_correction(s.n_own, s.g, s.kp, vol, s.ijk[0].data(), s.delta, &gmin, &gmax);
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &gmin, 1, MPI_DOUBLE, MPI_MIN, s.comm));
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &gmax, 1, MPI_DOUBLE, MPI_MAX, s.comm));
+    PetscCall(PetscPrintf(s.comm, "IcePD surface correction (directional): bond factors from %.4f to %.4f\n", gmin, gmax));
+  }
   std::vector<double> ksum(s.n_own);
-  pmb_stiffness_sum(s.n_own, s.g, s.kp, vol, ksum.data());
+  pmb_stiffness_sum(s.n_own, s.g, s.kp, w.data(), ksum.data());
   // Contact: one penalty stiffness for every point, a fraction of the stiffest point's bond
   // stiffness V_i sum_j c V_j / |xi_j| (N/m).  It adds to that sum in the time-step bound.
   double kmax = 0;
-  for (size_t i = 0; i < s.n_own; ++i) kmax = std::max(kmax, vol[i] * ksum[i]);
+  for (size_t i = 0; i < s.n_own; ++i) kmax = std::max(kmax, w[i] * ksum[i]);
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &kmax, 1, MPI_DOUBLE, MPI_MAX, s.comm));
   s.cp.k = s.bodies.empty() ? 0.0 : s.opt.contact_factor * kmax;
   s.cp.v_slip = s.opt.friction_slip;
@@ -393,7 +402,7 @@ static PetscErrorCode build_bonds(Simulation &s) {
   double dtmin = 1e300;
   PetscInt imin = -1;
   for (size_t i = 0; i < s.n_own; ++i) {
-    const double kk = vol[i] * ksum[i] + s.cp.k;
+    const double kk = w[i] * ksum[i] + s.cp.k;
     const double d = kk > 0 ? std::sqrt(2.0 * s.rho_inertia * vol[i] / kk) : 1e300;
     if (d < dtmin) {
       dtmin = d;
@@ -609,7 +618,8 @@ PetscErrorCode sim_setup(Simulation &s) {
   {
     PetscReal *vol;
     PetscCall(DMSwarmGetField(s.sw, "vol", NULL, NULL, (void **)&vol));
-    for (size_t i = 0; i < s.n_own; ++i) s.y4[4 * i + 3] = vol[i];
+    s.inv_mass.resize(s.n_own);
+    for (size_t i = 0; i < s.n_own; ++i) s.inv_mass[i] = 1.0 / (s.rho_inertia * vol[i]);
     PetscCall(DMSwarmRestoreField(s.sw, "vol", NULL, NULL, (void **)&vol));
   }
   PetscCall(PetscLogStagePop());
@@ -669,6 +679,19 @@ PetscErrorCode sim_run(Simulation &s) {
     PetscCall(PetscPrintf(s.comm, "IcePD load: structure %zu peak |F| = %.6g N at t = %.6g s\n", b, s.load_peak[b], s.load_peak_t[b]));
   const double wall = t1 - s.t_wall0;
   const double pairs = (double)s.g.intact(); // bonds still intact at the end
+  { // a summary of the run for scripts (key: value)
+    PartialFile sum;
+    PetscCall(sum.open(s.comm, s.opt.output_dir + "/summary.txt"));
+    if (FILE *f = sum.fp()) {
+      std::fprintf(f, "scene: %s\npoints: %zu\nbonds: %zu\nsteps: %d\nwall_s: %.3f\ndt_s: %.6e\ndt_crit_s: %.6e\n",
+                   s.opt.scene.c_str(), s.n_global, (size_t)s.g.nbr.size(), (int)steps, wall, s.dt, s.dt_crit);
+      std::fprintf(f, "dx_m: %g\nhorizon_factor: %g\ns0: %.6e\nmass_scale: %g\nbroken_bonds: %zu\n", s.opt.dx, s.opt.m, s.s0,
+                   s.opt.mass_scale, s.broken_total);
+      for (size_t b = 0; b < s.bodies.size(); ++b)
+        std::fprintf(f, "body%zu_peak_N: %.6e\nbody%zu_peak_time_s: %.6e\n", b, s.load_peak[b], b, s.load_peak_t[b]);
+    }
+    PetscCall(sum.commit());
+  }
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   PetscCall(PetscPrintf(s.comm,

@@ -41,7 +41,8 @@ struct Simulation {
   // ... and working arrays for the kernels (local numbering: owned, then ghosts)
   std::vector<Ijk> ijk;
   BondCSR g;
-  std::vector<double> y4, f4;
+  std::vector<double> y4, f4;        // (x, y, z, w) and (fx, fy, fz, -): w = V, or V sqrt(lambda) with a surface correction
+  std::vector<double> inv_mass;      // 1 / (S rho V) (1/kg)
   std::vector<uint8_t> constrained;   // 1 where the velocity is prescribed (fixed or velocity BC)
   std::vector<double> body_force;     // N per point (3 per owned point), empty when there is none
   std::vector<uint32_t> cons_pts;     // owned points with prescribed velocity

@@ -80,6 +80,7 @@ FamilyStats build_bond_family(const Stencil &st, size_t n_own, const std::vector
     fam_sum += fam;
   }
   stats.pairs = g.start[n_own];
+  g.corr.clear(); // a correction is computed for the rows it belongs to, after the build
   g.nbr.assign(stats.pairs, 0);
   g.cls.assign(stats.pairs, 0);
   std::vector<std::pair<uint32_t, uint8_t>> row;
@@ -118,6 +119,7 @@ size_t commit_broken_bonds(const Stencil &st, size_t n_own, const Ijk *ijk, cons
     const uint32_t last = g.start[i] + g.count[i] - 1;
     std::swap(g.nbr[b], g.nbr[last]);
     std::swap(g.cls[b], g.cls[last]);
+    if (!g.corr.empty()) std::swap(g.corr[b], g.corr[last]);
     g.count[i]--;
   }
   const size_t n = over.size();

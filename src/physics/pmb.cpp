@@ -30,8 +30,10 @@ size_t BondCSR::intact() const {
   return s;
 }
 
-void pmb_bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *__restrict y4,
-                     double *__restrict f4, std::vector<BondRef> *over) {
+template <bool kCorr>
+static void bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *__restrict y4, double *__restrict f4,
+                        std::vector<BondRef> *over) {
+  const float *__restrict corr = g.corr.data();
   const uint32_t *__restrict nbr = g.nbr.data();
   const uint8_t *__restrict cls = g.cls.data();
   const double *__restrict inv_xi = p.inv_xi;
@@ -52,7 +54,8 @@ void pmb_bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, const
       const double ix = inv_xi[cls[b]];
       const double s = r * ix - 1.0;                                        // Eq. 4
       const bool intact = s < s0;                                           // Eq. 6: no force once s reaches s0
-      const double t = intact ? p.cb[cls[b]] * Vi * y4[j4 + 3] * (ix - 1.0 / r) : 0.0; // Eq. 2 times V_i V_j, over |eta + xi|
+      double t = intact ? p.cb[cls[b]] * Vi * y4[j4 + 3] * (ix - 1.0 / r) : 0.0; // Eq. 2 times V_i V_j, over |eta + xi|
+      if (kCorr) t *= corr[b];
       nover += !intact;
       fx += t * dx;
       fy += t * dy;
@@ -73,6 +76,12 @@ void pmb_bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, const
   }
 }
 
+void pmb_bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4, double *f4,
+                     std::vector<BondRef> *over) {
+  if (g.corr.empty()) bond_forces<false>(n, g, p, y4, f4, over);
+  else bond_forces<true>(n, g, p, y4, f4, over);
+}
+
 double pmb_strain_energy(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4) {
   double w = 0;
   for (size_t i = 0; i < n; ++i) {
@@ -83,7 +92,7 @@ double pmb_strain_energy(size_t n, const BondCSR &g, const PMBKernelParams &p, c
       const double dx = y4[4 * j] - y4[4 * i], dy = y4[4 * j + 1] - y4[4 * i + 1], dz = y4[4 * j + 2] - y4[4 * i + 2];
       const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
       const double s = r * p.inv_xi[g.cls[b]] - 1.0;
-      if (s < p.s0) wi += p.cb[g.cls[b]] * s * s * p.xi[g.cls[b]] * y4[4 * j + 3]; // Eq. 3
+      if (s < p.s0) wi += p.cb[g.cls[b]] * s * s * p.xi[g.cls[b]] * y4[4 * j + 3] * (g.corr.empty() ? 1.0 : g.corr[b]); // Eq. 3
     }
     w += 0.5 * Vi * wi;
   }
@@ -107,10 +116,61 @@ void pmb_stiffness_sum(size_t n, const BondCSR &g, const PMBKernelParams &p, con
   for (size_t i = 0; i < n; ++i)
     for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b) {
       const uint32_t j = g.nbr[b];
-      const double k = p.cb[g.cls[b]] * p.inv_xi[g.cls[b]];
+      const double k = p.cb[g.cls[b]] * p.inv_xi[g.cls[b]] * (g.corr.empty() ? 1.0 : g.corr[b]);
       sum[i] += k * vol[j];
       if (j < n) sum[j] += k * vol[i]; // a ghost partner's own sum is its owner's business
     }
 }
 
+} // namespace icepd
+
+namespace icepd {
+void pmb_surface_correction(size_t n, BondCSR &g, const PMBKernelParams &p, const double *vol, const int32_t *ijk, double delta,
+                            double *gmin, double *gmax) {
+  // per point and axis: sum_j n_k^4 |xi_j| V_j over the whole family (both directions)
+  std::vector<double> m(3 * n, 0.0);
+  auto dir4 = [&](uint32_t i, uint32_t j, double out[3]) {
+    double d[3], r2 = 0;
+    for (int a = 0; a < 3; ++a) {
+      d[a] = ijk[3 * j + a] - ijk[3 * i + a];
+      r2 += d[a] * d[a];
+    }
+    for (int a = 0; a < 3; ++a) out[a] = d[a] * d[a] * d[a] * d[a] / (r2 * r2);
+  };
+  for (size_t i = 0; i < n; ++i)
+    for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b) {
+      const uint32_t j = g.nbr[b];
+      double q[3];
+      dir4((uint32_t)i, j, q);
+      const double xi = p.xi[g.cls[b]];
+      for (int a = 0; a < 3; ++a) {
+        m[3 * i + a] += q[a] * xi * vol[j];
+        if (j < n) m[3 * j + a] += q[a] * xi * vol[i];
+      }
+    }
+  const double exact = M_PI * std::pow(delta, 4) / 5.0; // int_H n_k^4 |xi| dV
+  std::vector<double> gk(3 * n);
+  for (size_t k = 0; k < 3 * n; ++k) gk[k] = m[k] > 0 ? exact / m[k] : 1.0;
+  *gmin = 1e300;
+  *gmax = 0;
+  g.corr.assign(g.nbr.size(), 1.0f);
+  for (size_t i = 0; i < n; ++i)
+    for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b) {
+      const uint32_t j = g.nbr[b];
+      double d[3], r2 = 0, s = 0;
+      for (int a = 0; a < 3; ++a) {
+      d[a] = ijk[3 * j + a] - ijk[3 * i + a];
+      r2 += d[a] * d[a];
+    }
+      for (int a = 0; a < 3; ++a) {
+        // a ghost partner's factors are its owner's business; until ghosts carry them, use this end's
+        const double G = 0.5 * (gk[3 * i + a] + (j < n ? gk[3 * j + a] : gk[3 * i + a]));
+        s += d[a] * d[a] / r2 / (G * G);
+      }
+      const double G = 1.0 / std::sqrt(s);
+      g.corr[b] = (float)G;
+      *gmin = std::min(*gmin, G);
+      *gmax = std::max(*gmax, G);
+    }
+}
 } // namespace icepd

@@ -21,6 +21,7 @@ struct BondCSR {
   std::vector<uint32_t> count; // intact bonds of point i (broken ones are swapped past the end)
   std::vector<uint32_t> nbr;   // partner's local index (owned or ghost)
   std::vector<uint8_t> cls;    // |xi|^2 / dx^2, an integer on the lattice: indexes PMBKernelParams::inv_xi
+  std::vector<float> corr;     // per-bond stiffness factor (surface correction), empty when off
   size_t intact() const;
 };
 
@@ -59,4 +60,12 @@ double pmb_max_stretch(size_t n, const BondCSR &g, const PMBKernelParams &p, con
 // dt_crit_i = sqrt(2 rho_i / sum_i).
 void pmb_stiffness_sum(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *vol, double *sum);
 
+// Surface correction (Madenci and Oterkus, "Peridynamic Theory and Its Applications", 2014,
+// Sec. 4.3): a point whose family is cut by a free surface, or by the lattice quadrature, stores
+// less energy under a uniaxial strain s along axis k than the classical 0.9 k_bulk s^2 (nu = 1/4)
+// that Eq. 5 is calibrated on.  g_ik = (pi delta^4 / 5) / sum_j n_k^4 |xi_j| V_j restores it;
+// a bond takes the mean of its ends' factors per axis, combined along its direction n as
+// G = (sum_k (n_k / G_k)^2)^(-1/2).  ijk: lattice index, 3 per point.  Fills g.corr (one float per stored bond).
+void pmb_surface_correction(size_t n, BondCSR &g, const PMBKernelParams &p, const double *vol, const int32_t *ijk, double delta,
+                            double *gmin, double *gmax);
 } // namespace icepd

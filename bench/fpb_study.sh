@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Four-point-bending study (benchmark, not a test): Table 1 against the calibrated s0, the
+# mass-scaling check, support radius and spacing sensitivity.  Runs one after another;
+# results in output/fpb_study/<case>/ and the table/plot from postprocess/plot_fpb.py.
+#   bash bench/fpb_study.sh [case ...]      (default: all cases below, in order)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ICEPD=${ICEPD:-build/bin/icepd}
+OUT=output/fpb_study
+RAMP="0,0,0,0,0.04,0,0,0.003" # rest to 3 mm/s over 0.04 s, about one period of the first bending mode
+S0_CAL_040=${S0_CAL_040:-1.164e-4}
+mkdir -p $OUT
+
+run() { # name, then icepd options
+  local name=$1; shift
+  echo "== $name: $*"
+  $ICEPD -body_0_velocity $RAMP -body_1_velocity $RAMP -monitor_progress_interval 60 -output_dir $OUT/$name "$@" \
+    > $OUT/$name.log 2>&1 && grep -E "IcePD (done|load: structure 0)" $OUT/$name.log
+}
+# supports of radius R at dx = 0.04: the nearest points exactly at contact distance dx/2 at t = 0
+radius() {
+  python3 - "$1" <<'PY'
+import math, sys
+R, dx = float(sys.argv[1]), 0.04
+zl = 0.02 - (R + dx / 2)
+zu = 0.38 + math.sqrt((R + dx / 2) ** 2 - (dx / 2) ** 2)
+print(" ".join("-body_%d_radius %g -body_%d_center %s,0.18,%.6f" % (b, R, b, x, z)
+               for b, (x, z) in enumerate([(1.66, zl), (2.66, zl), (0.16, zu), (4.16, zu)])))
+PY
+}
+cases=${*:-"d040_table1 d040_s150 d040_cal d040_cal_S1 d040_cal_R025 d040_cal_R100 d020_s150"}
+for c in $cases; do
+  case $c in
+    d040_table1)   run $c -scene four_point_bending_dx040 -pd_mass_scale 100 -ts_max_time 6 ;;
+    d040_s150)     run $c -scene four_point_bending_dx040 -pd_s0 1.5e-4 -pd_mass_scale 4 -ts_max_time 0.6 ;;
+    d040_cal)      run $c -scene four_point_bending_dx040 -pd_s0 $S0_CAL_040 -pd_mass_scale 4 -ts_max_time 0.5 ;;
+    d040_cal_S1)   run $c -scene four_point_bending_dx040 -pd_s0 $S0_CAL_040 -pd_mass_scale 1 -ts_max_time 0.5 ;;
+    d040_cal_R025) run $c -scene four_point_bending_dx040 -pd_s0 $S0_CAL_040 -pd_mass_scale 4 -ts_max_time 0.5 $(radius 0.025) ;;
+    d040_cal_R100) run $c -scene four_point_bending_dx040 -pd_s0 $S0_CAL_040 -pd_mass_scale 4 -ts_max_time 0.5 $(radius 0.1) ;;
+    d020_s150)     run $c -scene four_point_bending -pd_s0 1.5e-4 -pd_mass_scale 4 -ts_max_time 0.55 ;;
+    *) echo "unknown case $c" >&2; exit 2 ;;
+  esac
+done

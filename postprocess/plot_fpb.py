@@ -1,0 +1,76 @@
+#!/usr/bin/env python3
+"""Four-point bending: force on the lower supports against time for several runs, the
+experiment's peak marked, and a table beside seed Table 2.  No physics here.
+
+    python3 postprocess/plot_fpb.py OUT.png LABEL=RUN_DIR [LABEL=RUN_DIR ...]
+
+Writes OUT.png and OUT.md (the table: peak force and time per run, wall time, relative error
+against the experiment, and the seed's Table 2 values for the same dx where there is one).
+"""
+import csv, os, sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+EXP_F, EXP_T = 6.286e3, 0.413  # Ehlers and Kujala, seed Table 2
+SEED = {0.015: (6.201e3, 0.430), 0.02: (6.226e3, 0.415), 0.025: (6.152e3, 0.425)}
+
+
+def read(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+
+
+def summary(d):
+    out = {}
+    with open(os.path.join(d, "summary.txt")) as f:
+        for line in f:
+            k, v = line.split(":", 1)
+            out[k.strip()] = v.strip()
+    return out
+
+
+def main():
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
+    out = sys.argv[1]
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    rows = []
+    for arg in sys.argv[2:]:
+        label, d = arg.split("=", 1)
+        L = read(os.path.join(d, "load.csv"))
+        S = summary(d)
+        F = [-(a + b) for a, b in zip(L["body0_Fz_N"], L["body1_Fz_N"])]  # the two loading supports
+        t = L["time_s"]
+        k = max(range(len(F)), key=lambda i: F[i])
+        ax.plot(t, [f / 1e3 for f in F], label=label)
+        dx = float(S["dx_m"])
+        seed = SEED.get(round(dx, 3))
+        rows.append((label, dx, float(S["s0"]), float(S["mass_scale"]), F[k], t[k], float(S["wall_s"]), seed))
+    ax.plot([EXP_T], [EXP_F / 1e3], "k*", ms=12, label="experiment peak (6.286 kN, 0.413 s)")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("force on the lower supports (kN)")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out + ".partial.png", dpi=110)
+    os.replace(out + ".partial.png", out)
+    lines = ["| run | dx (m) | s0 | mass scale | peak force (kN) | time of peak (s) | error vs experiment | seed Table 2 | wall time (s) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for label, dx, s0, S, F, t, wall, seed in rows:
+        st = "%.3f kN at %.3f s" % (seed[0] / 1e3, seed[1]) if seed else "-"
+        lines.append("| %s | %g | %.3g | %g | %.3f | %.3f | %+.1f %% | %s | %.0f |" % (
+            label, dx, s0, S, F / 1e3, t, 100 * (F - EXP_F) / EXP_F, st, wall))
+    lines.append("| experiment (Ehlers and Kujala) | | | | 6.286 | 0.413 | | | |")
+    md = os.path.splitext(out)[0] + ".md"
+    with open(md, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    print("wrote", out, "and", md)
+
+
+if __name__ == "__main__":
+    main()
