@@ -8,8 +8,14 @@ cd "$(dirname "$0")/.."
 ICEPD=${ICEPD:-build/bin/icepd}
 OUT=output/fpb_study
 RAMP="0,0,0,0,0.04,0,0,0.003" # rest to 3 mm/s over 0.04 s, about one period of the first bending mode
-S0_CAL_040=${S0_CAL_040:-1.164e-4}
 mkdir -p $OUT
+# Calibration: failure is stretch-controlled, so the peak force scales with s0; the s0 that hits
+# the experiment's 6.286 kN is s0 = 1.5e-4 x 6286 / (peak at s0 = 1.5e-4), checked by a run with it.
+peak() { python3 -c "
+import csv,sys
+r=list(csv.DictReader(open('$OUT/'+sys.argv[1]+'/load.csv')))
+print(max(-(float(x['body0_Fz_N'])+float(x['body1_Fz_N'])) for x in r))" "$1"; }
+calibrated() { python3 -c "import sys; print('%.4g' % (1.5e-4 * 6286.0 / float(sys.argv[1])))" "$(peak "$1")"; }
 
 run() { # name, then icepd options
   local name=$1; shift
@@ -28,16 +34,20 @@ print(" ".join("-body_%d_radius %g -body_%d_center %s,0.18,%.6f" % (b, R, b, x, 
                for b, (x, z) in enumerate([(1.66, zl), (2.66, zl), (0.16, zu), (4.16, zu)])))
 PY
 }
-cases=${*:-"d040_table1 d040_s150 d040_cal d040_cal_S1 d040_cal_R025 d040_cal_R100 d020_s150"}
+cases=${*:-"d040_s150 d040_cal d040_cal_S1 d040_cal_R025 d040_cal_R100 d040_table1 d020_s150 d020_cal"}
+S0_CAL_040=$( [ -f $OUT/s0_cal_dx040.txt ] && awk "{print \$NF}" $OUT/s0_cal_dx040.txt || true)
 for c in $cases; do
   case $c in
     d040_table1)   run $c -scene four_point_bending_dx040 -pd_mass_scale 100 -ts_max_time 6 ;;
     d040_s150)     run $c -scene four_point_bending_dx040 -pd_s0 1.5e-4 -pd_mass_scale 4 -ts_max_time 0.6 ;;
-    d040_cal)      run $c -scene four_point_bending_dx040 -pd_s0 $S0_CAL_040 -pd_mass_scale 4 -ts_max_time 0.5 ;;
+    d040_cal)      S0_CAL_040=$(calibrated d040_s150); echo "calibrated s0 at dx = 0.04: $S0_CAL_040" | tee $OUT/s0_cal_dx040.txt
+                   run $c -scene four_point_bending_dx040 -pd_s0 $S0_CAL_040 -pd_mass_scale 4 -ts_max_time 0.5 ;;
     d040_cal_S1)   run $c -scene four_point_bending_dx040 -pd_s0 $S0_CAL_040 -pd_mass_scale 1 -ts_max_time 0.5 ;;
     d040_cal_R025) run $c -scene four_point_bending_dx040 -pd_s0 $S0_CAL_040 -pd_mass_scale 4 -ts_max_time 0.5 $(radius 0.025) ;;
     d040_cal_R100) run $c -scene four_point_bending_dx040 -pd_s0 $S0_CAL_040 -pd_mass_scale 4 -ts_max_time 0.5 $(radius 0.1) ;;
     d020_s150)     run $c -scene four_point_bending -pd_s0 1.5e-4 -pd_mass_scale 4 -ts_max_time 0.55 ;;
+    d020_cal)      S0_CAL_020=$(calibrated d020_s150); echo "calibrated s0 at dx = 0.02: $S0_CAL_020" | tee $OUT/s0_cal_dx020.txt
+                   run $c -scene four_point_bending -pd_s0 $S0_CAL_020 -pd_mass_scale 4 -ts_max_time 0.5 ;;
     *) echo "unknown case $c" >&2; exit 2 ;;
   esac
 done

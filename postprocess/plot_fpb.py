@@ -46,10 +46,14 @@ def main():
         F = [-(a + b) for a, b in zip(L["body0_Fz_N"], L["body1_Fz_N"])]  # the two loading supports
         t = L["time_s"]
         k = max(range(len(F)), key=lambda i: F[i])
-        ax.plot(t, [f / 1e3 for f in F], label=label)
+        ax.plot(t, [f / 1e3 for f in F], lw=0.9, label=label)
+        e = read(os.path.join(d, "energy.csv"))
+        t_first = next((a for a, b in zip(e["time_s"], e["broken_bonds"]) if b > 0), None)
+        F_first = F[max(i for i in range(len(t)) if t[i] <= t_first)] if t_first is not None else float("nan")
         dx = float(S["dx_m"])
         seed = SEED.get(round(dx, 3))
-        rows.append((label, dx, float(S["s0"]), float(S["mass_scale"]), F[k], t[k], float(S["wall_s"]), seed))
+        rows.append((label, dx, float(S["s0"]), float(S["mass_scale"]), F[k], t[k], F_first, t_first or float("nan"),
+                     float(S["wall_s"]), seed))
     ax.plot([EXP_T], [EXP_F / 1e3], "k*", ms=12, label="experiment peak (6.286 kN, 0.413 s)")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("force on the lower supports (kN)")
@@ -58,13 +62,14 @@ def main():
     fig.tight_layout()
     fig.savefig(out + ".partial.png", dpi=110)
     os.replace(out + ".partial.png", out)
-    lines = ["| run | dx (m) | s0 | mass scale | peak force (kN) | time of peak (s) | error vs experiment | seed Table 2 | wall time (s) |",
-             "|---|---|---|---|---|---|---|---|---|"]
-    for label, dx, s0, S, F, t, wall, seed in rows:
+    lines = ["| run | dx (m) | s0 | mass scale | peak force (kN) | time of peak (s) | error vs experiment | "
+             "first bond breaks at (kN, s) | seed Table 2 | wall time (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for label, dx, s0, S, F, t, F1, t1, wall, seed in rows:
         st = "%.3f kN at %.3f s" % (seed[0] / 1e3, seed[1]) if seed else "-"
-        lines.append("| %s | %g | %.3g | %g | %.3f | %.3f | %+.1f %% | %s | %.0f |" % (
-            label, dx, s0, S, F / 1e3, t, 100 * (F - EXP_F) / EXP_F, st, wall))
-    lines.append("| experiment (Ehlers and Kujala) | | | | 6.286 | 0.413 | | | |")
+        lines.append("| %s | %g | %.4g | %g | %.3f | %.3f | %+.1f %% | %.3f, %.3f | %s | %.0f |" % (
+            label, dx, s0, S, F / 1e3, t, 100 * (F - EXP_F) / EXP_F, F1 / 1e3, t1, st, wall))
+    lines.append("| experiment (Ehlers and Kujala) | | | | 6.286 | 0.413 | | | | |")
     md = os.path.splitext(out)[0] + ".md"
     with open(md, "w") as f:
         f.write("\n".join(lines) + "\n")

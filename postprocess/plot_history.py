@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Plot a run's histories: energies and broken bonds (energy.csv), and the reaction forces of the
-boundary regions (reactions.csv) if there are any.  No physics here: it only draws the files.
+"""Plot a run's histories: energies and broken bonds (energy.csv), the ice load on each structure
+(load.csv, vertical component) and the reaction forces of the boundary regions (reactions.csv),
+where the run has them.  No physics here: it only draws the files.
 
     python3 postprocess/plot_history.py OUTPUT_DIR      -> OUTPUT_DIR/history.png
 """
@@ -23,11 +24,20 @@ def main():
         sys.exit(__doc__)
     d = sys.argv[1]
     e = read(os.path.join(d, "energy.csv"))
-    rpath = os.path.join(d, "reactions.csv")
+    rpath, lpath = os.path.join(d, "reactions.csv"), os.path.join(d, "load.csv")
     r = read(rpath) if os.path.exists(rpath) else None
-    n = 3 if r else 2
+    L = read(lpath) if os.path.exists(lpath) else None
+    n = 2 + (r is not None) + (L is not None)
     fig, ax = plt.subplots(n, 1, figsize=(8, 2.6 * n), sharex=True)
     t = [1e3 * x for x in e["time_s"]]
+    if L:
+        tl = [1e3 * x for x in L["time_s"]]
+        k = 0
+        while "body%d_Fz_N" % k in L:
+            ax[2].plot(tl, [v / 1e3 for v in L["body%d_Fz_N" % k]], lw=0.8, label="structure %d" % k)
+            k += 1
+        ax[2].set_ylabel("ice load Fz (kN)")
+        ax[2].legend(fontsize=8)
     ax[0].plot(t, e["kinetic_J"], label="kinetic")
     ax[0].plot(t, e["strain_J"], label="strain")
     ax[0].plot(t, e["external_work_J"], label="external work")
@@ -38,12 +48,13 @@ def main():
     ax[1].set_ylabel("broken bonds")
     if r:
         tr = [1e3 * x for x in r["time_s"]]
+        ax_r = ax[-1]
         for k in sorted({c.split("_")[0] for c in r if c.startswith("bc")}):
             fx = r[k + "_Fx_N"]
             if any(abs(v) > 0 for v in fx):
-                ax[2].plot(tr, [v / 1e3 for v in fx], label=k + " Fx")
-        ax[2].set_ylabel("reaction (kN)")
-        ax[2].legend(fontsize=8)
+                ax_r.plot(tr, [v / 1e3 for v in fx], label=k + " Fx")
+        ax_r.set_ylabel("reaction (kN)")
+        ax_r.legend(fontsize=8)
     ax[-1].set_xlabel("time (ms)")
     fig.suptitle(os.path.basename(os.path.normpath(d)))
     fig.tight_layout()

@@ -367,6 +367,9 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
     OPT_REAL("-contact_stiffness_factor",
              "Penalty stiffness per point as a fraction of an interior point's bond stiffness V sum c V_j/|xi_j| (1)",
              &o.contact_factor, NULL);
+    OPT_REAL("-contact_damping",
+             "Normal contact damping as a fraction of critical for one point on its penalty spring (1); 0 = elastic contact",
+             &o.contact_damping, NULL);
     OPT_REAL("-contact_friction_slip", "Slip speed above which friction reaches its Coulomb value (m/s)", &o.friction_slip, NULL);
     OPT_INT("-monitor_load_every", "Load row (load.csv) every k steps (steps)", &o.load_every, NULL);
     OPT_BOOL("-write_fields", "Write the final fields (damage, displacement, ...) to fields.h5", &o.write_fields, NULL);
@@ -386,6 +389,7 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
   ICEPD_CHECK_RANGE(o.dt_safety > 0 && o.dt_safety <= 1, "-pd_dt_safety", o.dt_safety, "0 < safety <= 1");
   ICEPD_CHECK_RANGE(o.energy_guard > 1, "-pd_energy_guard", o.energy_guard, "> 1");
   ICEPD_CHECK_RANGE(o.contact_factor > 0, "-contact_stiffness_factor", o.contact_factor, "> 0");
+  ICEPD_CHECK_RANGE(o.contact_damping >= 0 && o.contact_damping <= 1, "-contact_damping", o.contact_damping, "0 to 1");
   ICEPD_CHECK_RANGE(o.friction_slip > 0, "-contact_friction_slip", o.friction_slip, "> 0 m/s");
   ICEPD_CHECK_RANGE(o.load_every >= 1, "-monitor_load_every", o.load_every, ">= 1 step");
   ICEPD_CHECK_RANGE(o.energy_every >= 1, "-monitor_energy_every", o.energy_every, ">= 1 step");

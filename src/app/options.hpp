@@ -70,7 +70,7 @@ struct AppOptions {
   std::vector<ProbeSpec> probes;
   // rigid structures and contact
   std::vector<BodySpec> bodies;
-  double contact_factor = 0.25, friction_slip = 1e-3;
+  double contact_factor = 0.25, friction_slip = 1e-3, contact_damping = 0.0;
   PetscInt load_every = 10;
 };
 

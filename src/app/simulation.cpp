@@ -69,7 +69,7 @@ static PetscErrorCode sim_rhs(TS, PetscReal t, Vec X, Vec G, void *ctx) {
   PetscCall(PetscLogFlops(30.0 * (double)s.g.nbr.size()));
   if (!s.bodies.empty()) {
     PetscCall(PetscLogEventBegin(g_ev.contact, 0, 0, 0, 0));
-    s.touching = contact_forces(s.n_own, s.y4.data(), x, t, s.bodies, s.cp, s.f4.data(), s.load.data());
+    s.touching = contact_forces(s.n_own, s.y4.data(), x, s.mass.data(), t, s.bodies, s.cp, s.f4.data(), s.load.data());
     PetscCall(PetscLogEventEnd(g_ev.contact, 0, 0, 0, 0));
   }
   const double *bf = s.body_force.empty() ? nullptr : s.body_force.data();
@@ -397,6 +397,7 @@ static PetscErrorCode build_bonds(Simulation &s) {
   s.cp.k = s.bodies.empty() ? 0.0 : s.opt.contact_factor * kmax;
   s.cp.v_slip = s.opt.friction_slip;
   s.cp.radius = 0.5 * s.opt.dx; // a point is a cell of size dx
+  s.cp.zeta = s.opt.contact_damping;
   // Silling-Askari (2005): dt_i = sqrt(2 rho / sum_j V_j c / |xi_j|), with the inertia actually used;
   // with contact, sqrt(2 m_i / (V_i sum_j V_j c/|xi_j| + k_contact)).
   double dtmin = 1e300;
@@ -619,7 +620,8 @@ PetscErrorCode sim_setup(Simulation &s) {
     PetscReal *vol;
     PetscCall(DMSwarmGetField(s.sw, "vol", NULL, NULL, (void **)&vol));
     s.inv_mass.resize(s.n_own);
-    for (size_t i = 0; i < s.n_own; ++i) s.inv_mass[i] = 1.0 / (s.rho_inertia * vol[i]);
+    s.mass.resize(s.n_own);
+    for (size_t i = 0; i < s.n_own; ++i) s.inv_mass[i] = 1.0 / (s.mass[i] = s.rho_inertia * vol[i]);
     PetscCall(DMSwarmRestoreField(s.sw, "vol", NULL, NULL, (void **)&vol));
   }
   PetscCall(PetscLogStagePop());

@@ -42,7 +42,7 @@ struct Simulation {
   std::vector<Ijk> ijk;
   BondCSR g;
   std::vector<double> y4, f4;        // (x, y, z, w) and (fx, fy, fz, -): w = V, or V sqrt(lambda) with a surface correction
-  std::vector<double> inv_mass;      // 1 / (S rho V) (1/kg)
+  std::vector<double> inv_mass, mass; // S rho V (kg) and its inverse
   std::vector<uint8_t> constrained;   // 1 where the velocity is prescribed (fixed or velocity BC)
   std::vector<double> body_force;     // N per point (3 per owned point), empty when there is none
   std::vector<uint32_t> cons_pts;     // owned points with prescribed velocity

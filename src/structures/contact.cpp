@@ -4,8 +4,8 @@
 
 namespace icepd {
 
-size_t contact_forces(size_t n, const double *y4, const double *uv, double t, const std::vector<RigidBody> &bodies,
-                      const ContactParams &cp, double *f4, double *load) {
+size_t contact_forces(size_t n, const double *y4, const double *uv, const double *m, double t,
+                      const std::vector<RigidBody> &bodies, const ContactParams &cp, double *f4, double *load) {
   size_t touching = 0;
   for (size_t b = 0; b < bodies.size(); ++b) {
     const RigidBody &B = bodies[b];
@@ -19,10 +19,11 @@ size_t contact_forces(size_t n, const double *y4, const double *uv, double t, co
       const double d = B.shape->sdf(Vec3(p[0], p[1], p[2]) - off, &nrm);
       if (d >= cp.radius) continue;
       ++touching;
-      const double fn = cp.k * (cp.radius - d); // > 0, along the outward normal
+      const Vec3 vrel = Vec3(uv[6 * i + 3], uv[6 * i + 4], uv[6 * i + 5]) - V;
+      double fn = cp.k * (cp.radius - d); // > 0, along the outward normal
+      if (cp.zeta > 0) fn = std::max(0.0, fn - 2 * cp.zeta * std::sqrt(cp.k * m[i]) * vrel.dot(nrm));
       Vec3 f = fn * nrm;
       if (B.friction > 0) {
-        const Vec3 vrel = Vec3(uv[6 * i + 3], uv[6 * i + 4], uv[6 * i + 5]) - V;
         const Vec3 vt = vrel - vrel.dot(nrm) * nrm;
         const double s = vt.norm();
         if (s > 0) f -= B.friction * fn * std::min(1.0, s / cp.v_slip) * (vt / s);

@@ -23,12 +23,14 @@ struct ContactParams {
   double k = 0;          // penalty stiffness per point (N/m)
   double radius = 0;     // contact radius of a point (m)
   double v_slip = 1e-3;  // friction regularisation speed (m/s): full Coulomb force above it
+  double zeta = 0;       // normal damping as a fraction of critical for one point on the penalty spring (1)
 };
 
 // Adds contact forces at time t to f4 (4 per point) for points [0, n) with deformed positions y4
-// (4 per point) and state uv (6 per point: u, v).  load[3 b + a] = force on body b (N).
+// (4 per point), state uv (6 per point: u, v) and masses m (kg).  load[3 b + a] = force on body b (N).
+// Normal damping 2 zeta sqrt(k m) acts on the normal relative velocity; the normal force never pulls.
 // Returns the number of points in contact.
-size_t contact_forces(size_t n, const double *y4, const double *uv, double t, const std::vector<RigidBody> &bodies,
-                      const ContactParams &cp, double *f4, double *load);
+size_t contact_forces(size_t n, const double *y4, const double *uv, const double *m, double t,
+                      const std::vector<RigidBody> &bodies, const ContactParams &cp, double *f4, double *load);
 
 } // namespace icepd

@@ -54,7 +54,8 @@ int main() {
   cp.radius = 0.01;
   // three points: one clear, two touching (after the sphere moved up 0.05 m at t = 0.05 s)
   std::vector<double> y4 = {0, 0, 0.3, 1, 0, 0, 0.155, 1, 0.1, 0, 0.05, 1}, uv(18, 0.0), f4(12, 0.0), load(3);
-  const size_t touching = contact_forces(3, y4.data(), uv.data(), 0.05, bodies, cp, f4.data(), load.data());
+  std::vector<double> mass(3, 1.0);
+  const size_t touching = contact_forces(3, y4.data(), uv.data(), mass.data(), 0.05, bodies, cp, f4.data(), load.data());
   check_true("contact: two of the three points touch", touching == 2);
   check_close("contact: point above the sphere pushed up by k (r - d)", f4[6], 1e6 * (0.01 - 0.005), 1e-10, "d = 0.005 m");
   double sum[3] = {0, 0, 0};
