@@ -63,7 +63,7 @@ std::string options_file_problem(const std::string &path) {
 }
 
 PetscErrorCode load_scene_preset(MPI_Comm comm, int argc, char **argv, std::string &scene) {
-  char name[PETSC_MAX_PATH_LEN] = "bar_tension";
+  char name[PETSC_MAX_PATH_LEN] = "four_point_bending_dx040";
   PetscBool set;
   PetscFunctionBeginUser;
   PetscCall(PetscOptionsGetString(NULL, NULL, "-scene", name, sizeof(name), &set));

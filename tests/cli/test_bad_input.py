@@ -28,7 +28,8 @@ CASES = [
     ("wrong count in a box", ["-region_0_box", "0,0,0,1"], ["-region_0_box", "expected 6 numbers"], None),
     ("unknown boundary type", ["-bc_0_type", "sideways"], ["sideways", "-bc_0_type", "fixed"], None),
     ("horizon factor out of range", ["-pd_horizon_factor", "0.5"], ["-pd_horizon_factor 0.5", "1 <= m <= 15"], None),
-    ("the seed's dt above the stable limit at dx = 0.02", ["-pd_dx", "0.02", "-ts_dt", "5e-5"],
+    ("the seed's dt above the stable limit at dx = 0.02",
+     ["-scene", "four_point_bending", "-pd_mass_scale", "1", "-ts_dt", "5e-5"],
      ["-ts_dt 5e-05 s is above the stable limit", "-pd_mass_scale", "-pd_allow_unstable_dt"], None),
     ("non-positive end time", ["-ts_max_time", "-1"], ["-ts_max_time -1", "allowed: > 0 s"], None),
     ("implicit TS type", ["-ts_type", "beuler"], ["-ts_type beuler", "allowed: pdverlet"], None),
@@ -43,7 +44,9 @@ CASES = [
 for k, (what, args, needles, env) in enumerate(CASES):
     out = os.path.join(tmp, "out%d" % k)
     extra = [] if any(a == "-output_dir" for a in args) else ["-output_dir", out]
-    p = run(*args, *extra, expect_ok=False, env=env)
+    if "-scene" not in args:  # a small scene, so that input the checks miss would show as a run, not a timeout
+        extra += ["-scene", "bar_tension"]
+    p = run(*args, *extra, expect_ok=False, env=env, timeout=60)
     lines = [l for l in p.stderr.splitlines() if l.strip()]
     one = len(lines) == 1 and lines[0].startswith("icepd: error: ")
     named = one and all(n in lines[0] for n in needles)

@@ -30,7 +30,7 @@ I, A, G = b * h ** 3 / 12, b * h, E / 2.5
 K_beam = 1.0 / (a * a * (3 * L - 4 * a) / (12 * E * I) + a / (2 * 5.0 / 6.0 * G * A))
 ramp = "0,0,0,0,0.04,0,0,0.003"
 d = outdir("fpb-elastic")
-run("-scene", "four_point_bending_dx040", "-pd_surface_correction", mode, "-ts_max_time", "0.11",
+run("-scene", "four_point_bending_dx040", "-pd_surface_correction", mode, "-ts_max_time", "0.11", "-pd_mass_scale", "1",
     "-body_0_velocity", ramp, "-body_1_velocity", ramp, "-monitor_load_every", "5", "-monitor_progress", "0",
     "-output_dir", d, timeout=600)
 L_ = read_csv(d + "/load.csv")
