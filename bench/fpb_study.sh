@@ -21,7 +21,7 @@ run() { # name, then icepd options
   local name=$1; shift
   echo "== $name: $*"
   $ICEPD -body_0_velocity $RAMP -body_1_velocity $RAMP -monitor_progress_interval 60 -output_dir $OUT/$name "$@" \
-    > $OUT/$name.log 2>&1 && grep -E "IcePD (done|load: structure 0)" $OUT/$name.log
+    > $OUT/$name.log 2>&1 && grep -E "IcePD (done|load: structure 0)" $OUT/$name.log || { echo "$name FAILED:"; tail -n 1 $OUT/$name.log; }
 }
 # supports of radius R at dx = 0.04: the nearest points exactly at contact distance dx/2 at t = 0
 radius() {
@@ -30,7 +30,7 @@ import math, sys
 R, dx = float(sys.argv[1]), 0.04
 zl = 0.02 - (R + dx / 2)
 zu = 0.38 + math.sqrt((R + dx / 2) ** 2 - (dx / 2) ** 2)
-print(" ".join("-body_%d_radius %g -body_%d_center %s,0.18,%.6f" % (b, R, b, x, z)
+print(" ".join("-body_%d_radius %g -body_%d_center %s,0.18,%.10f" % (b, R, b, x, z)
                for b, (x, z) in enumerate([(1.66, zl), (2.66, zl), (0.16, zu), (4.16, zu)])))
 PY
 }

@@ -225,8 +225,11 @@ static PetscErrorCode sim_poststep(TS ts) {
 
   // Divergence guard: the kinetic energy cannot exceed what the body started with plus what was
   // put in; an unstable step makes it grow exponentially.
+  // The floor keeps a run that starts from rest (no energy in yet) from tripping on small
+  // start-up energy the budget does not count (penalty springs touching at t = 0): 1e-3 of the
+  // strain energy the whole body would hold in a uniform dilatation at s0, 9/2 k s0^2 V.
   const double budget = s.ke0 + s.se0 + std::fabs(s.W_ext);
-  const double floor_J = 1e-12 * s.c * std::pow(s.opt.dx, 8) * (double)s.n_global; // tiny: c s^2 dx^8 at s ~ 1e-6
+  const double floor_J = 1e-3 * 4.5 * bulk_modulus(s.opt.E, s.opt.nu) * s.s0 * s.s0 * s.total_volume;
   if (!std::isfinite(ke) || !std::isfinite(v2max) || ke > s.opt.energy_guard * budget + floor_J) {
     PetscReal *X0;
     double p[3] = {0, 0, 0};
@@ -410,11 +413,14 @@ static PetscErrorCode build_bonds(Simulation &s) {
       imin = (PetscInt)i;
     }
   }
+  double vtot = 0;
+  for (size_t i = 0; i < s.n_own; ++i) vtot += vol[i];
   PetscCall(DMSwarmRestoreField(s.sw, "bmask", NULL, NULL, (void **)&mask));
   PetscCall(DMSwarmRestoreField(s.sw, "brokenvol", NULL, NULL, (void **)&brk));
   PetscCall(DMSwarmRestoreField(s.sw, "famvol", NULL, NULL, (void **)&fam));
   PetscCall(DMSwarmRestoreField(s.sw, "vol", NULL, NULL, (void **)&vol));
   PetscCall(PetscLogEventEnd(g_ev.build, 0, 0, 0, 0));
+  PetscCallMPI(MPI_Allreduce(&vtot, &s.total_volume, 1, MPI_DOUBLE, MPI_SUM, s.comm));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &dtmin, 1, MPI_DOUBLE, MPI_MIN, s.comm));
   s.dt_crit = dtmin;
   (void)imin;

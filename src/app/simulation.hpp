@@ -38,6 +38,7 @@ struct Simulation {
   Vec X = nullptr; // TS state: the swarm field "uv" (u then v per point, block size 6)
   TS ts = nullptr;
   size_t n_own = 0, n_global = 0;
+  double total_volume = 0; // m^3
   // ... and working arrays for the kernels (local numbering: owned, then ghosts)
   std::vector<Ijk> ijk;
   BondCSR g;
