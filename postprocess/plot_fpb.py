@@ -2,7 +2,7 @@
 """Four-point bending: force on the lower supports against time for several runs, the
 experiment's peak marked, and a table beside seed Table 2.  No physics here.
 
-    python3 postprocess/plot_fpb.py OUT.png LABEL=RUN_DIR [LABEL=RUN_DIR ...]
+    python3 postprocess/plot_fpb.py OUT.png LABEL=RUN_DIR [LABEL=RUN_DIR ...]   (the last = splits)
 
 Writes OUT.png and OUT.md (the table: peak force and time per run, wall time, relative error
 against the experiment, and the seed's Table 2 values for the same dx where there is one).
@@ -40,7 +40,7 @@ def main():
     fig, ax = plt.subplots(figsize=(8, 4.5))
     rows = []
     for arg in sys.argv[2:]:
-        label, d = arg.split("=", 1)
+        label, d = arg.rsplit("=", 1)
         L = read(os.path.join(d, "load.csv"))
         S = summary(d)
         F = [-(a + b) for a, b in zip(L["body0_Fz_N"], L["body1_Fz_N"])]  # the two loading supports
