@@ -46,6 +46,9 @@ for c in $cases; do
     d040_cal_R025) run $c -scene four_point_bending_dx040 -pd_s0 $S0_CAL_040 -pd_mass_scale 4 -ts_max_time 0.5 $(radius 0.025) ;;
     d040_cal_R100) run $c -scene four_point_bending_dx040 -pd_s0 $S0_CAL_040 -pd_mass_scale 4 -ts_max_time 0.5 $(radius 0.1) ;;
     d020_s150)     run $c -scene four_point_bending -pd_s0 1.5e-4 -pd_mass_scale 4 -ts_max_time 0.55 ;;
+    d025_s150)     run $c -scene four_point_bending_dx025 -pd_s0 1.5e-4 -pd_mass_scale 4 -ts_max_time 0.55 ;;
+    d025_cal)      S0_CAL_025=$(calibrated d025_s150); echo "calibrated s0 at dx = 0.025: $S0_CAL_025" | tee $OUT/s0_cal_dx025.txt
+                   run $c -scene four_point_bending_dx025 -pd_s0 $S0_CAL_025 -pd_mass_scale 4 -ts_max_time 0.5 ;;
     d020_cal)      S0_CAL_020=$(calibrated d020_s150); echo "calibrated s0 at dx = 0.02: $S0_CAL_020" | tee $OUT/s0_cal_dx020.txt
                    run $c -scene four_point_bending -pd_s0 $S0_CAL_020 -pd_mass_scale 4 -ts_max_time 0.5 ;;
     *) echo "unknown case $c" >&2; exit 2 ;;

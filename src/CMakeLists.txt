@@ -14,6 +14,7 @@ add_library(icepd_app STATIC
   app/errors.cpp
   app/options.cpp
   app/simulation.cpp
+  app/distribute.cpp
   integrate/pdverlet.cpp
   monitors/monitors.cpp
   io/files.cpp

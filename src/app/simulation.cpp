@@ -1,5 +1,6 @@
 #include "app/simulation.hpp"
 
+#include "app/distribute.hpp"
 #include "integrate/pdverlet.hpp"
 #include "io/fields_h5.hpp"
 #include "monitors/monitors.hpp"
@@ -29,6 +30,8 @@ PetscErrorCode register_log_events() {
   PetscCall(PetscLogEventRegister("PDOutput", cid, &g_ev.output));
   PetscCall(PetscLogEventRegister("PDBondBuild", cid, &g_ev.build));
   PetscCall(PetscLogEventRegister("PDContact", cid, &g_ev.contact));
+  PetscCall(PetscLogEventRegister("PDHalo", cid, &g_ev.halo));
+  PetscCall(PetscLogEventRegister("PDPartition", cid, &g_ev.partition));
   PetscFunctionReturn(0);
 }
 
@@ -61,6 +64,7 @@ static PetscErrorCode sim_rhs(TS, PetscReal t, Vec X, Vec G, void *ctx) {
   PetscCall(VecGetArrayRead(X, &x));
   PetscCall(VecGetArray(G, &gv));
   PetscCall(sim_pack_positions(s, x));
+  PetscCall(halo_update(s, s.y4.data())); // ghosts' positions: the only data a step sends
   std::fill(s.f4.begin(), s.f4.end(), 0.0);
   s.over.clear();
   PetscCall(PetscLogEventBegin(g_ev.force, 0, 0, 0, 0));
@@ -120,6 +124,7 @@ PetscErrorCode sim_strain_energy(Simulation &s, Vec X, double *se) {
   PetscCall(PetscLogEventBegin(g_ev.energy, 0, 0, 0, 0));
   PetscCall(VecGetArrayRead(X, &x));
   PetscCall(sim_pack_positions(s, x));
+  PetscCall(halo_update(s, s.y4.data()));
   double w = pmb_strain_energy(s.n_own, s.g, s.kp, s.y4.data());
   PetscCall(VecRestoreArrayRead(X, &x));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &w, 1, MPI_DOUBLE, MPI_SUM, s.comm));
@@ -188,7 +193,10 @@ static PetscErrorCode sim_poststep(TS ts) {
       touched.push_back(r.i);
       if (s.g.nbr[r.b] < s.n_own) touched.push_back(s.g.nbr[r.b]);
     }
-    s.broken_total += commit_broken_bonds(s.st, s.n_own, s.ijk.data(), vol, s.over, s.g, (uint32_t *)mask, brk);
+    size_t cross = 0;
+    for (const BondRef &r : s.over) cross += s.g.nbr[r.b] >= s.n_own;
+    s.broken_halves += 2 * (s.over.size() - cross) + cross; // a pair with a ghost is broken on both ranks
+    commit_broken_bonds(s.st, s.n_own, s.ijk.data(), s.vol_loc.data(), s.over, s.g, (uint32_t *)mask, brk);
     for (uint32_t i : touched) {
       dmg[i] = fam[i] > 0 ? brk[i] / fam[i] : 0.0; // Eq. 8
       s.max_damage = std::max(s.max_damage, (double)dmg[i]);
@@ -199,6 +207,12 @@ static PetscErrorCode sim_poststep(TS ts) {
     PetscCall(DMSwarmRestoreField(s.sw, "damage", NULL, NULL, (void **)&dmg));
     PetscCall(DMSwarmRestoreField(s.sw, "vol", NULL, NULL, (void **)&vol));
     PetscCall(PetscLogEventEnd(g_ev.commit, 0, 0, 0, 0));
+  }
+  {
+    unsigned long h = s.broken_halves;
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &h, 1, MPI_UNSIGNED_LONG, MPI_SUM, s.comm));
+    s.broken_total = h / 2;
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &s.max_damage, 1, MPI_DOUBLE, MPI_MAX, s.comm));
   }
 
   if (!s.bodies.empty()) { // the peak load is tracked every step, not only on load.csv rows
@@ -230,18 +244,27 @@ static PetscErrorCode sim_poststep(TS ts) {
   // strain energy the whole body would hold in a uniform dilatation at s0, 9/2 k s0^2 V.
   const double budget = s.ke0 + s.se0 + std::fabs(s.W_ext);
   const double floor_J = 1e-3 * 4.5 * bulk_modulus(s.opt.E, s.opt.nu) * s.s0 * s.s0 * s.total_volume;
-  if (!std::isfinite(ke) || !std::isfinite(v2max) || ke > s.opt.energy_guard * budget + floor_J) {
+  struct {
+    double v;
+    int r;
+  } fast = {std::isfinite(v2max) ? v2max : HUGE_VAL, 0};
+  PetscCallMPI(MPI_Comm_rank(s.comm, &fast.r));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &fast, 1, MPI_DOUBLE_INT, MPI_MAXLOC, s.comm)); // the fastest point, any rank
+  if (!std::isfinite(ke) || fast.v == HUGE_VAL || ke > s.opt.energy_guard * budget + floor_J) {
     PetscReal *X0;
     double p[3] = {0, 0, 0};
+    PetscMPIInt rank;
+    PetscCallMPI(MPI_Comm_rank(s.comm, &rank));
     PetscCall(DMSwarmGetField(s.sw, "X0", NULL, NULL, (void **)&X0));
-    if (imax >= 0)
+    if (rank == fast.r && imax >= 0)
       for (int a = 0; a < 3; ++a) p[a] = X0[3 * imax + a];
     PetscCall(DMSwarmRestoreField(s.sw, "X0", NULL, NULL, (void **)&X0));
+    PetscCallMPI(MPI_Bcast(p, 3, MPI_DOUBLE, fast.r, s.comm));
     SETERRQ(s.comm, PETSC_ERR_NOT_CONVERGED,
             "divergence guard tripped at step %d, t = %.6g s: kinetic energy %.4g J %s (limit %g x (initial energy + "
             "|external work|) = %.4g J); fastest point at (%.4g, %.4g, %.4g) m. The time step %.4g s vs stable limit "
             "%.4g s: reduce -ts_dt to at most the stable limit",
-            (int)step, (double)t, ke, std::isfinite(ke) && std::isfinite(v2max) ? "is too large" : "is not finite",
+            (int)step, (double)t, ke, std::isfinite(ke) && fast.v != HUGE_VAL ? "is too large" : "is not finite",
             s.opt.energy_guard, s.opt.energy_guard * budget, p[0], p[1], p[2], s.dt, s.dt_crit);
   }
   PetscFunctionReturn(0);
@@ -380,18 +403,19 @@ static PetscErrorCode build_bonds(Simulation &s) {
   PetscCall(DMSwarmGetField(s.sw, "famvol", NULL, NULL, (void **)&fam));
   PetscCall(DMSwarmGetField(s.sw, "brokenvol", NULL, NULL, (void **)&brk));
   PetscCall(DMSwarmGetField(s.sw, "bmask", NULL, NULL, (void **)&mask));
-  const FamilyStats fs = build_bond_family(s.st, s.n_own, s.ijk, vol, (const uint32_t *)mask, s.g, fam, brk);
-  std::vector<double> w(vol, vol + s.n_own);
-  for (size_t i = 0; i < s.n_own; ++i) s.y4[4 * i + 3] = w[i];
+  const FamilyStats fs = build_bond_family(s.st, s.n_own, s.ijk, s.vol_loc.data(), (const uint32_t *)mask, s.g, fam, brk);
   if (s.opt.surface_correction == SurfaceCorrection::directional) {
     double gmin, gmax;
-    pmb_surface_correction(s.n_own, s.g, s.kp, vol, s.ijk[0].data(), s.delta, &gmin, &gmax);
+    pmb_surface_correction(s.n_own, s.g, s.kp, s.vol_loc.data(), s.ijk[0].data(), s.delta, &gmin, &gmax);
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &gmin, 1, MPI_DOUBLE, MPI_MIN, s.comm));
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &gmax, 1, MPI_DOUBLE, MPI_MAX, s.comm));
     PetscCall(PetscPrintf(s.comm, "IcePD surface correction (directional): bond factors from %.4f to %.4f\n", gmin, gmax));
   }
+  // bond weights w_i: the V_i the kernels multiply (y4[3]), owned and ghosts
+  std::vector<double> w(s.vol_loc);
+  for (size_t i = 0; i < w.size(); ++i) s.y4[4 * i + 3] = w[i];
   std::vector<double> ksum(s.n_own);
-  pmb_stiffness_sum(s.n_own, s.g, s.kp, w.data(), ksum.data());
+  pmb_stiffness_sum(s.n_own, s.g, s.kp, w.data(), ksum.data()); // ghost partners are counted from the owned end
   // Contact: one penalty stiffness for every point, a fraction of the stiffest point's bond
   // stiffness V_i sum_j c V_j / |xi_j| (N/m).  It adds to that sum in the time-step bound.
   double kmax = 0;
@@ -425,12 +449,30 @@ static PetscErrorCode build_bonds(Simulation &s) {
   s.dt_crit = dtmin;
   (void)imin;
 
-  unsigned long np = fs.points, nb = fs.pairs;
+  // pairs with a ghost are stored on both ranks: count them half
+  size_t cross = 0;
+  for (uint32_t j : s.g.nbr) cross += j >= s.n_own;
+  unsigned long np = fs.points, nb2 = 2 * fs.pairs - cross, nghost = s.n_ghost;
+  double fam_sum = fs.mean_family * fs.points;
   int fmin = fs.min_family, fmax = fs.max_family;
+  PetscMPIInt size;
+  PetscCallMPI(MPI_Comm_size(s.comm, &size));
+  if (size > 1) { // partition quality, per rank
+    std::vector<unsigned long> mine = {np, (unsigned long)fs.pairs, (unsigned long)cross, nghost}, all(4 * size);
+    PetscCallMPI(MPI_Gather(mine.data(), 4, MPI_UNSIGNED_LONG, all.data(), 4, MPI_UNSIGNED_LONG, 0, s.comm));
+    unsigned long cut = 0;
+    for (int r = 0; r < size; ++r) cut += all[4 * r + 2];
+    PetscCall(PetscPrintf(s.comm, "IcePD partition (METIS, %d ranks): %lu bonds cross ranks\n", size, cut / 2));
+    for (int r = 0; r < size; ++r)
+      PetscCall(PetscPrintf(s.comm, "  rank %d: %lu points, %lu bonds stored, %lu ghosts\n", r, all[4 * r], all[4 * r + 1], all[4 * r + 3]));
+  }
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &np, 1, MPI_UNSIGNED_LONG, MPI_SUM, s.comm));
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &nb, 1, MPI_UNSIGNED_LONG, MPI_SUM, s.comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &nb2, 1, MPI_UNSIGNED_LONG, MPI_SUM, s.comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &fam_sum, 1, MPI_DOUBLE, MPI_SUM, s.comm));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &fmin, 1, MPI_INT, MPI_MIN, s.comm));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &fmax, 1, MPI_INT, MPI_MAX, s.comm));
+  const unsigned long nb = nb2 / 2;
+  s.pairs_global = nb;
   s.n_global = np;
   PetscCheck(np > 0, s.comm, PETSC_ERR_USER_INPUT, "the ice regions contain no lattice point at -pd_dx %g m", s.opt.dx);
   // Memory per point: what this code keeps per point and per bond (bytes).
@@ -444,7 +486,7 @@ static PetscErrorCode build_bonds(Simulation &s) {
   PetscCall(PetscPrintf(s.comm,
                         "IcePD bonds: %lu points, %lu bonds (pairs), family size min/mean/max %d/%.1f/%d (delta = %g m = %g dx)\n"
                         "IcePD memory per point: %.0f B bond storage + %.0f B swarm fields + %.0f B work arrays = %.0f B\n",
-                        np, nb, fmin, fs.mean_family, fmax, s.delta, s.opt.m, bond_b, swarm_b, work_b,
+                        np, nb, fmin, fam_sum / np, fmax, s.delta, s.opt.m, bond_b, swarm_b, work_b,
                         bond_b + swarm_b + work_b));
   PetscFunctionReturn(0);
 }
@@ -616,19 +658,32 @@ PetscErrorCode sim_setup(Simulation &s) {
                         "IcePD scene %s: E = %g Pa, rho = %g kg/m^3, nu = %g, s0 = %.5g%s, dx = %g m, delta = %g m, c = %.5g N/m^6\n",
                         o.scene.c_str(), o.E, o.rho, o.nu, s.s0, o.G0_set ? " (from -pd_G0, Eq. 7)" : "", o.dx, s.delta, s.c));
   PetscCall(create_swarm(s, pts));
-  s.ijk.assign(pts.begin(), pts.begin() + s.n_own);
   pts.clear();
   pts.shrink_to_fit();
+  PetscCall(distribute_points(s));
+  {
+    PetscInt *ijk;
+    PetscCall(DMSwarmGetField(s.sw, "ijk", NULL, NULL, (void **)&ijk));
+    s.ijk.resize(s.n_own);
+    for (size_t i = 0; i < s.n_own; ++i) s.ijk[i] = {ijk[3 * i], ijk[3 * i + 1], ijk[3 * i + 2]};
+    PetscCall(DMSwarmRestoreField(s.sw, "ijk", NULL, NULL, (void **)&ijk));
+  }
   PetscCall(apply_conditions(s));
-  s.y4.assign(4 * s.n_own, 0.0);
-  s.f4.assign(4 * s.n_own, 0.0);
+  PetscCall(build_halo(s));
+  const size_t n_loc = s.n_own + s.n_ghost;
+  s.y4.assign(4 * n_loc, 0.0);
+  s.f4.assign(4 * n_loc, 0.0);
   {
     PetscReal *vol;
     PetscCall(DMSwarmGetField(s.sw, "vol", NULL, NULL, (void **)&vol));
     s.inv_mass.resize(s.n_own);
     s.mass.resize(s.n_own);
     for (size_t i = 0; i < s.n_own; ++i) s.inv_mass[i] = 1.0 / (s.mass[i] = s.rho_inertia * vol[i]);
+    for (size_t i = 0; i < s.n_own; ++i) s.y4[4 * i + 3] = vol[i];
     PetscCall(DMSwarmRestoreField(s.sw, "vol", NULL, NULL, (void **)&vol));
+    PetscCall(halo_update(s, s.y4.data())); // the ghosts' volumes
+    s.vol_loc.resize(n_loc);
+    for (size_t i = 0; i < n_loc; ++i) s.vol_loc[i] = s.y4[4 * i + 3];
   }
   PetscCall(PetscLogStagePop());
 
@@ -686,13 +741,16 @@ PetscErrorCode sim_run(Simulation &s) {
   for (size_t b = 0; b < s.bodies.size(); ++b)
     PetscCall(PetscPrintf(s.comm, "IcePD load: structure %zu peak |F| = %.6g N at t = %.6g s\n", b, s.load_peak[b], s.load_peak_t[b]));
   const double wall = t1 - s.t_wall0;
-  const double pairs = (double)s.g.intact(); // bonds still intact at the end
+  double pairs = 0; // intact pairs at the end, over all ranks (a pair with a ghost counts half on each side)
+  for (size_t i = 0; i < s.n_own; ++i)
+    for (uint32_t b = s.g.start[i]; b < s.g.start[i] + s.g.count[i]; ++b) pairs += s.g.nbr[b] < s.n_own ? 1.0 : 0.5;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &pairs, 1, MPI_DOUBLE, MPI_SUM, s.comm));
   { // a summary of the run for scripts (key: value)
     PartialFile sum;
     PetscCall(sum.open(s.comm, s.opt.output_dir + "/summary.txt"));
     if (FILE *f = sum.fp()) {
       std::fprintf(f, "scene: %s\npoints: %zu\nbonds: %zu\nsteps: %d\nwall_s: %.3f\ndt_s: %.6e\ndt_crit_s: %.6e\n",
-                   s.opt.scene.c_str(), s.n_global, (size_t)s.g.nbr.size(), (int)steps, wall, s.dt, s.dt_crit);
+                   s.opt.scene.c_str(), s.n_global, s.pairs_global, (int)steps, wall, s.dt, s.dt_crit);
       std::fprintf(f, "dx_m: %g\nhorizon_factor: %g\ns0: %.6e\nmass_scale: %g\nbroken_bonds: %zu\n", s.opt.dx, s.opt.m, s.s0,
                    s.opt.mass_scale, s.broken_total);
       for (size_t b = 0; b < s.bodies.size(); ++b)
@@ -717,6 +775,8 @@ PetscErrorCode sim_destroy(Simulation &s) {
   PetscCall(VecDestroy(&s.G_scratch));
   if (s.X) PetscCall(DMSwarmDestroyGlobalVectorFromField(s.sw, "uv", &s.X));
   PetscCall(DMDestroy(&s.sw));
+  PetscCall(PetscSFDestroy(&s.halo));
+  if (s.unit4 != MPI_DATATYPE_NULL) PetscCallMPI(MPI_Type_free(&s.unit4));
   PetscFunctionReturn(0);
 }
 

@@ -18,7 +18,7 @@ namespace icepd {
 
 struct Events {
   PetscLogStage setup, bonds, solve;
-  PetscLogEvent force, pack, commit, energy, output, build, contact;
+  PetscLogEvent force, pack, commit, energy, output, build, contact, halo, partition;
 };
 extern Events g_ev;
 PetscErrorCode register_log_events();
@@ -37,10 +37,13 @@ struct Simulation {
   DM sw = nullptr;
   Vec X = nullptr; // TS state: the swarm field "uv" (u then v per point, block size 6)
   TS ts = nullptr;
-  size_t n_own = 0, n_global = 0;
+  size_t n_own = 0, n_ghost = 0, n_global = 0, pairs_global = 0;
+  PetscSF halo = nullptr;               // owned points (roots) to ghost slots (leaves)
+  MPI_Datatype unit4 = MPI_DATATYPE_NULL; // 4 reals: one point of y4
   double total_volume = 0; // m^3
   // ... and working arrays for the kernels (local numbering: owned, then ghosts)
-  std::vector<Ijk> ijk;
+  std::vector<Ijk> ijk;              // lattice index, owned then ghosts
+  std::vector<double> vol_loc;       // volume (m^3), owned then ghosts
   BondCSR g;
   std::vector<double> y4, f4;        // (x, y, z, w) and (fx, fy, fz, -): w = V, or V sqrt(lambda) with a surface correction
   std::vector<double> inv_mass, mass; // S rho V (kg) and its inverse
@@ -64,7 +67,8 @@ struct Simulation {
   // time step and energy bookkeeping
   double dt_crit = 0, dt = 0;
   double ke0 = 0, se0 = 0, W_ext = 0, P_prev = 0, t_prev = 0;
-  size_t broken_total = 0;
+  size_t broken_total = 0;           // pairs broken, over all ranks (set by the post-step)
+  size_t broken_halves = 0;          // this rank's count: 2 per owned-owned pair, 1 per pair with a ghost
   double max_damage = 0;
   PetscLogDouble t_wall0 = 0;
 

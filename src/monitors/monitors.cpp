@@ -32,13 +32,16 @@ PetscErrorCode energy_monitor(TS ts, PetscInt step, PetscReal t, Vec X, void *ct
                  ratio, (unsigned long)s.broken_total, s.max_damage, smax);
   }
   // reactions of the constrained boundary regions (N): minus the internal force on their points
-  if (s.reaction_csv && s.reaction_csv->fp()) {
+  if (s.reaction_csv) {
     std::vector<double> R(3 * s.opt.bcs.size(), 0.0);
     for (size_t k = 0; k < s.cons_pts.size(); ++k)
       for (int a = 0; a < 3; ++a) R[3 * s.cons_bc[k] + a] -= s.reaction[3 * k + a];
-    std::fprintf(s.reaction_csv->fp(), "%d,%.9e", (int)step, (double)t);
-    for (double r : R) std::fprintf(s.reaction_csv->fp(), ",%.9e", r);
-    std::fprintf(s.reaction_csv->fp(), "\n");
+    if (!R.empty()) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, R.data(), (int)R.size(), MPI_DOUBLE, MPI_SUM, s.comm));
+    if (FILE *f = s.reaction_csv->fp()) {
+      std::fprintf(f, "%d,%.9e", (int)step, (double)t);
+      for (double r : R) std::fprintf(f, ",%.9e", r);
+      std::fprintf(f, "\n");
+    }
   }
   PetscFunctionReturn(0);
 }

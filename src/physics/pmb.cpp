@@ -92,7 +92,9 @@ double pmb_strain_energy(size_t n, const BondCSR &g, const PMBKernelParams &p, c
       const double dx = y4[4 * j] - y4[4 * i], dy = y4[4 * j + 1] - y4[4 * i + 1], dz = y4[4 * j + 2] - y4[4 * i + 2];
       const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
       const double s = r * p.inv_xi[g.cls[b]] - 1.0;
-      if (s < p.s0) wi += p.cb[g.cls[b]] * s * s * p.xi[g.cls[b]] * y4[4 * j + 3] * (g.corr.empty() ? 1.0 : g.corr[b]); // Eq. 3
+      // Eq. 3; a pair with a ghost is also counted by the ghost's owner, so each rank takes half
+      if (s < p.s0)
+        wi += (j < n ? 1.0 : 0.5) * p.cb[g.cls[b]] * s * s * p.xi[g.cls[b]] * y4[4 * j + 3] * (g.corr.empty() ? 1.0 : g.corr[b]);
     }
     w += 0.5 * Vi * wi;
   }

@@ -49,7 +49,8 @@ struct BondRef {
 void pmb_bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4, double *f4,
                      std::vector<BondRef> *over);
 
-// Strain energy of the intact bonds (J): sum over pairs of (c s^2 |xi| / 2) V_i V_j (Eq. 3).
+// Strain energy of the intact bonds (J): sum over pairs of (c s^2 |xi| / 2) V_i V_j (Eq. 3); a
+// pair with a ghost (partner index >= n) counts half, its other half is on the ghost's rank.
 double pmb_strain_energy(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4);
 
 // Largest stretch over intact bonds (for monitors and tests).

@@ -63,8 +63,9 @@ int main() {
     check_true("interior point has the full family of 256 bonds", b.g.count[0] == 256);
     const double s = 1e-4, A[3][3] = {{s, 0, 0}, {0, s, 0}, {0, 0, s}};
     std::vector<double> y4 = b.positions(A);
-    // all 256 bonds of the centre: sum_j omega V_i V_j = 2 W V_i, W = energy density at the point
-    const double W = pmb_strain_energy(1, b.g, b.p, y4.data()) / (2 * b.vol[0]);
+    // all 256 bonds of the centre, each partner a ghost, so each pair counts half:
+    // sum_j omega V_i V_j / 2 = W V_i, W = energy density at the point
+    const double W = pmb_strain_energy(1, b.g, b.p, y4.data()) / b.vol[0];
     double sum_xi = 0; // the lattice quadrature of the horizon integral int |xi| dV = pi delta^4
     for (const Ijk &d : b.st.offsets) sum_xi += b.dx * std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])) * b.vol[0];
     const double delta = 4 * b.dx, q = sum_xi / (M_PI * std::pow(delta, 4));

@@ -1,0 +1,63 @@
+"""The same scene on 1, 2 and 3 MPI ranks gives the same answer (scene bar_tension: a bar pulled
+apart, so the comparison runs through fracture, and the pieces fly apart across rank boundaries).
+
+* Before the first broken bond, every entry of energy.csv and reactions.csv agrees with the
+  1-rank run to 1e-10, relative to the largest magnitude in its row (columns that are zero by
+  symmetry, such as the side forces, hold only rounding and are compared on that scale).  The
+  ranks sum a point's bond forces in another order, so rounding differs at 1e-16.
+* After it: the same broken-bond count at the end, exactly, and the same peak grip force to 1e-6.
+* Nothing is lost: fields.h5 holds the same points (same reference positions) and the same
+  total volume (mass) on every rank count.
+"""
+import os, subprocess, h5py, numpy as np
+from icepd_test import *
+
+MPI = ["mpiexec", "--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
+runs = {}
+for n in (1, 2, 3):
+    d = outdir("mpi%d" % n)
+    cmd = MPI + ["-n", str(n), ICEPD, "-scene", "bar_tension", "-output_dir", d, "-monitor_progress", "0",
+                 "-monitor_energy_every", "5"]
+    p = subprocess.run(cmd, text=True, capture_output=True, timeout=300)
+    check("%d rank(s): run ended as asked" % n, p.returncode == 0, p.stderr[-500:])
+    if p.returncode:
+        finish()
+    runs[n] = d
+    for line in p.stdout.splitlines():
+        if "partition" in line or line.startswith("  rank"):
+            print(line)
+
+e1 = read_csv(runs[1] + "/energy.csv")
+t_break = next(t for t, b in zip(e1["time_s"], e1["broken_bonds"]) if b > 0)
+for f in ("energy.csv", "reactions.csv"):
+    A = read_csv(runs[1] + "/" + f)
+    cols = [c for c in A if c not in ("step", "time_s", "kinetic_over_strain")]
+    for n in (2, 3):
+        B = read_csv(runs[n] + "/" + f)
+        check("%s on %d ranks: same rows" % (f, n), len(B["step"]) == len(A["step"]))
+        worst = 0.0
+        for k in range(len(A["step"])):
+            if A["time_s"][k] >= t_break:
+                break
+            scale = max(abs(A[c][k]) for c in cols) or 1.0
+            worst = max(worst, max(abs(A[c][k] - B[c][k]) for c in cols) / scale)
+        check("%s on %d ranks before fracture: entries within 1e-10" % (f, n), worst <= 1e-10, "worst %.2e" % worst)
+r1 = read_csv(runs[1] + "/reactions.csv")
+peak1 = max(r1["bc1_Fx_N"])
+for n in (2, 3):
+    e = read_csv(runs[n] + "/energy.csv")
+    r = read_csv(runs[n] + "/reactions.csv")
+    check("%d ranks: same broken-bond count at the end" % n, e["broken_bonds"][-1] == e1["broken_bonds"][-1],
+          "%d vs %d" % (e["broken_bonds"][-1], e1["broken_bonds"][-1]))
+    close("%d ranks: peak grip force" % n, max(r["bc1_Fx_N"]), peak1, 1e-6, "fracture reached in the same steps")
+
+def points(d):
+    with h5py.File(d + "/fields.h5") as f:
+        X, V = f["reference_position"][:], f["volume"][:]
+    order = np.lexsort(X.T)
+    return X[order], V.sum()
+X1, V1 = points(runs[1])
+for n in (2, 3):
+    X, V = points(runs[n])
+    check("%d ranks: every point kept, same total volume" % n, X.shape == X1.shape and np.array_equal(X, X1) and V == V1)
+finish()
