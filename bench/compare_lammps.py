@@ -113,13 +113,18 @@ def run_icepd(exe, n, args, dt, probe, work):
     # force evaluations inside the solve stage, from -log_view
     m = re.search(r"--- Event Stage \d+: PD solve\n(?:(?!--- Event Stage).*\n)*?PDBondForce\s+(\d+)", out)
     evals = int(m.group(1)) if m else -1
+    def event_time(name):  # max time over ranks, in the solve stage
+        m = re.search(r"--- Event Stage \d+: PD solve\n(?:(?!--- Event Stage).*\n)*?" + name + r"\s+\d+\s+\S+\s+(\S+)", out)
+        return float(m.group(1)) if m else 0.0
+    halo, tsstep = event_time("PDHalo"), event_time("TSStep")
     hist = {}
     with open(os.path.join(out_dir, "probe.csv")) as f:
         next(f)
         for line in f:
             c = line.split(",")
             hist[int(c[0])] = float(c[4])
-    return dict(ms=ms, rss=rss, steps=steps, pairs=pairs, points=points, own=own, evals=evals, hist=hist)
+    return dict(ms=ms, rss=rss, steps=steps, pairs=pairs, points=points, own=own, evals=evals, hist=hist,
+                halo_share=halo / tsstep if tsstep > 0 else 0.0)
 
 
 def main():
@@ -178,9 +183,11 @@ def main():
     lines.append(f"- IcePD bond-force evaluations in the solve stage: {I1['evals']} for {I1['steps']} steps "
                  "(one per step, plus the first step's start-up evaluation)")
     lines.append(f"- same motion: max |uz_IcePD - uz_LAMMPS| / max |uz| at the probe point = {agree:.2e} (tolerance 1e-6)")
-    if any(n > 1 for n in ranks):
-        lines.append("- IcePD at 2 ranks: the points are not yet distributed over ranks (the parallel issue), so rank 0 does "
-                     "all the work; the row shows that, not a parallel result.")
+    for n, L, I, npts, pairs in rows:
+        if n > 1:
+            I1 = rows[0][2]
+            lines.append(f"- IcePD strong scaling 1 -> {n} ranks: speed-up {I1['ms'] / I['ms']:.2f}, parallel efficiency "
+                         f"{I1['ms'] / I['ms'] / n * 100:.0f} %; halo exchange {100 * I['halo_share']:.1f} % of the step (-log_view)")
     text = "\n".join(lines)
     print(text)
     os.makedirs(os.path.dirname(args.out), exist_ok=True)

@@ -143,17 +143,38 @@ PetscErrorCode build_halo(Simulation &s) {
   PetscCall(PetscSFSetGraph(s.halo, (PetscInt)s.n_own, (PetscInt)s.n_ghost, NULL, PETSC_COPY_VALUES, remote.data(),
                             PETSC_COPY_VALUES));
   PetscCall(PetscSFSetUp(s.halo));
+  // A step sends only the ghosts' positions, 3 of the 4 reals of a y4 record (the weight w goes
+  // once, at set-up, through s.halo): a second graph over single reals, from y4 into y4.
+  {
+    std::vector<PetscInt> ilocal(3 * s.n_ghost);
+    std::vector<PetscSFNode> rem(3 * s.n_ghost);
+    for (size_t g = 0; g < s.n_ghost; ++g)
+      for (int a = 0; a < 3; ++a) {
+        ilocal[3 * g + a] = (PetscInt)(4 * (s.n_own + g) + a);
+        rem[3 * g + a].rank = remote[g].rank;
+        rem[3 * g + a].index = 4 * remote[g].index + a;
+      }
+    PetscCall(PetscSFCreate(s.comm, &s.halo_xyz));
+    PetscCall(PetscSFSetGraph(s.halo_xyz, (PetscInt)(4 * s.n_own), (PetscInt)(3 * s.n_ghost), ilocal.data(), PETSC_COPY_VALUES,
+                              rem.data(), PETSC_COPY_VALUES));
+    PetscCall(PetscSFSetUp(s.halo_xyz));
+  }
   PetscCallMPI(MPI_Type_contiguous(4, MPI_DOUBLE, &s.unit4));
   PetscCallMPI(MPI_Type_commit(&s.unit4));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode halo_update(Simulation &s, double *a4) {
+PetscErrorCode halo_update(Simulation &s, double *a4, bool positions_only) {
   PetscFunctionBeginUser;
   if (s.n_ghost == 0) PetscFunctionReturn(0);
   PetscCall(PetscLogEventBegin(g_ev.halo, 0, 0, 0, 0));
-  PetscCall(PetscSFBcastBegin(s.halo, s.unit4, a4, a4 + 4 * s.n_own, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(s.halo, s.unit4, a4, a4 + 4 * s.n_own, MPI_REPLACE));
+  if (positions_only) {
+    PetscCall(PetscSFBcastBegin(s.halo_xyz, MPIU_REAL, a4, a4, MPI_REPLACE));
+    PetscCall(PetscSFBcastEnd(s.halo_xyz, MPIU_REAL, a4, a4, MPI_REPLACE));
+  } else {
+    PetscCall(PetscSFBcastBegin(s.halo, s.unit4, a4, a4 + 4 * s.n_own, MPI_REPLACE));
+    PetscCall(PetscSFBcastEnd(s.halo, s.unit4, a4, a4 + 4 * s.n_own, MPI_REPLACE));
+  }
   PetscCall(PetscLogEventEnd(g_ev.halo, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }

@@ -18,6 +18,7 @@ PetscErrorCode distribute_points(Simulation &s);
 // Prints the partition quality.
 PetscErrorCode build_halo(Simulation &s);
 
-// Owned (x, y, z, w) to the ghost slots of y4 (or any array of 4 reals per local point).
-PetscErrorCode halo_update(Simulation &s, double *a4);
+// Owned records of a4 (4 reals per local point) to the ghost slots: only (x, y, z) when
+// positions_only (every evaluation), the whole record otherwise (set-up).
+PetscErrorCode halo_update(Simulation &s, double *a4, bool positions_only);
 } // namespace icepd

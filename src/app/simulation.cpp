@@ -64,7 +64,7 @@ static PetscErrorCode sim_rhs(TS, PetscReal t, Vec X, Vec G, void *ctx) {
   PetscCall(VecGetArrayRead(X, &x));
   PetscCall(VecGetArray(G, &gv));
   PetscCall(sim_pack_positions(s, x));
-  PetscCall(halo_update(s, s.y4.data())); // ghosts' positions: the only data a step sends
+  PetscCall(halo_update(s, s.y4.data(), true)); // ghosts' positions: the only data a step sends
   std::fill(s.f4.begin(), s.f4.end(), 0.0);
   s.over.clear();
   PetscCall(PetscLogEventBegin(g_ev.force, 0, 0, 0, 0));
@@ -124,7 +124,7 @@ PetscErrorCode sim_strain_energy(Simulation &s, Vec X, double *se) {
   PetscCall(PetscLogEventBegin(g_ev.energy, 0, 0, 0, 0));
   PetscCall(VecGetArrayRead(X, &x));
   PetscCall(sim_pack_positions(s, x));
-  PetscCall(halo_update(s, s.y4.data()));
+  PetscCall(halo_update(s, s.y4.data(), true));
   double w = pmb_strain_energy(s.n_own, s.g, s.kp, s.y4.data());
   PetscCall(VecRestoreArrayRead(X, &x));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &w, 1, MPI_DOUBLE, MPI_SUM, s.comm));
@@ -681,7 +681,7 @@ PetscErrorCode sim_setup(Simulation &s) {
     for (size_t i = 0; i < s.n_own; ++i) s.inv_mass[i] = 1.0 / (s.mass[i] = s.rho_inertia * vol[i]);
     for (size_t i = 0; i < s.n_own; ++i) s.y4[4 * i + 3] = vol[i];
     PetscCall(DMSwarmRestoreField(s.sw, "vol", NULL, NULL, (void **)&vol));
-    PetscCall(halo_update(s, s.y4.data())); // the ghosts' volumes
+    PetscCall(halo_update(s, s.y4.data(), false)); // the ghosts' volumes
     s.vol_loc.resize(n_loc);
     for (size_t i = 0; i < n_loc; ++i) s.vol_loc[i] = s.y4[4 * i + 3];
   }
@@ -777,6 +777,7 @@ PetscErrorCode sim_destroy(Simulation &s) {
   PetscCall(DMDestroy(&s.sw));
   PetscCall(PetscSFDestroy(&s.halo));
   if (s.unit4 != MPI_DATATYPE_NULL) PetscCallMPI(MPI_Type_free(&s.unit4));
+  PetscCall(PetscSFDestroy(&s.halo_xyz));
   PetscFunctionReturn(0);
 }
 

@@ -39,7 +39,8 @@ struct Simulation {
   TS ts = nullptr;
   size_t n_own = 0, n_ghost = 0, n_global = 0, pairs_global = 0;
   PetscSF halo = nullptr;               // owned points (roots) to ghost slots (leaves)
-  MPI_Datatype unit4 = MPI_DATATYPE_NULL; // 4 reals: one point of y4
+  PetscSF halo_xyz = nullptr;           // the same, over the (x, y, z) reals of y4 only: what a step sends
+  MPI_Datatype unit4 = MPI_DATATYPE_NULL; // a y4 record
   double total_volume = 0; // m^3
   // ... and working arrays for the kernels (local numbering: owned, then ghosts)
   std::vector<Ijk> ijk;              // lattice index, owned then ghosts
