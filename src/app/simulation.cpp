@@ -428,14 +428,9 @@ static PetscErrorCode build_bonds(Simulation &s) {
   // Silling-Askari (2005): dt_i = sqrt(2 rho / sum_j V_j c / |xi_j|), with the inertia actually used;
   // with contact, sqrt(2 m_i / (V_i sum_j V_j c/|xi_j| + k_contact)).
   double dtmin = 1e300;
-  PetscInt imin = -1;
   for (size_t i = 0; i < s.n_own; ++i) {
     const double kk = w[i] * ksum[i] + s.cp.k;
-    const double d = kk > 0 ? std::sqrt(2.0 * s.rho_inertia * vol[i] / kk) : 1e300;
-    if (d < dtmin) {
-      dtmin = d;
-      imin = (PetscInt)i;
-    }
+    if (kk > 0) dtmin = std::min(dtmin, std::sqrt(2.0 * s.rho_inertia * vol[i] / kk));
   }
   double vtot = 0;
   for (size_t i = 0; i < s.n_own; ++i) vtot += vol[i];
@@ -447,7 +442,6 @@ static PetscErrorCode build_bonds(Simulation &s) {
   PetscCallMPI(MPI_Allreduce(&vtot, &s.total_volume, 1, MPI_DOUBLE, MPI_SUM, s.comm));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &dtmin, 1, MPI_DOUBLE, MPI_MIN, s.comm));
   s.dt_crit = dtmin;
-  (void)imin;
 
   // pairs with a ghost are stored on both ranks: count them half
   size_t cross = 0;
@@ -527,11 +521,9 @@ static PetscErrorCode setup_ts(Simulation &s) {
 
   PetscReal dt, tmax;
   PetscInt smax;
-  PetscBool dt_set;
   PetscCall(TSGetTimeStep(s.ts, &dt));
   PetscCall(TSGetMaxTime(s.ts, &tmax));
   PetscCall(TSGetMaxSteps(s.ts, &smax));
-  PetscCall(PetscOptionsHasName(NULL, NULL, "-ts_dt", &dt_set));
   PetscCheck(dt > 0, s.comm, PETSC_ERR_USER_INPUT, "-ts_dt %.6g: out of range; allowed: 0 < dt <= %.6g s (stable limit)",
              (double)dt, s.dt_crit);
   PetscCheck(tmax > 0, s.comm, PETSC_ERR_USER_INPUT, "-ts_max_time %.6g: out of range; allowed: > 0 s", (double)tmax);
@@ -544,7 +536,6 @@ static PetscErrorCode setup_ts(Simulation &s) {
             "%.3g or more for this dt (quasi-static loading only), or add -pd_allow_unstable_dt to run anyway",
             (double)dt, s.dt_crit, s.opt.dx, s.opt.mass_scale, s.dt_crit, s.opt.dt_safety, S_needed);
   }
-  (void)dt_set;
   s.dt = dt;
   TSType type;
   PetscCall(TSGetType(s.ts, &type));
