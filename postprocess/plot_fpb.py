@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
 """Four-point bending: force on the lower supports against time for several runs, the
 experiment's peak marked, and a table beside seed Table 2.  No physics here.
+The peak is the largest force, averaged over 1 ms (a load cell's view), before the beam breaks
+(before the load first falls below 25 % of its running maximum); pieces landing on the supports
+afterwards, and single-sample impacts, make spikes that are not the beam's strength.
 
     python3 postprocess/plot_fpb.py OUT.png LABEL=RUN_DIR [LABEL=RUN_DIR ...]   (the last = splits)
 
@@ -43,13 +46,28 @@ def main():
         label, d = arg.rsplit("=", 1)
         L = read(os.path.join(d, "load.csv"))
         S = summary(d)
-        F = [-(a + b) for a, b in zip(L["body0_Fz_N"], L["body1_Fz_N"])]  # the two loading supports
+        raw = [-(a + b) for a, b in zip(L["body0_Fz_N"], L["body1_Fz_N"])]  # the two loading supports
         t = L["time_s"]
-        k = max(range(len(F)), key=lambda i: F[i])
-        ax.plot(t, [f / 1e3 for f in F], lw=0.9, label=label)
+        # 1 ms moving average: a load cell's view; single-sample spikes (impacts) do not set the peak
+        F, lo, acc = [], 0, 0.0
+        for i in range(len(raw)):
+            j0 = next(j for j in range(lo, i + 1) if t[j] >= t[i] - 1e-3)
+            lo = j0
+            F.append(sum(raw[j0:i + 1]) / (i + 1 - j0))
+        # Peak before failure: the largest force before the load first falls below 25 % of the
+        # running maximum (the beam has broken).  Later spikes are the broken pieces landing on
+        # the still-rising supports, not the beam's strength.
+        run_max, end, top = 0.0, len(F), max(F)
+        for i, f in enumerate(F):
+            run_max = max(run_max, f)
+            if run_max > 0.25 * top and f < 0.25 * run_max:  # (the start, at small loads, is not a failure)
+                end = i
+                break
+        k = max(range(end), key=lambda i: F[i])
+        ax.plot(t, [f / 1e3 for f in raw], lw=0.9, label=label)
         e = read(os.path.join(d, "energy.csv"))
         t_first = next((a for a, b in zip(e["time_s"], e["broken_bonds"]) if b > 0), None)
-        F_first = F[max(i for i in range(len(t)) if t[i] <= t_first)] if t_first is not None else float("nan")
+        F_first = raw[max(i for i in range(len(t)) if t[i] <= t_first)] if t_first is not None else float("nan")
         dx = float(S["dx_m"])
         seed = SEED.get(round(dx, 3))
         rows.append((label, dx, float(S["s0"]), float(S["mass_scale"]), F[k], t[k], F_first, t_first or float("nan"),
