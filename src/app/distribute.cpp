@@ -29,8 +29,8 @@ static PetscErrorCode reorder_local(Simulation &s) {
   for (PetscInt i = 0; i < n; ++i) where[key_of(pts[i])] = i;
   std::vector<PetscInt> perm(n); // new position k takes old point perm[k]
   for (PetscInt k = 0; k < n; ++k) perm[k] = where[key_of(sorted[k])];
-  const char *fields[] = {"X0", "uv", "vol", "damage", "famvol", "brokenvol", "ijk", "bmask"};
-  for (const char *f : fields) {
+  for (const PointField &pf : kPointFields) {
+    const char *f = pf.name;
     PetscInt bs;
     PetscDataType type;
     void *data;

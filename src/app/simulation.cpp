@@ -280,14 +280,7 @@ static PetscErrorCode create_swarm(Simulation &s, const std::vector<Ijk> &pts) {
   PetscCall(DMSetDimension(s.sw, 3));
   PetscCall(DMSwarmSetType(s.sw, DMSWARM_BASIC));
   PetscCall(DMSwarmInitializeFieldRegister(s.sw));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "X0", 3, PETSC_REAL));       // reference position (m)
-  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "uv", 6, PETSC_REAL));       // displacement (m), velocity (m/s)
-  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "vol", 1, PETSC_REAL));      // volume (m^3)
-  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "damage", 1, PETSC_REAL));   // Eq. 8
-  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "famvol", 1, PETSC_REAL));   // family volume (m^3)
-  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "brokenvol", 1, PETSC_REAL)); // broken part of it (m^3)
-  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "ijk", 3, PETSC_INT));       // lattice index
-  PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, "bmask", W, PETSC_INT));     // broken-bond bits over the stencil
+  for (const PointField &f : kPointFields) PetscCall(DMSwarmRegisterPetscDatatypeField(s.sw, f.name, f.bs ? f.bs : W, f.type));
   PetscCall(DMSwarmFinalizeFieldRegister(s.sw));
   // All points start on rank 0; distribution over ranks is the parallel layer's job.
   const PetscInt n = rank == 0 ? (PetscInt)pts.size() : 0;

@@ -16,6 +16,25 @@
 
 namespace icepd {
 
+// Every per-point DMSwarm field of IcePD, in one place: registration and any code that moves
+// whole point records (re-ordering after migration) use this table, so none can be forgotten.
+struct PointField {
+  const char *name;
+  PetscInt bs; // block size; 0 = the stencil's broken-bond mask words
+  PetscDataType type;
+  const char *what;
+};
+inline constexpr PointField kPointFields[] = {
+    {"X0", 3, PETSC_REAL, "reference position (m)"},
+    {"uv", 6, PETSC_REAL, "displacement (m), velocity (m/s)"},
+    {"vol", 1, PETSC_REAL, "volume (m^3)"},
+    {"damage", 1, PETSC_REAL, "damage, Eq. 8"},
+    {"famvol", 1, PETSC_REAL, "family volume (m^3)"},
+    {"brokenvol", 1, PETSC_REAL, "broken part of it (m^3)"},
+    {"ijk", 3, PETSC_INT, "lattice index"},
+    {"bmask", 0, PETSC_INT, "broken-bond bits over the stencil"},
+};
+
 struct Events {
   PetscLogStage setup, bonds, solve;
   PetscLogEvent force, pack, commit, energy, output, build, contact, halo, partition;
