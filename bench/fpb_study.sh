@@ -53,6 +53,9 @@ for c in $cases; do
                    run $c -scene four_point_bending_dx025 -pd_s0 ${S0_025_2:-1.23e-4} -pd_mass_scale 4 -ts_max_time 0.5 ;;
     d020_cal2)     # second step from the low side, as at dx = 0.025 (README)
                    run $c -scene four_point_bending -pd_s0 ${S0_020_2:-1.29e-4} -pd_mass_scale 4 -ts_max_time 0.42 ;;
+    # one s0 at three spacings (issue 4's convergence plot): the dx = 0.02 calibration, 1.29e-4
+    d025_s129)     run $c -scene four_point_bending_dx025 -pd_s0 1.29e-4 -pd_mass_scale 4 -ts_max_time 0.42 ;;
+    d015_s129)     run $c -scene four_point_bending_dx015 -pd_s0 1.29e-4 -pd_mass_scale 4 -ts_max_time 0.42 ;;
     d020_cal)      S0_CAL_020=$(calibrated d020_s150); echo "calibrated s0 at dx = 0.02: $S0_CAL_020" | tee $OUT/s0_cal_dx020.txt
                    run $c -scene four_point_bending -pd_s0 $S0_CAL_020 -pd_mass_scale 4 -ts_max_time 0.5 ;;
     *) echo "unknown case $c" >&2; exit 2 ;;

@@ -4,6 +4,7 @@ add_library(icepd_kernels STATIC
   bonds/lattice.cpp
   bonds/family.cpp
   structures/shape.cpp
+  structures/suboff.cpp
   structures/contact.cpp)
 target_include_directories(icepd_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icepd_kernels PUBLIC Eigen3::Eigen)

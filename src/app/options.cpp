@@ -19,7 +19,7 @@ const char *const kBCTypeNames[] = {"fixed", "velocity", "initial_velocity", "bo
 const char *const kPartialVolumeNames[] = {"none", "lammps", "PartialVolume", "PV_", nullptr};
 const char *const kSurfaceCorrectionNames[] = {"none", "directional", "SurfaceCorrection", "SC_", nullptr};
 
-const char *const kShapeTypeNames[] = {"cylinder", "sphere", "box", "halfspace", "ShapeType", "SHAPE_", nullptr};
+const char *const kShapeTypeNames[] = {"cylinder", "sphere", "box", "halfspace", "suboff", "ShapeType", "SHAPE_", nullptr};
 
 static constexpr int kMaxNumbered = 64; // regions, boundary regions, probes
 
@@ -188,7 +188,7 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
     PetscFunctionReturn(0);
   };
   const std::string c = pre + "center", r = pre + "radius", l = pre + "length", ax = pre + "axis", nm = pre + "normal",
-                    bx = pre + "box";
+                    bx = pre + "box", up = pre + "up";
   switch (p.type) {
   case ShapeType::cylinder:
   case ShapeType::sphere:
@@ -211,6 +211,20 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
   case ShapeType::box:
     PetscCall(read_box(PetscOptionsObject, comm, bx.c_str(), "Box xmin,ymin,zmin,xmax,ymax,zmax (m)", p.box, &has));
     PetscCall(need(bx, "xmin,ymin,zmin,xmax,ymax,zmax in m"));
+    break;
+  case ShapeType::suboff: // DARPA SUBOFF model scale (suboff-geometry.md)
+    PetscCall(read_vec3(PetscOptionsObject, comm, c.c_str(), "SUBOFF: position of the bow tip x,y,z (m)", p.center, &has));
+    PetscCall(need(c, "the bow tip x,y,z in m"));
+    p.axis[0] = 1, p.axis[1] = 0, p.axis[2] = 0;
+    PetscCall(read_vec3(PetscOptionsObject, comm, ax.c_str(), "SUBOFF: hull axis from bow to stern x,y,z (1)", p.axis, &has));
+    PetscCall(read_vec3(PetscOptionsObject, comm, up.c_str(), "SUBOFF: direction of the sail x,y,z (1)", p.up, &has));
+    {
+      const double *a = p.axis, *u = p.up;
+      const double cx = a[1] * u[2] - a[2] * u[1], cy = a[2] * u[0] - a[0] * u[2], cz = a[0] * u[1] - a[1] * u[0];
+      const double na = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]), nu = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+      PetscCheck(na > 0 && std::sqrt(cx * cx + cy * cy + cz * cz) > 1e-6 * na * nu, comm, PETSC_ERR_USER_INPUT,
+                 "%s, %s: the axis must be non-zero and the sail direction not parallel to it", ax.c_str(), up.c_str());
+    }
     break;
   case ShapeType::halfspace:
     PetscCall(read_vec3(PetscOptionsObject, comm, c.c_str(), "A point on the plane x,y,z (m)", p.center, &has));

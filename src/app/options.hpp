@@ -27,12 +27,12 @@ struct ProbeSpec {
   Box box{}; // the probe reports the mean displacement and velocity of the points in it
 };
 
-enum class ShapeType { cylinder, sphere, box, halfspace };
+enum class ShapeType { cylinder, sphere, box, halfspace, suboff };
 extern const char *const kShapeTypeNames[];
 
 struct PartSpec { // one analytic piece of a structure, in its frame at t = 0 (m)
   ShapeType type = ShapeType::cylinder;
-  double center[3] = {0, 0, 0}, axis[3] = {0, 1, 0}, normal[3] = {0, 0, 1};
+  double center[3] = {0, 0, 0}, axis[3] = {0, 1, 0}, normal[3] = {0, 0, 1}, up[3] = {0, 0, 1};
   double radius = 0, length = 0;
   Box box{};
 };

@@ -1,4 +1,5 @@
 #include "app/simulation.hpp"
+#include "structures/suboff.hpp"
 
 #include "app/distribute.hpp"
 #include "integrate/pdverlet.hpp"
@@ -595,6 +596,9 @@ PetscErrorCode sim_setup(Simulation &s) {
         B.shape->add(std::make_unique<BoxShape>(Vec3(p.box.lo[0], p.box.lo[1], p.box.lo[2]), Vec3(p.box.hi[0], p.box.hi[1], p.box.hi[2])));
         break;
       case ShapeType::halfspace: B.shape->add(std::make_unique<HalfSpace>(c, Vec3(p.normal[0], p.normal[1], p.normal[2]))); break;
+      case ShapeType::suboff:
+        B.shape->add(std::make_unique<Suboff>(c, Vec3(p.axis[0], p.axis[1], p.axis[2]), Vec3(p.up[0], p.up[1], p.up[2])));
+        break;
       }
     }
     B.shape->bounds(B.lo, B.hi);

@@ -1,0 +1,49 @@
+// The DARPA SUBOFF model (Groves, Huang and Chang 1989, DTRC/SHD-1298-01; the formulas restated in
+// shared/reference/suboff-geometry.md): an axisymmetric hull, the sail (conning tower) and four
+// stern fins, as one analytic rigid shape.  Body frame: x from the bow tip along the axis to the
+// stern, z up through the sail, metres.  The report's formulas are in feet; they are kept in feet
+// here (so each line can be read against the report) and converted at the edges.
+#pragma once
+#include "structures/shape.hpp"
+
+#include <vector>
+
+namespace icepd {
+
+namespace suboff {
+constexpr double kFt = 0.3048;            // m per ft
+constexpr double kRmax = 0.8333333;       // hull maximum radius (ft)
+constexpr double kHullEnd = 14.291667;    // stern tip (ft): overall length 4.3561 m
+constexpr double kSailX0 = 3.032986, kSailX1 = 4.241319; // sail along the hull (ft)
+constexpr double kSailHmax = 0.109375;    // sail maximum half-thickness (ft)
+constexpr double kSailSide = 1.507813;    // top of the sail's straight sides above the axis (ft)
+constexpr double kFinTE = 13.146284;      // fin trailing edge (ft)
+double hull_radius_ft(double x_ft);       // r(x), 0 outside [0, kHullEnd]
+double sail_half_thickness_ft(double x_ft); // y(x), 0 outside the sail
+double fin_chord_ft(double r_ft);         // c(r)
+double fin_half_thickness_ft(double t);   // z(t) / c, t the chordwise fraction in [0, 1]
+} // namespace suboff
+
+class Suboff : public Shape {
+public:
+  // bow: the bow tip (m); axis: bow to stern; up: towards the sail (made normal to the axis)
+  Suboff(const Vec3 &bow, const Vec3 &axis, const Vec3 &up);
+  double sdf(const Vec3 &p, Vec3 *n) const override;
+  void bounds(Vec3 &lo, Vec3 &hi) const override;
+  // the same in the body frame (m): hull, sail and fins separately, for tests
+  double hull_sdf(const Vec3 &q, Vec3 *n) const;
+  double sail_sdf(const Vec3 &q, Vec3 *n) const;
+  double fin_sdf(const Vec3 &q, Vec3 *n) const;
+
+private:
+  Vec3 bow_;
+  Eigen::Matrix3d R_; // rows: body axes x, y, z in world coordinates
+  // the hull's meridian profile (x, r) in m as a polyline of nearly equal arc-length pieces, and
+  // for each x-bin the pieces that reach into it: the exact distance to the profile is a search
+  // over a few pieces
+  std::vector<double> px_, pr_;
+  std::vector<std::vector<int>> bins_;
+  double bin_w_ = 0;
+};
+
+} // namespace icepd
