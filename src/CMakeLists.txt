@@ -5,6 +5,7 @@ add_library(icepd_kernels STATIC
   bonds/family.cpp
   structures/shape.cpp
   structures/suboff.cpp
+  monitors/crack_rings.cpp
   structures/contact.cpp)
 target_include_directories(icepd_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(icepd_kernels PUBLIC Eigen3::Eigen)

@@ -386,6 +386,43 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
              &o.contact_damping, NULL);
     OPT_REAL("-contact_friction_slip", "Slip speed above which friction reaches its Coulomb value (m/s)", &o.friction_slip, NULL);
     OPT_INT("-monitor_load_every", "Load row (load.csv) every k steps (steps)", &o.load_every, NULL);
+    OPT_BOOL("-monitor_cracks", "Count radial and circumferential cracks on rings around -monitor_cracks_center (cracks.csv)",
+             &o.monitor_cracks, NULL);
+    {
+      PetscReal v[64];
+      PetscInt nv = 2;
+      PetscCall(check_value(comm, "-monitor_cracks_center", "x,y (m)", Kind::real_list));
+      PetscCall(PetscOptionsRealArray("-monitor_cracks_center", "Centre of the crack rings in the sheet's plane x,y (m)", NULL, v,
+                                      &nv, &set));
+      PetscCheck(!set || nv == 2, comm, PETSC_ERR_USER_INPUT, "-monitor_cracks_center: expected 2 numbers x,y (m), got %d",
+                 (int)nv);
+      if (set) o.cracks_center[0] = v[0], o.cracks_center[1] = v[1];
+      PetscCheck(!o.monitor_cracks || set, comm, PETSC_ERR_USER_INPUT, "-monitor_cracks needs -monitor_cracks_center x,y (m)");
+      nv = 64;
+      PetscCall(check_value(comm, "-monitor_cracks_radii", "r1,r2,... (m)", Kind::real_list));
+      PetscCall(PetscOptionsRealArray("-monitor_cracks_radii", "Radii of the crack rings r1,r2,... (m)", NULL, v, &nv, &set));
+      PetscCheck(!o.monitor_cracks || set, comm, PETSC_ERR_USER_INPUT, "-monitor_cracks needs -monitor_cracks_radii r1,r2,... (m)");
+      for (int k = 0; set && k < nv; ++k) {
+        PetscCheck(v[k] > 0 && (k == 0 || v[k] > v[k - 1]), comm, PETSC_ERR_USER_INPUT,
+                   "-monitor_cracks_radii: %s out of range; allowed: > 0 m and increasing", num(v[k]).c_str());
+        o.cracks_radii.push_back(v[k]);
+      }
+      OPT_REAL("-monitor_cracks_threshold", "Damage (Eq. 8) at or above which a ring bin counts as cracked (1)",
+               &o.cracks_threshold, NULL);
+      OPT_REAL("-monitor_cracks_closed", "Fraction of a ring cracked at which it counts as a closed circumferential crack (1)",
+               &o.cracks_closed, NULL);
+      OPT_INT("-monitor_cracks_every", "Crack row (cracks.csv) every k steps (steps)", &o.cracks_every, NULL);
+      nv = 64;
+      PetscCall(check_value(comm, "-snapshot_times", "t1,t2,... (s)", Kind::real_list));
+      PetscCall(PetscOptionsRealArray("-snapshot_times",
+                                      "Times of damage/displacement snapshots to snapshots.h5 and snapshots.xmf (s), increasing",
+                                      NULL, v, &nv, &set));
+      for (int k = 0; set && k < nv; ++k) {
+        PetscCheck(v[k] >= 0 && (k == 0 || v[k] > v[k - 1]), comm, PETSC_ERR_USER_INPUT,
+                   "-snapshot_times: %s out of range; allowed: >= 0 s and increasing", num(v[k]).c_str());
+        o.snapshot_times.push_back(v[k]);
+      }
+    }
     OPT_BOOL("-write_fields", "Write the final fields (damage, displacement, ...) to fields.h5", &o.write_fields, NULL);
   }
   PetscOptionsEnd();
@@ -408,6 +445,10 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
   ICEPD_CHECK_RANGE(o.load_every >= 1, "-monitor_load_every", o.load_every, ">= 1 step");
   ICEPD_CHECK_RANGE(o.energy_every >= 1, "-monitor_energy_every", o.energy_every, ">= 1 step");
   ICEPD_CHECK_RANGE(o.probe_every >= 1, "-monitor_probe_every", o.probe_every, ">= 1 step");
+  ICEPD_CHECK_RANGE(o.cracks_threshold > 0 && o.cracks_threshold <= 1, "-monitor_cracks_threshold", o.cracks_threshold,
+                    "0 < damage <= 1");
+  ICEPD_CHECK_RANGE(o.cracks_closed > 0 && o.cracks_closed <= 1, "-monitor_cracks_closed", o.cracks_closed, "0 < fraction <= 1");
+  ICEPD_CHECK_RANGE(o.cracks_every >= 1, "-monitor_cracks_every", o.cracks_every, ">= 1 step");
   ICEPD_CHECK_RANGE(o.progress_interval > 0, "-monitor_progress_interval", o.progress_interval, "> 0 s");
   ICEPD_CHECK_RANGE(o.ic_sine_component >= 0 && o.ic_sine_component <= 2, "-ic_sine_component", o.ic_sine_component,
                     "0, 1 or 2");

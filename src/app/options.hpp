@@ -72,6 +72,12 @@ struct AppOptions {
   std::vector<BodySpec> bodies;
   double contact_factor = 0.25, friction_slip = 1e-3, contact_damping = 0.0;
   PetscInt load_every = 10;
+  // crack metrics on rings around a centre (cracks.csv) and damage snapshots (snapshots.h5 + .xmf)
+  PetscBool monitor_cracks = PETSC_FALSE;
+  double cracks_center[2] = {0, 0}, cracks_threshold = 0.3, cracks_closed = 0.9;
+  std::vector<double> cracks_radii;
+  PetscInt cracks_every = 50;
+  std::vector<double> snapshot_times;
 };
 
 // Reads and checks every IcePD option; errors name the option, the value and the allowed range.

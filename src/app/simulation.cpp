@@ -743,9 +743,18 @@ PetscErrorCode sim_run(Simulation &s) {
                    s.opt.mass_scale, s.broken_total);
       for (size_t b = 0; b < s.bodies.size(); ++b)
         std::fprintf(f, "body%zu_peak_N: %.6e\nbody%zu_peak_time_s: %.6e\n", b, s.load_peak[b], b, s.load_peak_t[b]);
+      if (s.opt.monitor_cracks) // -1: not seen
+        std::fprintf(f, "cracks_first_radial_time_s: %.6e\ncracks_max_radial: %d\ncracks_max_radial_time_s: %.6e\n"
+                        "cracks_closed_time_s: %.6e\ncracks_closed_radius_m: %g\n",
+                     s.cracks.first_radial_t, s.cracks.max_radial, s.cracks.max_radial_t, s.cracks.closed_t, s.cracks.closed_r);
     }
     PetscCall(sum.commit());
   }
+  if (s.opt.monitor_cracks)
+    PetscCall(PetscPrintf(s.comm, "IcePD cracks: first radial crack at t = %.5g s, at most %d radial cracks (first at t = %.5g s), "
+                                  "circumferential crack closed at t = %.5g s (r = %g m); -1 = not seen\n",
+                          s.cracks.first_radial_t, s.cracks.max_radial, s.cracks.max_radial_t, s.cracks.closed_t,
+                          s.cracks.closed_r));
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   PetscCall(PetscPrintf(s.comm,

@@ -3,7 +3,9 @@
 #pragma once
 #include "app/options.hpp"
 #include "bonds/family.hpp"
+#include "io/fields_h5.hpp"
 #include "io/files.hpp"
+#include "monitors/crack_rings.hpp"
 #include "physics/pmb.hpp"
 #include "structures/contact.hpp"
 
@@ -95,6 +97,17 @@ struct Simulation {
   // output
   std::unique_ptr<PartialFile> energy_csv, probe_csv, reaction_csv, load_csv;
   std::vector<std::vector<uint32_t>> probe_pts;
+
+  // crack metrics (cracks.csv) and damage snapshots (snapshots.h5, snapshots.xmf)
+  CrackRings rings;
+  std::vector<int> ring_bin_of; // per owned point: its ring bin, or -1
+  std::unique_ptr<PartialFile> cracks_csv;
+  struct {
+    double first_radial_t = -1, max_radial_t = -1, closed_t = -1, closed_r = 0; // s, s, s, m; -1 = not seen
+    int max_radial = 0;
+  } cracks;
+  std::unique_ptr<SnapshotFile> snaps;
+  size_t next_snap = 0;
 };
 
 PetscErrorCode sim_setup(Simulation &s);

@@ -1,12 +1,33 @@
-// Point fields to HDF5 (one file, written by rank 0 after a gather).
+// Point fields to HDF5 (rank 0 writes after a gather): the final state (fields.h5) and damage
+// snapshots at chosen times (snapshots.h5 with an XDMF index, snapshots.xmf, that ParaView opens).
 #pragma once
 #include <petscsys.h>
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace icepd {
 struct Simulation;
 // Datasets: reference_position (N x 3, m), displacement (N x 3, m), velocity (N x 3, m/s),
 // damage (N, Eq. 8), volume (N, m^3); attributes time (s), dx (m), delta (m).
 PetscErrorCode write_fields_h5(Simulation &s, const std::string &path);
+
+// snapshots.h5: reference_position (N x 3, m), volume (N, m^3) once; per snapshot k a group
+// snap_KKK with position (N x 3, deformed, m), displacement (N x 3, m), damage (N) and attribute
+// time (s).  Written as .partial files, renamed (with snapshots.xmf) when the run ends as asked.
+class SnapshotFile {
+public:
+  PetscErrorCode open(Simulation &s, const std::string &dir);
+  PetscErrorCode write(Simulation &s, double t);
+  PetscErrorCode commit(Simulation &s);
+  ~SnapshotFile();
+  size_t count() const { return times_.size(); }
+
+private:
+  int64_t fid_ = -1; // hid_t on rank 0
+  std::string dir_;
+  std::vector<double> times_;
+  size_t n_ = 0; // points over all ranks
+};
 } // namespace icepd

@@ -87,6 +87,60 @@ PetscErrorCode load_monitor(TS ts, PetscInt step, PetscReal t, Vec, void *ctx) {
   PetscFunctionReturn(0);
 }
 
+// Crack metrics on rings around the structure (cracks.csv): per ring the number of crack
+// crossings and the cracked fraction; radial cracks = the most crossings on a ring that is not
+// closed; the first ring whose cracked fraction reaches -monitor_cracks_closed is a closed
+// circumferential crack.
+PetscErrorCode crack_monitor(TS ts, PetscInt step, PetscReal t, Vec, void *ctx) {
+  Simulation &s = *(Simulation *)ctx;
+  PetscReal *dmg;
+  PetscFunctionBeginUser;
+  if (!s.cracks_csv || (step % s.opt.cracks_every && !last_step(ts))) PetscFunctionReturn(0);
+  std::vector<double> bins(s.rings.total_bins, -1.0);
+  PetscCall(DMSwarmGetField(s.sw, "damage", NULL, NULL, (void **)&dmg));
+  for (size_t i = 0; i < s.n_own; ++i)
+    if (s.ring_bin_of[i] >= 0) bins[s.ring_bin_of[i]] = std::max(bins[s.ring_bin_of[i]], (double)dmg[i]);
+  PetscCall(DMSwarmRestoreField(s.sw, "damage", NULL, NULL, (void **)&dmg));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, bins.data(), (int)bins.size(), MPI_DOUBLE, MPI_MAX, s.comm));
+  FILE *f = s.cracks_csv->fp();
+  if (f) std::fprintf(f, "%d,%.9e", (int)step, (double)t);
+  int radial = 0;
+  for (size_t k = 0; k < s.rings.radii.size(); ++k) {
+    double cov;
+    const int n = count_crossings(bins.data() + s.rings.first[k], s.rings.nbins[k], s.opt.cracks_threshold, &cov);
+    if (f) std::fprintf(f, ",%d,%.4f", n, cov);
+    if (cov >= s.opt.cracks_closed) {
+      if (s.cracks.closed_t < 0) {
+        s.cracks.closed_t = t;
+        s.cracks.closed_r = s.rings.radii[k];
+        PetscCall(PetscPrintf(s.comm, "IcePD cracks: circumferential crack closed on the ring r = %g m at t = %.5g s\n",
+                              s.rings.radii[k], (double)t));
+      }
+    } else radial = std::max(radial, n);
+  }
+  if (f) std::fprintf(f, ",%d\n", radial);
+  if (radial > 0 && s.cracks.first_radial_t < 0) s.cracks.first_radial_t = t;
+  if (radial > s.cracks.max_radial) {
+    s.cracks.max_radial = radial;
+    s.cracks.max_radial_t = t;
+  }
+  PetscFunctionReturn(0);
+}
+
+// Damage snapshots at -snapshot_times: written at the first step at or after each time.
+PetscErrorCode snapshot_monitor(TS, PetscInt, PetscReal t, Vec, void *ctx) {
+  Simulation &s = *(Simulation *)ctx;
+  PetscFunctionBeginUser;
+  const std::vector<double> &T = s.opt.snapshot_times;
+  if (s.snaps && s.next_snap < T.size() && t >= T[s.next_snap] * (1 - 1e-12)) {
+    PetscCall(PetscLogEventBegin(g_ev.output, 0, 0, 0, 0));
+    PetscCall(s.snaps->write(s, t));
+    PetscCall(PetscLogEventEnd(g_ev.output, 0, 0, 0, 0));
+    while (s.next_snap < T.size() && t >= T[s.next_snap] * (1 - 1e-12)) ++s.next_snap;
+  }
+  PetscFunctionReturn(0);
+}
+
 struct Progress {
   PetscLogDouble start = 0, last = 0;
   PetscInt last_step = 0;
@@ -126,12 +180,32 @@ PetscErrorCode monitors_attach(Simulation &s) {
   if (s.opt.monitor_energy) PetscCall(TSMonitorSet(s.ts, energy_monitor, &s, NULL));
   if (!s.opt.probes.empty()) PetscCall(TSMonitorSet(s.ts, probe_monitor, &s, NULL));
   if (!s.opt.bodies.empty()) PetscCall(TSMonitorSet(s.ts, load_monitor, &s, NULL));
+  if (s.opt.monitor_cracks) PetscCall(TSMonitorSet(s.ts, crack_monitor, &s, NULL));
+  if (!s.opt.snapshot_times.empty()) PetscCall(TSMonitorSet(s.ts, snapshot_monitor, &s, NULL));
   if (s.opt.monitor_progress) PetscCall(TSMonitorSet(s.ts, progress_monitor, &s, NULL));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode monitors_prepare(Simulation &s) {
   PetscFunctionBeginUser;
+  if (!s.opt.snapshot_times.empty()) {
+    PetscReal tmax;
+    PetscCall(TSGetMaxTime(s.ts, &tmax));
+    PetscCheck(s.opt.snapshot_times.back() <= tmax, s.comm, PETSC_ERR_USER_INPUT,
+               "-snapshot_times: %g s is after the end of the run; allowed: 0 to -ts_max_time %g s", s.opt.snapshot_times.back(),
+               (double)tmax);
+  }
+  if (s.opt.monitor_cracks) {
+    PetscReal *X0;
+    s.rings = make_crack_rings(s.opt.cracks_center[0], s.opt.cracks_center[1], s.opt.cracks_radii, s.opt.dx);
+    PetscCall(DMSwarmGetField(s.sw, "X0", NULL, NULL, (void **)&X0));
+    assign_ring_bins(s.rings, s.n_own, X0, s.ring_bin_of);
+    PetscCall(DMSwarmRestoreField(s.sw, "X0", NULL, NULL, (void **)&X0));
+    unsigned long n = 0;
+    for (int b : s.ring_bin_of) n += b >= 0;
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_UNSIGNED_LONG, MPI_SUM, s.comm));
+    PetscCheck(n > 0, s.comm, PETSC_ERR_USER_INPUT, "-monitor_cracks_radii: no ring holds a material point");
+  }
   if (!s.opt.probes.empty()) {
     PetscReal *X0;
     s.probe_pts.assign(s.opt.probes.size(), {});
@@ -182,6 +256,19 @@ PetscErrorCode monitors_open_files(Simulation &s) {
       std::fprintf(f, "\n");
     }
   }
+  if (s.opt.monitor_cracks) {
+    s.cracks_csv = std::make_unique<PartialFile>();
+    PetscCall(s.cracks_csv->open(s.comm, dir + "/cracks.csv"));
+    if (FILE *f = s.cracks_csv->fp()) {
+      std::fprintf(f, "step,time_s");
+      for (double r : s.rings.radii) std::fprintf(f, ",r%g_crossings,r%g_cracked_fraction", r, r);
+      std::fprintf(f, ",radial_cracks\n");
+    }
+  }
+  if (!s.opt.snapshot_times.empty()) {
+    s.snaps = std::make_unique<SnapshotFile>();
+    PetscCall(s.snaps->open(s, dir));
+  }
   if (!s.opt.probes.empty()) {
     s.probe_csv = std::make_unique<PartialFile>();
     PetscCall(s.probe_csv->open(s.comm, dir + "/probe.csv"));
@@ -201,6 +288,8 @@ PetscErrorCode monitors_commit_files(Simulation &s) {
   if (s.reaction_csv) PetscCall(s.reaction_csv->commit());
   if (s.probe_csv) PetscCall(s.probe_csv->commit());
   if (s.load_csv) PetscCall(s.load_csv->commit());
+  if (s.cracks_csv) PetscCall(s.cracks_csv->commit());
+  if (s.snaps) PetscCall(s.snaps->commit(s));
   PetscFunctionReturn(0);
 }
 

@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""Top views of the damage field (seed Eq. 8) from a run's snapshots.h5: one panel per snapshot,
+each lattice column coloured by the largest damage through the sheet's thickness (what the seed's
+Figs. 5 and 8 show).  With cracks.csv in the same folder, a second figure plots the radial crack
+count and each ring's cracked fraction against time, beside the vertical ice load.
+
+    python3 postprocess/plot_damage.py OUTPUT_DIR [--zoom HALF_WIDTH_m]
+        -> OUTPUT_DIR/damage_top.png, OUTPUT_DIR/cracks.png (when cracks.csv exists)
+"""
+import csv, math, os, sys
+
+import h5py
+import matplotlib
+import numpy as np
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+
+def top_view(X0, dmg, dx):
+    """Largest damage over each (x, y) lattice column."""
+    i = np.rint((X0[:, 0] - X0[:, 0].min()) / dx).astype(int)
+    j = np.rint((X0[:, 1] - X0[:, 1].min()) / dx).astype(int)
+    grid = np.full((j.max() + 1, i.max() + 1), np.nan)
+    order = np.argsort(dmg)  # larger damage written last wins
+    grid[j[order], i[order]] = dmg[order]
+    ext = [X0[:, 0].min() - dx / 2, X0[:, 0].max() + dx / 2, X0[:, 1].min() - dx / 2, X0[:, 1].max() + dx / 2]
+    return grid, ext
+
+
+def main():
+    args = sys.argv[1:]
+    if not args or args[0].startswith("-"):
+        sys.exit(__doc__)
+    d, zoom = args[0], None
+    if "--zoom" in args:
+        zoom = float(args[args.index("--zoom") + 1])
+    with h5py.File(os.path.join(d, "snapshots.h5"), "r") as f:
+        X0, dx = f["reference_position"][...], float(f.attrs["dx"])
+        snaps = sorted(k for k in f if k.startswith("snap_"))
+        if not snaps:
+            sys.exit("no snapshots in %s/snapshots.h5" % d)
+        data = [(float(f[k].attrs["time"]), f[k]["damage"][...]) for k in snaps]
+    n = len(data)
+    cols = min(n, 3)
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 4.0 * rows), squeeze=False)
+    cx, cy = 0.5 * (X0[:, 0].min() + X0[:, 0].max()), 0.5 * (X0[:, 1].min() + X0[:, 1].max())
+    for k, (t, dmg) in enumerate(data):
+        ax = axes[k // cols][k % cols]
+        grid, ext = top_view(X0, dmg, dx)
+        im = ax.imshow(grid, origin="lower", extent=ext, vmin=0, vmax=1, cmap="inferno_r", interpolation="nearest")
+        ax.set_title("t = %.3f s" % t)
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.set_aspect("equal")
+        if zoom:
+            ax.set_xlim(cx - zoom, cx + zoom)
+            ax.set_ylim(cy - min(zoom, cy - ext[2]), cy + min(zoom, ext[3] - cy))
+    for k in range(n, rows * cols):
+        axes[k // cols][k % cols].axis("off")
+    fig.colorbar(im, ax=axes.ravel().tolist(), shrink=0.8, label="damage (largest through the thickness)")
+    out = os.path.join(d, "damage_top.png")
+    fig.savefig(out, dpi=110)
+    print("wrote", out)
+
+    cpath, lpath = os.path.join(d, "cracks.csv"), os.path.join(d, "load.csv")
+    if os.path.exists(cpath):
+        with open(cpath) as f:
+            rows_ = list(csv.DictReader(f))
+        t = [float(r["time_s"]) for r in rows_]
+        fig, ax = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+        ax[0].step(t, [int(r["radial_cracks"]) for r in rows_], where="post", color="k", label="radial cracks")
+        ax[0].set_ylabel("radial cracks")
+        if os.path.exists(lpath):
+            with open(lpath) as f:
+                L = list(csv.DictReader(f))
+            a2 = ax[0].twinx()
+            a2.plot([float(r["time_s"]) for r in L], [-float(r["body0_Fz_N"]) / 1e3 for r in L], color="tab:red", lw=0.8)
+            a2.set_ylabel("ice load on the structure, -Fz (kN)", color="tab:red")
+        for k in rows_[0]:
+            if k.endswith("_cracked_fraction"):
+                ax[1].plot(t, [float(r[k]) for r in rows_], label="ring r = %s m" % k[1:].split("_")[0])
+        ax[1].set_ylabel("cracked fraction of the ring")
+        ax[1].set_xlabel("time (s)")
+        ax[1].legend(fontsize=7)
+        fig.tight_layout()
+        out = os.path.join(d, "cracks.png")
+        fig.savefig(out, dpi=110)
+        print("wrote", out)
+
+
+if __name__ == "__main__":
+    main()
