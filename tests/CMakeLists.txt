@@ -22,3 +22,9 @@ add_test(NAME cli.fpb_regression COMMAND ${ICEPD_PYTHON} ${CMAKE_CURRENT_SOURCE_
 set_tests_properties(cli.fpb_regression PROPERTIES ENVIRONMENT "${cli_env}" LABELS "cli;fpb" TIMEOUT 300)
 add_test(NAME cli.mpi COMMAND ${ICEPD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_mpi.py)
 set_tests_properties(cli.mpi PROPERTIES ENVIRONMENT "${cli_env}" LABELS "cli;mpi" TIMEOUT 300)
+
+# Ice sheets: the qualitative sequence of the seed's two scenes at coarse resolution (2 ranks each)
+foreach(mode cylinder submarine)
+  add_test(NAME cli.sheet_${mode} COMMAND ${ICEPD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sheet_smoke.py ${mode})
+  set_tests_properties(cli.sheet_${mode} PROPERTIES ENVIRONMENT "${cli_env}" LABELS "cli;sheet;mpi" TIMEOUT 300)
+endforeach()

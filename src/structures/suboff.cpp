@@ -95,6 +95,10 @@ Suboff::Suboff(const Vec3 &bow, const Vec3 &axis, const Vec3 &up) : bow_(bow) {
 double Suboff::hull_sdf(const Vec3 &q, Vec3 *n) const {
   const double L = kHullEnd * kFt, x = q[0], rho = std::hypot(q[1], q[2]);
   const Vec3 er = rho > 0 ? Vec3(0, q[1] / rho, q[2] / rho) : Vec3(0, 0, 1);
+  if (rho - kRmax * kFt > kFar) { // the hull lies within r <= Rmax: far, and no search needed
+    *n = er;
+    return rho - kRmax * kFt;
+  }
   const bool inside = x > 0 && x < L && rho < kFt * hull_radius_ft(x / kFt);
   double best = std::numeric_limits<double>::infinity(), bx = 0, br = 0;
   const int b0 = std::max(0, (int)std::floor((x - kFar + kFar) / bin_w_)),
