@@ -1,6 +1,7 @@
 # Physics kernels and bond storage: plain C++ on plain arrays, no PETSc (unit-testable, profilable).
 add_library(icepd_kernels STATIC
   physics/pmb.cpp
+  physics/repulsion.cpp
   bonds/lattice.cpp
   bonds/family.cpp
   structures/shape.cpp

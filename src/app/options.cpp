@@ -384,6 +384,12 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
     OPT_REAL("-contact_damping",
              "Normal contact damping as a fraction of critical for one point on its penalty spring (1); 0 = elastic contact",
              &o.contact_damping, NULL);
+    OPT_BOOL("-pd_repulsion",
+             "Short-range repulsion between points closer than dx that no intact bond joins, so fragments and crack faces do "
+             "not pass through each other (a neighbour search every step)",
+             &o.repulsion, NULL);
+    OPT_REAL("-pd_repulsion_stiffness", "Repulsion stiffness per pair in units of a nearest-neighbour bond's, c V^2 / dx (1)",
+             &o.repulsion_stiffness, NULL);
     OPT_REAL("-contact_friction_slip", "Slip speed above which friction reaches its Coulomb value (m/s)", &o.friction_slip, NULL);
     OPT_INT("-monitor_load_every", "Load row (load.csv) every k steps (steps)", &o.load_every, NULL);
     OPT_BOOL("-monitor_cracks", "Count radial and circumferential cracks on rings around -monitor_cracks_center (cracks.csv)",
@@ -441,6 +447,7 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
   ICEPD_CHECK_RANGE(o.energy_guard > 1, "-pd_energy_guard", o.energy_guard, "> 1");
   ICEPD_CHECK_RANGE(o.contact_factor > 0, "-contact_stiffness_factor", o.contact_factor, "> 0");
   ICEPD_CHECK_RANGE(o.contact_damping >= 0 && o.contact_damping <= 1, "-contact_damping", o.contact_damping, "0 to 1");
+  ICEPD_CHECK_RANGE(o.repulsion_stiffness > 0, "-pd_repulsion_stiffness", o.repulsion_stiffness, "> 0");
   ICEPD_CHECK_RANGE(o.friction_slip > 0, "-contact_friction_slip", o.friction_slip, "> 0 m/s");
   ICEPD_CHECK_RANGE(o.load_every >= 1, "-monitor_load_every", o.load_every, ">= 1 step");
   ICEPD_CHECK_RANGE(o.energy_every >= 1, "-monitor_energy_every", o.energy_every, ">= 1 step");

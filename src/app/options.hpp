@@ -63,6 +63,9 @@ struct AppOptions {
   // time stepping
   double mass_scale = 1.0, dt_safety = 0.8, energy_guard = 10.0;
   PetscBool allow_unstable_dt = PETSC_FALSE;
+  // short-range repulsion between points not joined by an intact bond (fragments, crack faces)
+  PetscBool repulsion = PETSC_FALSE;
+  double repulsion_stiffness = 1.0;
   // monitors and output
   PetscBool monitor_energy = PETSC_TRUE, monitor_progress = PETSC_TRUE, write_fields = PETSC_TRUE;
   PetscInt energy_every = 10, probe_every = 1;

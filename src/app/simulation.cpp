@@ -33,6 +33,7 @@ PetscErrorCode register_log_events() {
   PetscCall(PetscLogEventRegister("PDContact", cid, &g_ev.contact));
   PetscCall(PetscLogEventRegister("PDHalo", cid, &g_ev.halo));
   PetscCall(PetscLogEventRegister("PDPartition", cid, &g_ev.partition));
+  PetscCall(PetscLogEventRegister("PDRepulsion", cid, &g_ev.repulsion));
   PetscFunctionReturn(0);
 }
 
@@ -76,6 +77,15 @@ static PetscErrorCode sim_rhs(TS, PetscReal t, Vec X, Vec G, void *ctx) {
     PetscCall(PetscLogEventBegin(g_ev.contact, 0, 0, 0, 0));
     s.touching = contact_forces(s.n_own, s.y4.data(), x, s.mass.data(), t, s.bodies, s.cp, s.f4.data(), s.load.data());
     PetscCall(PetscLogEventEnd(g_ev.contact, 0, 0, 0, 0));
+  }
+  if (s.opt.repulsion) {
+    PetscInt *mask;
+    PetscCall(PetscLogEventBegin(g_ev.repulsion, 0, 0, 0, 0));
+    PetscCall(DMSwarmGetField(s.sw, "bmask", NULL, NULL, (void **)&mask));
+    s.repelling = repulsion_forces(s.n_own, s.n_own + s.n_ghost, s.y4.data(), s.ijk.data(), s.st, (const uint32_t *)mask, s.rp,
+                                   s.rgrid, s.f4.data());
+    PetscCall(DMSwarmRestoreField(s.sw, "bmask", NULL, NULL, (void **)&mask));
+    PetscCall(PetscLogEventEnd(g_ev.repulsion, 0, 0, 0, 0));
   }
   const double *bf = s.body_force.empty() ? nullptr : s.body_force.data();
   for (size_t i = 0; i < s.n_own; ++i) {
@@ -419,11 +429,18 @@ static PetscErrorCode build_bonds(Simulation &s) {
   s.cp.v_slip = s.opt.friction_slip;
   s.cp.radius = 0.5 * s.opt.dx; // a point is a cell of size dx
   s.cp.zeta = s.opt.contact_damping;
+  // Repulsion: per pair a multiple of a nearest-neighbour bond's stiffness c V_i V_j / dx; a point
+  // can press on at most 12 others closer than dx (close packing), which the time-step bound counts.
+  double vmax = 0;
+  for (size_t i = 0; i < s.n_own; ++i) vmax = std::max(vmax, vol[i]);
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &vmax, 1, MPI_DOUBLE, MPI_MAX, s.comm));
+  s.rp.k = s.opt.repulsion ? s.opt.repulsion_stiffness * s.c * vmax * vmax / s.opt.dx : 0.0;
+  s.rp.d = s.opt.dx;
   // Silling-Askari (2005): dt_i = sqrt(2 rho / sum_j V_j c / |xi_j|), with the inertia actually used;
-  // with contact, sqrt(2 m_i / (V_i sum_j V_j c/|xi_j| + k_contact)).
+  // with contact and repulsion, sqrt(2 m_i / (V_i sum_j V_j c/|xi_j| + k_contact + 12 k_repulsion)).
   double dtmin = 1e300;
   for (size_t i = 0; i < s.n_own; ++i) {
-    const double kk = w[i] * ksum[i] + s.cp.k;
+    const double kk = w[i] * ksum[i] + s.cp.k + 12 * s.rp.k;
     if (kk > 0) dtmin = std::min(dtmin, std::sqrt(2.0 * s.rho_inertia * vol[i] / kk));
   }
   double vtot = 0;
@@ -471,6 +488,9 @@ static PetscErrorCode build_bonds(Simulation &s) {
   if (!s.bodies.empty())
     PetscCall(PetscPrintf(s.comm, "IcePD contact: %zu structure(s), penalty stiffness %.4g N/m per point (%g x the stiffest point's bonds)\n",
                           s.bodies.size(), s.cp.k, s.opt.contact_factor));
+  if (s.opt.repulsion)
+    PetscCall(PetscPrintf(s.comm, "IcePD repulsion: points closer than %g m without an intact bond push apart, %.4g N/m per pair\n",
+                          s.rp.d, s.rp.k));
   PetscCall(PetscPrintf(s.comm,
                         "IcePD bonds: %lu points, %lu bonds (pairs), family size min/mean/max %d/%.1f/%d (delta = %g m = %g dx)\n"
                         "IcePD memory per point: %.0f B bond storage + %.0f B swarm fields + %.0f B work arrays = %.0f B\n",

@@ -7,6 +7,7 @@
 #include "io/files.hpp"
 #include "monitors/crack_rings.hpp"
 #include "physics/pmb.hpp"
+#include "physics/repulsion.hpp"
 #include "structures/contact.hpp"
 
 #include <petscdmswarm.h>
@@ -39,7 +40,7 @@ inline constexpr PointField kPointFields[] = {
 
 struct Events {
   PetscLogStage setup, bonds, solve;
-  PetscLogEvent force, pack, commit, energy, output, build, contact, halo, partition;
+  PetscLogEvent force, pack, commit, energy, output, build, contact, halo, partition, repulsion;
 };
 extern Events g_ev;
 PetscErrorCode register_log_events();
@@ -73,6 +74,11 @@ struct Simulation {
   std::vector<double> body_force;     // N per point (3 per owned point), empty when there is none
   std::vector<uint32_t> cons_pts;     // owned points with prescribed velocity
   std::vector<int> cons_bc;           // their boundary-region index
+
+  // short-range repulsion (-pd_repulsion)
+  RepulsionParams rp;
+  SpatialHash rgrid;          // scratch of the neighbour search
+  size_t repelling = 0;       // pairs repelling in the last evaluation (this rank, owned ends)
 
   // rigid structures
   std::vector<RigidBody> bodies;

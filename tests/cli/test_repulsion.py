@@ -1,0 +1,39 @@
+"""Fragments do not pass through each other (-pd_repulsion).  Two ice cubes (0.1 m, dx = 0.02 m),
+0.1 m apart (more than a horizon, so no bond joins them), fly at each other at 5 m/s each.
+
+* Without repulsion nothing joins them: they pass through each other (block A ends beyond B) at
+  unchanged speed, which shows the test can fail.
+* With it they bounce: A ends on its own side moving back (its mean velocity reversed), the two
+  blocks' total momentum stays zero to rounding (the pair forces are equal and opposite), and no
+  point of A comes within 0.5 dx of a point of B.  Kinetic energy after the bounce is not asserted:
+  part of it rings in the blocks.
+"""
+import h5py, numpy as np
+from icepd_test import *
+
+common = ["-scene", "fragments_collide", "-monitor_progress", "0"]
+res = {}
+for name, extra in (("off", []), ("on", ["-pd_repulsion"])):
+    d = outdir("rep-" + name)
+    run(*common, *extra, "-output_dir", d)
+    P = read_csv(d + "/probe.csv")
+    with h5py.File(d + "/fields.h5") as f:
+        x = f["reference_position"][...] + f["displacement"][...]
+        X0 = f["reference_position"][...]
+        v = f["velocity"][...]
+    A, B = X0[:, 0] < 0.15, X0[:, 0] > 0.15
+    res[name] = (P, x, A, B, v)
+
+P, x, A, B, v = res["off"]
+check("without repulsion: A passes through B", x[A, 0].mean() > x[B, 0].mean(),
+      "A at %.3f m, B at %.3f m" % (x[A, 0].mean(), x[B, 0].mean()))
+close("without repulsion: A keeps its speed", P["p0_vx_m/s"][-1], 5.0, 1e-9, "nothing acts on it")
+P, x, A, B, v = res["on"]
+check("with repulsion: A stays on its side", x[A, 0].mean() < x[B, 0].mean(),
+      "A at %.3f m, B at %.3f m" % (x[A, 0].mean(), x[B, 0].mean()))
+check("with repulsion: A bounces back", P["p0_vx_m/s"][-1] < -1.0, "mean vx of A %.3f m/s" % P["p0_vx_m/s"][-1])
+mom = v[A, 0].sum() + v[B, 0].sum()
+check("total momentum stays zero", abs(mom) < 1e-9 * 5.0 * A.sum(), "sum of vx %.3g m/s over %d points" % (mom, len(v)))
+gap = min(np.min(np.linalg.norm(x[B] - p, axis=1)) for p in x[A])
+check("no point of A within 0.5 dx of B at the end", gap > 0.01, "closest %.4f m" % gap)
+finish()
