@@ -20,7 +20,8 @@ MPI = ["mpiexec", "--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() 
 mode = sys.argv[1] if len(sys.argv) > 1 else "cylinder"
 d = outdir("sheet-" + mode)
 if mode == "cylinder":
-    args = ["-scene", "cylinder_penetration_dx050", "-ts_max_time", "0.8", "-snapshot_times", "0.3,0.8"]
+    # repulsion off: it would double the time of this 2-layer sheet; cli.repulsion tests it
+    args = ["-scene", "cylinder_penetration_dx050", "-ts_max_time", "0.8", "-snapshot_times", "0.3,0.8", "-pd_repulsion", "0"]
 else:
     args = ["-scene", "submarine_surfacing_smoke"]
 p = subprocess.run(MPI + ["-n", "2", ICEPD] + args + ["-output_dir", d, "-monitor_progress", "0"], text=True,
