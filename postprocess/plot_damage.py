@@ -4,8 +4,9 @@ each lattice column coloured by the largest damage through the sheet's thickness
 Figs. 5 and 8 show).  With cracks.csv in the same folder, a second figure plots the radial crack
 count and each ring's cracked fraction against time, beside the vertical ice load.
 
-    python3 postprocess/plot_damage.py OUTPUT_DIR [--zoom HALF_WIDTH_m]
+    python3 postprocess/plot_damage.py OUTPUT_DIR [--zoom HALF_WIDTH_m] [--side]
         -> OUTPUT_DIR/damage_top.png, OUTPUT_DIR/cracks.png (when cracks.csv exists)
+    --side: side views (x, z; largest damage across y) instead, for a beam -> damage_side.png
 """
 import csv, math, os, sys
 
@@ -17,14 +18,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 
-def top_view(X0, dmg, dx):
-    """Largest damage over each (x, y) lattice column."""
+def top_view(X0, dmg, dx, b=1):
+    """Largest damage over each lattice column along the axis other than x and b (b = 1: y, top view)."""
     i = np.rint((X0[:, 0] - X0[:, 0].min()) / dx).astype(int)
-    j = np.rint((X0[:, 1] - X0[:, 1].min()) / dx).astype(int)
+    j = np.rint((X0[:, b] - X0[:, b].min()) / dx).astype(int)
     grid = np.full((j.max() + 1, i.max() + 1), np.nan)
     order = np.argsort(dmg)  # larger damage written last wins
     grid[j[order], i[order]] = dmg[order]
-    ext = [X0[:, 0].min() - dx / 2, X0[:, 0].max() + dx / 2, X0[:, 1].min() - dx / 2, X0[:, 1].max() + dx / 2]
+    ext = [X0[:, 0].min() - dx / 2, X0[:, 0].max() + dx / 2, X0[:, b].min() - dx / 2, X0[:, b].max() + dx / 2]
     return grid, ext
 
 
@@ -32,7 +33,7 @@ def main():
     args = sys.argv[1:]
     if not args or args[0].startswith("-"):
         sys.exit(__doc__)
-    d, zoom = args[0], None
+    d, zoom, side = args[0], None, "--side" in args
     if "--zoom" in args:
         zoom = float(args[args.index("--zoom") + 1])
     with h5py.File(os.path.join(d, "snapshots.h5"), "r") as f:
@@ -42,25 +43,26 @@ def main():
             sys.exit("no snapshots in %s/snapshots.h5" % d)
         data = [(float(f[k].attrs["time"]), f[k]["damage"][...]) for k in snaps]
     n = len(data)
-    cols = min(n, 3)
+    cols = 1 if side else min(n, 3)
     rows = math.ceil(n / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 4.0 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(9, 1.6 * rows + 0.8) if side else (4.2 * cols, 4.0 * rows), squeeze=False)
     cx, cy = 0.5 * (X0[:, 0].min() + X0[:, 0].max()), 0.5 * (X0[:, 1].min() + X0[:, 1].max())
     for k, (t, dmg) in enumerate(data):
         ax = axes[k // cols][k % cols]
-        grid, ext = top_view(X0, dmg, dx)
+        grid, ext = top_view(X0, dmg, dx, 2 if side else 1)
         im = ax.imshow(grid, origin="lower", extent=ext, vmin=0, vmax=1, cmap="inferno_r", interpolation="nearest")
         ax.set_title("t = %.3f s" % t)
         ax.set_xlabel("x (m)")
-        ax.set_ylabel("y (m)")
+        ax.set_ylabel("z (m)" if side else "y (m)")
         ax.set_aspect("equal")
         if zoom:
             ax.set_xlim(cx - zoom, cx + zoom)
             ax.set_ylim(cy - min(zoom, cy - ext[2]), cy + min(zoom, ext[3] - cy))
     for k in range(n, rows * cols):
         axes[k // cols][k % cols].axis("off")
-    fig.colorbar(im, ax=axes.ravel().tolist(), shrink=0.8, label="damage (largest through the thickness)")
-    out = os.path.join(d, "damage_top.png")
+    fig.colorbar(im, ax=axes.ravel().tolist(), shrink=0.8,
+                 label="damage (largest across the width)" if side else "damage (largest through the thickness)")
+    out = os.path.join(d, "damage_side.png" if side else "damage_top.png")
     fig.savefig(out, dpi=110)
     print("wrote", out)
 

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Ice-sheet study (benchmark, not a test): the cylinder and SUBOFF scenes at the resolutions this
+# machine affords, Table 1 against the s0 calibrated on the four-point bending, mass scaling and
+# repulsion checks, and the through-thickness resolution of the SUBOFF sheet.  Results in
+# output/sheet_study/<case>/ (+ <case>.log); tables and figures from postprocess/sheet_report.py.
+#   bash bench/sheet_study.sh case ...        (cases below; NP=2 runs a case on 2 ranks)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ICEPD=${ICEPD:-build/bin/icepd}
+OUT=output/sheet_study
+mkdir -p $OUT
+S0_CAL=1.163e-4 # four-point bending calibrated at dx = 0.04 m (the nearest spacing to the coarse sheets)
+S0_CAL_020=1.29e-4 # ... at dx = 0.02 m
+run() { # name, then icepd options
+  local name=$1; shift
+  local mpi=()
+  [ "${NP:-1}" -gt 1 ] && mpi=(mpiexec --oversubscribe $( [ "$(id -u)" = 0 ] && echo --allow-run-as-root ) -n "$NP")
+  echo "== $name: $*"
+  "${mpi[@]}" $ICEPD -monitor_progress_interval 60 -output_dir $OUT/$name "$@" > $OUT/$name.log 2>&1 &&
+    grep -E "IcePD (done|cracks: first|load: structure 0)" $OUT/$name.log || { echo "$name FAILED:"; tail -n 2 $OUT/$name.log; }
+}
+for c in "$@"; do
+  case $c in
+    cyl050_t1)    run $c -scene cylinder_penetration_dx050 ;;
+    cyl050_norep) run $c -scene cylinder_penetration_dx050 -pd_repulsion 0 ;;
+    cyl050_S4)    run $c -scene cylinder_penetration_dx050 -pd_mass_scale 4 ;;
+    cyl050_cal)   run $c -scene cylinder_penetration_dx050 -pd_s0 $S0_CAL ;;
+    cyl033_t1)    run $c -scene cylinder_penetration_dx033 ;;
+    cyl033_cal)   run $c -scene cylinder_penetration_dx033 -pd_s0 $S0_CAL ;;
+    cyl025_t1)    run $c -scene cylinder_penetration_dx025 ;;
+    cyl020_t1)    run $c -scene cylinder_penetration ;;
+    # SUBOFF: mass scaling on the smoke strip (2 layers, dx = 0.01 m, repulsion off as in the smoke test)
+    strip_S400)   run $c -scene submarine_surfacing_smoke -pd_mass_scale 400 ;;
+    strip_S100)   run $c -scene submarine_surfacing_smoke -pd_mass_scale 100 ;;
+    strip_S25)    run $c -scene submarine_surfacing_smoke -pd_mass_scale 25 ;;
+    # through-thickness resolution on the strip: 2 layers against 3, over the sail stage
+    strip_L2)     run $c -scene submarine_surfacing_smoke -pd_mass_scale 25 -ts_max_time 0.3 -snapshot_times 0.1,0.3 ;;
+    strip_L3)     run $c -scene submarine_surfacing_smoke -pd_mass_scale 25 -ts_max_time 0.3 -snapshot_times 0.1,0.3 -pd_dx 0.006666666666667 ;;
+    sub_t1)       run $c -scene submarine_surfacing ;;
+    sub_cal)      run $c -scene submarine_surfacing -pd_s0 $S0_CAL_020 ;;
+    *) echo "unknown case $c" >&2; exit 2 ;;
+  esac
+done
