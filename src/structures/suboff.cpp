@@ -53,22 +53,16 @@ double fin_half_thickness_ft(double t) {
 
 using namespace suboff;
 
-static constexpr double kFar = 0.05; // m: beyond this from the hull profile only "far" is needed
+static constexpr double kFar = 0.05; // m: beyond this from a profile only "far" is needed
 
-Suboff::Suboff(const Vec3 &bow, const Vec3 &axis, const Vec3 &up) : bow_(bow) {
-  const Vec3 ex = axis.normalized();
-  const Vec3 ez = (up - up.dot(ex) * ex).normalized(), ey = ez.cross(ex);
-  R_.row(0) = ex;
-  R_.row(1) = ey;
-  R_.row(2) = ez;
-  // profile: dense samples clustered at the ends, then re-sampled at equal arc length (1.5 mm)
-  const double L = kHullEnd * kFt;
+template <class F> ProfileCurve::ProfileCurve(F r, double x0, double x1, double reach) : x0_(x0), reach_(reach) {
+  // dense samples clustered at the ends, then re-sampled at equal arc length (about 1.5 mm)
   const int dense = 40000;
-  std::vector<double> X(dense + 1), Rr(dense + 1), S(dense + 1, 0.0);
+  std::vector<double> X(dense + 1), R(dense + 1), S(dense + 1, 0.0);
   for (int k = 0; k <= dense; ++k) {
-    X[k] = 0.5 * L * (1 - std::cos(M_PI * k / dense));
-    Rr[k] = kFt * hull_radius_ft(X[k] / kFt);
-    if (k) S[k] = S[k - 1] + std::hypot(X[k] - X[k - 1], Rr[k] - Rr[k - 1]);
+    X[k] = x0 + 0.5 * (x1 - x0) * (1 - std::cos(M_PI * k / dense));
+    R[k] = r(X[k]);
+    if (k) S[k] = S[k - 1] + std::hypot(X[k] - X[k - 1], R[k] - R[k - 1]);
   }
   const int n = (int)std::ceil(S[dense] / 1.5e-3);
   size_t j = 0;
@@ -77,21 +71,68 @@ Suboff::Suboff(const Vec3 &bow, const Vec3 &axis, const Vec3 &up) : bow_(bow) {
     while (j + 1 < (size_t)dense && S[j + 1] < s) ++j;
     const double w = S[j + 1] > S[j] ? (s - S[j]) / (S[j + 1] - S[j]) : 0;
     px_.push_back(X[j] + w * (X[j + 1] - X[j]));
-    pr_.push_back(Rr[j] + w * (Rr[j + 1] - Rr[j]));
+    pr_.push_back(R[j] + w * (R[j + 1] - R[j]));
   }
-  px_.back() = L;
-  pr_.back() = 0;
-  bin_w_ = 0.01;
-  bins_.assign((size_t)std::ceil((L + 2 * kFar) / bin_w_) + 1, {});
+  px_.front() = x0, pr_.front() = 0, px_.back() = x1, pr_.back() = 0;
+  bins_.assign((size_t)std::ceil((x1 - x0 + 2 * reach) / bin_w_) + 1, {});
   for (int k = 0; k + 1 < (int)px_.size(); ++k) {
-    const int b0 = (int)std::floor((std::min(px_[k], px_[k + 1]) + kFar) / bin_w_);
-    const int b1 = (int)std::floor((std::max(px_[k], px_[k + 1]) + kFar) / bin_w_);
+    const int b0 = (int)std::floor((std::min(px_[k], px_[k + 1]) - x0 + reach) / bin_w_);
+    const int b1 = (int)std::floor((std::max(px_[k], px_[k + 1]) - x0 + reach) / bin_w_);
     for (int b = std::max(b0, 0); b <= std::min(b1, (int)bins_.size() - 1); ++b) bins_[b].push_back(k);
   }
 }
 
-// Exact distance to the polyline profile in the meridian plane (x, rho), searched over the
-// pieces within kFar in x; beyond that the distance is only known to exceed kFar.
+double ProfileCurve::distance(double x, double r, double *cx, double *cr) const {
+  double best = std::numeric_limits<double>::infinity();
+  const int b0 = std::max(0, (int)std::floor((x - x0_) / bin_w_)),
+            b1 = std::min((int)bins_.size() - 1, (int)std::floor((x - x0_ + 2 * reach_) / bin_w_));
+  int last = -1;
+  for (int b = b0; b <= b1; ++b)
+    for (int k : bins_[b]) {
+      if (k == last) continue;
+      last = k;
+      const double ax = px_[k], ar = pr_[k], ux = px_[k + 1] - ax, ur = pr_[k + 1] - ar;
+      const double uu = ux * ux + ur * ur;
+      const double w = uu > 0 ? std::clamp(((x - ax) * ux + (r - ar) * ur) / uu, 0.0, 1.0) : 0.0;
+      const double qx = ax + w * ux, qr = ar + w * ur, d = std::hypot(x - qx, r - qr);
+      if (d < best) {
+        best = d;
+        *cx = qx;
+        *cr = qr;
+      }
+    }
+  return best < reach_ ? best : std::numeric_limits<double>::infinity();
+}
+
+// signed distance in a half-plane (x, r >= 0) to a profile, and the outward normal (nx, nr)
+static double profile_sdf(const ProfileCurve &P, double x, double r, bool inside, double *nx, double *nr) {
+  double cx = 0, cr = 0;
+  const double d = P.distance(x, r, &cx, &cr);
+  if (!std::isfinite(d)) { // far (at least kFar): only the sign and a rough direction matter
+    *nx = 0, *nr = inside ? -1 : 1;
+    return inside ? -kFar : kFar;
+  }
+  double gx = x - cx, gr = r - cr;
+  const double g = std::hypot(gx, gr);
+  if (g > 1e-12) {
+    gx /= g, gr /= g;
+    if (inside) gx = -gx, gr = -gr;
+  } else gx = 0, gr = 1; // on the curve
+  *nx = gx, *nr = gr;
+  return inside ? -d : d;
+}
+
+Suboff::Suboff(const Vec3 &bow, const Vec3 &axis, const Vec3 &up) : bow_(bow) {
+  const Vec3 ex = axis.normalized();
+  const Vec3 ez = (up - up.dot(ex) * ex).normalized(), ey = ez.cross(ex);
+  R_.row(0) = ex;
+  R_.row(1) = ey;
+  R_.row(2) = ez;
+  hull_ = ProfileCurve([](double x) { return kFt * hull_radius_ft(x / kFt); }, 0.0, kHullEnd * kFt, kFar);
+  sail_ = ProfileCurve([](double x) { return kFt * sail_half_thickness_ft(x / kFt); }, kSailX0 * kFt, kSailX1 * kFt, kFar);
+}
+
+// Hull: exact distance to the meridian polyline.
 double Suboff::hull_sdf(const Vec3 &q, Vec3 *n) const {
   const double L = kHullEnd * kFt, x = q[0], rho = std::hypot(q[1], q[2]);
   const Vec3 er = rho > 0 ? Vec3(0, q[1] / rho, q[2] / rho) : Vec3(0, 0, 1);
@@ -100,84 +141,38 @@ double Suboff::hull_sdf(const Vec3 &q, Vec3 *n) const {
     return rho - kRmax * kFt;
   }
   const bool inside = x > 0 && x < L && rho < kFt * hull_radius_ft(x / kFt);
-  double best = std::numeric_limits<double>::infinity(), bx = 0, br = 0;
-  const int b0 = std::max(0, (int)std::floor((x - kFar + kFar) / bin_w_)),
-            b1 = std::min((int)bins_.size() - 1, (int)std::floor((x + kFar + kFar) / bin_w_));
-  int last = -1;
-  for (int b = b0; b <= b1; ++b)
-    for (int k : bins_[b]) {
-      if (k == last) continue;
-      last = k;
-      const double ax = px_[k], ar = pr_[k], ux = px_[k + 1] - ax, ur = pr_[k + 1] - ar;
-      const double uu = ux * ux + ur * ur;
-      const double w = uu > 0 ? std::clamp(((x - ax) * ux + (rho - ar) * ur) / uu, 0.0, 1.0) : 0.0;
-      const double cx = ax + w * ux, cr = ar + w * ur, d = std::hypot(x - cx, rho - cr);
-      if (d < best) {
-        best = d;
-        bx = cx;
-        br = cr;
-      }
-    }
-  if (!(best < kFar)) { // far from the surface: direction to the axis segment is enough
-    *n = inside ? Vec3(er) : Vec3(x < 0 ? -1.0 : x > L ? 1.0 : 0.0, 0, 0) + (rho > 0.0 ? er : Vec3(0, 0, 0));
-    n->normalize();
-    return inside ? -kFar : std::max(kFar, best);
-  }
-  double gx = x - bx, gr = rho - br;
-  const double g = std::hypot(gx, gr);
-  if (g > 1e-12) {
-    gx /= g;
-    gr /= g;
-    if (inside) {
-      gx = -gx;
-      gr = -gr;
-    }
-  } else { // on the surface: the profile's outward normal
-    gx = 0;
-    gr = 1;
-  }
-  *n = gx * Vec3(1, 0, 0) + gr * er;
-  return inside ? -best : best;
+  double nx, nr;
+  const double d = profile_sdf(hull_, x, rho, inside, &nx, &nr);
+  *n = nx * Vec3(1, 0, 0) + nr * er;
+  return d;
 }
 
-// Sail: at each x a section of half-width a(x), straight sides up to z_s and a half-ellipse cap of
-// height a/2 (suboff-geometry.md).  phi is a section function, normalised by its gradient (which
-// includes da/dx), so it is the distance to first order; beyond the sail's ends the distance to
-// the end section is added in quadrature.
+// Sail: the planform |y| <= a(x) extruded from its foot (inside the hull) up to the side height
+// z_s, and above it the cap, at each x a half-ellipse of half-width a(x) and height a(x)/2
+// (suboff-geometry.md): the intersection of the extrusion (exact distance to the planform
+// polyline) and the elliptic sections (a section distance, without the x-slope of a, so it
+// never makes a point look closer than it is).
 double Suboff::sail_sdf(const Vec3 &q, Vec3 *n) const {
-  const double x = q[0] / kFt, y = q[1] / kFt, z = q[2] / kFt;
-  const double xc = std::clamp(x, kSailX0, kSailX1), e = x - xc; // e: beyond an end (ft)
-  const double h = 1e-6;
-  const double a = sail_half_thickness_ft(xc);
-  double da = (sail_half_thickness_ft(std::min(xc + h, kSailX1)) - sail_half_thickness_ft(std::max(xc - h, kSailX0))) /
-              (std::min(xc + h, kSailX1) - std::max(xc - h, kSailX0));
-  da = std::clamp(da, -1e3, 1e3);
-  if (e != 0) da = 0;
-  Vec3 g;
-  double phi;
-  if (z <= kSailSide) {
-    phi = std::fabs(y) - a;
-    g = Vec3(-da, y < 0 ? -1 : 1, 0);
-  } else {
-    const double re = std::hypot(y, 2 * (z - kSailSide));
-    phi = re - a;
-    g = re > 0 ? Vec3(-da, y / re, 4 * (z - kSailSide) / re) : Vec3(-da, 0, 1);
+  const double x = q[0], y = q[1], z = q[2], ay = std::fabs(y), sy = y < 0 ? -1.0 : 1.0;
+  const double zs = kSailSide * kFt, zb = 0.5 * kFt; // side top; the sail's foot, inside the hull
+  const bool in_plan = x > kSailX0 * kFt && x < kSailX1 * kFt && ay < kFt * sail_half_thickness_ft(x / kFt);
+  double nx, ny;
+  double d = profile_sdf(sail_, x, ay, in_plan, &nx, &ny);
+  if (d == kFar) { // far from the planform: the distance to its bounding rectangle is a closer bound
+    const double ex = std::max({kSailX0 * kFt - x, 0.0, x - kSailX1 * kFt}), ey = std::max(ay - kSailHmax * kFt, 0.0);
+    d = std::max(kFar, std::hypot(ex, ey));
   }
-  double d = phi / g.norm();
-  Vec3 nn = g.normalized();
-  const double zb = 0.5; // the sail's foot, inside the hull (ft)
-  if (zb - z > d) {
-    d = zb - z;
-    nn = Vec3(0, 0, -1);
+  Vec3 nn(nx, sy * ny, 0);
+  if (z > zs) { // the cap
+    const double a = kFt * sail_half_thickness_ft(std::clamp(x / kFt, kSailX0, kSailX1)), h = z - zs;
+    const double re = std::hypot(y, 2 * h);
+    const Vec3 g = re > 0 ? Vec3(0, y / re, 4 * h / re) : Vec3(0, 0, 1);
+    const double dc = (re - a) / g.norm();
+    if (dc > d) d = dc, nn = g.normalized();
   }
-  if (e != 0) { // beyond an end: distance to the (zero-width) end section
-    const double dd = std::max(d, 0.0);
-    nn = Vec3(e, 0, 0) + dd * Vec3(0, nn[1], nn[2]);
-    nn.normalize();
-    d = std::hypot(e, dd);
-  }
+  if (zb - z > d) d = zb - z, nn = Vec3(0, 0, -1);
   *n = nn;
-  return d * kFt;
+  return d;
 }
 
 // Four fins at 0, 90, 180, 270 degrees: in a fin's own coordinates s (out from the axis), w

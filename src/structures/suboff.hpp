@@ -24,6 +24,23 @@ double fin_chord_ft(double r_ft);         // c(r)
 double fin_half_thickness_ft(double t);   // z(t) / c, t the chordwise fraction in [0, 1]
 } // namespace suboff
 
+// A curve r(x) >= 0 on [x0, x1] with r(x0) = r(x1) = 0, in a half-plane (x, r >= 0): the hull's
+// meridian profile, the sail's planform.  Held as a polyline of nearly equal arc-length pieces
+// (1.5 mm), each x-bin listing the pieces that reach into it, so the exact distance to the
+// polyline within `reach` of a point is a search over a few pieces.
+class ProfileCurve {
+public:
+  ProfileCurve() = default;
+  template <class F> ProfileCurve(F r, double x0, double x1, double reach);
+  // distance from (x, r) to the curve if it is below reach (else +inf); *cx, *cr: nearest point
+  double distance(double x, double r, double *cx, double *cr) const;
+
+private:
+  std::vector<double> px_, pr_;
+  std::vector<std::vector<int>> bins_;
+  double x0_ = 0, bin_w_ = 0.01, reach_ = 0;
+};
+
 class Suboff : public Shape {
 public:
   // bow: the bow tip (m); axis: bow to stern; up: towards the sail (made normal to the axis)
@@ -38,12 +55,7 @@ public:
 private:
   Vec3 bow_;
   Eigen::Matrix3d R_; // rows: body axes x, y, z in world coordinates
-  // the hull's meridian profile (x, r) in m as a polyline of nearly equal arc-length pieces, and
-  // for each x-bin the pieces that reach into it: the exact distance to the profile is a search
-  // over a few pieces
-  std::vector<double> px_, pr_;
-  std::vector<std::vector<int>> bins_;
-  double bin_w_ = 0;
+  ProfileCurve hull_, sail_; // hull meridian r(x) and sail planform y(x), in m
 };
 
 } // namespace icepd

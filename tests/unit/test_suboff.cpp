@@ -55,6 +55,17 @@ int main() {
   check_close("sail length (m)", x1 - x0, 0.368, 2e-3, "Table 3: 0.368 m; the formulas 0.3683 m");
   check_close("sail maximum thickness (m)", 2 * zero([&](double y) { return sub.sdf(Vec3(xs, y, 0.40), &n); }, 0.0, 0.1),
               2 * 0.109375 * ft, 1e-6, "2 Hmax = 0.0667 m; the side is flat there");
+  // the sail's nose, where the planform's slope is infinite: a point 3 cm beside it is 3 cm away,
+  // and one 1 cm ahead of its tip 1 cm (a first-order distance made the first one look 1e-4 m away)
+  const double x0s = suboff::kSailX0 * ft + 0.005, a0 = suboff::sail_half_thickness_ft(x0s / ft) * ft;
+  {
+    const double d = sub.sdf(Vec3(x0s, a0 + 0.03, 0.40), &n);
+    std::printf("      sail nose: distance from 3 cm beside the outline %.5f m\n", d);
+    check_true("sail nose: 3 cm beside the outline, the distance is 2 to 3 cm (the round nose is nearer than the point beside)",
+               d > 0.02 && d <= 0.03 + 1e-9);
+  }
+  check_close("sail nose: 1 cm ahead of its tip (m)", sub.sdf(Vec3(suboff::kSailX0 * ft - 0.01, 0, 0.40), &n), 0.01, 1e-3,
+              "polyline of 1.5 mm pieces");
   // fins: the top fin's tip reaches the hull's top height (r = Rmax) half a chord ahead of its trailing edge
   const double xf = (suboff::kFinTE - 0.25) * ft;
   const double tip = zero([&](double z) { return sub.sdf(Vec3(xf, 0, z), &n); }, 0.15, 0.35);
