@@ -617,7 +617,8 @@ PetscErrorCode sim_setup(Simulation &s) {
         break;
       case ShapeType::halfspace: B.shape->add(std::make_unique<HalfSpace>(c, Vec3(p.normal[0], p.normal[1], p.normal[2]))); break;
       case ShapeType::suboff:
-        B.shape->add(std::make_unique<Suboff>(c, Vec3(p.axis[0], p.axis[1], p.axis[2]), Vec3(p.up[0], p.up[1], p.up[2])));
+        B.shape->add(std::make_unique<Suboff>(c, Vec3(p.axis[0], p.axis[1], p.axis[2]), Vec3(p.up[0], p.up[1], p.up[2]),
+                                              0.5 * o.dx)); // the contact radius
         break;
       }
     }

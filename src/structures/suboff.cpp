@@ -122,7 +122,7 @@ static double profile_sdf(const ProfileCurve &P, double x, double r, bool inside
   return inside ? -d : d;
 }
 
-Suboff::Suboff(const Vec3 &bow, const Vec3 &axis, const Vec3 &up) : bow_(bow) {
+Suboff::Suboff(const Vec3 &bow, const Vec3 &axis, const Vec3 &up, double near) : bow_(bow), near_(near) {
   const Vec3 ex = axis.normalized();
   const Vec3 ez = (up - up.dot(ex) * ex).normalized(), ey = ez.cross(ex);
   R_.row(0) = ex;
@@ -218,19 +218,33 @@ double Suboff::fin_sdf(const Vec3 &q, Vec3 *n) const {
   return best * kFt;
 }
 
+double Suboff::body_sdf(const Vec3 &q, Vec3 *n, bool *exact) const {
+  Vec3 nk;
+  double d = hull_sdf(q, n);
+  *exact = true; // the hull's distance is exact, its normal the distance's gradient
+  const double ds = sail_sdf(q, &nk);
+  if (ds < d) d = ds, *n = nk, *exact = false;
+  const double df = fin_sdf(q, &nk);
+  if (df < d) d = df, *n = nk, *exact = false;
+  return d;
+}
+
+// Where a point can touch (d < near) and the sail or a fin is nearest, the normal is the gradient
+// of the distance itself (central differences), so the penalty force k (r - d) grad d derives
+// from the potential k (r - d)^2 / 2 and contact can neither make nor take energy, even where
+// those distances are approximate.
 double Suboff::sdf(const Vec3 &p, Vec3 *n) const {
   const Vec3 q = R_ * (p - bow_);
-  Vec3 nb, nk;
-  double d = hull_sdf(q, &nb);
-  const double ds = sail_sdf(q, &nk);
-  if (ds < d) {
-    d = ds;
-    nb = nk;
-  }
-  const double df = fin_sdf(q, &nk);
-  if (df < d) {
-    d = df;
-    nb = nk;
+  Vec3 nb, tmp;
+  bool exact, e2;
+  const double d = body_sdf(q, &nb, &exact);
+  if (d < near_ && !exact) {
+    const double h = 1e-6;
+    for (int a = 0; a < 3; ++a) {
+      Vec3 e = Vec3::Zero();
+      e[a] = h;
+      nb[a] = (body_sdf(q + e, &tmp, &e2) - body_sdf(q - e, &tmp, &e2)) / (2 * h);
+    }
   }
   *n = R_.transpose() * nb;
   return d;

@@ -43,17 +43,20 @@ private:
 
 class Suboff : public Shape {
 public:
-  // bow: the bow tip (m); axis: bow to stern; up: towards the sail (made normal to the axis)
-  Suboff(const Vec3 &bow, const Vec3 &axis, const Vec3 &up);
+  // bow: the bow tip (m); axis: bow to stern; up: towards the sail (made normal to the axis);
+  // near (m): within it the normal is made exact (the contact radius; see sdf)
+  Suboff(const Vec3 &bow, const Vec3 &axis, const Vec3 &up, double near = 0.02);
   double sdf(const Vec3 &p, Vec3 *n) const override;
   void bounds(Vec3 &lo, Vec3 &hi) const override;
   // the same in the body frame (m): hull, sail and fins separately, for tests
   double hull_sdf(const Vec3 &q, Vec3 *n) const;
   double sail_sdf(const Vec3 &q, Vec3 *n) const;
   double fin_sdf(const Vec3 &q, Vec3 *n) const;
+  double body_sdf(const Vec3 &q, Vec3 *n, bool *exact) const; // the union of the three; exact: the hull is nearest
 
 private:
   Vec3 bow_;
+  double near_;
   Eigen::Matrix3d R_; // rows: body axes x, y, z in world coordinates
   ProfileCurve hull_, sail_; // hull meridian r(x) and sail planform y(x), in m
 };
