@@ -29,17 +29,17 @@ for c in "$@"; do
     cyl033_cal)   run $c -scene cylinder_penetration_dx033 -pd_s0 $S0_CAL ;;
     cyl025_t1)    run $c -scene cylinder_penetration_dx025 ;;
     cyl020_t1)    run $c -scene cylinder_penetration ;;
-    # SUBOFF: mass scaling on the smoke strip (2 layers, dx = 0.01 m, repulsion off as in the smoke test)
-    strip_S400)   run $c -scene submarine_surfacing_smoke -pd_mass_scale 400 ;;
-    strip_S100)   run $c -scene submarine_surfacing_smoke -pd_mass_scale 100 ;;
-    strip_S25)    run $c -scene submarine_surfacing_smoke -pd_mass_scale 25 ;;
+    # SUBOFF: mass scaling on the strip (2 layers, dx = 0.01 m, repulsion off)
+    strip_S400)   run $c -scene submarine_surfacing_strip -pd_mass_scale 400 ;;
+    strip_S100)   run $c -scene submarine_surfacing_strip -pd_mass_scale 100 ;;
+    strip_S25)    run $c -scene submarine_surfacing_strip -pd_mass_scale 25 ;;
     # real inertia on the strip: all three stages; Table 1 and the calibrated s0
-    strip_S1)     run $c -scene submarine_surfacing_smoke -pd_mass_scale 1 -snapshot_times 0.05,0.3,0.9,1.05 ;;
-    strip_cal_S1) run $c -scene submarine_surfacing_smoke -pd_mass_scale 1 -snapshot_times 0.05,0.3,0.9,1.05 -pd_s0 $S0_CAL_020 ;;
+    strip_S1)     run $c -scene submarine_surfacing_strip -pd_mass_scale 1 -snapshot_times 0.05,0.3,0.9,1.05 ;;
+    strip_cal_S1) run $c -scene submarine_surfacing_strip -pd_mass_scale 1 -snapshot_times 0.05,0.3,0.9,1.05 -pd_s0 $S0_CAL_020 ;;
     sub_S25)      run $c -scene submarine_surfacing -pd_mass_scale 25 ;;
     # through-thickness resolution on the strip: 2 layers against 3, over the sail stage
-    strip_L2)     run $c -scene submarine_surfacing_smoke -pd_mass_scale 25 -ts_max_time 0.3 -snapshot_times 0.1,0.3 ;;
-    strip_L3)     run $c -scene submarine_surfacing_smoke -pd_mass_scale 25 -ts_max_time 0.3 -snapshot_times 0.1,0.3 -pd_dx 0.006666666666667 ;;
+    strip_L2)     run $c -scene submarine_surfacing_strip -pd_mass_scale 25 -ts_max_time 0.3 -snapshot_times 0.1,0.3 ;;
+    strip_L3)     run $c -scene submarine_surfacing_strip -pd_mass_scale 25 -ts_max_time 0.3 -snapshot_times 0.1,0.3 -pd_dx 0.006666666666667 ;;
     sub_t1)       run $c -scene submarine_surfacing ;;
     sub_cal)      run $c -scene submarine_surfacing -pd_s0 $S0_CAL_020 ;;
     *) echo "unknown case $c" >&2; exit 2 ;;

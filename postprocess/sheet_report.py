@@ -5,7 +5,8 @@ cracks.csv, and a figure of the vertical ice load against time with the seed's m
     python3 postprocess/sheet_report.py cylinder OUT.png LABEL=DIR ...
     python3 postprocess/sheet_report.py submarine OUT.png LABEL=DIR ...   -> OUT.png and OUT.md
 
-Cylinder columns: load peak (N) and its time, first radial crack, most radial cracks and when,
+Cylinder columns: load peak (N) and its time, when the load falls below a quarter of the peak
+(the break-out), first radial crack, most radial cracks and when,
 circumferential crack closed (time, ring radius).  Submarine columns: the sail peak (largest load
 before the sail has risen half way to the hull top, t < 0.44 s), the mean load while the sail
 passes through (0.27 to 0.84 s), and the hull peak (after 0.84 s) with their times; the hull top
@@ -57,8 +58,10 @@ def main():
         if mode == "cylinder":
             k = int(np.argmax(F))
             f = lambda key: float(S.get(key, "-1"))
-            rows.append("| %s | %s %.4g kN at %.3f s | %.3f s | %d (%.3f s) | %s |" % (
-                label, common, F[k] / 1e3, t[k], f("cracks_first_radial_time_s"), int(S.get("cracks_max_radial", 0)),
+            after = np.nonzero(F[k:] < 0.25 * F[k])[0]
+            drop = "%.3f s" % t[k + after[0]] if len(after) else "not by %.2f s" % tend
+            rows.append("| %s | %s %.4g kN at %.3f s | %s | %.3f s | %d (%.3f s) | %s |" % (
+                label, common, F[k] / 1e3, t[k], drop, f("cracks_first_radial_time_s"), int(S.get("cracks_max_radial", 0)),
                 f("cracks_max_radial_time_s"),
                 "%.3f s at r = %s m" % (f("cracks_closed_time_s"), S["cracks_closed_radius_m"])
                 if f("cracks_closed_time_s") > 0 else "not by %.2f s" % tend))
@@ -72,7 +75,7 @@ def main():
         for x, what in ((0.08, "2 radial"), (0.26, "4 radial"), (0.40, "8 radial, peak"), (0.90, "circumferential")):
             ax.axvline(x, color="grey", ls=":", lw=0.8)
             ax.text(x, ax.get_ylim()[1] * 0.95, " seed: " + what, fontsize=7, rotation=90, va="top")
-        head = "| run | dx (m) | s0 | mass scale | wall (s) | steps | pair-bond updates/s | wall s per simulated s | load peak | first radial crack | most radial cracks (when) | circumferential crack closed |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
+        head = "| run | dx (m) | s0 | mass scale | wall (s) | steps | pair-bond updates/s | wall s per simulated s | load peak | load falls below a quarter of it | first radial crack | most radial cracks (when) | circumferential crack closed |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     else:
         ax.axvline(T_HULL, color="grey", ls=":", lw=0.8)
         ax.text(T_HULL, ax.get_ylim()[1] * 0.95, " hull top meets the ice", fontsize=7, rotation=90, va="top")

@@ -155,12 +155,15 @@ double Suboff::hull_sdf(const Vec3 &q, Vec3 *n) const {
 double Suboff::sail_sdf(const Vec3 &q, Vec3 *n) const {
   const double x = q[0], y = q[1], z = q[2], ay = std::fabs(y), sy = y < 0 ? -1.0 : 1.0;
   const double zs = kSailSide * kFt, zb = 0.5 * kFt; // side top; the sail's foot, inside the hull
-  const bool in_plan = x > kSailX0 * kFt && x < kSailX1 * kFt && ay < kFt * sail_half_thickness_ft(x / kFt);
-  double nx, ny;
-  double d = profile_sdf(sail_, x, ay, in_plan, &nx, &ny);
-  if (d == kFar) { // far from the planform: the distance to its bounding rectangle is a closer bound
-    const double ex = std::max({kSailX0 * kFt - x, 0.0, x - kSailX1 * kFt}), ey = std::max(ay - kSailHmax * kFt, 0.0);
-    d = std::max(kFar, std::hypot(ex, ey));
+  // the distance to the planform's bounding rectangle: a lower bound, and the answer when far
+  const double ex = std::max({kSailX0 * kFt - x, 0.0, x - kSailX1 * kFt}), ey = std::max(ay - kSailHmax * kFt, 0.0);
+  const double d_rect = std::hypot(ex, ey);
+  double nx = 0, ny = 1, d;
+  if (d_rect > kFar) d = d_rect; // no search needed
+  else {
+    const bool in_plan = x > kSailX0 * kFt && x < kSailX1 * kFt && ay < kFt * sail_half_thickness_ft(x / kFt);
+    d = profile_sdf(sail_, x, ay, in_plan, &nx, &ny);
+    if (d == kFar) d = std::max(kFar, d_rect); // far from the outline
   }
   Vec3 nn(nx, sy * ny, 0);
   if (z > zs) { // the cap

@@ -1,8 +1,10 @@
 """Smoke tests of the ice-sheet scenes at coarse resolution: the qualitative sequence the seed
 describes, read from the program's own load history, crack metrics and snapshots.
 
-    test_sheet_smoke.py cylinder    cylinder_penetration_dx050 (2 layers, dx = 0.05 m), to 0.8 s
-    test_sheet_smoke.py submarine   submarine_surfacing_smoke (README), to 1.05 s
+    test_sheet_smoke.py cylinder    cylinder_penetration_smoke (3 x 3 m, 2 layers, dx = 0.05 m), to 0.5 s
+    test_sheet_smoke.py submarine   submarine_surfacing_smoke (1.4 x 0.6 m, 2 layers), to 0.95 s
+
+Both variants switch the repulsion off to stay under a minute (cli.repulsion tests it).
 
 Both run on 2 ranks (the suite's other cases cover 1 rank), so the sheet is also split.
 Cylinder: a load peak, then a drop to under a quarter of it (the plug breaks out); radial cracks
@@ -20,8 +22,7 @@ MPI = ["mpiexec", "--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() 
 mode = sys.argv[1] if len(sys.argv) > 1 else "cylinder"
 d = outdir("sheet-" + mode)
 if mode == "cylinder":
-    # repulsion off: it would double the time of this 2-layer sheet; cli.repulsion tests it
-    args = ["-scene", "cylinder_penetration_dx050", "-ts_max_time", "0.8", "-snapshot_times", "0.3,0.8", "-pd_repulsion", "0"]
+    args = ["-scene", "cylinder_penetration_smoke"]
 else:
     args = ["-scene", "submarine_surfacing_smoke"]
 p = subprocess.run(MPI + ["-n", "2", ICEPD] + args + ["-output_dir", d, "-monitor_progress", "0"], text=True,
@@ -66,7 +67,7 @@ if mode == "cylinder":
           "peak %.3f s, closed %.3f s" % (t[k], t_circ))
 else:
     # the first peak: largest load before the sail has risen half way to the hull top; the second after it
-    t_hull = float(os.environ.get("T_HULL", "0.889"))
+    t_hull = 0.889  # s: the hull top (0.222 m below the sail top) meets the ice, at 0.25 m/s
     first = F[t < 0.5 * t_hull]
     k1 = int(np.argmax(first))
     low = F[(t > 0.3 * t_hull) & (t < 0.95 * t_hull)]
