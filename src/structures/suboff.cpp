@@ -148,10 +148,11 @@ double Suboff::hull_sdf(const Vec3 &q, Vec3 *n) const {
 }
 
 // Sail: the planform |y| <= a(x) extruded from its foot (inside the hull) up to the side height
-// z_s, and above it the cap, at each x a half-ellipse of half-width a(x) and height a(x)/2
-// (suboff-geometry.md): the intersection of the extrusion (exact distance to the planform
-// polyline) and the elliptic sections (a section distance, without the x-slope of a, so it
-// never makes a point look closer than it is).
+// z_s (exact distance to the planform polyline), and above it the cap, at each x a half-ellipse
+// of half-width a(x) and height a(x)/2 (suboff-geometry.md), measured over the depth inside the
+// planform: on the sail's straight middle that is the report's section; towards the nose and
+// tail, where the outline curves, the cap stands slightly lower (the depth there is less than
+// the half-width).
 double Suboff::sail_sdf(const Vec3 &q, Vec3 *n) const {
   const double x = q[0], y = q[1], z = q[2], ay = std::fabs(y), sy = y < 0 ? -1.0 : 1.0;
   const double zs = kSailSide * kFt, zb = 0.5 * kFt; // side top; the sail's foot, inside the hull
@@ -166,12 +167,17 @@ double Suboff::sail_sdf(const Vec3 &q, Vec3 *n) const {
     if (d == kFar) d = std::max(kFar, d_rect); // far from the outline
   }
   Vec3 nn(nx, sy * ny, 0);
-  if (z > zs) { // the cap
+  if (z > zs) { // the cap: a half-ellipse of half-width a(x) and height a/2 over the depth u in the planform
+    // (u = -d: the distance to the outline inside, negative outside), so that at z = z_s the cap's
+    // distance equals the side's exactly and d is continuous (its gradient is the normal, below)
     const double a = kFt * sail_half_thickness_ft(std::clamp(x / kFt, kSailX0, kSailX1)), h = z - zs;
-    const double re = std::hypot(y, 2 * h);
-    const Vec3 g = re > 0 ? Vec3(0, y / re, 4 * h / re) : Vec3(0, 0, 1);
-    const double dc = (re - a) / g.norm();
-    if (dc > d) d = dc, nn = g.normalized();
+    const double u = std::min(-d, a), R = std::hypot(a - u, 2 * h);
+    const double g = R > 0 ? std::sqrt((a - u) * (a - u) + 16 * h * h) / R : 1.0; // |gradient| of R - a
+    const double dc = (R - a) / g;
+    if (dc > d) {
+      d = dc;
+      nn = R > 0 ? Vec3(((a - u) / R) * nn + (4 * h / R) * Vec3(0, 0, 1)).normalized() : Vec3(0, 0, 1);
+    }
   }
   if (zb - z > d) d = zb - z, nn = Vec3(0, 0, -1);
   *n = nn;

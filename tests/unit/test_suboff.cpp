@@ -66,6 +66,16 @@ int main() {
   }
   check_close("sail nose: 1 cm ahead of its tip (m)", sub.sdf(Vec3(suboff::kSailX0 * ft - 0.01, 0, 0.40), &n), 0.01, 1e-3,
               "polyline of 1.5 mm pieces");
+  // continuity where the sail's side meets its cap, beside the nose (a jump there made the
+  // gradient normal huge and flung a point out at real inertia)
+  {
+    const double zs = suboff::kSailSide * ft, x = suboff::kSailX0 * ft + 0.002;
+    const double y = suboff::sail_half_thickness_ft(x / ft) * ft + 0.003;
+    const double below = sub.sdf(Vec3(x, y, zs - 1e-9), &n), above = sub.sdf(Vec3(x, y, zs + 1e-9), &n);
+    check_below("sail: distance continuous across the top of the side, beside the nose (m)", std::fabs(above - below), 1e-8,
+                "1e-9 m apart");
+    check_true("  and the normal there is of unit length within 1 %", std::fabs(n.norm() - 1) < 0.01);
+  }
   // fins: the top fin's tip reaches the hull's top height (r = Rmax) half a chord ahead of its trailing edge
   const double xf = (suboff::kFinTE - 0.25) * ft;
   const double tip = zero([&](double z) { return sub.sdf(Vec3(xf, 0, z), &n); }, 0.15, 0.35);
