@@ -39,6 +39,12 @@ CASES = [
     ("malformed scene preset", ["-scene", "broken"], ["-scene broken", "broken.opts:3", "malformed line"],
      {"ICEPD_OPTIONS_DIR": preset_dir}),
     ("boundary box with no point", ["-bc_0_box", "5,5,5,6,6,6"], ["-bc_0_box", "no material point"], None),
+    ("snapshot after the end of the run", ["-snapshot_times", "0.1,99"], ["-snapshot_times", "99", "-ts_max_time"], None),
+    ("snapshot times not increasing", ["-snapshot_times", "0.2,0.1"], ["-snapshot_times", "increasing"], None),
+    ("crack monitor without a centre", ["-monitor_cracks"], ["-monitor_cracks needs -monitor_cracks_center"], None),
+    ("negative repulsion stiffness", ["-pd_repulsion_stiffness", "-1"], ["-pd_repulsion_stiffness -1", "allowed: > 0"], None),
+    ("SUBOFF with the sail along its axis",
+     ["-body_0_shape", "suboff", "-body_0_center", "0,0,-1", "-body_0_axis", "0,0,1"], ["-body_0_axis", "not parallel"], None),
 ]
 
 for k, (what, args, needles, env) in enumerate(CASES):
