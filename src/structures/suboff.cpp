@@ -191,12 +191,10 @@ double Suboff::fin_sdf(const Vec3 &q, Vec3 *n) const {
   const double x = q[0] / kFt;
   double best = std::numeric_limits<double>::infinity();
   Vec3 bn(0, 0, 1);
-  const double cmin = fin_chord_ft(kRmax);
   if (x < kFinTE - fin_chord_ft(0) - 1.0 || x > kFinTE + 1.0) { // far ahead of or behind the fins
     *n = Vec3(x < kFinTE ? -1 : 1, 0, 0);
     return 1.0 * kFt;
   }
-  (void)cmin;
   for (int f = 0; f < 4; ++f) {
     const Vec3 es = f == 0 ? Vec3(0, 0, 1) : f == 1 ? Vec3(0, 0, -1) : f == 2 ? Vec3(0, 1, 0) : Vec3(0, -1, 0);
     const Vec3 ew = f < 2 ? Vec3(0, 1, 0) : Vec3(0, 0, 1);
