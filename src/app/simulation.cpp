@@ -82,8 +82,8 @@ static PetscErrorCode sim_rhs(TS, PetscReal t, Vec X, Vec G, void *ctx) {
     PetscInt *mask;
     PetscCall(PetscLogEventBegin(g_ev.repulsion, 0, 0, 0, 0));
     PetscCall(DMSwarmGetField(s.sw, "bmask", NULL, NULL, (void **)&mask));
-    s.repelling = repulsion_forces(s.n_own, s.n_own + s.n_ghost, s.y4.data(), s.ijk.data(), s.st, (const uint32_t *)mask, s.rp,
-                                   s.rgrid, s.f4.data());
+    repulsion_forces(s.n_own, s.n_own + s.n_ghost, s.y4.data(), s.ijk.data(), s.st, (const uint32_t *)mask, s.rp,
+                     s.rgrid, s.f4.data());
     PetscCall(DMSwarmRestoreField(s.sw, "bmask", NULL, NULL, (void **)&mask));
     PetscCall(PetscLogEventEnd(g_ev.repulsion, 0, 0, 0, 0));
   }

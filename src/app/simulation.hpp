@@ -78,7 +78,6 @@ struct Simulation {
   // short-range repulsion (-pd_repulsion)
   RepulsionParams rp;
   SpatialHash rgrid;          // scratch of the neighbour search
-  size_t repelling = 0;       // pairs repelling in the last evaluation (this rank, owned ends)
 
   // rigid structures
   std::vector<RigidBody> bodies;

@@ -19,7 +19,8 @@ struct RepulsionParams {
 };
 
 struct SpatialHash { // scratch, reused between evaluations
-  std::vector<int32_t> head, next;
+  std::vector<int32_t> head, next; // first point of each bucket, next point in the same bucket
+  std::vector<uint64_t> cell;      // each point's cell
 };
 
 // Adds to f4 (4 per point) of owned points [0, n_own) the repulsion from every local point j
