@@ -2,6 +2,7 @@
 add_library(icepd_kernels STATIC
   physics/pmb.cpp
   physics/repulsion.cpp
+  physics/stability.cpp
   bonds/lattice.cpp
   bonds/family.cpp
   structures/shape.cpp

@@ -1,5 +1,5 @@
 # Unit tests: kernels and formulas, no PETSc.
-foreach(t test_formulas test_kernels test_structures test_suboff test_cracks test_repulsion)
+foreach(t test_formulas test_kernels test_structures test_suboff test_cracks test_repulsion test_stability)
   add_executable(${t} unit/${t}.cpp)
   target_link_libraries(${t} PRIVATE icepd_kernels)
   add_test(NAME unit.${t} COMMAND ${t})
@@ -28,3 +28,5 @@ foreach(mode cylinder submarine)
   add_test(NAME cli.sheet_${mode} COMMAND ${ICEPD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sheet_smoke.py ${mode})
   set_tests_properties(cli.sheet_${mode} PROPERTIES ENVIRONMENT "${cli_env}" LABELS "cli;sheet;mpi" TIMEOUT 300)
 endforeach()
+# Eigen's dense solver under -march=native trips GCC 12's maybe-uninitialized inside its AVX-512 headers
+target_compile_options(test_stability PRIVATE -Wno-maybe-uninitialized)

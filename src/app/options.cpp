@@ -18,6 +18,7 @@ const char *const kBCTypeNames[] = {"fixed", "velocity", "initial_velocity", "bo
 
 const char *const kPartialVolumeNames[] = {"none", "lammps", "PartialVolume", "PV_", nullptr};
 const char *const kSurfaceCorrectionNames[] = {"none", "directional", "SurfaceCorrection", "SC_", nullptr};
+const char *const kDtLimitNames[] = {"lattice", "silling_askari", "DtLimit", "DT_", nullptr};
 
 const char *const kShapeTypeNames[] = {"cylinder", "sphere", "box", "halfspace", "suboff", "ShapeType", "SHAPE_", nullptr};
 
@@ -314,6 +315,11 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
 
     // Time stepping (the -ts_* options are PETSc's own)
     OPT_REAL("-pd_mass_scale", "Mass (density) scaling factor S >= 1 for quasi-static loading (1)", &o.mass_scale, NULL);
+    PetscCall(PetscOptionsEnum("-pd_dt_limit",
+                               "Stable limit the step is checked against: lattice (2/sqrt(lambda_max) of the lattice's dynamical "
+                               "matrix plus contact and repulsion springs, the sharp one) or silling_askari (the 2005 per-point "
+                               "bound, about half of it: the old default)",
+                               NULL, kDtLimitNames, (PetscEnum)o.dt_limit, (PetscEnum *)&o.dt_limit, NULL));
     OPT_REAL("-pd_dt_safety", "Default time step as a fraction of the stable limit (1)", &o.dt_safety, NULL);
     OPT_BOOL("-pd_allow_unstable_dt", "Accept a -ts_dt above the stable limit (stability studies)", &o.allow_unstable_dt, NULL);
     OPT_REAL("-pd_energy_guard", "Divergence guard: stop when kinetic energy exceeds this factor times (initial energy + "
@@ -390,6 +396,8 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
              &o.repulsion, NULL);
     OPT_REAL("-pd_repulsion_stiffness", "Repulsion stiffness per pair in units of a nearest-neighbour bond's, c V^2 / dx (1)",
              &o.repulsion_stiffness, NULL);
+    OPT_REAL("-pd_repulsion_skin", "Skin of the repulsion's candidate list in units of dx: rebuilt when a point has moved half "
+             "of it (1)", &o.repulsion_skin, NULL);
     OPT_REAL("-contact_friction_slip", "Slip speed above which friction reaches its Coulomb value (m/s)", &o.friction_slip, NULL);
     OPT_INT("-monitor_load_every", "Load row (load.csv) every k steps (steps)", &o.load_every, NULL);
     OPT_BOOL("-monitor_cracks", "Count radial and circumferential cracks on rings around -monitor_cracks_center (cracks.csv)",
@@ -448,6 +456,7 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
   ICEPD_CHECK_RANGE(o.contact_factor > 0, "-contact_stiffness_factor", o.contact_factor, "> 0");
   ICEPD_CHECK_RANGE(o.contact_damping >= 0 && o.contact_damping <= 1, "-contact_damping", o.contact_damping, "0 to 1");
   ICEPD_CHECK_RANGE(o.repulsion_stiffness > 0, "-pd_repulsion_stiffness", o.repulsion_stiffness, "> 0");
+  ICEPD_CHECK_RANGE(o.repulsion_skin >= 0 && o.repulsion_skin <= 2, "-pd_repulsion_skin", o.repulsion_skin, "0 <= skin <= 2 (dx)");
   ICEPD_CHECK_RANGE(o.friction_slip > 0, "-contact_friction_slip", o.friction_slip, "> 0 m/s");
   ICEPD_CHECK_RANGE(o.load_every >= 1, "-monitor_load_every", o.load_every, ">= 1 step");
   ICEPD_CHECK_RANGE(o.energy_every >= 1, "-monitor_energy_every", o.energy_every, ">= 1 step");

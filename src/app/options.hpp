@@ -21,6 +21,8 @@ struct BCSpec {
 enum class PartialVolume { none, lammps };
 extern const char *const kPartialVolumeNames[];
 enum class SurfaceCorrection { none, directional };
+enum class DtLimit { lattice, silling_askari };
+extern const char *const kDtLimitNames[];
 extern const char *const kSurfaceCorrectionNames[];
 
 struct ProbeSpec {
@@ -61,11 +63,12 @@ struct AppOptions {
   double ic_sine_amplitude = 0;
   PetscInt ic_sine_component = 2, ic_sine_axis = 0;
   // time stepping
-  double mass_scale = 1.0, dt_safety = 0.8, energy_guard = 10.0;
+  double mass_scale = 1.0, dt_safety = 0.9, energy_guard = 10.0;
+  DtLimit dt_limit = DtLimit::lattice;
   PetscBool allow_unstable_dt = PETSC_FALSE;
   // short-range repulsion between points not joined by an intact bond (fragments, crack faces)
   PetscBool repulsion = PETSC_FALSE;
-  double repulsion_stiffness = 1.0;
+  double repulsion_stiffness = 1.0, repulsion_skin = 0.5;
   // monitors and output
   PetscBool monitor_energy = PETSC_TRUE, monitor_progress = PETSC_TRUE, write_fields = PETSC_TRUE;
   PetscInt energy_every = 10, probe_every = 1;

@@ -1,5 +1,6 @@
 #include "app/simulation.hpp"
 #include "structures/suboff.hpp"
+#include "physics/stability.hpp"
 
 #include "app/distribute.hpp"
 #include "integrate/pdverlet.hpp"
@@ -34,6 +35,7 @@ PetscErrorCode register_log_events() {
   PetscCall(PetscLogEventRegister("PDHalo", cid, &g_ev.halo));
   PetscCall(PetscLogEventRegister("PDPartition", cid, &g_ev.partition));
   PetscCall(PetscLogEventRegister("PDRepulsion", cid, &g_ev.repulsion));
+  PetscCall(PetscLogEventRegister("PDRepulsionList", cid, &g_ev.repulsion_list));
   PetscFunctionReturn(0);
 }
 
@@ -81,10 +83,15 @@ static PetscErrorCode sim_rhs(TS, PetscReal t, Vec X, Vec G, void *ctx) {
   if (s.opt.repulsion) {
     PetscInt *mask;
     PetscCall(PetscLogEventBegin(g_ev.repulsion, 0, 0, 0, 0));
-    PetscCall(DMSwarmGetField(s.sw, "bmask", NULL, NULL, (void **)&mask));
-    repulsion_forces(s.n_own, s.n_own + s.n_ghost, s.y4.data(), s.ijk.data(), s.st, (const uint32_t *)mask, s.rp,
-                     s.rgrid, s.f4.data());
-    PetscCall(DMSwarmRestoreField(s.sw, "bmask", NULL, NULL, (void **)&mask));
+    const size_t n_loc = s.n_own + s.n_ghost;
+    if (s.rlist.stale(n_loc, s.y4.data())) { // the candidate list is a cache of the positions: same forces either way
+      PetscCall(PetscLogEventBegin(g_ev.repulsion_list, 0, 0, 0, 0));
+      PetscCall(DMSwarmGetField(s.sw, "bmask", NULL, NULL, (void **)&mask));
+      repulsion_build(s.n_own, n_loc, s.y4.data(), s.ijk.data(), s.st, (const uint32_t *)mask, s.rp, s.rgrid, s.rlist);
+      PetscCall(DMSwarmRestoreField(s.sw, "bmask", NULL, NULL, (void **)&mask));
+      PetscCall(PetscLogEventEnd(g_ev.repulsion_list, 0, 0, 0, 0));
+    }
+    repulsion_list_forces(s.rlist, s.y4.data(), s.rp, s.f4.data());
     PetscCall(PetscLogEventEnd(g_ev.repulsion, 0, 0, 0, 0));
   }
   const double *bf = s.body_force.empty() ? nullptr : s.body_force.data();
@@ -203,6 +210,7 @@ static PetscErrorCode sim_poststep(TS ts) {
     for (const BondRef &r : s.over) {
       touched.push_back(r.i);
       if (s.g.nbr[r.b] < s.n_own) touched.push_back(s.g.nbr[r.b]);
+      if (s.opt.repulsion) s.rlist.add_broken(r.i, s.g.nbr[r.b], s.n_own); // a broken pair may repel from now on
     }
     size_t cross = 0;
     for (const BondRef &r : s.over) cross += s.g.nbr[r.b] >= s.n_own;
@@ -408,8 +416,9 @@ static PetscErrorCode build_bonds(Simulation &s) {
   PetscCall(DMSwarmGetField(s.sw, "brokenvol", NULL, NULL, (void **)&brk));
   PetscCall(DMSwarmGetField(s.sw, "bmask", NULL, NULL, (void **)&mask));
   const FamilyStats fs = build_bond_family(s.st, s.n_own, s.ijk, s.vol_loc.data(), (const uint32_t *)mask, s.g, fam, brk);
+  double gmax = 1; // largest surface-correction factor (1 without)
   if (s.opt.surface_correction == SurfaceCorrection::directional) {
-    double gmin, gmax;
+    double gmin;
     pmb_surface_correction(s.n_own, s.g, s.kp, s.vol_loc.data(), s.ijk[0].data(), s.delta, &gmin, &gmax);
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &gmin, 1, MPI_DOUBLE, MPI_MIN, s.comm));
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &gmax, 1, MPI_DOUBLE, MPI_MAX, s.comm));
@@ -436,6 +445,7 @@ static PetscErrorCode build_bonds(Simulation &s) {
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &vmax, 1, MPI_DOUBLE, MPI_MAX, s.comm));
   s.rp.k = s.opt.repulsion ? s.opt.repulsion_stiffness * s.c * vmax * vmax / s.opt.dx : 0.0;
   s.rp.d = s.opt.dx;
+  s.rlist.skin = s.opt.repulsion_skin * s.opt.dx;
   // Silling-Askari (2005): dt_i = sqrt(2 rho / sum_j V_j c / |xi_j|), with the inertia actually used;
   // with contact and repulsion, sqrt(2 m_i / (V_i sum_j V_j c/|xi_j| + k_contact + 12 k_repulsion)).
   double dtmin = 1e300;
@@ -443,8 +453,8 @@ static PetscErrorCode build_bonds(Simulation &s) {
     const double kk = w[i] * ksum[i] + s.cp.k + 12 * s.rp.k;
     if (kk > 0) dtmin = std::min(dtmin, std::sqrt(2.0 * s.rho_inertia * vol[i] / kk));
   }
-  double vtot = 0;
-  for (size_t i = 0; i < s.n_own; ++i) vtot += vol[i];
+  double vtot = 0, vmin = 1e300;
+  for (size_t i = 0; i < s.n_own; ++i) vtot += vol[i], vmin = std::min(vmin, (double)vol[i]);
   PetscCall(DMSwarmRestoreField(s.sw, "bmask", NULL, NULL, (void **)&mask));
   PetscCall(DMSwarmRestoreField(s.sw, "brokenvol", NULL, NULL, (void **)&brk));
   PetscCall(DMSwarmRestoreField(s.sw, "famvol", NULL, NULL, (void **)&fam));
@@ -452,7 +462,31 @@ static PetscErrorCode build_bonds(Simulation &s) {
   PetscCall(PetscLogEventEnd(g_ev.build, 0, 0, 0, 0));
   PetscCallMPI(MPI_Allreduce(&vtot, &s.total_volume, 1, MPI_DOUBLE, MPI_SUM, s.comm));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &dtmin, 1, MPI_DOUBLE, MPI_MIN, s.comm));
-  s.dt_crit = dtmin;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &vmin, 1, MPI_DOUBLE, MPI_MIN, s.comm));
+  s.dt_sa = dtmin;
+  {
+    // The sharp limit: the lattice's dynamical matrix over the Brillouin zone (physics/stability.hpp),
+    // an upper bound of lambda_max for any piece of the lattice, plus the springs (Weyl), then the
+    // contact damper.  Every point is one cell: mass rho S vmin, partners of volume vmax at most.
+    std::vector<int32_t> off;
+    std::vector<double> kb;
+    for (const Ijk &o : s.st.offsets) {
+      const int d2 = o[0] * o[0] + o[1] * o[1] + o[2] * o[2];
+      off.insert(off.end(), o.begin(), o.end());
+      kb.push_back(s.cb_tab[d2] * vmax * s.inv_xi_tab[d2] / s.rho_inertia); // c V_j / (rho |xi|): V_i cancels
+    }
+    StepLimitInput in;
+    in.nb = kb.size();
+    in.off3 = off.data();
+    in.kb = kb.data();
+    in.corr_max = gmax;
+    in.k_contact = s.cp.k;
+    in.zeta = s.cp.zeta;
+    in.k_repulsion = s.rp.k;
+    in.mass = s.rho_inertia * vmin;
+    s.limit = verlet_step_limit(in);
+  }
+  s.dt_crit = s.opt.dt_limit == DtLimit::lattice ? s.limit.dt : s.dt_sa;
 
   // pairs with a ghost are stored on both ranks: count them half
   size_t cross = 0;
@@ -545,18 +579,28 @@ static PetscErrorCode setup_ts(Simulation &s) {
   if (dt > s.dt_crit && !s.opt.allow_unstable_dt) {
     const double S_needed = s.opt.mass_scale * (dt / s.dt_crit) * (dt / s.dt_crit);
     SETERRQ(s.comm, PETSC_ERR_USER_INPUT,
-            "-ts_dt %g s is above the stable limit %.4g s (Silling-Askari bound at -pd_dx %g m, -pd_mass_scale %g); allowed: "
+            "-ts_dt %g s is above the stable limit %.4g s (-pd_dt_limit %s at -pd_dx %g m, -pd_mass_scale %g); allowed: "
             "0 < dt <= %.4g s. Remedies: omit -ts_dt (uses -pd_dt_safety %g x the limit), lower it, raise -pd_mass_scale to "
             "%.3g or more for this dt (quasi-static loading only), or add -pd_allow_unstable_dt to run anyway",
-            (double)dt, s.dt_crit, s.opt.dx, s.opt.mass_scale, s.dt_crit, s.opt.dt_safety, S_needed);
+            (double)dt, s.dt_crit, kDtLimitNames[(int)s.opt.dt_limit], s.opt.dx, s.opt.mass_scale, s.dt_crit, s.opt.dt_safety,
+            S_needed);
   }
   s.dt = dt;
   TSType type;
   PetscCall(TSGetType(s.ts, &type));
   PetscCall(PetscPrintf(s.comm,
-                        "IcePD time step: stable limit %.4g s (Silling-Askari, rho x %g), using %.4g s (%.3f of it) with TS %s; "
+                        "IcePD stable limit %.4g s (lattice dynamical matrix, rho x %g): lambda bonds %.4g%s + contact %.4g + "
+                        "repulsion %.4g 1/s^2, highest bond mode at k dx = (%.3f, %.3f, %.3f) pi, contact damping factor %.4f; "
+                        "Silling-Askari bound %.4g s (%.3f of it)\n",
+                        s.limit.dt, s.opt.mass_scale, s.limit.lambda_bonds,
+                        s.opt.surface_correction == SurfaceCorrection::directional ? " (x the largest correction factor)" : "",
+                        s.limit.lambda_contact, s.limit.lambda_repulsion, s.limit.k_star[0] / M_PI, s.limit.k_star[1] / M_PI,
+                        s.limit.k_star[2] / M_PI, s.limit.damping, s.dt_sa, s.dt_sa / s.limit.dt));
+  PetscCall(PetscPrintf(s.comm,
+                        "IcePD time step: stable limit %.4g s (-pd_dt_limit %s), using %.4g s (%.3f of it) with TS %s; "
                         "end time %g s\n",
-                        s.dt_crit, s.opt.mass_scale, (double)dt, dt / s.dt_crit, type, (double)tmax));
+                        s.dt_crit, kDtLimitNames[(int)s.opt.dt_limit], (double)dt, dt / s.dt_crit, type, (double)tmax));
+  s.cp.dt = dt; // the friction cap (structures/contact.hpp)
   PetscFunctionReturn(0);
 }
 
@@ -743,6 +787,8 @@ PetscErrorCode sim_run(Simulation &s) {
   PetscInt steps;
   PetscCall(PetscTime(&t1));
   PetscCall(TSGetStepNumber(s.ts, &steps));
+  PetscReal t_end;
+  PetscCall(TSGetTime(s.ts, &t_end));
   PetscCall(PetscLogEventBegin(g_ev.output, 0, 0, 0, 0));
   if (s.opt.write_fields) PetscCall(write_fields_h5(s, s.opt.output_dir + "/fields.h5"));
   PetscCall(monitors_commit_files(s));
@@ -760,6 +806,10 @@ PetscErrorCode sim_run(Simulation &s) {
     if (FILE *f = sum.fp()) {
       std::fprintf(f, "scene: %s\npoints: %zu\nbonds: %zu\nsteps: %d\nwall_s: %.3f\ndt_s: %.6e\ndt_crit_s: %.6e\n",
                    s.opt.scene.c_str(), s.n_global, s.pairs_global, (int)steps, wall, s.dt, s.dt_crit);
+      std::fprintf(f, "dt_limit: %s\ndt_lattice_s: %.6e\ndt_silling_askari_s: %.6e\nms_per_step: %.4f\nwall_s_per_simulated_s: %.4g\n"
+                      "pair_bond_updates_per_s: %.4g\n",
+                   kDtLimitNames[(int)s.opt.dt_limit], s.limit.dt, s.dt_sa, 1e3 * wall / std::max<PetscInt>(steps, 1),
+                   wall / std::max(t_end, 1e-300), pairs * steps / std::max(wall, 1e-9));
       std::fprintf(f, "dx_m: %g\nhorizon_factor: %g\ns0: %.6e\nmass_scale: %g\nbroken_bonds: %zu\n", s.opt.dx, s.opt.m, s.s0,
                    s.opt.mass_scale, s.broken_total);
       for (size_t b = 0; b < s.bodies.size(); ++b)
@@ -776,6 +826,13 @@ PetscErrorCode sim_run(Simulation &s) {
                                   "circumferential crack closed at t = %.5g s (r = %g m); -1 = not seen\n",
                           s.cracks.first_radial_t, s.cracks.max_radial, s.cracks.max_radial_t, s.cracks.closed_t,
                           s.cracks.closed_r));
+  if (s.opt.repulsion) {
+    unsigned long nb = s.rlist.builds, np = s.rlist.i.size();
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &nb, 1, MPI_UNSIGNED_LONG, MPI_MAX, s.comm));
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &np, 1, MPI_UNSIGNED_LONG, MPI_SUM, s.comm));
+    PetscCall(PetscPrintf(s.comm, "IcePD repulsion: candidate list built %lu times in %d steps (skin %g dx), %lu candidate pairs at the end\n",
+                          nb, (int)steps, s.opt.repulsion_skin, np));
+  }
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   PetscCall(PetscPrintf(s.comm,

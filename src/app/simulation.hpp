@@ -8,6 +8,7 @@
 #include "monitors/crack_rings.hpp"
 #include "physics/pmb.hpp"
 #include "physics/repulsion.hpp"
+#include "physics/stability.hpp"
 #include "structures/contact.hpp"
 
 #include <petscdmswarm.h>
@@ -40,7 +41,7 @@ inline constexpr PointField kPointFields[] = {
 
 struct Events {
   PetscLogStage setup, bonds, solve;
-  PetscLogEvent force, pack, commit, energy, output, build, contact, halo, partition, repulsion;
+  PetscLogEvent force, pack, commit, energy, output, build, contact, halo, partition, repulsion, repulsion_list;
 };
 extern Events g_ev;
 PetscErrorCode register_log_events();
@@ -78,6 +79,7 @@ struct Simulation {
   // short-range repulsion (-pd_repulsion)
   RepulsionParams rp;
   SpatialHash rgrid;          // scratch of the neighbour search
+  RepulsionList rlist;        // candidate pairs (Verlet list with a skin)
 
   // rigid structures
   std::vector<RigidBody> bodies;
@@ -92,7 +94,9 @@ struct Simulation {
   Vec G_scratch = nullptr;       // for re-evaluating at the end of a step (multi-stage methods)
 
   // time step and energy bookkeeping
-  double dt_crit = 0, dt = 0;
+  double dt_crit = 0, dt = 0; // the limit in use (-pd_dt_limit) and the step
+  double dt_sa = 0;           // Silling-Askari bound
+  StepLimit limit;            // the sharp (lattice) limit and its parts
   double ke0 = 0, se0 = 0, W_ext = 0, P_prev = 0, t_prev = 0;
   size_t broken_total = 0;           // pairs broken, over all ranks (set by the post-step)
   size_t broken_halves = 0;          // this rank's count: 2 per owned-owned pair, 1 per pair with a ghost

@@ -26,7 +26,11 @@ size_t contact_forces(size_t n, const double *y4, const double *uv, const double
       if (B.friction > 0) {
         const Vec3 vt = vrel - vrel.dot(nrm) * nrm;
         const double s = vt.norm();
-        if (s > 0) f -= B.friction * fn * std::min(1.0, s / cp.v_slip) * (vt / s);
+        if (s > 0) {
+          double ft = B.friction * fn * std::min(1.0, s / cp.v_slip);
+          if (cp.dt > 0) ft = std::min(ft, m[i] * s / cp.dt); // stability cap, see contact.hpp
+          f -= ft * (vt / s);
+        }
       }
       for (int a = 0; a < 3; ++a) f4[4 * i + a] += f[a];
       F -= f;

@@ -24,11 +24,15 @@ struct ContactParams {
   double radius = 0;     // contact radius of a point (m)
   double v_slip = 1e-3;  // friction regularisation speed (m/s): full Coulomb force above it
   double zeta = 0;       // normal damping as a fraction of critical for one point on the penalty spring (1)
+  double dt = 0;         // time step (s): friction below v_slip is a viscous term, capped at m/dt (0: no cap)
 };
 
 // Adds contact forces at time t to f4 (4 per point) for points [0, n) with deformed positions y4
 // (4 per point), state uv (6 per point: u, v) and masses m (kg).  load[3 b + a] = force on body b (N).
 // Normal damping 2 zeta sqrt(k m) acts on the normal relative velocity; the normal force never pulls.
+// Friction below v_slip is viscous, mu fn / v_slip per m/s; an explicit step is stable for a viscous
+// coefficient below 2 m / dt, so it is capped at m / dt (the friction can stop a point's sliding in one
+// step, never reverse it).
 // Returns the number of points in contact.
 size_t contact_forces(size_t n, const double *y4, const double *uv, const double *m, double t,
                       const std::vector<RigidBody> &bodies, const ContactParams &cp, double *f4, double *load);

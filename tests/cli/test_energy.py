@@ -1,42 +1,54 @@
-"""Energy of an undamaged elastic body under velocity Verlet, and the divergence guard.
+"""Energy of an undamaged elastic body under velocity Verlet, the sharp stable limit, and the guard.
 
 block_vibration: 1,000 free points with a smooth initial velocity field, 10,000 steps.
-* At 0.8 of the Silling-Askari bound the total energy (kinetic + strain) must stay within
-  5e-3 of its initial value (measured 2.9e-3; Verlet conserves a nearby "shadow" energy, so the
-  true energy oscillates by O((omega dt)^2) and does not drift), and the mean over the last
-  tenth of the run may differ from that over the first tenth by at most 1e-3 (no drift).
+* At 0.8 of the Silling-Askari bound (-pd_dt_limit silling_askari) the total energy (kinetic +
+  strain) must stay within 5e-3 of its initial value (measured 2.9e-3; Verlet conserves a nearby
+  "shadow" energy, so the true energy oscillates by O((omega dt)^2) and does not drift), and the
+  mean over the last tenth of the run may differ from that over the first tenth by at most 1e-3.
 * The deviation is second order: at 0.4 of the bound it must be 3 to 5 times smaller (4 in
   the limit).
-* At 2.5 times the bound (above the true limit, about 2.07 times the bound on this lattice)
-  with -pd_allow_unstable_dt, the guard stops the run: non-zero exit, one error line naming
-  the step, and no energy.csv passed off as a result (only energy.csv.partial).
+* The sharp limit (-pd_dt_limit lattice, the default): at 0.95 of it the run stays bounded for
+  10,000 steps (energy within 5 % of its initial value: (omega dt)^2 is near 4 for the highest
+  modes there, so the shadow energy differs by more, but nothing grows), and the limit printed is
+  between 2.0 and 2.1 times the Silling-Askari bound (2.026 for m = 4: physics/stability).
+* At 1.15 times the sharp limit (above the empirical limit, 1.055 to 1.062 times it by
+  bench/dt_limit.py) with -pd_allow_unstable_dt, the guard stops the run: non-zero exit, one error
+  line naming the step, and no energy.csv passed off as a result (only energy.csv.partial).
 """
-import os
+import os, re
 from icepd_test import *
 
 
-def energy_error(safety):
+def energy_error(safety, limit="silling_askari", steps=None):
     d = outdir("energy")
-    run("-scene", "block_vibration", "-output_dir", d, "-monitor_progress", "0", "-pd_dt_safety", safety,
-        "-ts_max_steps", int(10000 * 0.8 / safety))
+    p = run("-scene", "block_vibration", "-output_dir", d, "-monitor_progress", "0", "-pd_dt_safety", safety,
+            "-ts_max_steps", steps or int(10000 * 0.8 / safety), "-pd_dt_limit", limit)
     e = read_csv(d + "/energy.csv")
     E = [k + s for k, s in zip(e["kinetic_J"], e["strain_J"])]
     n = len(E) // 10
     dev = max(abs(x - E[0]) for x in E) / E[0]
     drift = abs(sum(E[-n:]) / n - sum(E[:n]) / n) / E[0]
-    return dev, drift, len(E)
+    return dev, drift, len(E), p.stdout
 
 
-dev8, drift8, rows = energy_error(0.8)
+dev8, drift8, rows, _ = energy_error(0.8)
 print("dt = 0.8 dt_SA: max |E - E0| / E0 = %.3e, drift = %.3e over %d rows" % (dev8, drift8, rows))
 check("energy deviation at 0.8 dt_SA below 5e-3", dev8 < 5e-3, "%.3e" % dev8)
 check("no drift at 0.8 dt_SA (first vs last tenth) below 1e-3", drift8 < 1e-3, "%.3e" % drift8)
-dev4, drift4, _ = energy_error(0.4)
+dev4, drift4, _, _ = energy_error(0.4)
 print("dt = 0.4 dt_SA: max |E - E0| / E0 = %.3e" % dev4)
 check("second order: deviation ratio 0.8 / 0.4 between 3 and 5", 3 <= dev8 / dev4 <= 5, "ratio %.2f" % (dev8 / dev4))
 
+devS, driftS, rowsS, out = energy_error(0.95, "lattice", 10000)
+m = re.search(r"IcePD stable limit ([0-9.e+-]+) s .*Silling-Askari bound ([0-9.e+-]+) s", out)
+dt_lat, dt_sa = float(m.group(1)), float(m.group(2))
+print("sharp limit %.4e s = %.4f x the Silling-Askari bound %.4e s; at 0.95 of it: max |E - E0| / E0 = %.3e over %d rows"
+      % (dt_lat, dt_lat / dt_sa, dt_sa, devS, rowsS))
+check("sharp limit between 2.0 and 2.1 x the Silling-Askari bound", 2.0 <= dt_lat / dt_sa <= 2.1, "%.4f" % (dt_lat / dt_sa))
+check("bounded at 0.95 of the sharp limit for 10,000 steps (energy within 5 %)", devS < 0.05 and rowsS >= 10000 // 20, "%.3e" % devS)
+
 d = outdir("unstable")
-p = run("-scene", "block_vibration", "-output_dir", d, "-monitor_progress", "0", "-ts_dt", "5.04e-5",
+p = run("-scene", "block_vibration", "-output_dir", d, "-monitor_progress", "0", "-ts_dt", "%.6e" % (1.15 * dt_lat),
         "-pd_allow_unstable_dt", expect_ok=False)
 err = [l for l in p.stderr.splitlines() if l.strip()]
 print("stderr:", err)

@@ -2,7 +2,9 @@
 
 Scene four_point_bending_dx040 with the s0 calibrated at this spacing (1.163e-4, README) and its
 contact damping 0.5, mass scale 4, the lower supports ramped to 6 mm/s (twice the experiment's
-rate, to keep this test near 30 s; the README shows what rate and mass scaling do to the peak).  Reference:
+rate, to keep this test near 30 s; the README shows what rate and mass scaling do to the peak), at the
+step the reference was made with (0.8 of the Silling-Askari bound; the default is now 0.9 of the sharp
+limit, 1.25 times longer here).  Reference:
 tests/reference/fpb_dx040_regression.csv, made by this script with --update.
 
 Tolerances, column by column:
@@ -25,7 +27,9 @@ ramp = "0,0,0,0,0.02,0,0,0.006"
 d = outdir("fpb-regression")
 run("-scene", "four_point_bending_dx040", "-pd_s0", "1.163e-4", "-pd_mass_scale", "4", "-ts_max_time", "0.22",
     "-body_0_velocity", ramp, "-body_1_velocity", ramp, "-monitor_load_every", "10", "-monitor_energy_every", "10",
-    "-monitor_progress", "0", "-write_fields", "0", "-output_dir", d, timeout=600)
+    "-monitor_progress", "0", "-write_fields", "0", "-output_dir", d,
+    # the step the reference was made with: 0.8 of the Silling-Askari bound (the default before the sharp limit)
+    "-pd_dt_limit", "silling_askari", "-pd_dt_safety", "0.8", timeout=600)
 L = read_csv(d + "/load.csv")
 e = read_csv(d + "/energy.csv")
 broken_at = next((t for t, b in zip(e["time_s"], e["broken_bonds"]) if b > 0), float("inf"))

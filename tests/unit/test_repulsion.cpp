@@ -52,5 +52,60 @@ int main() {
   check_below("forces against brute force, relative to the largest", err / scale, 1e-12, "the same sums in another order");
   check_below("total force (equal and opposite pairs), relative", std::fabs(sum[0]) + std::fabs(sum[1]) + std::fabs(sum[2]),
               1e-10 * scale, "rounding only");
+
+  // The Verlet list with a skin: built once, then every point moved at random by less than half the
+  // skin (and some pairs now closer than d that were not at the build): its forces must still be
+  // the brute-force ones, and stale() must say so only once a point has moved more than skin / 2.
+  RepulsionList list;
+  list.skin = 0.5 * d;
+  repulsion_build(n, n, y4.data(), ijk.data(), st, mask.data(), rp, grid, list);
+  check_true("a fresh list is not stale", !list.stale(n, y4.data()));
+  std::uniform_real_distribution<double> W(-1, 1);
+  for (size_t i = 0; i < n; ++i) {
+    double v[3], r = 0;
+    do {
+      r = 0;
+      for (int a = 0; a < 3; ++a) v[a] = W(rng), r += v[a] * v[a];
+    } while (r > 1 || r == 0);
+    for (int a = 0; a < 3; ++a) y4[4 * i + a] += 0.499 * list.skin * v[a];
+  }
+  check_true("moved by less than skin / 2: not stale", !list.stale(n, y4.data()));
+  std::vector<double> f_list(4 * n, 0.0), want(3 * n, 0.0);
+  const size_t lp = repulsion_list_forces(list, y4.data(), rp, f_list.data());
+  size_t bp = 0;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j) {
+      if (i == j) continue;
+      double e[3], r2 = 0;
+      for (int a = 0; a < 3; ++a) e[a] = y4[4 * i + a] - y4[4 * j + a], r2 += e[a] * e[a];
+      if (r2 >= d * d) continue;
+      const double r = std::sqrt(r2);
+      for (int a = 0; a < 3; ++a) want[3 * i + a] += rp.k * (d - r) * e[a] / r;
+      ++bp;
+    }
+  check_true("list after moving: every repelling pair found (count equals brute force)", lp == bp);
+  std::printf("      %zu repelling pairs after the move, %zu candidates in the list\n", lp, list.i.size());
+  double e2 = 0;
+  for (size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) e2 = std::max(e2, std::fabs(f_list[4 * i + a] - want[3 * i + a]));
+  check_below("list forces after moving against brute force, relative", e2 / scale, 1e-12, "the same sums in another order");
+  y4[0] = list.y_build[0] + 0.6 * list.skin;
+  check_true("one point moved by more than skin / 2: stale", list.stale(n, y4.data()));
+
+  // Bonded pairs: two points of one lattice, bonded, never repel; once the bond is marked broken
+  // and added to the list they do.
+  {
+    std::vector<double> p4 = {0, 0, 0, 1, 0.5 * d, 0, 0, 1}, f(8, 0.0);
+    std::vector<Ijk> q = {{0, 0, 0}, {1, 0, 0}};
+    std::vector<uint32_t> mk(2 * st.words(), 0u);
+    RepulsionList L2;
+    L2.skin = 0.5 * d;
+    repulsion_build(2, 2, p4.data(), q.data(), st, mk.data(), rp, grid, L2);
+    check_true("an intact bond: no candidate", L2.i.empty());
+    L2.add_broken(0, 1, 2);
+    check_true("after the bond breaks: both directions listed", L2.i.size() == 2);
+    repulsion_list_forces(L2, p4.data(), rp, f.data());
+    check_close("broken pair repels with k (d - r)", -f[0], rp.k * 0.5 * d, 1e-12, "one spring");
+  }
   return finish("test_repulsion");
 }
