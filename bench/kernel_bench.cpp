@@ -2,6 +2,7 @@
 //   kernel_bench NX NY NZ [M] [REPEATS]    (defaults: the dx = 0.02 beam, 216 18 20, m = 4, 50)
 // Prints pair-bond updates per second and ns per pair for the kernel as built.
 #include "bonds/family.hpp"
+#include "bonds/sweep.hpp"
 #include "physics/pmb.hpp"
 
 #include <chrono>
@@ -50,8 +51,27 @@ int main(int argc, char **argv) {
     return best;
   };
   const double best = time_it(), pairs = (double)g.intact();
-  std::printf("kernel_bench: %zu points, %.0f pairs, best of %d: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f ns/pair\n",
+  std::printf("kernel_bench: %zu points, %.0f pairs, best of %d: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f ns/pair "
+              "(CSR gather/scatter)\n",
               n, pairs, reps, 1e3 * best, pairs / best / 1e6, 1e9 * best / pairs);
+  { // the lattice-offset sweep on the same bonds, timed in the same run, and its forces against the CSR kernel's
+    std::vector<double> fref(f4);
+    LatticeSweep sw;
+    lattice_sweep_build(sw, st, n, n, pts, g, p, dx * dx * dx);
+    double bs = 1e300;
+    for (int r = 0; r < reps; ++r) {
+      std::fill(f4.begin(), f4.end(), 0.0);
+      auto t0 = std::chrono::steady_clock::now();
+      lattice_sweep_forces(sw, n, g, y4.data(), f4.data(), &over);
+      bs = std::min(bs, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    double err = 0, scale = 0;
+    for (size_t i = 0; i < 4 * n; ++i) err = std::max(err, std::fabs(f4[i] - fref[i])), scale = std::max(scale, std::fabs(fref[i]));
+    std::printf("kernel_bench: sweep: best of %d: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f ns/pair, %.2f x the "
+                "CSR kernel; grid %lld cells for %zu points; max force difference %.2e of the largest\n",
+                reps, 1e3 * bs, pairs / bs / 1e6, 1e9 * bs / pairs, best / bs, (long long)sw.cells, n, err / scale);
+    std::printf("kernel_bench: load average %.2f\n", [] { double l[1]; return getloadavg(l, 1) == 1 ? l[0] : -1.0; }());
+  }
   // Broken bonds cost nothing: commit half of every row's bonds as broken and time again.
   for (size_t i = 0; i < n; ++i)
     for (uint32_t b = g.start[i] + g.count[i] / 2; b < g.start[i] + g.count[i]; ++b) over.push_back({(uint32_t)i, b});

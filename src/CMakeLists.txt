@@ -5,6 +5,7 @@ add_library(icepd_kernels STATIC
   physics/stability.cpp
   bonds/lattice.cpp
   bonds/family.cpp
+  bonds/sweep.cpp
   structures/shape.cpp
   structures/suboff.cpp
   monitors/crack_rings.cpp

@@ -19,6 +19,7 @@ const char *const kBCTypeNames[] = {"fixed", "velocity", "initial_velocity", "bo
 const char *const kPartialVolumeNames[] = {"none", "lammps", "PartialVolume", "PV_", nullptr};
 const char *const kSurfaceCorrectionNames[] = {"none", "directional", "SurfaceCorrection", "SC_", nullptr};
 const char *const kDtLimitNames[] = {"lattice", "silling_askari", "DtLimit", "DT_", nullptr};
+const char *const kBondKernelNames[] = {"sweep", "csr", "BondKernel", "BK_", nullptr};
 
 const char *const kShapeTypeNames[] = {"cylinder", "sphere", "box", "halfspace", "suboff", "ShapeType", "SHAPE_", nullptr};
 
@@ -273,6 +274,10 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
     PetscCall(PetscOptionsEnum("-pd_partial_volume",
                                "Partner volume near the horizon edge: none (whole cells, seed) or lammps ((delta-|xi|)/dx+1/2)",
                                NULL, kPartialVolumeNames, (PetscEnum)o.partial_volume, (PetscEnum *)&o.partial_volume, NULL));
+    PetscCall(PetscOptionsEnum("-pd_bond_kernel",
+                               "Bond-force kernel: sweep (lattice-offset sweep, no partner index; used where every point has "
+                               "the same volume and no surface correction) or csr (partner lists, gather/scatter)",
+                               NULL, kBondKernelNames, (PetscEnum)o.bond_kernel, (PetscEnum *)&o.bond_kernel, NULL));
     PetscCall(PetscOptionsEnum("-pd_surface_correction",
                                "Bond stiffness correction near free faces: none (seed) or directional (uniaxial-strain energy "
                                "made classical per point and axis, Madenci and Oterkus 2014)",

@@ -22,6 +22,8 @@ enum class PartialVolume { none, lammps };
 extern const char *const kPartialVolumeNames[];
 enum class SurfaceCorrection { none, directional };
 enum class DtLimit { lattice, silling_askari };
+enum class BondKernel { sweep, csr };
+extern const char *const kBondKernelNames[];
 extern const char *const kDtLimitNames[];
 extern const char *const kSurfaceCorrectionNames[];
 
@@ -65,6 +67,7 @@ struct AppOptions {
   // time stepping
   double mass_scale = 1.0, dt_safety = 0.9, energy_guard = 10.0;
   DtLimit dt_limit = DtLimit::lattice;
+  BondKernel bond_kernel = BondKernel::sweep;
   PetscBool allow_unstable_dt = PETSC_FALSE;
   // short-range repulsion between points not joined by an intact bond (fragments, crack faces)
   PetscBool repulsion = PETSC_FALSE;

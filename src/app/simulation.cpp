@@ -72,7 +72,8 @@ static PetscErrorCode sim_rhs(TS, PetscReal t, Vec X, Vec G, void *ctx) {
   std::fill(s.f4.begin(), s.f4.end(), 0.0);
   s.over.clear();
   PetscCall(PetscLogEventBegin(g_ev.force, 0, 0, 0, 0));
-  pmb_bond_forces(s.n_own, s.g, s.kp, s.y4.data(), s.f4.data(), &s.over);
+  if (s.use_sweep) lattice_sweep_forces(s.sweep, s.n_own, s.g, s.y4.data(), s.f4.data(), &s.over);
+  else pmb_bond_forces(s.n_own, s.g, s.kp, s.y4.data(), s.f4.data(), &s.over);
   PetscCall(PetscLogEventEnd(g_ev.force, 0, 0, 0, 0));
   PetscCall(PetscLogFlops(30.0 * (double)s.g.nbr.size()));
   if (!s.bodies.empty()) {
@@ -211,6 +212,7 @@ static PetscErrorCode sim_poststep(TS ts) {
       touched.push_back(r.i);
       if (s.g.nbr[r.b] < s.n_own) touched.push_back(s.g.nbr[r.b]);
       if (s.opt.repulsion) s.rlist.add_broken(r.i, s.g.nbr[r.b], s.n_own); // a broken pair may repel from now on
+      if (s.use_sweep) lattice_sweep_clear(s.sweep, s.ijk, r.i, s.g.nbr[r.b]);
     }
     size_t cross = 0;
     for (const BondRef &r : s.over) cross += s.g.nbr[r.b] >= s.n_own;
@@ -426,6 +428,23 @@ static PetscErrorCode build_bonds(Simulation &s) {
   }
   // bond weights w_i: the V_i the kernels multiply (y4[3]), owned and ghosts
   std::vector<double> w(s.vol_loc);
+  {
+    // the bond kernel: the lattice-offset sweep where this rank's bonds allow it (bonds/sweep.hpp)
+    const std::string why = s.opt.bond_kernel == BondKernel::csr ? std::string("-pd_bond_kernel csr")
+                                                                 : lattice_sweep_unsuitable(s.ijk.size(), s.ijk, s.vol_loc.data(),
+                                                                                            s.opt.surface_correction != SurfaceCorrection::none, 4.0);
+    int ok = why.empty(), all = ok;
+    PetscCallMPI(MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, s.comm)); // one kernel on every rank
+    s.use_sweep = all;
+    if (s.use_sweep) lattice_sweep_build(s.sweep, s.st, s.n_own, s.ijk.size(), s.ijk, s.g, s.kp, s.vol_loc.empty() ? 0.0 : s.vol_loc[0]);
+    long cells = (long)s.sweep.cells;
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &cells, 1, MPI_LONG, MPI_SUM, s.comm));
+    if (s.use_sweep)
+      PetscCall(PetscPrintf(s.comm, "IcePD bond kernel: lattice-offset sweep (%ld grid cells over all ranks)\n", cells));
+    else
+      PetscCall(PetscPrintf(s.comm, "IcePD bond kernel: CSR gather/scatter (%s)\n",
+                            ok ? "another rank cannot use the sweep" : why.c_str()));
+  }
   for (size_t i = 0; i < w.size(); ++i) s.y4[4 * i + 3] = w[i];
   std::vector<double> ksum(s.n_own);
   pmb_stiffness_sum(s.n_own, s.g, s.kp, w.data(), ksum.data()); // ghost partners are counted from the owned end

@@ -3,6 +3,7 @@
 #pragma once
 #include "app/options.hpp"
 #include "bonds/family.hpp"
+#include "bonds/sweep.hpp"
 #include "io/fields_h5.hpp"
 #include "io/files.hpp"
 #include "monitors/crack_rings.hpp"
@@ -80,6 +81,9 @@ struct Simulation {
   RepulsionParams rp;
   SpatialHash rgrid;          // scratch of the neighbour search
   RepulsionList rlist;        // candidate pairs (Verlet list with a skin)
+  // the bond kernel's second view of the bonds (-pd_bond_kernel sweep)
+  LatticeSweep sweep;
+  bool use_sweep = false;
 
   // rigid structures
   std::vector<RigidBody> bodies;

@@ -1,0 +1,214 @@
+#include "bonds/sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+namespace icepd {
+
+int64_t LatticeSweep::cell(const Ijk &q) const {
+  const int64_t a = q[perm[0]] - lo[perm[0]], b = q[perm[1]] - lo[perm[1]], c = q[perm[2]] - lo[perm[2]];
+  return (a * n[1] + b) * n[2] + c;
+}
+
+int LatticeSweep::forward_index(const Ijk &d) const {
+  for (size_t k = 0; k < offset.size(); ++k)
+    if (offset[k] == d) return (int)k;
+  return -1;
+}
+
+static void bounds(const std::vector<Ijk> &ijk, size_t n, int32_t lo[3], int32_t hi[3]) {
+  for (int a = 0; a < 3; ++a) lo[a] = INT32_MAX, hi[a] = INT32_MIN;
+  for (size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], ijk[i][a]), hi[a] = std::max(hi[a], ijk[i][a]);
+}
+
+std::string lattice_sweep_unsuitable(size_t n_local, const std::vector<Ijk> &ijk, const double *vol, bool corrected,
+                                     double max_fill) {
+  if (corrected) return "the surface correction gives every bond its own factor";
+  for (size_t i = 1; i < n_local; ++i)
+    if (vol[i] != vol[0]) return "point volumes differ";
+  if (n_local == 0) return "";
+  int32_t lo[3], hi[3];
+  bounds(ijk, n_local, lo, hi);
+  double cells = 1;
+  for (int a = 0; a < 3; ++a) cells *= (double)(hi[a] - lo[a] + 1);
+  if (cells > max_fill * (double)n_local) return "the rank's points fill too little of their bounding box";
+  return "";
+}
+
+void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size_t n_local, const std::vector<Ijk> &ijk,
+                         const BondCSR &g, const PMBKernelParams &p, double vol) {
+  int32_t lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
+  if (n_local) bounds(ijk, n_local, lo, hi);
+  int64_t ext[3];
+  for (int a = 0; a < 3; ++a) ext[a] = (int64_t)hi[a] - lo[a] + 1, sw.lo[a] = lo[a];
+  // the longest axis slowest: a bond's two ends stay close in memory
+  int order[3] = {0, 1, 2};
+  std::sort(order, order + 3, [&](int a, int b) { return ext[a] > ext[b] || (ext[a] == ext[b] && a < b); });
+  for (int a = 0; a < 3; ++a) sw.perm[a] = order[a], sw.n[a] = std::max<int64_t>(ext[order[a]], 0);
+  sw.cells = sw.n[0] * sw.n[1] * sw.n[2];
+  sw.offset.clear();
+  sw.shift.clear();
+  sw.cbvv.clear();
+  sw.inv_xi.clear();
+  sw.fidx.assign(st.offsets.size(), -1);
+  int64_t maxs = 0;
+  for (size_t k = 0; k < st.offsets.size(); ++k) {
+    const Ijk &d = st.offsets[k];
+    if (!forward(d)) continue;
+    sw.fidx[k] = (int)sw.offset.size();
+    sw.offset.push_back(d);
+    const int64_t s = ((int64_t)d[sw.perm[0]] * sw.n[1] + d[sw.perm[1]]) * sw.n[2] + d[sw.perm[2]];
+    sw.shift.push_back(s);
+    maxs = std::max<int64_t>(maxs, s < 0 ? -s : s);
+    const int d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    sw.cbvv.push_back(p.cb[d2] * vol * vol);
+    sw.inv_xi.push_back(p.inv_xi[d2]);
+  }
+  sw.pad = maxs + 64;
+  const int64_t tot = sw.cells + 2 * sw.pad;
+  sw.point_of.assign(tot, -1);
+  sw.cell_of.resize(n_local);
+  for (size_t i = 0; i < n_local; ++i) {
+    sw.cell_of[i] = sw.cell(ijk[i]);
+    sw.point_of[sw.at(sw.cell_of[i])] = (int32_t)i;
+  }
+  for (int a = 0; a < 3; ++a) {
+    sw.X[a].assign(tot, 0.0);
+    sw.F[a].assign(tot, 0.0);
+    sw.tmp[a].assign(tot, 0.0);
+  }
+  sw.flag.assign(tot, 0);
+  // vacant cells sit at their lattice position, so no masked lane divides by zero
+  for (int64_t c = 0; c < tot; ++c) {
+    int64_t r = c - sw.pad;
+    const int64_t q2 = ((r % sw.n[2]) + sw.n[2]) % sw.n[2];
+    r = (r - q2) / sw.n[2];
+    const int64_t q1 = ((r % sw.n[1]) + sw.n[1]) % sw.n[1];
+    const int64_t q0 = (r - q1) / sw.n[1];
+    sw.X[sw.perm[0]][c] = (double)q0;
+    sw.X[sw.perm[1]][c] = (double)q1;
+    sw.X[sw.perm[2]][c] = (double)q2;
+  }
+  const size_t K = sw.offset.size();
+  sw.active.assign(K * (size_t)tot, 0);
+  sw.bonds = 0;
+  for (size_t i = 0; i < n_own; ++i)
+    for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b) {
+      const uint32_t j = g.nbr[b];
+      Ijk d = {ijk[j][0] - ijk[i][0], ijk[j][1] - ijk[i][1], ijk[j][2] - ijk[i][2]};
+      int64_t from = sw.cell_of[i];
+      if (!forward(d)) {
+        d = {-d[0], -d[1], -d[2]};
+        from = sw.cell_of[j];
+      }
+      const int k = sw.fidx[st.lookup(d)];
+      sw.active[(size_t)k * tot + sw.at(from)] = 1;
+      ++sw.bonds;
+    }
+  sw.s0 = p.s0;
+}
+
+// One forward offset over cells [c0, c1) of the padded grid: pair forces into tmp, then onto both
+// ends in two passes (measured: 2.3 times faster than one loop updating both ends, which a shift
+// shorter than a vector would also forbid).  Returns how many active pairs reached s0.
+static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1) {
+  const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
+  const uint8_t *__restrict act = sw.active.data() + k * (size_t)tot;
+  const double *__restrict x = sw.X[0].data(), *__restrict y = sw.X[1].data(), *__restrict z = sw.X[2].data();
+  double *__restrict tx = sw.tmp[0].data(), *__restrict ty = sw.tmp[1].data(), *__restrict tz = sw.tmp[2].data();
+  uint8_t *__restrict flag = sw.flag.data();
+  const double ix = sw.inv_xi[k], cb = sw.cbvv[k], s0 = sw.s0;
+  int nover = 0;
+#pragma omp simd reduction(+ : nover)
+  for (int64_t c = c0; c < c1; ++c) {
+    const double dx = x[c + s] - x[c], dy = y[c + s] - y[c], dz = z[c + s] - z[c];
+    const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double st = r * ix - 1.0;              // Eq. 4
+    const bool on = act[c] != 0, intact = st < s0; // Eq. 6: no force once s reaches s0
+    const double t = (on && intact) ? cb * (ix - 1.0 / r) : 0.0; // Eq. 2 times V_i V_j, over |eta + xi|
+    nover += on && !intact;
+    flag[c] = on && !intact; // the post-step commits exactly the bonds that carried no force
+    tx[c] = t * dx;
+    ty[c] = t * dy;
+    tz[c] = t * dz;
+  }
+  double *__restrict fx = sw.F[0].data(), *__restrict fy = sw.F[1].data(), *__restrict fz = sw.F[2].data();
+#pragma omp simd
+  for (int64_t c = c0; c < c1; ++c) {
+    fx[c] += tx[c];
+    fy[c] += ty[c];
+    fz[c] += tz[c];
+  }
+#pragma omp simd
+  for (int64_t c = c0; c < c1; ++c) {
+    fx[c + s] -= tx[c];
+    fy[c + s] -= ty[c];
+    fz[c + s] -= tz[c];
+  }
+  return nover;
+}
+
+void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, const double *y4, double *f4,
+                          std::vector<BondRef> *over) {
+  const size_t n_local = sw.cell_of.size();
+  for (size_t i = 0; i < n_local; ++i) {
+    const int64_t c = sw.at(sw.cell_of[i]);
+    for (int a = 0; a < 3; ++a) sw.X[a][c] = y4[4 * i + a];
+  }
+  for (int a = 0; a < 3; ++a) std::fill(sw.F[a].begin(), sw.F[a].end(), 0.0);
+  // tiles of a few slabs of the slowest axis: a tile and its partners (reach slabs either side) stay in cache
+  const int64_t slab = sw.n[1] * sw.n[2];
+  static const int64_t tile_env = getenv("ICEPD_SWEEP_TILE") ? atoll(getenv("ICEPD_SWEEP_TILE")) : 0;
+  const int64_t tile = tile_env > 0 ? tile_env : std::max<int64_t>(slab, 8192); // measured best of 512..100000 on the dx = 0.02 beam
+  std::vector<std::pair<int64_t, int>> hits; // (cell, forward offset) of bonds past s0
+  for (int64_t c0 = sw.pad; c0 < sw.pad + sw.cells; c0 += tile) {
+    const int64_t c1 = std::min(c0 + tile, sw.pad + sw.cells);
+    for (size_t k = 0; k < sw.offset.size(); ++k)
+      if (sweep_offset(sw, k, c0, c1)) // rare: name them
+        for (int64_t c = c0; c < c1; ++c)
+          if (sw.flag[c]) hits.push_back({c, (int)k});
+  }
+  for (size_t i = 0; i < n_own; ++i) {
+    const int64_t c = sw.at(sw.cell_of[i]);
+    for (int a = 0; a < 3; ++a) f4[4 * i + a] += sw.F[a][c];
+  }
+  if (hits.empty()) return;
+  // as pmb_bond_forces names them: (owned end that stores the pair, its slot), sorted
+  const size_t before = over->size();
+  for (const auto &h : hits) {
+    const int32_t p = sw.point_of[h.first], q = sw.point_of[h.first + sw.shift[h.second]];
+    bool found = false;
+    for (int pass = 0; pass < 2 && !found; ++pass) {
+      const int32_t i = pass ? q : p, j = pass ? p : q;
+      if ((size_t)i >= n_own) continue;
+      for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b)
+        if (g.nbr[b] == (uint32_t)j) {
+          over->push_back({(uint32_t)i, b});
+          found = true;
+          break;
+        }
+    }
+  }
+  std::sort(over->begin() + before, over->end(), [](const BondRef &a, const BondRef &b) { return a.i < b.i || (a.i == b.i && a.b < b.b); });
+}
+
+void lattice_sweep_clear(LatticeSweep &sw, const std::vector<Ijk> &ijk, uint32_t i, uint32_t j) {
+  Ijk d = {ijk[j][0] - ijk[i][0], ijk[j][1] - ijk[i][1], ijk[j][2] - ijk[i][2]};
+  int64_t from = sw.cell_of[i];
+  if (!forward(d)) {
+    d = {-d[0], -d[1], -d[2]};
+    from = sw.cell_of[j];
+  }
+  const int k = sw.forward_index(d);
+  if (k < 0) return;
+  const int64_t tot = sw.cells + 2 * sw.pad;
+  uint8_t &a = sw.active[(size_t)k * tot + sw.at(from)];
+  if (a) {
+    a = 0;
+    --sw.bonds;
+  }
+}
+
+} // namespace icepd

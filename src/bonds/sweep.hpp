@@ -1,0 +1,68 @@
+// The bond-force kernel as a lattice-offset sweep (seed Eqs. 2, 4, 6): no partner index at all.
+//
+// Every point sits on one simple cubic lattice, so a bond is a fixed offset d and, in a dense
+// local grid over the rank's points (owned and ghosts), a fixed shift s(d) of the grid index.
+// For each forward offset (half the stencil: each pair once) the kernel sweeps the grid with
+// contiguous vector loads of both ends' positions, masked by a byte per (offset, cell) that says
+// "an intact bond to compute here"; vacant cells, cut families, broken bonds and pairs of two ghosts
+// are zeros of that mask.  Pair forces go to a buffer, then onto both ends (two passes, so a shift
+// shorter than the vector width carries no dependency).  The grid is swept in tiles so both ends
+// stay in cache.  The arithmetic is pmb_bond_forces's, in the same double precision: forces agree
+// with it to round-off, and the bonds past s0 are the same (one stretch per bond decides both).
+//
+// BondCSR stays the record of which bonds are intact (energy, monitors, commit); the sweep is a
+// second view of it, built from it and cleared bond by bond when the post-step commits.
+#pragma once
+#include "bonds/lattice.hpp"
+#include "physics/pmb.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace icepd {
+
+struct LatticeSweep {
+  // grid over the bounding box of the local points' lattice indices; axes permuted so the
+  // longest varies slowest (perm[0]) and the shortest fastest
+  int perm[3] = {0, 1, 2};
+  int32_t lo[3] = {0, 0, 0};
+  int64_t n[3] = {0, 0, 0};
+  int64_t cells = 0, pad = 0;         // grid cells; padding on both sides (the largest shift)
+  std::vector<int64_t> cell_of;       // per local point
+  std::vector<int32_t> point_of;      // per cell (padding included), -1 vacant
+  std::vector<Ijk> offset;            // the forward offsets (half stencil)
+  std::vector<int64_t> shift;         // their grid shifts
+  std::vector<double> cbvv, inv_xi;   // per forward offset: c V_i V_j (partial-volume weight included), 1/|xi|
+  std::vector<uint8_t> active;        // offset.size() x (cells + 2 pad): 1 = an intact bond from this cell
+  std::vector<double> X[3], F[3], tmp[3]; // positions, forces, pair forces of one offset (SoA, padded)
+  std::vector<uint8_t> flag;               // per cell: the pair of this offset reached s0
+  double s0 = 0;
+  size_t bonds = 0;                   // active bytes set
+  int64_t at(int64_t c) const { return c + pad; }
+  int64_t cell(const Ijk &q) const;
+  int forward_index(const Ijk &d) const; // -1 if d is not a forward stencil offset
+  std::vector<int> fidx;                  // stencil offset index -> forward index (-1 backward)
+};
+
+// Why the sweep cannot take this rank's bonds ("" if it can): volumes not uniform, a surface
+// correction (per-bond factors), or a grid more than max_fill times the local points.
+std::string lattice_sweep_unsuitable(size_t n_local, const std::vector<Ijk> &ijk, const double *vol, bool corrected,
+                                     double max_fill);
+
+// Build from the intact bonds of g (owned points [0, n_own), partners local).  vol: uniform.
+void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size_t n_local, const std::vector<Ijk> &ijk,
+                         const BondCSR &g, const PMBKernelParams &p, double vol);
+
+// Forces of every intact pair: f4 (4 per local point) += the pair forces on owned points (ghost
+// ends are discarded, as in pmb_bond_forces).  y4: deformed positions of local points (4 per point).
+// Bonds whose stretch reached s0 carry no force and are appended to *over as (owned storing end,
+// its CSR slot), sorted, exactly as pmb_bond_forces names them.
+void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, const double *y4, double *f4,
+                          std::vector<BondRef> *over);
+
+// The post-step committed the bond (i, j) (local indices): it carries no force from now on.
+void lattice_sweep_clear(LatticeSweep &sw, const std::vector<Ijk> &ijk, uint32_t i, uint32_t j);
+
+} // namespace icepd

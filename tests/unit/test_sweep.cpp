@@ -1,0 +1,94 @@
+// The lattice-offset sweep (bonds/sweep) against the CSR kernel (physics/pmb) on a damaged lattice:
+// a 15 x 9 x 7 block with 10 % of its points removed at random, split into owned points and ghosts
+// (as a rank sees them), a fifth of the bonds broken at random, and positions perturbed so that some
+// bonds stretch past s0.  Both kernels must give the same forces on owned points to round-off
+// (1e-12 of the largest: the same double-precision expressions, summed in another order) and name
+// exactly the same bonds past s0 (one stretch per bond decides both its force and its report).
+// Then those bonds are committed, cleared from the sweep, and the comparison is repeated.
+#include "check.hpp"
+#include "bonds/family.hpp"
+#include "bonds/sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace icepd;
+
+static void compare(const char *when, size_t n_own, const std::vector<Ijk> &ijk, const BondCSR &g, const PMBKernelParams &p,
+                    LatticeSweep &sw, const std::vector<double> &y4, std::vector<BondRef> &over_csr) {
+  const size_t n = ijk.size();
+  std::vector<double> fa(4 * n, 0.0), fb(4 * n, 0.0);
+  std::vector<BondRef> over_sw;
+  over_csr.clear();
+  pmb_bond_forces(n_own, g, p, y4.data(), fa.data(), &over_csr);
+  lattice_sweep_forces(sw, n_own, g, y4.data(), fb.data(), &over_sw);
+  double err = 0, scale = 0;
+  for (size_t i = 0; i < n_own; ++i)
+    for (int a = 0; a < 3; ++a) err = std::max(err, std::fabs(fa[4 * i + a] - fb[4 * i + a])), scale = std::max(scale, std::fabs(fa[4 * i + a]));
+  char what[120];
+  std::snprintf(what, sizeof(what), "%s: forces on owned points, sweep against CSR", when);
+  check_below(what, err / scale, 1e-12, "the same expressions summed in another order");
+  bool same = over_sw.size() == over_csr.size();
+  for (size_t k = 0; same && k < over_sw.size(); ++k) same = over_sw[k].i == over_csr[k].i && over_sw[k].b == over_csr[k].b;
+  std::snprintf(what, sizeof(what), "%s: the same %zu bonds past s0, in the same order", when, over_csr.size());
+  check_true(what, same && !over_csr.empty());
+}
+
+int main() {
+  const double dx = 0.02, m = 3.0;
+  const Stencil st = Stencil::make(m);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(0, 1);
+  // owned: ix < 8; ghosts: 8 <= ix < 8 + reach (the halo a rank holds); 10 % of cells vacant
+  std::vector<Ijk> own, ghost;
+  for (int x = 0; x < 8 + st.reach; ++x)
+    for (int y = 0; y < 9; ++y)
+      for (int z = 0; z < 7; ++z) {
+        if (U(rng) < 0.1) continue;
+        (x < 8 ? own : ghost).push_back({x, y, z});
+      }
+  std::vector<Ijk> ijk(own);
+  ijk.insert(ijk.end(), ghost.begin(), ghost.end());
+  const size_t n_own = own.size(), n = ijk.size();
+  std::vector<double> vol(n, dx * dx * dx), fam(n_own), brk(n_own);
+  std::vector<uint32_t> mask(n_own * st.words(), 0u);
+  BondCSR g;
+  build_bond_family(st, n_own, ijk, vol.data(), mask.data(), g, fam.data(), brk.data());
+  // break a fifth of the bonds (committed as the post-step would)
+  std::vector<BondRef> brk_list;
+  for (size_t i = 0; i < n_own; ++i)
+    for (uint32_t b = g.start[i]; b < g.start[i] + g.count[i]; ++b)
+      if (U(rng) < 0.2) brk_list.push_back({(uint32_t)i, b});
+  commit_broken_bonds(st, n_own, ijk.data(), vol.data(), brk_list, g, mask.data(), brk.data());
+  std::vector<double> xi(st.max_d2 + 1), ixi(st.max_d2 + 1), cb(st.max_d2 + 1, 1e12);
+  for (int k = 1; k <= st.max_d2; ++k) ixi[k] = 1 / (xi[k] = dx * std::sqrt((double)k));
+  cb = partial_volume_weights(st.max_d2, m, true); // class-dependent weights, as -pd_partial_volume lammps
+  for (double &c : cb) c *= 1e12;
+  PMBKernelParams p;
+  p.cb = cb.data();
+  p.xi = xi.data();
+  p.inv_xi = ixi.data();
+  p.s0 = 2e-3;
+  LatticeSweep sw;
+  lattice_sweep_build(sw, st, n_own, n, ijk, g, p, vol[0]);
+  check_true("the sweep holds every intact bond of the CSR rows", sw.bonds == g.intact());
+  std::printf("      %zu owned points, %zu ghosts, %zu intact bonds, grid %lld cells\n", n_own, n - n_own, g.intact(), (long long)sw.cells);
+  std::vector<double> y4(4 * n);
+  std::normal_distribution<double> N(0, 1);
+  for (size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) y4[4 * i + a] = (ijk[i][a] + 0.5) * dx * (1 + 1e-3 * (a + 1)) + 2e-5 * N(rng);
+    y4[4 * i + 3] = vol[i];
+  }
+  std::vector<BondRef> over;
+  compare("damaged lattice", n_own, ijk, g, p, sw, y4, over);
+  // commit what reached s0, clear it from the sweep, compare again at the same positions
+  for (const BondRef &r : over) lattice_sweep_clear(sw, ijk, r.i, g.nbr[r.b]);
+  commit_broken_bonds(st, n_own, ijk.data(), vol.data(), over, g, mask.data(), brk.data());
+  check_true("after the commit the sweep still holds exactly the intact bonds", sw.bonds == g.intact());
+  for (size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) y4[4 * i + a] += 1e-5 * N(rng);
+  compare("after a commit", n_own, ijk, g, p, sw, y4, over);
+  return finish("test_sweep");
+}
