@@ -70,6 +70,23 @@ int main(int argc, char **argv) {
     std::printf("kernel_bench: sweep: best of %d: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f ns/pair, %.2f x the "
                 "CSR kernel; grid %lld cells for %zu points; max force difference %.2e of the largest\n",
                 reps, 1e3 * bs, pairs / bs / 1e6, 1e9 * bs / pairs, best / bs, (long long)sw.cells, n, err / scale);
+    { // single precision, same bonds
+      LatticeSweep sf;
+      const double org[3] = {0, 0, 0};
+      lattice_sweep_build(sf, st, n, n, pts, g, p, dx * dx * dx, true, dx, org);
+      double bf = 1e300;
+      for (int r = 0; r < reps; ++r) {
+        std::fill(f4.begin(), f4.end(), 0.0);
+        auto t0 = std::chrono::steady_clock::now();
+        lattice_sweep_forces(sf, n, g, y4.data(), f4.data(), &over);
+        bf = std::min(bf, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
+      double e2 = 0;
+      for (size_t i = 0; i < 4 * n; ++i) e2 = std::max(e2, std::fabs(f4[i] - fref[i]));
+      std::printf("kernel_bench: sweep, single precision: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f x the CSR "
+                  "kernel; max force difference %.2e of the largest\n",
+                  1e3 * bf, pairs / bf / 1e6, best / bf, e2 / scale);
+    }
     std::printf("kernel_bench: load average %.2f\n", [] { double l[1]; return getloadavg(l, 1) == 1 ? l[0] : -1.0; }());
   }
   // Broken bonds cost nothing: commit half of every row's bonds as broken and time again.

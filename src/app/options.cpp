@@ -20,6 +20,7 @@ const char *const kPartialVolumeNames[] = {"none", "lammps", "PartialVolume", "P
 const char *const kSurfaceCorrectionNames[] = {"none", "directional", "SurfaceCorrection", "SC_", nullptr};
 const char *const kDtLimitNames[] = {"lattice", "silling_askari", "DtLimit", "DT_", nullptr};
 const char *const kBondKernelNames[] = {"sweep", "csr", "BondKernel", "BK_", nullptr};
+const char *const kBondPrecisionNames[] = {"double", "single", "BondPrecision", "BP_", nullptr};
 
 const char *const kShapeTypeNames[] = {"cylinder", "sphere", "box", "halfspace", "suboff", "ShapeType", "SHAPE_", nullptr};
 
@@ -278,6 +279,10 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
                                "Bond-force kernel: sweep (lattice-offset sweep, no partner index; used where every point has "
                                "the same volume and no surface correction) or csr (partner lists, gather/scatter)",
                                NULL, kBondKernelNames, (PetscEnum)o.bond_kernel, (PetscEnum *)&o.bond_kernel, NULL));
+    PetscCall(PetscOptionsEnum("-pd_bond_precision",
+                               "Arithmetic of the sweep's bond loop: double, or single (relative-displacement form in float, "
+                               "forces summed in double; README \"Speed\" gives its error)",
+                               NULL, kBondPrecisionNames, (PetscEnum)o.bond_precision, (PetscEnum *)&o.bond_precision, NULL));
     PetscCall(PetscOptionsEnum("-pd_surface_correction",
                                "Bond stiffness correction near free faces: none (seed) or directional (uniaxial-strain energy "
                                "made classical per point and axis, Madenci and Oterkus 2014)",

@@ -23,6 +23,8 @@ extern const char *const kPartialVolumeNames[];
 enum class SurfaceCorrection { none, directional };
 enum class DtLimit { lattice, silling_askari };
 enum class BondKernel { sweep, csr };
+enum class BondPrecision { dbl, single };
+extern const char *const kBondPrecisionNames[];
 extern const char *const kBondKernelNames[];
 extern const char *const kDtLimitNames[];
 extern const char *const kSurfaceCorrectionNames[];
@@ -68,6 +70,7 @@ struct AppOptions {
   double mass_scale = 1.0, dt_safety = 0.9, energy_guard = 10.0;
   DtLimit dt_limit = DtLimit::lattice;
   BondKernel bond_kernel = BondKernel::sweep;
+  BondPrecision bond_precision = BondPrecision::dbl;
   PetscBool allow_unstable_dt = PETSC_FALSE;
   // short-range repulsion between points not joined by an intact bond (fragments, crack faces)
   PetscBool repulsion = PETSC_FALSE;

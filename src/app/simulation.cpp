@@ -430,17 +430,22 @@ static PetscErrorCode build_bonds(Simulation &s) {
   std::vector<double> w(s.vol_loc);
   {
     // the bond kernel: the lattice-offset sweep where this rank's bonds allow it (bonds/sweep.hpp)
+    PetscCheck(s.opt.bond_precision == BondPrecision::dbl || s.opt.bond_kernel == BondKernel::sweep, s.comm, PETSC_ERR_USER_INPUT,
+               "-pd_bond_precision single needs -pd_bond_kernel sweep (the CSR kernel is double only)");
     const std::string why = s.opt.bond_kernel == BondKernel::csr ? std::string("-pd_bond_kernel csr")
                                                                  : lattice_sweep_unsuitable(s.ijk.size(), s.ijk, s.vol_loc.data(),
                                                                                             s.opt.surface_correction != SurfaceCorrection::none, 4.0);
     int ok = why.empty(), all = ok;
     PetscCallMPI(MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, s.comm)); // one kernel on every rank
     s.use_sweep = all;
-    if (s.use_sweep) lattice_sweep_build(s.sweep, s.st, s.n_own, s.ijk.size(), s.ijk, s.g, s.kp, s.vol_loc.empty() ? 0.0 : s.vol_loc[0]);
+    if (s.use_sweep)
+      lattice_sweep_build(s.sweep, s.st, s.n_own, s.ijk.size(), s.ijk, s.g, s.kp, s.vol_loc.empty() ? 0.0 : s.vol_loc[0],
+                          s.opt.bond_precision == BondPrecision::single, s.opt.dx, s.opt.origin);
     long cells = (long)s.sweep.cells;
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &cells, 1, MPI_LONG, MPI_SUM, s.comm));
     if (s.use_sweep)
-      PetscCall(PetscPrintf(s.comm, "IcePD bond kernel: lattice-offset sweep (%ld grid cells over all ranks)\n", cells));
+      PetscCall(PetscPrintf(s.comm, "IcePD bond kernel: lattice-offset sweep in %s precision (%ld grid cells over all ranks)\n",
+                            s.opt.bond_precision == BondPrecision::single ? "single" : "double", cells));
     else
       PetscCall(PetscPrintf(s.comm, "IcePD bond kernel: CSR gather/scatter (%s)\n",
                             ok ? "another rank cannot use the sweep" : why.c_str()));

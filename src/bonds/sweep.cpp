@@ -38,7 +38,8 @@ std::string lattice_sweep_unsuitable(size_t n_local, const std::vector<Ijk> &ijk
 }
 
 void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size_t n_local, const std::vector<Ijk> &ijk,
-                         const BondCSR &g, const PMBKernelParams &p, double vol) {
+                         const BondCSR &g, const PMBKernelParams &p, double vol, bool single, double dx,
+                         const double *origin) {
   int32_t lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
   if (n_local) bounds(ijk, n_local, lo, hi);
   int64_t ext[3];
@@ -108,6 +109,29 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
       ++sw.bonds;
     }
   sw.s0 = p.s0;
+  sw.single = single;
+  sw.dx = dx;
+  for (int a = 0; a < 3; ++a) {
+    sw.Xref[a].clear();
+    sw.U[a].clear();
+    sw.tmpf[a].clear();
+    sw.xif[a].clear();
+  }
+  sw.xilen.clear();
+  if (single) {
+    const double o[3] = {origin ? origin[0] : 0.0, origin ? origin[1] : 0.0, origin ? origin[2] : 0.0};
+    for (int a = 0; a < 3; ++a) {
+      sw.Xref[a].resize(tot);
+      for (int64_t c = 0; c < tot; ++c) sw.Xref[a][c] = o[a] + (sw.lo[a] + sw.X[a][c] + 0.5) * dx; // X holds lattice coordinates here
+      sw.U[a].assign(tot, 0.0f);
+      sw.tmpf[a].assign(tot, 0.0f);
+    }
+    for (const Ijk &d : sw.offset) {
+      double r2 = 0;
+      for (int a = 0; a < 3; ++a) sw.xif[a].push_back((float)(d[a] * dx)), r2 += (double)d[a] * d[a];
+      sw.xilen.push_back((float)(std::sqrt(r2) * dx));
+    }
+  }
 }
 
 // One forward offset over cells [c0, c1) of the padded grid: pair forces into tmp, then onto both
@@ -150,12 +174,57 @@ static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1) {
   return nover;
 }
 
+// Single precision, relative-displacement form (see sweep.hpp); the pair forces are added in double.
+static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1) {
+  const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
+  const uint8_t *__restrict act = sw.active.data() + k * (size_t)tot;
+  const float *__restrict ux = sw.U[0].data(), *__restrict uy = sw.U[1].data(), *__restrict uz = sw.U[2].data();
+  float *__restrict tx = sw.tmpf[0].data(), *__restrict ty = sw.tmpf[1].data(), *__restrict tz = sw.tmpf[2].data();
+  uint8_t *__restrict flag = sw.flag.data();
+  const float xx = sw.xif[0][k], xy = sw.xif[1][k], xz = sw.xif[2][k], L = sw.xilen[k], iL = 1.0f / L;
+  const float cb = (float)(sw.cbvv[k]), s0 = (float)sw.s0;
+  int nover = 0;
+#pragma omp simd reduction(+ : nover)
+  for (int64_t c = c0; c < c1; ++c) {
+    const float hx = ux[c + s] - ux[c], hy = uy[c + s] - uy[c], hz = uz[c + s] - uz[c]; // eta
+    const float ex = xx + hx, ey = xy + hy, ez = xz + hz;                                 // xi + eta
+    const float r = std::sqrt(ex * ex + ey * ey + ez * ez);
+    const float q = 1.0f / (r * (r + L));
+    const float num = 2.0f * (xx * hx + xy * hy + xz * hz) + (hx * hx + hy * hy + hz * hz);
+    const float st = num * r * q * iL; // Eq. 4 without cancellation: (r - L) / L = num / (L (r + L))
+    const bool on = act[c] != 0, intact = st < s0;
+    const float t = (on && intact) ? cb * num * q * iL : 0.0f; // Eq. 2 times V_i V_j over |xi + eta|: c s / r
+    nover += on && !intact;
+    flag[c] = on && !intact;
+    tx[c] = t * ex;
+    ty[c] = t * ey;
+    tz[c] = t * ez;
+  }
+  double *__restrict fx = sw.F[0].data(), *__restrict fy = sw.F[1].data(), *__restrict fz = sw.F[2].data();
+#pragma omp simd
+  for (int64_t c = c0; c < c1; ++c) {
+    fx[c] += tx[c];
+    fy[c] += ty[c];
+    fz[c] += tz[c];
+  }
+#pragma omp simd
+  for (int64_t c = c0; c < c1; ++c) {
+    fx[c + s] -= tx[c];
+    fy[c + s] -= ty[c];
+    fz[c + s] -= tz[c];
+  }
+  return nover;
+}
+
 void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, const double *y4, double *f4,
                           std::vector<BondRef> *over) {
   const size_t n_local = sw.cell_of.size();
   for (size_t i = 0; i < n_local; ++i) {
     const int64_t c = sw.at(sw.cell_of[i]);
-    for (int a = 0; a < 3; ++a) sw.X[a][c] = y4[4 * i + a];
+    if (sw.single)
+      for (int a = 0; a < 3; ++a) sw.U[a][c] = (float)(y4[4 * i + a] - sw.Xref[a][c]);
+    else
+      for (int a = 0; a < 3; ++a) sw.X[a][c] = y4[4 * i + a];
   }
   for (int a = 0; a < 3; ++a) std::fill(sw.F[a].begin(), sw.F[a].end(), 0.0);
   // tiles of a few slabs of the slowest axis: a tile and its partners (reach slabs either side) stay in cache
@@ -166,7 +235,7 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
   for (int64_t c0 = sw.pad; c0 < sw.pad + sw.cells; c0 += tile) {
     const int64_t c1 = std::min(c0 + tile, sw.pad + sw.cells);
     for (size_t k = 0; k < sw.offset.size(); ++k)
-      if (sweep_offset(sw, k, c0, c1)) // rare: name them
+      if (sw.single ? sweep_offset_single(sw, k, c0, c1) : sweep_offset(sw, k, c0, c1)) // rare: name them
         for (int64_t c = c0; c < c1; ++c)
           if (sw.flag[c]) hits.push_back({c, (int)k});
   }

@@ -10,6 +10,7 @@
 #include "bonds/sweep.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -90,5 +91,37 @@ int main() {
   for (size_t i = 0; i < n; ++i)
     for (int a = 0; a < 3; ++a) y4[4 * i + a] += 1e-5 * N(rng);
   compare("after a commit", n_own, ijk, g, p, sw, y4, over);
+
+  // Single precision (-pd_bond_precision single): the relative-displacement form in float.  Forces to
+  // 1e-5 of the largest (float's 6e-8 on each bond's stretch, which has no cancellation in this form,
+  // summed over up to 122 bonds in double); bonds past s0 as the double kernel names them, except
+  // those whose stretch is within 1e-5 of s0 (float cannot tell them apart).
+  {
+    LatticeSweep sf;
+    const double org[3] = {0, 0, 0};
+    lattice_sweep_build(sf, st, n_own, n, ijk, g, p, vol[0], true, dx, org);
+    std::vector<double> fa(4 * n, 0.0), fb(4 * n, 0.0);
+    std::vector<BondRef> oa, ob;
+    pmb_bond_forces(n_own, g, p, y4.data(), fa.data(), &oa);
+    lattice_sweep_forces(sf, n_own, g, y4.data(), fb.data(), &ob);
+    double err = 0, scale = 0;
+    for (size_t i = 0; i < n_own; ++i)
+      for (int a = 0; a < 3; ++a) err = std::max(err, std::fabs(fa[4 * i + a] - fb[4 * i + a])), scale = std::max(scale, std::fabs(fa[4 * i + a]));
+    check_below("single precision: forces against the double CSR kernel", err / scale, 1e-5, "float stretch, double sums");
+    auto key = [](const BondRef &r) { return ((uint64_t)r.i << 32) | r.b; };
+    std::vector<uint64_t> A, B, D;
+    for (const BondRef &r : oa) A.push_back(key(r));
+    for (const BondRef &r : ob) B.push_back(key(r));
+    std::set_symmetric_difference(A.begin(), A.end(), B.begin(), B.end(), std::back_inserter(D));
+    double worst = 0;
+    for (uint64_t k : D) {
+      const uint32_t i = (uint32_t)(k >> 32), b = (uint32_t)k, j = g.nbr[b];
+      double r2 = 0;
+      for (int a = 0; a < 3; ++a) r2 += (y4[4 * j + a] - y4[4 * i + a]) * (y4[4 * j + a] - y4[4 * i + a]);
+      worst = std::max(worst, std::fabs((std::sqrt(r2) * ixi[g.cls[b]] - 1.0) / p.s0 - 1.0));
+    }
+    std::printf("      single precision: %zu of %zu bonds past s0 named differently\n", D.size(), A.size());
+    check_below("single precision: bonds named differently lie within 1e-5 of s0", worst, 1e-5, "float's resolution of the stretch");
+  }
   return finish("test_sweep");
 }
