@@ -169,8 +169,8 @@ PetscErrorCode halo_update(Simulation &s, double *a4, bool positions_only) {
   if (s.n_ghost == 0) PetscFunctionReturn(0);
   PetscCall(PetscLogEventBegin(g_ev.halo, 0, 0, 0, 0));
   if (positions_only) {
-    PetscCall(PetscSFBcastBegin(s.halo_xyz, MPIU_REAL, a4, a4, MPI_REPLACE));
-    PetscCall(PetscSFBcastEnd(s.halo_xyz, MPIU_REAL, a4, a4, MPI_REPLACE));
+    PetscCall(PetscSFBcastBegin(s.halo_xyz, MPI_DOUBLE, a4, a4, MPI_REPLACE)); // a4 is double, whatever PetscReal is
+    PetscCall(PetscSFBcastEnd(s.halo_xyz, MPI_DOUBLE, a4, a4, MPI_REPLACE));
   } else {
     PetscCall(PetscSFBcastBegin(s.halo, s.unit4, a4, a4 + 4 * s.n_own, MPI_REPLACE));
     PetscCall(PetscSFBcastEnd(s.halo, s.unit4, a4, a4 + 4 * s.n_own, MPI_REPLACE));

@@ -7,8 +7,6 @@
 #include "io/fields_h5.hpp"
 #include "monitors/monitors.hpp"
 
-#include <petsc/private/tsimpl.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -393,7 +391,7 @@ static PetscErrorCode apply_conditions(Simulation &s) {
   PetscCall(DMSwarmRestoreField(s.sw, "vol", NULL, NULL, (void **)&vol));
   PetscCall(DMSwarmRestoreField(s.sw, "uv", NULL, NULL, (void **)&uv));
   PetscCall(DMSwarmRestoreField(s.sw, "X0", NULL, NULL, (void **)&X0));
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, count.data(), (int)count.size(), MPI_UNSIGNED_LONG, MPI_SUM, s.comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, count.data(), (int)count.size(), MPIU_SIZE_T, MPI_SUM, s.comm));
   for (size_t k = 0; k < count.size(); ++k)
     PetscCheck(count[k] > 0, s.comm, PETSC_ERR_USER_INPUT, "-bc_%d_box: contains no material point; check it against the ice regions",
                (int)k);
@@ -421,7 +419,16 @@ static PetscErrorCode build_bonds(Simulation &s) {
   double gmax = 1; // largest surface-correction factor (1 without)
   if (s.opt.surface_correction == SurfaceCorrection::directional) {
     double gmin;
-    pmb_surface_correction(s.n_own, s.g, s.kp, s.vol_loc.data(), s.ijk[0].data(), s.delta, &gmin, &gmax);
+    const int32_t *ijk0 = s.ijk.empty() ? nullptr : s.ijk[0].data();
+    const size_t n_loc = s.n_own + s.n_ghost;
+    std::vector<double> gk(3 * n_loc, 1.0), a4(4 * n_loc, 0.0);
+    pmb_surface_factors(s.n_own, s.g, s.kp, s.vol_loc.data(), ijk0, s.delta, gk.data());
+    for (size_t i = 0; i < s.n_own; ++i)
+      for (int a = 0; a < 3; ++a) a4[4 * i + a] = gk[3 * i + a];
+    PetscCall(halo_update(s, a4.data(), false)); // the ghosts' factors, from their owners
+    for (size_t i = s.n_own; i < n_loc; ++i)
+      for (int a = 0; a < 3; ++a) gk[3 * i + a] = a4[4 * i + a];
+    pmb_bond_corrections(s.n_own, s.g, ijk0, gk.data(), &gmin, &gmax);
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &gmin, 1, MPI_DOUBLE, MPI_MIN, s.comm));
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &gmax, 1, MPI_DOUBLE, MPI_MAX, s.comm));
     PetscCall(PetscPrintf(s.comm, "IcePD surface correction (directional): bond factors from %.4f to %.4f\n", gmin, gmax));

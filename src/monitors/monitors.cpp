@@ -2,7 +2,6 @@
 
 #include "app/simulation.hpp"
 
-#include <petsc/private/tsimpl.h>
 
 #include <cmath>
 
@@ -10,7 +9,11 @@ namespace icepd {
 
 namespace {
 
-bool last_step(TS ts) { return ts->reason != TS_CONVERGED_ITERATING; }
+bool last_step(TS ts) {
+  TSConvergedReason reason = TS_CONVERGED_ITERATING;
+  if (TSGetConvergedReason(ts, &reason)) return false;
+  return reason != TS_CONVERGED_ITERATING;
+}
 
 PetscErrorCode energy_monitor(TS ts, PetscInt step, PetscReal t, Vec X, void *ctx) {
   Simulation &s = *(Simulation *)ctx;

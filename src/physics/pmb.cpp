@@ -127,32 +127,30 @@ void pmb_stiffness_sum(size_t n, const BondCSR &g, const PMBKernelParams &p, con
 } // namespace icepd
 
 namespace icepd {
-void pmb_surface_correction(size_t n, BondCSR &g, const PMBKernelParams &p, const double *vol, const int32_t *ijk, double delta,
-                            double *gmin, double *gmax) {
+void pmb_surface_factors(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *vol, const int32_t *ijk, double delta,
+                         double *gk) {
   // per point and axis: sum_j n_k^4 |xi_j| V_j over the whole family (both directions)
   std::vector<double> m(3 * n, 0.0);
-  auto dir4 = [&](uint32_t i, uint32_t j, double out[3]) {
-    double d[3], r2 = 0;
-    for (int a = 0; a < 3; ++a) {
-      d[a] = ijk[3 * j + a] - ijk[3 * i + a];
-      r2 += d[a] * d[a];
-    }
-    for (int a = 0; a < 3; ++a) out[a] = d[a] * d[a] * d[a] * d[a] / (r2 * r2);
-  };
   for (size_t i = 0; i < n; ++i)
     for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b) {
       const uint32_t j = g.nbr[b];
-      double q[3];
-      dir4((uint32_t)i, j, q);
+      double d[3], r2 = 0;
+      for (int a = 0; a < 3; ++a) {
+        d[a] = ijk[3 * j + a] - ijk[3 * i + a];
+        r2 += d[a] * d[a];
+      }
       const double xi = p.xi[g.cls[b]];
       for (int a = 0; a < 3; ++a) {
-        m[3 * i + a] += q[a] * xi * vol[j];
-        if (j < n) m[3 * j + a] += q[a] * xi * vol[i];
+        const double q = d[a] * d[a] * d[a] * d[a] / (r2 * r2);
+        m[3 * i + a] += q * xi * vol[j];
+        if (j < n) m[3 * j + a] += q * xi * vol[i];
       }
     }
   const double exact = M_PI * std::pow(delta, 4) / 5.0; // int_H n_k^4 |xi| dV
-  std::vector<double> gk(3 * n);
   for (size_t k = 0; k < 3 * n; ++k) gk[k] = m[k] > 0 ? exact / m[k] : 1.0;
+}
+
+void pmb_bond_corrections(size_t n, BondCSR &g, const int32_t *ijk, const double *gk, double *gmin, double *gmax) {
   *gmin = 1e300;
   *gmax = 0;
   g.corr.assign(g.nbr.size(), 1.0f);
@@ -161,12 +159,11 @@ void pmb_surface_correction(size_t n, BondCSR &g, const PMBKernelParams &p, cons
       const uint32_t j = g.nbr[b];
       double d[3], r2 = 0, s = 0;
       for (int a = 0; a < 3; ++a) {
-      d[a] = ijk[3 * j + a] - ijk[3 * i + a];
-      r2 += d[a] * d[a];
-    }
+        d[a] = ijk[3 * j + a] - ijk[3 * i + a];
+        r2 += d[a] * d[a];
+      }
       for (int a = 0; a < 3; ++a) {
-        // a ghost partner's factors are its owner's business; until ghosts carry them, use this end's
-        const double G = 0.5 * (gk[3 * i + a] + (j < n ? gk[3 * j + a] : gk[3 * i + a]));
+        const double G = 0.5 * (gk[3 * i + a] + gk[3 * j + a]); // the mean of both ends' factors, ghosts included
         s += d[a] * d[a] / r2 / (G * G);
       }
       const double G = 1.0 / std::sqrt(s);

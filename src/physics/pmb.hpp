@@ -66,7 +66,12 @@ void pmb_stiffness_sum(size_t n, const BondCSR &g, const PMBKernelParams &p, con
 // less energy under a uniaxial strain s along axis k than the classical 0.9 k_bulk s^2 (nu = 1/4)
 // that Eq. 5 is calibrated on.  g_ik = (pi delta^4 / 5) / sum_j n_k^4 |xi_j| V_j restores it;
 // a bond takes the mean of its ends' factors per axis, combined along its direction n as
-// G = (sum_k (n_k / G_k)^2)^(-1/2).  ijk: lattice index, 3 per point.  Fills g.corr (one float per stored bond).
-void pmb_surface_correction(size_t n, BondCSR &g, const PMBKernelParams &p, const double *vol, const int32_t *ijk, double delta,
-                            double *gmin, double *gmax);
+// G = (sum_k (n_k / G_k)^2)^(-1/2).  ijk: lattice index, 3 per point.
+// pmb_surface_factors fills gk (3 per owned point [0, n)); the caller brings the ghosts' factors
+// from their owners (each rank sums an owned point's whole family, so its factors are complete),
+// then pmb_bond_corrections fills g.corr (one float per stored bond) from both ends' factors
+// (gk: 3 per local point), so the two ranks of a pair with a ghost apply the same factor.
+void pmb_surface_factors(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *vol, const int32_t *ijk, double delta,
+                         double *gk);
+void pmb_bond_corrections(size_t n, BondCSR &g, const int32_t *ijk, const double *gk, double *gmin, double *gmax);
 } // namespace icepd

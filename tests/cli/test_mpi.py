@@ -8,6 +8,10 @@ apart, so the comparison runs through fracture, and the pieces fly apart across 
 * After it: the same broken-bond count at the end, exactly, and the same peak grip force to 1e-6.
 * Nothing is lost: fields.h5 holds the same points (same reference positions) and the same
   total volume (mass) on every rank count.
+* With -pd_surface_correction directional on 1 and 3 ranks: the same, before fracture to 1e-10
+  and the same broken-bond count at the end (the ghosts' correction factors come from their
+  owners; before that exchange the two ranks of a pair applied different factors: 4.7e-3 and
+  57,688 against 58,096 broken bonds).
 """
 import os, subprocess, h5py, numpy as np
 from icepd_test import *
@@ -50,6 +54,24 @@ for n in (2, 3):
     check("%d ranks: same broken-bond count at the end" % n, e["broken_bonds"][-1] == e1["broken_bonds"][-1],
           "%d vs %d" % (e["broken_bonds"][-1], e1["broken_bonds"][-1]))
     close("%d ranks: peak grip force" % n, max(r["bc1_Fx_N"]), peak1, 1e-6, "fracture reached in the same steps")
+
+corr = {}
+for n in (1, 3):
+    d = outdir("mpicorr%d" % n)
+    cmd = MPI + ["-n", str(n), ICEPD, "-scene", "bar_tension", "-output_dir", d, "-monitor_progress", "0",
+                 "-monitor_energy_every", "5", "-pd_surface_correction", "directional"]
+    p = subprocess.run(cmd, text=True, capture_output=True, timeout=300)
+    check("surface correction, %d rank(s): run ended as asked" % n, p.returncode == 0, p.stderr[-500:])
+    corr[n] = read_csv(d + "/energy.csv")
+A, B = corr[1], corr[3]
+cols = [c for c in A if c not in ("step", "time_s", "kinetic_over_strain")]
+tb = next(t for t, b in zip(A["time_s"], A["broken_bonds"]) if b > 0)
+worst = max(max(abs(A[c][k] - B[c][k]) for c in cols) / (max(abs(A[c][k]) for c in cols) or 1.0)
+            for k in range(len(A["step"])) if A["time_s"][k] < tb)
+check("surface correction on 3 ranks before fracture: energies within 1e-10", worst <= 1e-10, "worst %.2e" % worst)
+check("surface correction on 3 ranks: same broken-bond count at the end", A["broken_bonds"][-1] == B["broken_bonds"][-1],
+      "%d vs %d" % (B["broken_bonds"][-1], A["broken_bonds"][-1]))
+
 
 def points(d):
     with h5py.File(d + "/fields.h5") as f:
