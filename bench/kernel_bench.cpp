@@ -40,16 +40,17 @@ int main(int argc, char **argv) {
     y4[4 * i + 3] = vol[i];
   }
   std::vector<BondRef> over;
-  auto time_it = [&]() {
+  auto time_kernel = [&](auto kernel) { // best of reps, forces zeroed before each
     double best = 1e300;
     for (int r = 0; r < reps; ++r) {
       std::fill(f4.begin(), f4.end(), 0.0);
       auto t0 = std::chrono::steady_clock::now();
-      pmb_bond_forces(n, g, p, y4.data(), f4.data(), &over);
+      kernel();
       best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
     return best;
   };
+  auto time_it = [&]() { return time_kernel([&] { pmb_bond_forces(n, g, p, y4.data(), f4.data(), &over); }); };
   const double best = time_it(), pairs = (double)g.intact();
   std::printf("kernel_bench: %zu points, %.0f pairs, best of %d: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f ns/pair "
               "(CSR gather/scatter)\n",
@@ -58,13 +59,7 @@ int main(int argc, char **argv) {
     std::vector<double> fref(f4);
     LatticeSweep sw;
     lattice_sweep_build(sw, st, n, n, pts, g, p, dx * dx * dx);
-    double bs = 1e300;
-    for (int r = 0; r < reps; ++r) {
-      std::fill(f4.begin(), f4.end(), 0.0);
-      auto t0 = std::chrono::steady_clock::now();
-      lattice_sweep_forces(sw, n, g, y4.data(), f4.data(), &over);
-      bs = std::min(bs, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
+    const double bs = time_kernel([&] { lattice_sweep_forces(sw, n, g, y4.data(), f4.data(), &over); });
     double err = 0, scale = 0;
     for (size_t i = 0; i < 4 * n; ++i) err = std::max(err, std::fabs(f4[i] - fref[i])), scale = std::max(scale, std::fabs(fref[i]));
     std::printf("kernel_bench: sweep: best of %d: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f ns/pair, %.2f x the "
@@ -74,13 +69,7 @@ int main(int argc, char **argv) {
       LatticeSweep sf;
       const double org[3] = {0, 0, 0};
       lattice_sweep_build(sf, st, n, n, pts, g, p, dx * dx * dx, true, dx, org);
-      double bf = 1e300;
-      for (int r = 0; r < reps; ++r) {
-        std::fill(f4.begin(), f4.end(), 0.0);
-        auto t0 = std::chrono::steady_clock::now();
-        lattice_sweep_forces(sf, n, g, y4.data(), f4.data(), &over);
-        bf = std::min(bf, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      }
+      const double bf = time_kernel([&] { lattice_sweep_forces(sf, n, g, y4.data(), f4.data(), &over); });
       double e2 = 0;
       for (size_t i = 0; i < 4 * n; ++i) e2 = std::max(e2, std::fabs(f4[i] - fref[i]));
       std::printf("kernel_bench: sweep, single precision: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f x the CSR "

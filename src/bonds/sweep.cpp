@@ -134,6 +134,26 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
   }
 }
 
+// The pair forces t of one offset onto both ends, in two passes (a shift shorter than a vector
+// would make one loop's lanes collide): F[c] += t[c], F[c + s] -= t[c].
+template <class T>
+static void add_to_both_ends(LatticeSweep &sw, const T *__restrict tx, const T *__restrict ty, const T *__restrict tz, int64_t s,
+                             int64_t c0, int64_t c1) {
+  double *__restrict fx = sw.F[0].data(), *__restrict fy = sw.F[1].data(), *__restrict fz = sw.F[2].data();
+#pragma omp simd
+  for (int64_t c = c0; c < c1; ++c) {
+    fx[c] += tx[c];
+    fy[c] += ty[c];
+    fz[c] += tz[c];
+  }
+#pragma omp simd
+  for (int64_t c = c0; c < c1; ++c) {
+    fx[c + s] -= tx[c];
+    fy[c + s] -= ty[c];
+    fz[c + s] -= tz[c];
+  }
+}
+
 // One forward offset over cells [c0, c1) of the padded grid: pair forces into tmp, then onto both
 // ends in two passes (measured: 2.3 times faster than one loop updating both ends, which a shift
 // shorter than a vector would also forbid).  Returns how many active pairs reached s0.
@@ -158,19 +178,7 @@ static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1) {
     ty[c] = t * dy;
     tz[c] = t * dz;
   }
-  double *__restrict fx = sw.F[0].data(), *__restrict fy = sw.F[1].data(), *__restrict fz = sw.F[2].data();
-#pragma omp simd
-  for (int64_t c = c0; c < c1; ++c) {
-    fx[c] += tx[c];
-    fy[c] += ty[c];
-    fz[c] += tz[c];
-  }
-#pragma omp simd
-  for (int64_t c = c0; c < c1; ++c) {
-    fx[c + s] -= tx[c];
-    fy[c + s] -= ty[c];
-    fz[c + s] -= tz[c];
-  }
+  add_to_both_ends(sw, tx, ty, tz, s, c0, c1);
   return nover;
 }
 
@@ -200,19 +208,7 @@ static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c
     ty[c] = t * ey;
     tz[c] = t * ez;
   }
-  double *__restrict fx = sw.F[0].data(), *__restrict fy = sw.F[1].data(), *__restrict fz = sw.F[2].data();
-#pragma omp simd
-  for (int64_t c = c0; c < c1; ++c) {
-    fx[c] += tx[c];
-    fy[c] += ty[c];
-    fz[c] += tz[c];
-  }
-#pragma omp simd
-  for (int64_t c = c0; c < c1; ++c) {
-    fx[c + s] -= tx[c];
-    fy[c + s] -= ty[c];
-    fz[c + s] -= tz[c];
-  }
+  add_to_both_ends(sw, tx, ty, tz, s, c0, c1);
   return nover;
 }
 

@@ -11,6 +11,24 @@
 
 using namespace icepd;
 
+// O(N^2): every pair closer than d repels (no bonds here); returns the (i, j) pairs seen from i
+static size_t brute_force(const std::vector<double> &y4, const RepulsionParams &rp, std::vector<double> &f3) {
+  const size_t n = y4.size() / 4;
+  const double d = rp.d;
+  size_t pairs = 0;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j) {
+      if (i == j) continue;
+      double e[3], r2 = 0;
+      for (int a = 0; a < 3; ++a) e[a] = y4[4 * i + a] - y4[4 * j + a], r2 += e[a] * e[a];
+      if (r2 >= d * d) continue;
+      const double r = std::sqrt(r2);
+      for (int a = 0; a < 3; ++a) f3[3 * i + a] += rp.k * (d - r) * e[a] / r;
+      ++pairs;
+    }
+  return pairs;
+}
+
 int main() {
   const size_t n = 3000;
   const double d = 0.01, L = 0.15; // about 9 neighbours within d per point: many pairs, many buckets
@@ -29,17 +47,7 @@ int main() {
   rp.d = d;
   SpatialHash grid;
   const size_t pairs = repulsion_forces(n, n, y4.data(), ijk.data(), st, mask.data(), rp, grid, f4.data());
-  size_t want_pairs = 0;
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = 0; j < n; ++j) {
-      if (i == j) continue;
-      double e[3], r2 = 0;
-      for (int a = 0; a < 3; ++a) e[a] = y4[4 * i + a] - y4[4 * j + a], r2 += e[a] * e[a];
-      if (r2 >= d * d) continue;
-      const double r = std::sqrt(r2);
-      for (int a = 0; a < 3; ++a) ref[3 * i + a] += rp.k * (d - r) * e[a] / r;
-      ++want_pairs;
-    }
+  const size_t want_pairs = brute_force(y4, rp, ref);
   check_true("every repelling pair found once (count equals the brute-force count)", pairs == want_pairs);
   std::printf("      %zu repelling (i, j) pairs\n", pairs);
   double err = 0, scale = 0, sum[3] = {0, 0, 0};
@@ -72,17 +80,7 @@ int main() {
   check_true("moved by less than skin / 2: not stale", !list.stale(n, y4.data()));
   std::vector<double> f_list(4 * n, 0.0), want(3 * n, 0.0);
   const size_t lp = repulsion_list_forces(list, y4.data(), rp, f_list.data());
-  size_t bp = 0;
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = 0; j < n; ++j) {
-      if (i == j) continue;
-      double e[3], r2 = 0;
-      for (int a = 0; a < 3; ++a) e[a] = y4[4 * i + a] - y4[4 * j + a], r2 += e[a] * e[a];
-      if (r2 >= d * d) continue;
-      const double r = std::sqrt(r2);
-      for (int a = 0; a < 3; ++a) want[3 * i + a] += rp.k * (d - r) * e[a] / r;
-      ++bp;
-    }
+  const size_t bp = brute_force(y4, rp, want);
   check_true("list after moving: every repelling pair found (count equals brute force)", lp == bp);
   std::printf("      %zu repelling pairs after the move, %zu candidates in the list\n", lp, list.i.size());
   double e2 = 0;
