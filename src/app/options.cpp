@@ -65,22 +65,43 @@ std::string options_file_problem(const std::string &path) {
   return "";
 }
 
+static std::vector<std::string> g_command_line; // option names the user typed
+
+bool on_command_line(const char *name) {
+  return std::find(g_command_line.begin(), g_command_line.end(), std::string(name)) != g_command_line.end();
+}
+
 PetscErrorCode load_scene_preset(MPI_Comm comm, int argc, char **argv, std::string &scene) {
   char name[PETSC_MAX_PATH_LEN] = "four_point_bending_dx040";
   PetscBool set;
   PetscFunctionBeginUser;
+  g_command_line.clear();
+  for (int k = 1; k < argc; ++k)
+    if (argv[k][0] == '-' && std::isalpha((unsigned char)argv[k][1])) g_command_line.push_back(argv[k]);
   PetscCall(PetscOptionsGetString(NULL, NULL, "-scene", name, sizeof(name), &set));
   PetscCheck(!set || name[0], comm, PETSC_ERR_USER_INPUT, "-scene: missing value; available scenes: %s",
              join(available_scenes()).c_str());
   scene = name;
-  const std::vector<std::string> known = available_scenes();
-  PetscCheck(std::find(known.begin(), known.end(), scene) != known.end(), comm, PETSC_ERR_USER_INPUT,
-             "-scene %s: unknown scene; available: %s (presets in %s)", name, join(known).c_str(), options_dir().c_str());
-  const std::string path = options_dir() + "/" + scene + ".opts";
+  std::string path;
+  if (scene.find('/') != std::string::npos || (scene.size() > 5 && scene.compare(scene.size() - 5, 5, ".opts") == 0)) {
+    path = scene; // a file of the user's own: -scene path/to/my.opts
+    std::string base = scene.substr(scene.find_last_of('/') == std::string::npos ? 0 : scene.find_last_of('/') + 1);
+    if (base.size() > 5 && base.compare(base.size() - 5, 5, ".opts") == 0) base.resize(base.size() - 5);
+    scene = base;
+  } else {
+    const std::vector<std::string> known = available_scenes();
+    PetscCheck(std::find(known.begin(), known.end(), scene) != known.end(), comm, PETSC_ERR_USER_INPUT,
+               "-scene %s: unknown scene; available: %s (presets in %s), or a file path/to/NAME.opts", name, join(known).c_str(),
+               options_dir().c_str());
+    path = options_dir() + "/" + scene + ".opts";
+  }
   const std::string problem = options_file_problem(path);
   PetscCheck(problem.empty(), comm, PETSC_ERR_FILE_UNEXPECTED, "-scene %s: %s", name, problem.c_str());
   PetscCall(PetscOptionsInsertFile(comm, NULL, path.c_str(), PETSC_TRUE));
   PetscCall(PetscOptionsInsertArgs(NULL, argc, argv)); // the command line overrides the preset
+  // s0 and G0 are two ways to give one number: the one typed on the command line replaces the preset's
+  if (on_command_line("-pd_G0") && !on_command_line("-pd_s0")) PetscCall(PetscOptionsClearValue(NULL, "-pd_s0"));
+  if (on_command_line("-pd_s0") && !on_command_line("-pd_G0")) PetscCall(PetscOptionsClearValue(NULL, "-pd_G0"));
   PetscFunctionReturn(0);
 }
 

@@ -95,11 +95,15 @@ struct AppOptions {
 // Reads and checks every IcePD option; errors name the option, the value and the allowed range.
 PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o);
 
-// -scene NAME: insert options/NAME.opts under the command line (the command line wins).
+// -scene NAME: insert options/NAME.opts (or -scene path/to/FILE.opts) under the command line (the
+// command line wins; -pd_G0 typed there replaces a preset's -pd_s0 and the other way round).
 PetscErrorCode load_scene_preset(MPI_Comm comm, int argc, char **argv, std::string &scene);
 
 // "" when an options file is lines of "-option [value]" and # comments, else what is wrong (file:line).
 std::string options_file_problem(const std::string &path);
+
+// Whether the user typed this option (e.g. "-snapshot_times") on the command line, not in a preset.
+bool on_command_line(const char *name);
 
 // Names of the scene presets found in the options folder.
 std::vector<std::string> available_scenes();

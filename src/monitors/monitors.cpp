@@ -194,7 +194,14 @@ PetscErrorCode monitors_prepare(Simulation &s) {
   if (!s.opt.snapshot_times.empty()) {
     PetscReal tmax;
     PetscCall(TSGetMaxTime(s.ts, &tmax));
-    PetscCheck(s.opt.snapshot_times.back() <= tmax, s.comm, PETSC_ERR_USER_INPUT,
+    if (!on_command_line("-snapshot_times") && s.opt.snapshot_times.back() > tmax) { // the preset's list, a shorter run
+      size_t keep = 0;
+      while (keep < s.opt.snapshot_times.size() && s.opt.snapshot_times[keep] <= tmax) ++keep;
+      PetscCall(PetscPrintf(s.comm, "IcePD note: the scene's snapshots after -ts_max_time %g s dropped (%zu of %zu kept)\n",
+                            (double)tmax, keep, s.opt.snapshot_times.size()));
+      s.opt.snapshot_times.resize(keep);
+    }
+    PetscCheck(s.opt.snapshot_times.empty() || s.opt.snapshot_times.back() <= tmax, s.comm, PETSC_ERR_USER_INPUT,
                "-snapshot_times: %g s is after the end of the run; allowed: 0 to -ts_max_time %g s", s.opt.snapshot_times.back(),
                (double)tmax);
   }
