@@ -34,17 +34,23 @@ PetscErrorCode energy_monitor(TS ts, PetscInt step, PetscReal t, Vec X, void *ct
     std::fprintf(f, "%d,%.9e,%.9e,%.9e,%.9e,%.9e,%.6e,%lu,%.6f,%.6e\n", (int)step, (double)t, ke, se, s.W_ext, balance,
                  ratio, (unsigned long)s.broken_total, s.max_damage, smax);
   }
-  // reactions of the constrained boundary regions (N): minus the internal force on their points
-  if (s.reaction_csv) {
-    std::vector<double> R(3 * s.opt.bcs.size(), 0.0);
-    for (size_t k = 0; k < s.cons_pts.size(); ++k)
-      for (int a = 0; a < 3; ++a) R[3 * s.cons_bc[k] + a] -= s.reaction[3 * k + a];
-    if (!R.empty()) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, R.data(), (int)R.size(), MPI_DOUBLE, MPI_SUM, s.comm));
-    if (FILE *f = s.reaction_csv->fp()) {
-      std::fprintf(f, "%d,%.9e", (int)step, (double)t);
-      for (double r : R) std::fprintf(f, ",%.9e", r);
-      std::fprintf(f, "\n");
-    }
+  PetscFunctionReturn(0);
+}
+
+// Reactions of the constrained boundary regions (N): minus the internal force on their points
+// (reactions.csv, on the energy monitor's rows: -monitor_energy_every).
+PetscErrorCode reaction_monitor(TS ts, PetscInt step, PetscReal t, Vec, void *ctx) {
+  Simulation &s = *(Simulation *)ctx;
+  PetscFunctionBeginUser;
+  if (!s.reaction_csv || (step % s.opt.energy_every && !last_step(ts))) PetscFunctionReturn(0);
+  std::vector<double> R(3 * s.opt.bcs.size(), 0.0);
+  for (size_t k = 0; k < s.cons_pts.size(); ++k)
+    for (int a = 0; a < 3; ++a) R[3 * s.cons_bc[k] + a] -= s.reaction[3 * k + a];
+  if (!R.empty()) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, R.data(), (int)R.size(), MPI_DOUBLE, MPI_SUM, s.comm));
+  if (FILE *f = s.reaction_csv->fp()) {
+    std::fprintf(f, "%d,%.9e", (int)step, (double)t);
+    for (double r : R) std::fprintf(f, ",%.9e", r);
+    std::fprintf(f, "\n");
   }
   PetscFunctionReturn(0);
 }
@@ -181,6 +187,7 @@ PetscErrorCode progress_monitor(TS ts, PetscInt step, PetscReal t, Vec, void *ct
 PetscErrorCode monitors_attach(Simulation &s) {
   PetscFunctionBeginUser;
   if (s.opt.monitor_energy) PetscCall(TSMonitorSet(s.ts, energy_monitor, &s, NULL));
+  if (!s.opt.bcs.empty()) PetscCall(TSMonitorSet(s.ts, reaction_monitor, &s, NULL));
   if (!s.opt.probes.empty()) PetscCall(TSMonitorSet(s.ts, probe_monitor, &s, NULL));
   if (!s.opt.bodies.empty()) PetscCall(TSMonitorSet(s.ts, load_monitor, &s, NULL));
   if (s.opt.monitor_cracks) PetscCall(TSMonitorSet(s.ts, crack_monitor, &s, NULL));
@@ -246,14 +253,14 @@ PetscErrorCode monitors_open_files(Simulation &s) {
     PetscCall(s.energy_csv->open(s.comm, dir + "/energy.csv"));
     if (FILE *f = s.energy_csv->fp())
       std::fprintf(f, "step,time_s,kinetic_J,strain_J,external_work_J,balance_J,kinetic_over_strain,broken_bonds,max_damage,max_stretch\n");
-    if (!s.opt.bcs.empty()) {
-      s.reaction_csv = std::make_unique<PartialFile>();
-      PetscCall(s.reaction_csv->open(s.comm, dir + "/reactions.csv"));
-      if (FILE *f = s.reaction_csv->fp()) {
-        std::fprintf(f, "step,time_s");
-        for (size_t k = 0; k < s.opt.bcs.size(); ++k) std::fprintf(f, ",bc%zu_Fx_N,bc%zu_Fy_N,bc%zu_Fz_N", k, k, k);
-        std::fprintf(f, "\n");
-      }
+  }
+  if (!s.opt.bcs.empty()) { // written whether or not the energy monitor is on
+    s.reaction_csv = std::make_unique<PartialFile>();
+    PetscCall(s.reaction_csv->open(s.comm, dir + "/reactions.csv"));
+    if (FILE *f = s.reaction_csv->fp()) {
+      std::fprintf(f, "step,time_s");
+      for (size_t k = 0; k < s.opt.bcs.size(); ++k) std::fprintf(f, ",bc%zu_Fx_N,bc%zu_Fy_N,bc%zu_Fz_N", k, k, k);
+      std::fprintf(f, "\n");
     }
   }
   if (!s.bodies.empty()) {

@@ -6,6 +6,7 @@
 * Shortening a preset with -ts_max_time drops the preset's later snapshots with a note; a
   -snapshot_times list typed on the command line beyond the end is still refused (one error line,
   exit 1, nothing written).
+* -monitor_energy 0 drops energy.csv only: reactions.csv is its own monitor's, row for row the same.
 """
 import os, shutil
 from icepd_test import *
@@ -33,4 +34,9 @@ p = run("-scene", "cylinder_penetration_smoke", "-ts_max_time", "0.01", "-snapsh
 err = [l for l in p.stderr.splitlines() if l.strip()]
 check("snapshots typed beyond the end: one error naming -snapshot_times, exit 1, nothing written",
       p.returncode == 1 and len(err) == 1 and "-snapshot_times" in err[0] and not os.path.exists(os.path.join(d, "g")), str(err))
+ra, rb = os.path.join(d, "r0"), os.path.join(d, "r1")
+run("-scene", "bar_tension", "-monitor_energy", "0", "-output_dir", ra, "-monitor_progress", "0", "-write_fields", "0")
+run("-scene", "bar_tension", "-output_dir", rb, "-monitor_progress", "0", "-write_fields", "0")
+check("-monitor_energy 0: no energy.csv, and reactions.csv as with it",
+      not os.path.exists(ra + "/energy.csv") and open(ra + "/reactions.csv").read() == open(rb + "/reactions.csv").read())
 finish()
