@@ -28,8 +28,9 @@ LEVERS = [("before", ["-pd_dt_limit", "silling_askari", "-pd_dt_safety", "0.8", 
 
 
 def event(log, name):
-    m = re.search(r"^%s\s+(\d+)\s+\S+\s+([0-9.e+-]+)" % re.escape(name), log, re.M)
-    return (int(m.group(1)), float(m.group(2))) if m else (0, 0.0)
+    """(count, max time over ranks) of an event in the solve stage (its last listing in -log_view)"""
+    m = re.findall(r"^%s\s+(\d+)\s+\S+\s+([0-9.e+-]+)" % re.escape(name), log, re.M)
+    return (int(m[-1][0]), float(m[-1][1])) if m else (0, 0.0)
 
 
 def main():
@@ -48,7 +49,7 @@ def main():
     for name, extra in LEVERS:
         out = os.path.join(tmp, str(len(name)))
         cmd = mpi + [ICEPD, "-scene", a.scene, "-ts_max_steps", str(a.steps), "-monitor_progress", "0", "-write_fields", "0",
-                     "-snapshot_times", "1e9", "-output_dir", out, "-log_view"] + extra
+                     "-output_dir", out, "-log_view"] + extra
         p = subprocess.run(cmd, text=True, capture_output=True)
         if p.returncode:
             sys.exit("failed: %s\n%s" % (" ".join(cmd), p.stderr[-2000:]))

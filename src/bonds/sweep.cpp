@@ -94,6 +94,7 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
   }
   const size_t K = sw.offset.size();
   sw.active.assign(K * (size_t)tot, 0);
+  sw.active_count.assign(K, 0);
   sw.bonds = 0;
   for (size_t i = 0; i < n_own; ++i)
     for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b) {
@@ -106,6 +107,7 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
       }
       const int k = sw.fidx[st.lookup(d)];
       sw.active[(size_t)k * tot + sw.at(from)] = 1;
+      ++sw.active_count[k];
       ++sw.bonds;
     }
   sw.s0 = p.s0;
@@ -231,7 +233,7 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
   for (int64_t c0 = sw.pad; c0 < sw.pad + sw.cells; c0 += tile) {
     const int64_t c1 = std::min(c0 + tile, sw.pad + sw.cells);
     for (size_t k = 0; k < sw.offset.size(); ++k)
-      if (sw.single ? sweep_offset_single(sw, k, c0, c1) : sweep_offset(sw, k, c0, c1)) // rare: name them
+      if (sw.active_count[k] && (sw.single ? sweep_offset_single(sw, k, c0, c1) : sweep_offset(sw, k, c0, c1))) // rare: name them
         for (int64_t c = c0; c < c1; ++c)
           if (sw.flag[c]) hits.push_back({c, (int)k});
   }
@@ -272,6 +274,7 @@ void lattice_sweep_clear(LatticeSweep &sw, const std::vector<Ijk> &ijk, uint32_t
   uint8_t &a = sw.active[(size_t)k * tot + sw.at(from)];
   if (a) {
     a = 0;
+    --sw.active_count[k];
     --sw.bonds;
   }
 }

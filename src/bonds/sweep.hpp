@@ -36,6 +36,8 @@ struct LatticeSweep {
   std::vector<int64_t> shift;         // their grid shifts
   std::vector<double> cbvv, inv_xi;   // per forward offset: c V_i V_j (partial-volume weight included), 1/|xi|
   std::vector<uint8_t> active;        // offset.size() x (cells + 2 pad): 1 = an intact bond from this cell
+  std::vector<size_t> active_count;   // per forward offset: how many (an offset no bond uses is skipped: a
+                                      // two-layer sheet uses 46 of the 128 at m = 4)
   std::vector<double> X[3], F[3], tmp[3]; // positions, forces, pair forces of one offset (SoA, padded)
   std::vector<uint8_t> flag;               // per cell: the pair of this offset reached s0
   double s0 = 0;
