@@ -302,7 +302,7 @@ PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
                                NULL, kBondKernelNames, (PetscEnum)o.bond_kernel, (PetscEnum *)&o.bond_kernel, NULL));
     PetscCall(PetscOptionsEnum("-pd_bond_precision",
                                "Arithmetic of the sweep's bond loop: double, or single (relative-displacement form in float, "
-                               "forces summed in double; README \"Speed\" gives its error)",
+                               "forces summed in double; README \"Time to solution\" gives its error)",
                                NULL, kBondPrecisionNames, (PetscEnum)o.bond_precision, (PetscEnum *)&o.bond_precision, NULL));
     PetscCall(PetscOptionsEnum("-pd_surface_correction",
                                "Bond stiffness correction near free faces: none (seed) or directional (uniaxial-strain energy "
