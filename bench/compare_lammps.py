@@ -152,7 +152,9 @@ def main():
     rows, agree = [], None
     for n in ranks:
         L = run_lammps(n, args, args.dt, probe, work)
+        L["load"] = os.getloadavg()[0]  # 1-minute load average just after the run (the machine is shared)
         I = run_icepd(exe, n, args, args.dt, probe, work)
+        I["load"] = os.getloadavg()[0]
         npts, pairs = I["points"], I["pairs"]
         if n == 1:
             common = sorted(set(L["hist"]) & set(I["hist"]))
@@ -165,15 +167,15 @@ def main():
                  f"delta = 4 dx, dt = {args.dt:g} s, {args.steps} timed steps after {args.warmup} warm-up (LAMMPS), "
                  f"{args.steps + args.warmup} steps (IcePD, whole run).")
     lines.append("")
-    lines.append("| code | ranks | ms/step | pair-bond updates/s | per core | RSS per point | memory per point (RSS above a tiny run) |")
-    lines.append("|---|---|---|---|---|---|---|")
+    lines.append("| code | ranks | ms/step | pair-bond updates/s | per core | RSS per point | memory per point (RSS above a tiny run) | load average |")
+    lines.append("|---|---|---|---|---|---|---|---|")
     for n, L, I, npts, pairs in rows:
         for name, R, base_rss in (("LAMMPS peri/pmb", L, base_l), ("IcePD", I, base_i)):
             rate = pairs / (R["ms"] * 1e-3)
             rss = R["rss"] / npts if n == 1 else float("nan")
             inc = (R["rss"] - base_rss) / npts if n == 1 else float("nan")
             lines.append(f"| {name} | {n} | {R['ms']:.1f} | {rate / 1e6:.1f} M | {rate / n / 1e6:.1f} M | "
-                         + ("%.0f B" % rss if n == 1 else "-") + " | " + ("%.0f B" % inc if n == 1 else "-") + " |")
+                         + ("%.0f B" % rss if n == 1 else "-") + " | " + ("%.0f B" % inc if n == 1 else "-") + " | %.2f |" % R["load"])
     lines.append("")
     for n, L, I, npts, pairs in rows:
         lines.append(f"- {n} rank(s): IcePD / LAMMPS speed = {L['ms'] / I['ms']:.2f}x")

@@ -435,28 +435,6 @@ static PetscErrorCode build_bonds(Simulation &s) {
   }
   // bond weights w_i: the V_i the kernels multiply (y4[3]), owned and ghosts
   std::vector<double> w(s.vol_loc);
-  {
-    // the bond kernel: the lattice-offset sweep where this rank's bonds allow it (bonds/sweep.hpp)
-    PetscCheck(s.opt.bond_precision == BondPrecision::dbl || s.opt.bond_kernel == BondKernel::sweep, s.comm, PETSC_ERR_USER_INPUT,
-               "-pd_bond_precision single needs -pd_bond_kernel sweep (the CSR kernel is double only)");
-    const std::string why = s.opt.bond_kernel == BondKernel::csr ? std::string("-pd_bond_kernel csr")
-                                                                 : lattice_sweep_unsuitable(s.ijk.size(), s.ijk, s.vol_loc.data(),
-                                                                                            s.opt.surface_correction != SurfaceCorrection::none, 4.0);
-    int ok = why.empty(), all = ok;
-    PetscCallMPI(MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, s.comm)); // one kernel on every rank
-    s.use_sweep = all;
-    if (s.use_sweep)
-      lattice_sweep_build(s.sweep, s.st, s.n_own, s.ijk.size(), s.ijk, s.g, s.kp, s.vol_loc.empty() ? 0.0 : s.vol_loc[0],
-                          s.opt.bond_precision == BondPrecision::single, s.opt.dx, s.opt.origin);
-    long cells = (long)s.sweep.cells;
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &cells, 1, MPI_LONG, MPI_SUM, s.comm));
-    if (s.use_sweep)
-      PetscCall(PetscPrintf(s.comm, "IcePD bond kernel: lattice-offset sweep in %s precision (%ld grid cells over all ranks)\n",
-                            s.opt.bond_precision == BondPrecision::single ? "single" : "double", cells));
-    else
-      PetscCall(PetscPrintf(s.comm, "IcePD bond kernel: CSR gather/scatter (%s)\n",
-                            ok ? "another rank cannot use the sweep" : why.c_str()));
-  }
   for (size_t i = 0; i < w.size(); ++i) s.y4[4 * i + 3] = w[i];
   std::vector<double> ksum(s.n_own);
   pmb_stiffness_sum(s.n_own, s.g, s.kp, w.data(), ksum.data()); // ghost partners are counted from the owned end
@@ -561,6 +539,32 @@ static PetscErrorCode build_bonds(Simulation &s) {
                         "IcePD memory per point: %.0f B bond storage + %.0f B swarm fields + %.0f B work arrays = %.0f B\n",
                         np, nb, fmin, fam_sum / np, fmax, s.delta, s.opt.m, bond_b, swarm_b, work_b,
                         bond_b + swarm_b + work_b));
+  PetscFunctionReturn(0);
+}
+
+// The bond kernel: the lattice-offset sweep where every rank's bonds allow it (bonds/sweep.hpp),
+// else the CSR kernel; one kernel on every rank.
+static PetscErrorCode choose_bond_kernel(Simulation &s) {
+  PetscFunctionBeginUser;
+  PetscCheck(s.opt.bond_precision == BondPrecision::dbl || s.opt.bond_kernel == BondKernel::sweep, s.comm, PETSC_ERR_USER_INPUT,
+             "-pd_bond_precision single needs -pd_bond_kernel sweep (the CSR kernel is double only)");
+  const std::string why = s.opt.bond_kernel == BondKernel::csr ? std::string("-pd_bond_kernel csr")
+                                                               : lattice_sweep_unsuitable(s.ijk.size(), s.ijk, s.vol_loc.data(),
+                                                                                          s.opt.surface_correction != SurfaceCorrection::none, 4.0);
+  int ok = why.empty(), all = ok;
+  PetscCallMPI(MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, s.comm)); // one kernel on every rank
+  s.use_sweep = all;
+  if (s.use_sweep)
+    lattice_sweep_build(s.sweep, s.st, s.n_own, s.ijk.size(), s.ijk, s.g, s.kp, s.vol_loc.empty() ? 0.0 : s.vol_loc[0],
+                        s.opt.bond_precision == BondPrecision::single, s.opt.dx, s.opt.origin);
+  long cells = (long)s.sweep.cells;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &cells, 1, MPI_LONG, MPI_SUM, s.comm));
+  if (s.use_sweep)
+    PetscCall(PetscPrintf(s.comm, "IcePD bond kernel: lattice-offset sweep in %s precision (%ld grid cells over all ranks)\n",
+                          s.opt.bond_precision == BondPrecision::single ? "single" : "double", cells));
+  else
+    PetscCall(PetscPrintf(s.comm, "IcePD bond kernel: CSR gather/scatter (%s)\n",
+                          ok ? "another rank cannot use the sweep" : why.c_str()));
   PetscFunctionReturn(0);
 }
 
@@ -773,6 +777,7 @@ PetscErrorCode sim_setup(Simulation &s) {
 
   PetscCall(PetscLogStagePush(g_ev.bonds));
   PetscCall(build_bonds(s));
+  PetscCall(choose_bond_kernel(s));
   PetscCall(PetscLogStagePop());
 
   PetscCall(PetscLogStagePush(g_ev.setup));
