@@ -1,34 +1,73 @@
-# Physics kernels and bond storage: plain C++ on plain arrays, no PETSc (unit-testable, profilable).
-add_library(icepd_kernels STATIC
-  physics/pmb.cpp
-  physics/repulsion.cpp
-  physics/stability.cpp
-  bonds/lattice.cpp
-  bonds/family.cpp
-  bonds/sweep.cpp
-  structures/shape.cpp
-  structures/suboff.cpp
-  monitors/crack_rings.cpp
-  structures/contact.cpp)
-target_include_directories(icepd_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(icepd_kernels PUBLIC Eigen3::Eigen)
-target_compile_options(icepd_kernels PRIVATE -O3 -fopenmp-simd -fno-math-errno)
+# One static library per layer (folder).  A layer sees only its own folder and the layers it
+# depends on, through an include root of symbolic links (build/layers/NAME), so an include that
+# points up or sideways does not compile.  Bottom to top:
+#
+#   kernels (plain C++ on plain arrays, no PETSc; unit-tested):
+#     lattice      lattice indices, boxes, the bond stencil
+#     physics      PMB bond forces and energy, repulsion springs, the stable step  (lattice)
+#     bonds        bond families, commit of broken bonds, the lattice-offset sweep (physics)
+#     structures   analytic shapes, SUBOFF, penalty contact
+#     metrics      crack counting on rings
+#   PETSc plumbing:
+#     base         errors, profiling events, option reading, whole-file output     (lattice)
+#     integrate    TSPDVERLET, velocity Verlet as a PETSc TS type
+#     io           point fields to HDF5
+#     model        the components: points, decomposition, bonds, structures, ... (kernels, base)
+#     monitors     TS monitors, one context each                                  (model, metrics, io)
+#     app          scene presets, the orchestration                               (everything)
+set(ICEPD_KERNEL_FLAGS -O3 -fopenmp-simd -fno-math-errno)
 
-# PETSc plumbing: DMSwarm, TS, monitors, output, options.
-add_library(icepd_app STATIC
-  app/errors.cpp
-  app/options.cpp
-  app/simulation.cpp
-  app/distribute.cpp
-  integrate/pdverlet.cpp
-  monitors/monitors.cpp
-  io/files.cpp
-  io/fields_h5.cpp)
-target_include_directories(icepd_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${METIS_INCLUDE_DIR})
+function(icepd_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;DEPENDS;LINK" ${ARGN})
+  set(root ${CMAKE_BINARY_DIR}/layers/${name})
+  file(MAKE_DIRECTORY ${root})
+  set(visible ${name})
+  foreach(d ${L_DEPENDS})
+    get_property(dv GLOBAL PROPERTY ICEPD_LAYER_${d})
+    list(APPEND visible ${d} ${dv})
+  endforeach()
+  list(REMOVE_DUPLICATES visible)
+  set_property(GLOBAL PROPERTY ICEPD_LAYER_${name} ${visible})
+  foreach(v ${visible})
+    if(NOT EXISTS ${root}/${v})
+      file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${v} ${root}/${v} SYMBOLIC)
+    endif()
+  endforeach()
+  add_library(icepd_${name} STATIC ${L_SOURCES})
+  target_include_directories(icepd_${name} PUBLIC ${root})
+  set(deps)
+  foreach(d ${L_DEPENDS})
+    list(APPEND deps icepd_${d})
+  endforeach()
+  target_link_libraries(icepd_${name} PUBLIC ${deps} ${L_LINK})
+endfunction()
+
+# kernels
+icepd_layer(lattice SOURCES lattice/lattice.cpp)
+icepd_layer(physics SOURCES physics/pmb.cpp physics/repulsion.cpp physics/stability.cpp DEPENDS lattice LINK Eigen3::Eigen)
+icepd_layer(bonds SOURCES bonds/family.cpp bonds/sweep.cpp DEPENDS physics lattice)
+icepd_layer(structures SOURCES structures/shape.cpp structures/suboff.cpp structures/contact.cpp LINK Eigen3::Eigen)
+icepd_layer(metrics SOURCES metrics/crack_rings.cpp)
+foreach(k lattice physics bonds structures metrics)
+  target_compile_options(icepd_${k} PRIVATE ${ICEPD_KERNEL_FLAGS})
+endforeach()
+add_library(icepd_kernels INTERFACE) # every kernel, for the unit tests and kernel_bench
+target_link_libraries(icepd_kernels INTERFACE icepd_lattice icepd_physics icepd_bonds icepd_structures icepd_metrics)
+
+# PETSc plumbing
+icepd_layer(base SOURCES base/errors.cpp base/events.cpp base/files.cpp base/option_read.cpp DEPENDS lattice
+            LINK PkgConfig::PETSC MPI::MPI_CXX)
+icepd_layer(integrate SOURCES integrate/pdverlet.cpp LINK PkgConfig::PETSC MPI::MPI_CXX)
+icepd_layer(io SOURCES io/fields_h5.cpp LINK PkgConfig::PETSC MPI::MPI_CXX ${HDF5_C_LIBRARIES})
+target_include_directories(icepd_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+icepd_layer(model
+            SOURCES model/point_set.cpp model/decomposition.cpp model/material.cpp model/bond_system.cpp model/conditions.cpp
+                    model/structure_set.cpp model/repulsion_set.cpp model/time_step.cpp model/energy_ledger.cpp model/model.cpp
+            DEPENDS lattice physics bonds structures base LINK ${METIS_LIBRARY})
+target_include_directories(icepd_model SYSTEM PRIVATE ${METIS_INCLUDE_DIR})
+icepd_layer(monitors SOURCES monitors/series.cpp monitors/cracks.cpp monitors/fields.cpp DEPENDS model metrics io base)
+icepd_layer(app SOURCES app/options.cpp app/simulation.cpp DEPENDS monitors model integrate base)
 target_compile_definitions(icepd_app PRIVATE ICEPD_OPTIONS_DIR="${ICEPD_OPTIONS_DIR}")
-target_link_libraries(icepd_app PUBLIC icepd_kernels PkgConfig::PETSC MPI::MPI_CXX
-  ${HDF5_C_LIBRARIES} ${METIS_LIBRARY} Eigen3::Eigen)
-target_include_directories(icepd_app SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 
 add_executable(icepd main.cpp)
 target_link_libraries(icepd PRIVATE icepd_app)

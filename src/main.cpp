@@ -1,7 +1,8 @@
 // icepd: bond-based peridynamics (PMB) for ice broken by rigid structures.
-// Run `icepd -help` for the scenes and every option with its unit and default.
-#include "app/errors.hpp"
+// Run `icepd -help` for every option with its unit and default; `icepd -scene NAME` runs a preset.
 #include "app/simulation.hpp"
+#include "base/errors.hpp"
+#include "base/events.hpp"
 #include "integrate/pdverlet.hpp"
 
 #include <cstdio>
@@ -9,7 +10,8 @@
 #include <cstring>
 
 static const char help[] = "IcePD: bond-based peridynamics for ice broken by rigid structures.\n"
-                           "  icepd -scene NAME [options]   (scene presets live in options/NAME.opts)\n\n";
+                           "  icepd -scene NAME [options]   (scene presets live in options/NAME.opts)\n"
+                           "  icepd [options]               (a scene from the options alone: ice regions and an end time needed)\n\n";
 
 static PetscErrorCode run(int argc, char **argv) {
   icepd::Simulation s;

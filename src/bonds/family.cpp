@@ -1,6 +1,8 @@
 #include "bonds/family.hpp"
 
 #include <algorithm>
+#include <climits>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -74,6 +76,12 @@ FamilyStats build_bond_family(const Stencil &st, size_t n_own, const std::vector
       row += stored(i, j, d, s);
     });
     g.count[i] = (uint32_t)row;
+    if ((uint64_t)g.start[i] + (uint64_t)row > UINT32_MAX) { // row starts are 32-bit: refuse, never wrap
+      stats.too_many = true;
+      g.start.clear();
+      g.count.clear();
+      return stats;
+    }
     g.start[i + 1] = g.start[i] + row;
     stats.min_family = std::min(stats.min_family, fam);
     stats.max_family = std::max(stats.max_family, fam);

@@ -7,7 +7,7 @@
 // stored at the end it points forward from; an owned-ghost pair at the owned end (its force
 // on the ghost is discarded; the ghost's owner computes the same bond with the same numbers).
 #pragma once
-#include "bonds/lattice.hpp"
+#include "lattice/lattice.hpp"
 #include "physics/pmb.hpp"
 
 #include <cstdint>
@@ -19,6 +19,7 @@ struct FamilyStats {
   size_t points = 0, pairs = 0;
   int min_family = 0, max_family = 0; // full family (both directions) of owned points
   double mean_family = 0;
+  bool too_many = false; // more than 2^32 - 1 bonds on this rank: nothing built (BondCSR's row starts are 32-bit)
 };
 
 // Build g over owned points from the lattice indices of local points (owned then ghosts),

@@ -13,7 +13,7 @@
 // BondCSR stays the record of which bonds are intact (energy, monitors, commit); the sweep is a
 // second view of it, built from it and cleared bond by bond when the post-step commits.
 #pragma once
-#include "bonds/lattice.hpp"
+#include "lattice/lattice.hpp"
 #include "physics/pmb.hpp"
 
 #include <cstddef>

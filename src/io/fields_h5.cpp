@@ -1,6 +1,5 @@
 #include "io/fields_h5.hpp"
 
-#include "app/simulation.hpp"
 
 #include <hdf5.h>
 
@@ -44,45 +43,25 @@ static void attr(hid_t f, const char *name, double value) {
   H5Sclose(sp);
 }
 
-// This rank's owned points: u, v (3 each) from the TS state, and the swarm fields asked for.
-static PetscErrorCode local_state(Simulation &s, std::vector<double> &u, std::vector<double> &v) {
-  const PetscScalar *x;
+static PetscErrorCode gather_cols(const PointData &p, const double *a, int stride, int first, int ncol, std::vector<double> &all) {
+  std::vector<double> loc((size_t)ncol * p.n);
   PetscFunctionBeginUser;
-  const size_t n = s.n_own;
-  u.resize(3 * n);
-  v.resize(3 * n);
-  PetscCall(VecGetArrayRead(s.X, &x));
-  for (size_t i = 0; i < n; ++i)
-    for (int a = 0; a < 3; ++a) {
-      u[3 * i + a] = x[6 * i + a];
-      v[3 * i + a] = x[6 * i + 3 + a];
-    }
-  PetscCall(VecRestoreArrayRead(s.X, &x));
+  for (size_t i = 0; i < p.n; ++i)
+    for (int c = 0; c < ncol; ++c) loc[(size_t)ncol * i + c] = a[(size_t)stride * i + first + c];
+  PetscCall(gather(p.comm, loc.data(), (int)loc.size(), all));
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode gather_field(Simulation &s, const char *name, int bs, std::vector<double> &all) {
-  PetscReal *f;
-  PetscFunctionBeginUser;
-  PetscCall(DMSwarmGetField(s.sw, name, NULL, NULL, (void **)&f));
-  PetscCall(gather(s.comm, f, bs * (int)s.n_own, all));
-  PetscCall(DMSwarmRestoreField(s.sw, name, NULL, NULL, (void **)&f));
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode write_fields_h5(Simulation &s, const std::string &path) {
-  PetscReal t;
+PetscErrorCode write_fields_h5(const PointData &p, double t, double dx, double delta, const std::string &path) {
   int rank;
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_rank(s.comm, &rank));
-  PetscCall(TSGetTime(s.ts, &t));
-  std::vector<double> u, v, X0a, ua, va, da, vola;
-  PetscCall(local_state(s, u, v));
-  PetscCall(gather_field(s, "X0", 3, X0a));
-  PetscCall(gather_field(s, "vol", 1, vola));
-  PetscCall(gather_field(s, "damage", 1, da));
-  PetscCall(gather(s.comm, u.data(), (int)u.size(), ua));
-  PetscCall(gather(s.comm, v.data(), (int)v.size(), va));
+  PetscCallMPI(MPI_Comm_rank(p.comm, &rank));
+  std::vector<double> X0a, ua, va, da, vola;
+  PetscCall(gather_cols(p, p.X0, 3, 0, 3, X0a));
+  PetscCall(gather_cols(p, p.vol, 1, 0, 1, vola));
+  PetscCall(gather_cols(p, p.damage, 1, 0, 1, da));
+  PetscCall(gather_cols(p, p.uv, 6, 0, 3, ua));
+  PetscCall(gather_cols(p, p.uv, 6, 3, 3, va));
   int ok = 1;
   if (rank == 0) {
     const std::string tmp = path + ".partial";
@@ -95,24 +74,24 @@ PetscErrorCode write_fields_h5(Simulation &s, const std::string &path) {
       put(f, "damage", da, 1);
       put(f, "volume", vola, 1);
       attr(f, "time", t);
-      attr(f, "dx", s.opt.dx);
-      attr(f, "delta", s.delta);
+      attr(f, "dx", dx);
+      attr(f, "delta", delta);
       ok = H5Fclose(f) >= 0 && std::rename(tmp.c_str(), path.c_str()) == 0;
     }
   }
-  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, s.comm));
-  PetscCheck(ok, s.comm, PETSC_ERR_FILE_WRITE, "cannot write %s", path.c_str());
+  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, p.comm));
+  PetscCheck(ok, p.comm, PETSC_ERR_FILE_WRITE, "cannot write %s", path.c_str());
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapshotFile::open(Simulation &s, const std::string &dir) {
+PetscErrorCode SnapshotFile::open(const PointData &p, double dx, double delta, const std::string &dir) {
   int rank, ok = 1;
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_rank(s.comm, &rank));
+  PetscCallMPI(MPI_Comm_rank(p.comm, &rank));
   dir_ = dir;
   std::vector<double> X0a, vola;
-  PetscCall(gather_field(s, "X0", 3, X0a));
-  PetscCall(gather_field(s, "vol", 1, vola));
+  PetscCall(gather_cols(p, p.X0, 3, 0, 3, X0a));
+  PetscCall(gather_cols(p, p.vol, 1, 0, 1, vola));
   if (rank == 0) {
     n_ = vola.size();
     fid_ = H5Fcreate((dir + "/snapshots.h5.partial").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
@@ -120,29 +99,25 @@ PetscErrorCode SnapshotFile::open(Simulation &s, const std::string &dir) {
     else {
       put(fid_, "reference_position", X0a, 3);
       put(fid_, "volume", vola, 1);
-      attr(fid_, "dx", s.opt.dx);
-      attr(fid_, "delta", s.delta);
+      attr(fid_, "dx", dx);
+      attr(fid_, "delta", delta);
     }
   }
-  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, s.comm));
-  PetscCheck(ok, s.comm, PETSC_ERR_FILE_WRITE, "cannot write %s/snapshots.h5.partial", dir.c_str());
+  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, p.comm));
+  PetscCheck(ok, p.comm, PETSC_ERR_FILE_WRITE, "cannot write %s/snapshots.h5.partial", dir.c_str());
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapshotFile::write(Simulation &s, double t) {
+PetscErrorCode SnapshotFile::write(const PointData &p, double t) {
   int rank, ok = 1;
-  PetscReal *X0;
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_rank(s.comm, &rank));
-  std::vector<double> u, v, pos, ua, pa, da;
-  PetscCall(local_state(s, u, v));
-  PetscCall(DMSwarmGetField(s.sw, "X0", NULL, NULL, (void **)&X0));
-  pos.resize(u.size());
-  for (size_t k = 0; k < u.size(); ++k) pos[k] = X0[k] + u[k];
-  PetscCall(DMSwarmRestoreField(s.sw, "X0", NULL, NULL, (void **)&X0));
-  PetscCall(gather(s.comm, u.data(), (int)u.size(), ua));
-  PetscCall(gather(s.comm, pos.data(), (int)pos.size(), pa));
-  PetscCall(gather_field(s, "damage", 1, da));
+  PetscCallMPI(MPI_Comm_rank(p.comm, &rank));
+  std::vector<double> pos(3 * p.n), ua, pa, da;
+  for (size_t i = 0; i < p.n; ++i)
+    for (int a = 0; a < 3; ++a) pos[3 * i + a] = p.X0[3 * i + a] + p.uv[6 * i + a];
+  PetscCall(gather_cols(p, p.uv, 6, 0, 3, ua));
+  PetscCall(gather(p.comm, pos.data(), (int)pos.size(), pa));
+  PetscCall(gather_cols(p, p.damage, 1, 0, 1, da));
   if (rank == 0) {
     char name[32];
     std::snprintf(name, sizeof(name), "snap_%03zu", times_.size());
@@ -156,16 +131,16 @@ PetscErrorCode SnapshotFile::write(Simulation &s, double t) {
       ok = H5Gclose(g) >= 0 && H5Fflush(fid_, H5F_SCOPE_GLOBAL) >= 0;
     }
   }
-  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, s.comm));
-  PetscCheck(ok, s.comm, PETSC_ERR_FILE_WRITE, "cannot write snapshot %zu to %s/snapshots.h5.partial", times_.size(), dir_.c_str());
+  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, p.comm));
+  PetscCheck(ok, p.comm, PETSC_ERR_FILE_WRITE, "cannot write snapshot %zu to %s/snapshots.h5.partial", times_.size(), dir_.c_str());
   times_.push_back(t);
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapshotFile::commit(Simulation &s) {
+PetscErrorCode SnapshotFile::commit(MPI_Comm comm) {
   int rank, ok = 1;
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_rank(s.comm, &rank));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank == 0) {
     ok = H5Fclose(fid_) >= 0;
     fid_ = -1;
@@ -196,8 +171,8 @@ PetscErrorCode SnapshotFile::commit(Simulation &s) {
            std::rename((xmf + ".partial").c_str(), xmf.c_str()) == 0;
     }
   }
-  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, s.comm));
-  PetscCheck(ok, s.comm, PETSC_ERR_FILE_WRITE, "cannot finish %s/snapshots.h5 and snapshots.xmf", dir_.c_str());
+  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
+  PetscCheck(ok, comm, PETSC_ERR_FILE_WRITE, "cannot finish %s/snapshots.h5 and snapshots.xmf", dir_.c_str());
   PetscFunctionReturn(0);
 }
 

@@ -8,19 +8,27 @@
 #include <vector>
 
 namespace icepd {
-struct Simulation;
+// This rank's owned points, as plain arrays (reals are double: model/point_set.hpp checks PETSc's).
+struct PointData {
+  MPI_Comm comm = MPI_COMM_NULL;
+  size_t n = 0;                // owned points
+  const double *X0 = nullptr;  // reference position (3 per point, m)
+  const double *uv = nullptr;  // displacement then velocity (6 per point, m and m/s)
+  const double *vol = nullptr; // volume (m^3)
+  const double *damage = nullptr; // Eq. 8
+};
 // Datasets: reference_position (N x 3, m), displacement (N x 3, m), velocity (N x 3, m/s),
 // damage (N, Eq. 8), volume (N, m^3); attributes time (s), dx (m), delta (m).
-PetscErrorCode write_fields_h5(Simulation &s, const std::string &path);
+PetscErrorCode write_fields_h5(const PointData &p, double t, double dx, double delta, const std::string &path);
 
 // snapshots.h5: reference_position (N x 3, m), volume (N, m^3) once; per snapshot k a group
 // snap_KKK with position (N x 3, deformed, m), displacement (N x 3, m), damage (N) and attribute
 // time (s).  Written as .partial files, renamed (with snapshots.xmf) when the run ends as asked.
 class SnapshotFile {
 public:
-  PetscErrorCode open(Simulation &s, const std::string &dir);
-  PetscErrorCode write(Simulation &s, double t);
-  PetscErrorCode commit(Simulation &s);
+  PetscErrorCode open(const PointData &p, double dx, double delta, const std::string &dir);
+  PetscErrorCode write(const PointData &p, double t);
+  PetscErrorCode commit(MPI_Comm comm);
   ~SnapshotFile();
   size_t count() const { return times_.size(); }
 

@@ -38,24 +38,32 @@ static void bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, co
   const uint8_t *__restrict cls = g.cls.data();
   const double *__restrict inv_xi = p.inv_xi;
   const double s0 = p.s0;
+  std::vector<uint8_t> broke; // per bond of the row: the vector loop's own verdict, so the report cannot disagree with it
   for (size_t i = 0; i < n; ++i) {
     const double xi = y4[4 * i], yi = y4[4 * i + 1], zi = y4[4 * i + 2];
     const double Vi = y4[4 * i + 3];
     double fx = 0, fy = 0, fz = 0;
     int nover = 0;
-    const int b0 = (int)g.start[i], b1 = b0 + (int)g.count[i];
+    const size_t b0 = g.start[i]; // 64-bit offset of the row; within a row 32-bit indices
+    const int nb = (int)g.count[i];
+    const uint32_t *__restrict rnbr = nbr + b0;
+    const uint8_t *__restrict rcls = cls + b0;
+    const float *__restrict rcorr = kCorr ? corr + b0 : nullptr;
+    if ((int)broke.size() < nb) broke.resize(nb);
+    uint8_t *__restrict rbroke = broke.data();
     // A row's partners are distinct, so its bonds are independent: the loop vectorises
     // (gather the partners, scatter their reactions).
 #pragma omp simd reduction(+ : fx, fy, fz, nover)
-    for (int b = b0; b < b1; ++b) {
-      const int j4 = 4 * (int)nbr[b]; // signed: lets the compiler gather
+    for (int b = 0; b < nb; ++b) {
+      const int j4 = 4 * (int)rnbr[b]; // signed: lets the compiler gather (set-up checks 4 n_local < 2^31)
       const double dx = y4[j4] - xi, dy = y4[j4 + 1] - yi, dz = y4[j4 + 2] - zi;
       const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double ix = inv_xi[cls[b]];
+      const double ix = inv_xi[rcls[b]];
       const double s = r * ix - 1.0;                                        // Eq. 4
       const bool intact = s < s0;                                           // Eq. 6: no force once s reaches s0
-      double t = intact ? p.cb[cls[b]] * Vi * y4[j4 + 3] * (ix - 1.0 / r) : 0.0; // Eq. 2 times V_i V_j, over |eta + xi|
-      if (kCorr) t *= corr[b];
+      double t = intact ? p.cb[rcls[b]] * Vi * y4[j4 + 3] * (ix - 1.0 / r) : 0.0; // Eq. 2 times V_i V_j, over |eta + xi|
+      if (kCorr) t *= rcorr[b];
+      rbroke[b] = !intact;
       nover += !intact;
       fx += t * dx;
       fy += t * dy;
@@ -68,11 +76,8 @@ static void bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, co
     f4[4 * i + 1] += fy;
     f4[4 * i + 2] += fz;
     if (nover) // rare: name the bonds that reached s0, for the post-step to commit
-      for (int b = b0; b < b1; ++b) {
-        const uint32_t j = nbr[b];
-        const double dx = y4[4 * j] - xi, dy = y4[4 * j + 1] - yi, dz = y4[4 * j + 2] - zi;
-        if (std::sqrt(dx * dx + dy * dy + dz * dz) * inv_xi[cls[b]] - 1.0 >= s0) over->push_back({(uint32_t)i, (uint32_t)b});
-      }
+      for (int b = 0; b < nb; ++b)
+        if (rbroke[b]) over->push_back({(uint32_t)i, (uint32_t)(b0 + b)});
   }
 }
 

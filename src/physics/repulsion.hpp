@@ -9,7 +9,7 @@
 // hash over the deformed positions).  In an intact lattice every pair closer than a horizon is
 // bonded, so the list is empty until bonds break or pieces meet.  Plain arrays, no PETSc.
 #pragma once
-#include "bonds/lattice.hpp"
+#include "lattice/lattice.hpp"
 
 #include <cstddef>
 #include <cstdint>

@@ -1,6 +1,6 @@
 // Crack metrics on rings (monitors/crack_rings): counting crossings, closed rings, binning.
 #include "check.hpp"
-#include "monitors/crack_rings.hpp"
+#include "metrics/crack_rings.hpp"
 
 #include <cmath>
 #include <vector>

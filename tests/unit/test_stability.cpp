@@ -6,7 +6,7 @@
 //    random: lambda_max must be at most the zone maximum (the claim the time step rests on);
 // and the damped factor against the closed form of Verlet's recursion for one damped spring.
 #include "check.hpp"
-#include "bonds/lattice.hpp"
+#include "lattice/lattice.hpp"
 #include "physics/stability.hpp"
 
 #include <Eigen/Dense>

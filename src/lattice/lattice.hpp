@@ -17,6 +17,15 @@ struct Box {
 // The one tolerance for "inside the horizon" (|xi| <= delta) and "inside a box".
 constexpr double kGeomTol = 1e-9;
 
+// The one "inside a box" rule, for ice regions, boundary regions and probes alike: the half-open
+// box [lo, hi), both faces moved by kGeomTol dx towards lo, so that a face on a lattice plane
+// between two cells gives a point to exactly one of two adjacent boxes.
+inline bool box_contains(const Box &b, const double p[3], double dx) {
+  for (int a = 0; a < 3; ++a)
+    if (!(p[a] >= b.lo[a] - kGeomTol * dx && p[a] < b.hi[a] - kGeomTol * dx)) return false;
+  return true;
+}
+
 // Offsets d != 0 with |d| <= m (m = delta/dx), in a fixed order, and a lookup
 // from an offset to its position in that order.
 struct Stencil {

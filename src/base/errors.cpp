@@ -1,4 +1,4 @@
-#include "app/errors.hpp"
+#include "base/errors.hpp"
 
 #include <cstdio>
 #include <string>

@@ -1,4 +1,4 @@
-#include "monitors/crack_rings.hpp"
+#include "metrics/crack_rings.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "bonds/lattice.hpp"
+#include "lattice/lattice.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,0 +1,59 @@
+// Reading options the IcePD way: every value is looked up as text first, so a missing or
+// malformed value gets one error that names the option (PETSc's own parser does not say which
+// option it was reading); ranges are checked where the option is read, with the allowed range.
+// Each component reads its own options with these, inside its own PetscOptionsBegin block.
+#pragma once
+#include "lattice/lattice.hpp"
+
+#include <petscsys.h>
+
+#include <string>
+#include <vector>
+
+namespace icepd {
+
+enum class OptKind { real, integer, real_list, boolean };
+
+// Error if the option is given with a value that is not of kind k (help: what is expected).
+PetscErrorCode check_option_value(MPI_Comm comm, const char *name, const char *help, OptKind k);
+
+// %g without PETSc's trailing dot (for messages).
+std::string fmt_num(double v);
+
+// xmin,ymin,zmin,xmax,ymax,zmax (m), each min below its max.  *set: given.
+PetscErrorCode read_box_option(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, const char *name, const char *help, Box &b,
+                               PetscBool *set);
+// x,y,z; out keeps its value when the option is absent.
+PetscErrorCode read_vec3_option(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, const char *name, const char *help,
+                                double out[3], PetscBool *set);
+
+// The command line as the user typed it (option names), recorded before any preset is merged.
+void record_command_line(int argc, char **argv);
+// Whether the user typed this option (e.g. "-snapshot_times") on the command line, not in a preset.
+bool on_command_line(const char *name);
+
+// Up to this many numbered items (-region_N_box, -bc_N_box, -probe_N_box, -body_N_*).
+constexpr int kMaxNumbered = 64;
+
+} // namespace icepd
+
+// Inside a PetscOptionsBegin block, with `comm` in scope.
+#define ICEPD_OPT_REAL(name, help, v, set)                                                                             \
+  do {                                                                                                                 \
+    PetscCall(::icepd::check_option_value(comm, name, help, ::icepd::OptKind::real));                                  \
+    PetscCall(PetscOptionsReal(name, help, NULL, *(v), v, set));                                                       \
+  } while (0)
+#define ICEPD_OPT_INT(name, help, v, set)                                                                              \
+  do {                                                                                                                 \
+    PetscCall(::icepd::check_option_value(comm, name, help, ::icepd::OptKind::integer));                               \
+    PetscCall(PetscOptionsInt(name, help, NULL, *(v), v, set));                                                        \
+  } while (0)
+#define ICEPD_OPT_BOOL(name, help, v, set)                                                                             \
+  do {                                                                                                                 \
+    PetscCall(::icepd::check_option_value(comm, name, help, ::icepd::OptKind::boolean));                               \
+    PetscCall(PetscOptionsBool(name, help, NULL, *(v), v, set));                                                       \
+  } while (0)
+// The message names the option, the value and what is allowed.
+#define ICEPD_CHECK_RANGE(cond, name, val, range)                                                                      \
+  PetscCheck(cond, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: %s", name,                              \
+             ::icepd::fmt_num((double)(val)).c_str(), range)

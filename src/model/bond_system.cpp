@@ -1,0 +1,221 @@
+#include "model/bond_system.hpp"
+
+#include "base/events.hpp"
+#include "model/repulsion_set.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <string>
+
+namespace icepd {
+
+const char *const kSurfaceCorrectionNames[] = {"none", "directional", "SurfaceCorrection", "SC_", nullptr};
+const char *const kBondKernelNames[] = {"sweep", "csr", "BondKernel", "BK_", nullptr};
+const char *const kBondPrecisionNames[] = {"double", "single", "BondPrecision", "BP_", nullptr};
+
+PetscErrorCode BondSystem::set_from_options(MPI_Comm comm) {
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, NULL, "IcePD bonds: the force kernel and the surface correction", NULL);
+  PetscCall(PetscOptionsEnum("-pd_bond_kernel",
+                             "Bond-force kernel: sweep (lattice-offset sweep, no partner index; used where every point has "
+                             "the same volume and no surface correction) or csr (partner lists, gather/scatter)",
+                             NULL, kBondKernelNames, (PetscEnum)kernel, (PetscEnum *)&kernel, NULL));
+  PetscCall(PetscOptionsEnum("-pd_bond_precision",
+                             "Arithmetic of the sweep's bond loop: double, or single (relative-displacement form in float, "
+                             "forces summed in double; README \"Time to solution\" gives its error)",
+                             NULL, kBondPrecisionNames, (PetscEnum)precision, (PetscEnum *)&precision, NULL));
+  PetscCall(PetscOptionsEnum("-pd_surface_correction",
+                             "Bond stiffness correction near free faces: none (seed) or directional (uniaxial-strain energy "
+                             "made classical per point and axis, Madenci and Oterkus 2014)",
+                             NULL, kSurfaceCorrectionNames, (PetscEnum)surface_correction, (PetscEnum *)&surface_correction, NULL));
+  PetscOptionsEnd();
+  PetscCheck(precision == BondPrecision::dbl || kernel == BondKernel::sweep, comm, PETSC_ERR_USER_INPUT,
+             "-pd_bond_precision single needs -pd_bond_kernel sweep (the CSR kernel is double only)");
+  PetscFunctionReturn(0);
+}
+
+void BondSystem::set_constants(const Material &mat, const IceLattice &lat) {
+  delta = lat.delta();
+  c = pmb_micromodulus(mat.E, mat.nu, delta);
+  s0 = mat.G0_set ? pmb_critical_stretch(mat.G0, mat.E, mat.nu, delta) : mat.s0;
+  st = Stencil::make(lat.m);
+  xi_tab.assign(st.max_d2 + 1, 0.0);
+  inv_xi_tab.assign(st.max_d2 + 1, 0.0);
+  for (int k = 1; k <= st.max_d2; ++k) {
+    xi_tab[k] = lat.dx * std::sqrt((double)k);
+    inv_xi_tab[k] = 1.0 / xi_tab[k];
+  }
+  cb_tab = partial_volume_weights(st.max_d2, lat.m, lat.partial_volume == PartialVolume::lammps);
+  for (double &w : cb_tab) w *= c;
+  kp.cb = cb_tab.data();
+  kp.s0 = s0;
+  kp.xi = xi_tab.data();
+  kp.inv_xi = inv_xi_tab.data();
+}
+
+PetscErrorCode BondSystem::build(const PointSet &pts, const Decomposition &dec, const std::vector<double> &vol, double *y4) {
+  const MPI_Comm comm = pts.comm();
+  const size_t n_own = dec.n_own(), n_loc = dec.n_local();
+  PetscFunctionBeginUser;
+  PetscCheck(4.0 * (double)n_loc < (double)INT_MAX, PETSC_COMM_SELF, PETSC_ERR_SUP,
+             "%zu local points on one rank; the bond kernels index 4 reals a point in 32 bits (fewer than %d): use more ranks",
+             n_loc, INT_MAX / 4);
+  PetscCall(PetscLogEventBegin(g_ev.build, 0, 0, 0, 0));
+  FamilyStats fs;
+  {
+    PointSet::Field<PetscReal> fam, brk;
+    PointSet::Field<PetscInt> mask;
+    PetscCall(pts.get("famvol", fam));
+    PetscCall(pts.get("brokenvol", brk));
+    PetscCall(pts.get("bmask", mask));
+    fs = build_bond_family(st, n_own, dec.ijk(), vol.data(), (const uint32_t *)mask.data(), g_, fam.data(), brk.data());
+  }
+  PetscCheck(!fs.too_many, PETSC_COMM_SELF, PETSC_ERR_SUP,
+             "more than 2^32 - 1 bonds on one rank (the bond rows' 32-bit starts): use more ranks or a larger -pd_dx");
+  corr_max = 1;
+  if (surface_correction == SurfaceCorrection::directional) {
+    double gmin;
+    const int32_t *ijk0 = n_own ? dec.ijk()[0].data() : nullptr;
+    std::vector<double> gk(3 * n_loc, 1.0), a4(4 * n_loc, 0.0);
+    pmb_surface_factors(n_own, g_, kp, vol.data(), ijk0, delta, gk.data());
+    for (size_t i = 0; i < n_own; ++i)
+      for (int a = 0; a < 3; ++a) a4[4 * i + a] = gk[3 * i + a];
+    PetscCall(dec.update(a4.data(), false)); // the ghosts' factors, from their owners
+    for (size_t i = n_own; i < n_loc; ++i)
+      for (int a = 0; a < 3; ++a) gk[3 * i + a] = a4[4 * i + a];
+    pmb_bond_corrections(n_own, g_, ijk0, gk.data(), &gmin, &corr_max);
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &gmin, 1, MPI_DOUBLE, MPI_MIN, comm));
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &corr_max, 1, MPI_DOUBLE, MPI_MAX, comm));
+    PetscCall(PetscPrintf(comm, "IcePD surface correction (directional): bond factors from %.4f to %.4f\n", gmin, corr_max));
+  }
+  for (size_t i = 0; i < n_loc; ++i) y4[4 * i + 3] = vol[i]; // bond weights w_i: the V_i the kernels multiply
+  PetscCall(PetscLogEventEnd(g_ev.build, 0, 0, 0, 0));
+
+  // pairs with a ghost are stored on both ranks: count them half
+  size_t cross = 0;
+  for (uint32_t j : g_.nbr) cross += j >= n_own;
+  unsigned long np = fs.points, nb2 = 2 * fs.pairs - cross, nghost = dec.n_ghost();
+  double fam_sum = fs.mean_family * fs.points;
+  int fmin = fs.min_family, fmax = fs.max_family;
+  PetscMPIInt size;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  if (size > 1) { // partition quality, per rank
+    std::vector<unsigned long> mine = {np, (unsigned long)fs.pairs, (unsigned long)cross, nghost}, all(4 * size);
+    PetscCallMPI(MPI_Gather(mine.data(), 4, MPI_UNSIGNED_LONG, all.data(), 4, MPI_UNSIGNED_LONG, 0, comm));
+    unsigned long cut = 0;
+    for (int r = 0; r < size; ++r) cut += all[4 * r + 2];
+    PetscCall(PetscPrintf(comm, "IcePD partition (METIS, %d ranks): %lu bonds cross ranks\n", size, cut / 2));
+    for (int r = 0; r < size; ++r)
+      PetscCall(PetscPrintf(comm, "  rank %d: %lu points, %lu bonds stored, %lu ghosts\n", r, all[4 * r], all[4 * r + 1], all[4 * r + 3]));
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &np, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &nb2, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &fam_sum, 1, MPI_DOUBLE, MPI_SUM, comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &fmin, 1, MPI_INT, MPI_MIN, comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &fmax, 1, MPI_INT, MPI_MAX, comm));
+  pairs_global = nb2 / 2;
+  n_global = np;
+  PetscCheck(np > 0, comm, PETSC_ERR_USER_INPUT, "the ice regions contain no lattice point");
+  // Memory per point (bytes): the swarm's fields from their table, the bond rows, the work arrays.
+  double swarm_b = 2 * sizeof(PetscInt); // DMSwarm's own pid and rank fields
+  for (const PointField &f : kPointFields) {
+    size_t sz;
+    PetscCall(PetscDataTypeGetSize(f.type, &sz));
+    swarm_b += (double)(f.bs ? f.bs : st.words()) * sz;
+  }
+  const double bond_b = (double)pairs_global / np * (sizeof(uint32_t) + sizeof(uint8_t)) + 2 * sizeof(uint32_t);
+  const double work_b = 8 * sizeof(double) + sizeof(Ijk) + 1 + 6 * sizeof(PetscScalar); // y4, f4, ijk, flag, RHS vector
+  PetscCall(PetscPrintf(comm,
+                        "IcePD bonds: %lu points, %lu bonds (pairs), family size min/mean/max %d/%.1f/%d (delta = %g m = %g dx)\n"
+                        "IcePD memory per point: %.0f B bond storage + %.0f B swarm fields + %.0f B work arrays = %.0f B\n",
+                        np, (unsigned long)pairs_global, fmin, fam_sum / np, fmax, delta, st.m, bond_b, swarm_b, work_b,
+                        bond_b + swarm_b + work_b));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BondSystem::choose_kernel(MPI_Comm comm, const Decomposition &dec, const std::vector<double> &vol,
+                                         const IceLattice &lat) {
+  PetscFunctionBeginUser;
+  const std::string why = kernel == BondKernel::csr ? std::string("-pd_bond_kernel csr")
+                                                    : lattice_sweep_unsuitable(dec.n_local(), dec.ijk(), vol.data(),
+                                                                               surface_correction != SurfaceCorrection::none, 4.0);
+  int ok = why.empty(), all = ok;
+  PetscCallMPI(MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, comm)); // one kernel on every rank
+  use_sweep = all;
+  if (use_sweep)
+    lattice_sweep_build(sweep_, st, dec.n_own(), dec.n_local(), dec.ijk(), g_, kp, vol.empty() ? 0.0 : vol[0],
+                        precision == BondPrecision::single, lat.dx, lat.origin);
+  long cells = (long)sweep_.cells;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &cells, 1, MPI_LONG, MPI_SUM, comm));
+  if (use_sweep)
+    PetscCall(PetscPrintf(comm, "IcePD bond kernel: lattice-offset sweep in %s precision (%ld grid cells over all ranks)\n",
+                          precision == BondPrecision::single ? "single" : "double", cells));
+  else
+    PetscCall(PetscPrintf(comm, "IcePD bond kernel: CSR gather/scatter (%s)\n", ok ? "another rank cannot use the sweep" : why.c_str()));
+  PetscFunctionReturn(0);
+}
+
+void BondSystem::forces(size_t n_own, const double *y4, double *f4) {
+  over_.clear();
+  if (use_sweep) lattice_sweep_forces(sweep_, n_own, g_, y4, f4, &over_);
+  else pmb_bond_forces(n_own, g_, kp, y4, f4, &over_);
+}
+
+PetscErrorCode BondSystem::commit(const PointSet &pts, const Decomposition &dec, const std::vector<double> &vol, RepulsionSet *rep) {
+  PetscFunctionBeginUser;
+  if (over_.empty()) PetscFunctionReturn(0);
+  const size_t n_own = dec.n_own();
+  PetscCall(PetscLogEventBegin(g_ev.commit, 0, 0, 0, 0));
+  {
+    PointSet::Field<PetscReal> dmg, fam, brk;
+    PointSet::Field<PetscInt> mask;
+    PetscCall(pts.get("damage", dmg));
+    PetscCall(pts.get("famvol", fam));
+    PetscCall(pts.get("brokenvol", brk));
+    PetscCall(pts.get("bmask", mask));
+    std::vector<uint32_t> touched;
+    touched.reserve(2 * over_.size());
+    for (const BondRef &r : over_) {
+      const uint32_t j = g_.nbr[r.b];
+      touched.push_back(r.i);
+      if (j < n_own) touched.push_back(j);
+      if (rep) rep->add_broken(r.i, j, n_own); // a broken pair may repel from now on
+      if (use_sweep) lattice_sweep_clear(sweep_, dec.ijk(), r.i, j);
+    }
+    size_t cross = 0;
+    for (const BondRef &r : over_) cross += g_.nbr[r.b] >= n_own;
+    broken_halves_ += 2 * (over_.size() - cross) + cross; // a pair with a ghost is broken on both ranks
+    commit_broken_bonds(st, n_own, dec.ijk().data(), vol.data(), over_, g_, (uint32_t *)mask.data(), brk.data());
+    for (uint32_t i : touched) {
+      dmg[i] = fam[i] > 0 ? brk[i] / fam[i] : 0.0; // Eq. 8
+      max_damage_ = std::max(max_damage_, (double)dmg[i]);
+    }
+  }
+  PetscCall(PetscLogEventEnd(g_ev.commit, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BondSystem::totals(MPI_Comm comm, size_t *broken, double *max_damage) const {
+  unsigned long h = broken_halves_;
+  double d = max_damage_;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &h, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &d, 1, MPI_DOUBLE, MPI_MAX, comm));
+  *broken = h / 2;
+  *max_damage = d;
+  PetscFunctionReturn(0);
+}
+
+double BondSystem::strain_energy(size_t n_own, const double *y4) const { return pmb_strain_energy(n_own, g_, kp, y4); }
+double BondSystem::max_stretch(size_t n_own, const double *y4) const { return pmb_max_stretch(n_own, g_, kp, y4); }
+void BondSystem::stiffness_sum(size_t n_own, const double *w, double *sum) const { pmb_stiffness_sum(n_own, g_, kp, w, sum); }
+
+double BondSystem::intact_pairs(size_t n_own) const {
+  double pairs = 0;
+  for (size_t i = 0; i < n_own; ++i)
+    for (uint32_t b = g_.start[i]; b < g_.start[i] + g_.count[i]; ++b) pairs += g_.nbr[b] < n_own ? 1.0 : 0.5;
+  return pairs;
+}
+
+} // namespace icepd

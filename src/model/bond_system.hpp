@@ -1,0 +1,78 @@
+// The bonds: the PMB constants (seed Eqs. 5, 7), the bond families (BondCSR, the record of which
+// bonds are intact, and the lattice-offset sweep as a second view of it), the force kernel
+// choice, and the once-a-step commit of broken bonds with the damage index (Eqs. 6, 8).
+#pragma once
+#include "bonds/family.hpp"
+#include "bonds/sweep.hpp"
+#include "model/decomposition.hpp"
+#include "model/material.hpp"
+#include "model/point_set.hpp"
+#include "physics/pmb.hpp"
+
+#include <vector>
+
+namespace icepd {
+
+enum class SurfaceCorrection { none, directional };
+enum class BondKernel { sweep, csr };
+enum class BondPrecision { dbl, single };
+extern const char *const kSurfaceCorrectionNames[];
+extern const char *const kBondKernelNames[];
+extern const char *const kBondPrecisionNames[];
+
+class RepulsionSet;
+
+class BondSystem {
+public:
+  // options
+  SurfaceCorrection surface_correction = SurfaceCorrection::none;
+  BondKernel kernel = BondKernel::sweep;
+  BondPrecision precision = BondPrecision::dbl;
+  PetscErrorCode set_from_options(MPI_Comm comm);
+
+  // The constants: micromodulus c (Eq. 5), s0 (given, or from G0 by Eq. 7), the stencil and the
+  // per-class tables the kernels read.
+  void set_constants(const Material &mat, const IceLattice &lat);
+  // Families of the owned points (partners owned or ghost), the surface correction, and the
+  // kernel's weights w_i: y4[4 i + 3] = V_i for every local point.  vol: local volumes.
+  PetscErrorCode build(const PointSet &pts, const Decomposition &dec, const std::vector<double> &vol, double *y4);
+  // The sweep where every rank's bonds allow it, else the CSR kernel; one kernel on every rank.
+  PetscErrorCode choose_kernel(MPI_Comm comm, const Decomposition &dec, const std::vector<double> &vol, const IceLattice &lat);
+
+  // Bond forces of the positions y4 into f4 (Eqs. 2, 4, 6); the bonds that reached s0 are kept
+  // (over()), not committed: a right-hand side has no other effect.
+  void forces(size_t n_own, const double *y4, double *f4);
+  const std::vector<BondRef> &over() const { return over_; }
+  void forget_over() { over_.clear(); }
+  // Once a step: commit the bonds of the last evaluation (Eq. 6 is irreversible), update the
+  // damage of their ends (Eq. 8); a broken pair may repel from now on (rep, if any).
+  PetscErrorCode commit(const PointSet &pts, const Decomposition &dec, const std::vector<double> &vol, RepulsionSet *rep);
+  // Broken pairs and the largest damage over all ranks (two reductions: called when needed).
+  PetscErrorCode totals(MPI_Comm comm, size_t *broken, double *max_damage) const;
+
+  double strain_energy(size_t n_own, const double *y4) const; // this rank's share (J), Eq. 3
+  double max_stretch(size_t n_own, const double *y4) const;
+  // Silling-Askari stiffness sum per owned point, sum_j V_j c / |xi_j| (both directions).
+  void stiffness_sum(size_t n_own, const double *w, double *sum) const;
+  double intact_pairs(size_t n_own) const; // this rank's share (a pair with a ghost counts half)
+
+  // constants
+  double delta = 0, c = 0, s0 = 0;
+  Stencil st;
+  std::vector<double> xi_tab, inv_xi_tab, cb_tab; // by bond class |xi|^2/dx^2
+  PMBKernelParams kp;
+  double corr_max = 1; // largest surface-correction factor (1 without)
+  // global counts (set by build)
+  size_t n_global = 0, pairs_global = 0;
+  bool use_sweep = false;
+  const BondCSR &csr() const { return g_; }
+
+private:
+  BondCSR g_;
+  LatticeSweep sweep_;
+  std::vector<BondRef> over_; // scratch of the last evaluation
+  size_t broken_halves_ = 0;  // this rank's count: 2 per owned-owned pair, 1 per pair with a ghost
+  double max_damage_ = 0;     // this rank's
+};
+
+} // namespace icepd

@@ -1,0 +1,54 @@
+// Boundary regions and initial conditions of the ice (options -bc_N_*, -pd_gravity, -ic_sine_*,
+// and the clamped sheet edges of -sheet_box), applied in the order given (a later region wins),
+// and the reactions of the constrained regions.
+#pragma once
+#include "lattice/lattice.hpp"
+#include "model/point_set.hpp"
+
+#include <petscsys.h>
+
+#include <vector>
+
+namespace icepd {
+
+enum class BCType { fixed, velocity, initial_velocity, body_force };
+extern const char *const kBCTypeNames[];
+
+struct BCSpec {
+  BCType type = BCType::fixed;
+  Box box{};
+  double value[3] = {0, 0, 0}; // m/s for velocities, N/m^3 for a body force
+};
+
+class Conditions {
+public:
+  // options
+  std::vector<BCSpec> bcs;
+  double gravity[3] = {0, 0, 0};
+  // initial velocity field v_comp = A sin(pi (x_axis - lo) / L) over the bounding box
+  double ic_sine_amplitude = 0;
+  PetscInt ic_sine_component = 2, ic_sine_axis = 0;
+  PetscErrorCode set_from_options(MPI_Comm comm);
+  // Fixed boundary regions added by the scene's geometry (the clamped band of a sheet), after the user's.
+  void add_fixed(const std::vector<Box> &boxes);
+
+  // Prescribed velocities, initial velocities and body forces on the owned points (rho: the real
+  // density, for the weight).  Every boundary region must hold a point.
+  PetscErrorCode apply(const PointSet &pts, double dx, double rho);
+  // Power of the prescribed-velocity regions (their reaction is minus the internal force on their
+  // points) and of the body forces (W), this rank's share; x: the TS state (u, v per point).
+  double power(const double *x) const;
+  // Reactions of each boundary region summed over ranks (3 per region, N).
+  PetscErrorCode reactions(MPI_Comm comm, std::vector<double> &R) const;
+
+  std::vector<uint8_t> constrained; // per owned point: 1 where the velocity is prescribed
+  std::vector<double> body_force;   // N per point (3 per owned point), empty when there is none
+  std::vector<uint32_t> cons_pts;   // owned points with prescribed velocity
+  std::vector<int> cons_bc;         // their boundary-region index
+  std::vector<double> reaction;     // scratch of the last evaluation: internal force on cons_pts (N)
+
+private:
+  int n_user_ = -1; // boundary regions the user gave (-bc_N_*), before add_fixed; -1: none added
+};
+
+} // namespace icepd

@@ -1,0 +1,44 @@
+// Distribution over MPI ranks: a METIS partition of the bond graph, DMSwarm migration of the
+// points (and their bond records) to their owners, and the PetscSF halo that gives each rank
+// ghost copies of the remote points its bonds reach.  Local numbering: owned points [0, n_own),
+// ghosts [n_own, n_own + n_ghost).
+#pragma once
+#include "lattice/lattice.hpp"
+#include "model/point_set.hpp"
+
+#include <petscsf.h>
+
+#include <vector>
+
+namespace icepd {
+
+class Decomposition {
+public:
+  // Rank 0 holds every point on entry.  Partitions the points by METIS (vertex weight = family
+  // size, so each rank gets equal bond work; edges = bonds, so few bonds cross ranks), migrates
+  // them, and orders each rank's points for locality again.  METIS's index is 32 bits: a bond
+  // graph with 2^31 or more directed edges is refused with the count.
+  PetscErrorCode distribute(PointSet &pts, const Stencil &st);
+  // Finds the ghosts (remote points within the horizon of an owned point), lists every local
+  // point's lattice index (ijk()), and builds the halo: roots = owned points, leaves = ghosts.
+  PetscErrorCode build_halo(const PointSet &pts, const Stencil &st);
+  // Owned records of a4 (4 reals per local point) to the ghost slots: only (x, y, z) when
+  // positions_only (every evaluation), the whole record otherwise (set-up).
+  PetscErrorCode update(double *a4, bool positions_only) const;
+  PetscErrorCode destroy();
+
+  const std::vector<Ijk> &ijk() const { return ijk_; } // lattice index, owned then ghosts
+  size_t n_own() const { return n_own_; }
+  size_t n_ghost() const { return n_ghost_; }
+  size_t n_local() const { return n_own_ + n_ghost_; }
+
+private:
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  size_t n_own_ = 0, n_ghost_ = 0;
+  std::vector<Ijk> ijk_;
+  PetscSF halo_ = nullptr;               // owned points (roots) to ghost slots (leaves), unit 4 reals
+  PetscSF halo_xyz_ = nullptr;           // the same over the (x, y, z) reals of a4 only: what a step sends
+  MPI_Datatype unit4_ = MPI_DATATYPE_NULL; // an a4 record
+};
+
+} // namespace icepd

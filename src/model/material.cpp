@@ -1,0 +1,120 @@
+#include "model/material.hpp"
+
+#include "base/option_read.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace icepd {
+
+const char *const kPartialVolumeNames[] = {"none", "lammps", "PartialVolume", "PV_", nullptr};
+const char *const kSheetEdgesNames[] = {"free", "fixed", "SheetEdges", "SE_", nullptr};
+
+PetscErrorCode Material::set_from_options(MPI_Comm comm) {
+  PetscBool s0set, set;
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, NULL, "IcePD material: ice (seed Table 1)", NULL);
+  ICEPD_OPT_REAL("-pd_E", "Young's modulus E (Pa)", &E, NULL);
+  ICEPD_OPT_REAL("-pd_rho", "Density rho (kg/m^3)", &rho, NULL);
+  ICEPD_OPT_REAL("-pd_nu", "Poisson's ratio (must be 1/4 in 3-D bond-based PD)", &nu, NULL);
+  ICEPD_OPT_REAL("-pd_s0", "Critical stretch s0 (dimensionless, seed Eq. 6)", &s0, &s0set);
+  ICEPD_OPT_REAL("-pd_G0", "Fracture energy G0 (J/m^2); sets s0 by seed Eq. 7", &G0, &set);
+  G0_set = set;
+  PetscCheck(!(s0set && G0_set), comm, PETSC_ERR_USER_INPUT,
+             "-pd_s0 %s and -pd_G0 %s both given: give one (s0 follows from G0 by seed Eq. 7)", fmt_num(s0).c_str(),
+             fmt_num(G0).c_str());
+  ICEPD_OPT_REAL("-pd_mass_scale", "Mass (density) scaling factor S >= 1 for quasi-static loading (1)", &mass_scale, NULL);
+  PetscOptionsEnd();
+  ICEPD_CHECK_RANGE(E > 0, "-pd_E", E, "> 0 Pa");
+  ICEPD_CHECK_RANGE(rho > 0, "-pd_rho", rho, "> 0 kg/m^3");
+  PetscCheck(std::fabs(nu - 0.25) < 1e-12, comm, PETSC_ERR_USER_INPUT,
+             "-pd_nu %g: bond-based peridynamics in 3-D fixes Poisson's ratio at 1/4; only 0.25 is allowed", nu);
+  ICEPD_CHECK_RANGE(s0 > 0 && s0 < 1, "-pd_s0", s0, "0 < s0 < 1");
+  if (G0_set) ICEPD_CHECK_RANGE(G0 > 0, "-pd_G0", G0, "> 0 J/m^2");
+  ICEPD_CHECK_RANGE(mass_scale >= 1, "-pd_mass_scale", mass_scale, ">= 1");
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
+  PetscBool set;
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, NULL, "IcePD lattice: spacing, horizon and the ice regions", NULL);
+  ICEPD_OPT_REAL("-pd_dx", "Lattice spacing dx (m)", &dx, NULL);
+  ICEPD_OPT_REAL("-pd_horizon_factor", "Horizon over spacing m = delta/dx (1)", &m, NULL);
+  PetscCall(PetscOptionsEnum("-pd_partial_volume",
+                             "Partner volume near the horizon edge: none (whole cells, seed) or lammps ((delta-|xi|)/dx+1/2)", NULL,
+                             kPartialVolumeNames, (PetscEnum)partial_volume, (PetscEnum *)&partial_volume, NULL));
+  PetscCall(read_vec3_option(PetscOptionsObject, comm, "-pd_lattice_origin", "Lattice origin: points at origin + (i+1/2) dx (m)",
+                             origin, &set));
+  for (int r = 0; r < kMaxNumbered; ++r) {
+    char name[64];
+    Box b;
+    PetscCall(PetscSNPrintf(name, sizeof(name), "-region_%d_box", r));
+    PetscCall(read_box_option(PetscOptionsObject, comm, name, "Ice region: lattice points in xmin,ymin,zmin,xmax,ymax,zmax (m)", b,
+                              &set));
+    if (!set) break;
+    regions.push_back(b);
+  }
+  PetscCall(read_box_option(PetscOptionsObject, comm, "-sheet_box",
+                            "Ice sheet xmin,ymin,zmin,xmax,ymax,zmax (m), added to the ice regions; see -sheet_edges", sheet, &set));
+  has_sheet = set;
+  PetscCall(PetscOptionsEnum("-sheet_edges",
+                             "Edges of -sheet_box: free, or fixed (a band one horizon wide outside the sheet in x and y is ice "
+                             "held fixed)",
+                             NULL, kSheetEdgesNames, (PetscEnum)sheet_edges, (PetscEnum *)&sheet_edges, &set));
+  PetscCheck(!set || has_sheet, comm, PETSC_ERR_USER_INPUT, "-sheet_edges %s needs -sheet_box xmin,ymin,zmin,xmax,ymax,zmax (m)",
+             kSheetEdgesNames[(int)sheet_edges]);
+  PetscOptionsEnd();
+  ICEPD_CHECK_RANGE(dx > 0, "-pd_dx", dx, "> 0 m");
+  ICEPD_CHECK_RANGE(m >= 1 && m <= 15, "-pd_horizon_factor", m, "1 <= m <= 15");
+  if (has_sheet) {
+    Box b = sheet;
+    if (sheet_edges == SheetEdges::fixed)
+      for (int a = 0; a < 2; ++a) b.lo[a] -= delta(), b.hi[a] += delta();
+    regions.push_back(b);
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts) const {
+  PetscFunctionBeginUser;
+  PetscCheck(!regions.empty(), comm, PETSC_ERR_USER_INPUT,
+             "no ice: give at least -region_0_box xmin,ymin,zmin,xmax,ymax,zmax (m), or a -scene");
+  pts.clear();
+  for (size_t r = 0; r < regions.size(); ++r) {
+    const Box &b = regions[r];
+    const size_t before = pts.size();
+    lattice_points_in_box(b, dx, origin, pts);
+    for (int a = 0; a < 3; ++a) {
+      const double L = b.hi[a] - b.lo[a], n = std::round(L / dx);
+      if (std::fabs(n * dx - L) > 1e-6 * dx)
+        PetscCall(PetscPrintf(comm, "IcePD note: -region_%d_box extent %g m in %c is not a multiple of -pd_dx %g m\n", (int)r, L,
+                              "xyz"[a], dx));
+    }
+    PetscCheck(pts.size() > before, comm, PETSC_ERR_USER_INPUT, "-region_%d_box: holds no lattice point at -pd_dx %g m", (int)r, dx);
+  }
+  order_lattice_points(pts);
+  PetscFunctionReturn(0);
+}
+
+std::vector<Box> IceLattice::clamped_bands() const {
+  if (!has_sheet || sheet_edges != SheetEdges::fixed) return {};
+  const double d = delta();
+  const Box &s = sheet;
+  return {Box{{s.lo[0] - d, s.lo[1] - d, s.lo[2]}, {s.lo[0], s.hi[1] + d, s.hi[2]}},  // x low, whole y
+          Box{{s.hi[0], s.lo[1] - d, s.lo[2]}, {s.hi[0] + d, s.hi[1] + d, s.hi[2]}},  // x high
+          Box{{s.lo[0], s.lo[1] - d, s.lo[2]}, {s.hi[0], s.lo[1], s.hi[2]}},          // y low, between
+          Box{{s.lo[0], s.hi[1], s.lo[2]}, {s.hi[0], s.hi[1] + d, s.hi[2]}}};         // y high
+}
+
+Box IceLattice::bounds() const {
+  Box b = regions.empty() ? Box{{0, 0, 0}, {0, 0, 0}} : regions[0];
+  for (const Box &r : regions)
+    for (int a = 0; a < 3; ++a) {
+      b.lo[a] = std::min(b.lo[a], r.lo[a]);
+      b.hi[a] = std::max(b.hi[a], r.hi[a]);
+    }
+  return b;
+}
+
+} // namespace icepd

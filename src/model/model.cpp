@@ -1,0 +1,238 @@
+#include "model/model.hpp"
+
+#include "base/events.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace icepd {
+
+PetscErrorCode Model::set_from_options() {
+  PetscFunctionBeginUser;
+  PetscCall(mat.set_from_options(comm));
+  PetscCall(lat.set_from_options(comm));
+  PetscCall(bonds.set_from_options(comm));
+  PetscCall(conditions.set_from_options(comm));
+  PetscCall(structures.set_from_options(comm));
+  PetscCall(repulsion.set_from_options(comm));
+  PetscCall(step.set_from_options(comm));
+  PetscCall(ledger.set_from_options(comm));
+  conditions.add_fixed(lat.clamped_bands());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Model::set_up(const char *scene) {
+  PetscFunctionBeginUser;
+  bonds.set_constants(mat, lat);
+  structures.build(lat.dx);
+
+  // material points: the lattice of the ice regions, less the structures' initial volume
+  std::vector<Ijk> pts;
+  PetscCall(lat.generate(comm, pts));
+  PetscCall(structures.clear_initial_volume(comm, pts, lat.dx, lat.origin));
+  PetscCall(PetscPrintf(comm,
+                        "IcePD scene %s: E = %g Pa, rho = %g kg/m^3, nu = %g, s0 = %.5g%s, dx = %g m, delta = %g m, c = %.5g N/m^6\n",
+                        scene, mat.E, mat.rho, mat.nu, bonds.s0, mat.G0_set ? " (from -pd_G0, Eq. 7)" : "", lat.dx, bonds.delta, bonds.c));
+  PetscCall(points.create(comm, pts, lat.dx, lat.origin, bonds.st.words()));
+  pts.clear();
+  pts.shrink_to_fit();
+  PetscCall(dec.distribute(points, bonds.st));
+  PetscCall(conditions.apply(points, lat.dx, mat.rho));
+  PetscCall(dec.build_halo(points, bonds.st));
+
+  // work arrays; the ghosts' volumes from their owners
+  const size_t n = dec.n_own(), n_loc = dec.n_local();
+  y4.assign(4 * n_loc, 0.0);
+  f4.assign(4 * n_loc, 0.0);
+  {
+    PointSet::Field<PetscReal> v;
+    PetscCall(points.get("vol", v));
+    for (size_t i = 0; i < n; ++i) y4[4 * i + 3] = v[i];
+  }
+  PetscCall(dec.update(y4.data(), false));
+  vol.resize(n_loc);
+  for (size_t i = 0; i < n_loc; ++i) vol[i] = y4[4 * i + 3];
+  mass.resize(n);
+  inv_mass.resize(n);
+  for (size_t i = 0; i < n; ++i) inv_mass[i] = 1.0 / (mass[i] = mat.rho_inertia() * vol[i]);
+  double vtot = 0, vmax = 0;
+  for (size_t i = 0; i < n; ++i) vtot += vol[i], vmax = std::max(vmax, vol[i]);
+  PetscCallMPI(MPI_Allreduce(&vtot, &total_volume, 1, MPI_DOUBLE, MPI_SUM, comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &vmax, 1, MPI_DOUBLE, MPI_MAX, comm));
+
+  PetscCall(PetscLogStagePush(g_ev.bonds));
+  PetscCall(bonds.build(points, dec, vol, y4.data()));
+  PetscCall(bonds.choose_kernel(comm, dec, vol, lat));
+  PetscCall(PetscLogStagePop());
+
+  // Contact: one penalty stiffness, a fraction of the stiffest point's bond stiffness
+  // V_i sum_j c V_j / |xi_j| (N/m).  Repulsion: per pair a multiple of a nearest-neighbour bond's.
+  std::vector<double> ksum(n);
+  bonds.stiffness_sum(n, vol.data(), ksum.data()); // ghost partners are counted from the owned end
+  double kmax = 0;
+  for (size_t i = 0; i < n; ++i) kmax = std::max(kmax, vol[i] * ksum[i]);
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &kmax, 1, MPI_DOUBLE, MPI_MAX, comm));
+  structures.set_stiffness(kmax);
+  repulsion.set_up(bonds.c, vmax, lat.dx);
+  PetscCall(structures.report(comm));
+  if (repulsion.on)
+    PetscCall(PetscPrintf(comm, "IcePD repulsion: points closer than %g m without an intact bond push apart, %.4g N/m per pair\n",
+                          repulsion.rp.d, repulsion.rp.k));
+
+  StepBoundInput in;
+  in.n_own = n;
+  in.w = vol.data();
+  in.ksum = ksum.data();
+  in.vol = vol.data();
+  in.rho_inertia = mat.rho_inertia();
+  in.st = &bonds.st;
+  in.cb = bonds.cb_tab.data();
+  in.inv_xi = bonds.inv_xi_tab.data();
+  in.corr_max = bonds.corr_max;
+  in.k_contact = structures.cp.k;
+  in.zeta = structures.cp.zeta;
+  in.k_repulsion = repulsion.rp.k;
+  PetscCall(step.compute(comm, in));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Model::destroy() {
+  PetscFunctionBeginUser;
+  PetscCall(dec.destroy());
+  PetscCall(points.destroy());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Model::pack_positions(const double *x) {
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(g_ev.pack, 0, 0, 0, 0));
+  {
+    PointSet::Field<PetscReal> X0;
+    PetscCall(points.get("X0", X0));
+    for (size_t i = 0; i < n_own(); ++i)
+      for (int a = 0; a < 3; ++a) y4[4 * i + a] = X0[3 * i + a] + x[6 * i + a];
+  }
+  PetscCall(PetscLogEventEnd(g_ev.pack, 0, 0, 0, 0));
+  PetscCall(dec.update(y4.data(), true)); // ghosts' positions: the only data a step sends
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Model::rhs(double t, const double *x, double *gv) {
+  PetscFunctionBeginUser;
+  const size_t n = n_own();
+  PetscCall(pack_positions(x));
+  std::fill(f4.begin(), f4.end(), 0.0);
+  PetscCall(PetscLogEventBegin(g_ev.force, 0, 0, 0, 0));
+  bonds.forces(n, y4.data(), f4.data());
+  PetscCall(PetscLogEventEnd(g_ev.force, 0, 0, 0, 0));
+  PetscCall(PetscLogFlops(30.0 * (double)bonds.csr().nbr.size()));
+  if (!structures.empty()) {
+    PetscCall(PetscLogEventBegin(g_ev.contact, 0, 0, 0, 0));
+    structures.forces(n, y4.data(), x, mass.data(), t, f4.data());
+    PetscCall(PetscLogEventEnd(g_ev.contact, 0, 0, 0, 0));
+  }
+  if (repulsion.on) {
+    PointSet::Field<PetscInt> mask;
+    PetscCall(points.get("bmask", mask));
+    PetscCall(repulsion.forces(n, dec.n_local(), y4.data(), dec.ijk().data(), bonds.st, (const uint32_t *)mask.data(), f4.data()));
+  }
+  const std::vector<double> &bf = conditions.body_force;
+  const std::vector<uint8_t> &fixed = conditions.constrained;
+  for (size_t i = 0; i < n; ++i) {
+    const double inv_m = inv_mass[i];
+    for (int a = 0; a < 3; ++a) {
+      gv[6 * i + a] = x[6 * i + 3 + a];
+      gv[6 * i + 3 + a] = fixed[i] ? 0.0 : (f4[4 * i + a] + (bf.empty() ? 0.0 : bf[3 * i + a])) * inv_m;
+    }
+  }
+  for (size_t k = 0; k < conditions.cons_pts.size(); ++k)
+    for (int a = 0; a < 3; ++a) conditions.reaction[3 * k + a] = f4[4 * conditions.cons_pts[k] + a];
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Model::kinetic_energy(const double *x, double *ke, PetscInt *imax, double *v2max) const {
+  PetscFunctionBeginUser;
+  const double rho = mat.rho_inertia();
+  double k = 0, vm = -1;
+  PetscInt im = -1;
+  for (size_t i = 0; i < n_own(); ++i) {
+    const double v2 = x[6 * i + 3] * x[6 * i + 3] + x[6 * i + 4] * x[6 * i + 4] + x[6 * i + 5] * x[6 * i + 5];
+    k += 0.5 * rho * vol[i] * v2;
+    if (!(v2 <= vm)) { // also catches NaN
+      vm = v2;
+      im = (PetscInt)i;
+    }
+    for (int a = 0; a < 3; ++a)
+      if (!std::isfinite(x[6 * i + a])) {
+        vm = NAN;
+        im = (PetscInt)i;
+      }
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &k, 1, MPI_DOUBLE, MPI_SUM, comm));
+  *ke = k;
+  if (imax) *imax = im;
+  if (v2max) *v2max = vm;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Model::strain_energy(const double *x, double *se) {
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(g_ev.energy, 0, 0, 0, 0));
+  PetscCall(pack_positions(x));
+  double w = bonds.strain_energy(n_own(), y4.data());
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &w, 1, MPI_DOUBLE, MPI_SUM, comm));
+  *se = w;
+  PetscCall(PetscLogEventEnd(g_ev.energy, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+// Power of the external actions on the ice (W): structures, prescribed-velocity regions, body forces.
+PetscErrorCode Model::external_power(const double *x, double t, double *P) const {
+  PetscFunctionBeginUser;
+  double p = structures.power(t) + conditions.power(x);
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &p, 1, MPI_DOUBLE, MPI_SUM, comm));
+  *P = p;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
+  PetscFunctionBeginUser;
+  PetscCall(bonds.commit(points, dec, vol, &repulsion));
+  double P, ke, v2max;
+  PetscInt imax;
+  PetscCall(external_power(x, t, &P));
+  ledger.add_power(t, P);
+  PetscCall(kinetic_energy(x, &ke, &imax, &v2max));
+
+  // The guard's floor: 1e-3 of the strain energy the whole body would hold in a uniform
+  // dilatation at s0, 9/2 k s0^2 V (start-up energy the budget does not count, such as penalty
+  // springs touching at t = 0).
+  const double floor_J = 1e-3 * 4.5 * bulk_modulus(mat.E, mat.nu) * bonds.s0 * bonds.s0 * total_volume;
+  struct {
+    double v;
+    int r;
+  } fast = {std::isfinite(v2max) ? v2max : HUGE_VAL, 0};
+  PetscCallMPI(MPI_Comm_rank(comm, &fast.r));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &fast, 1, MPI_DOUBLE_INT, MPI_MAXLOC, comm)); // the fastest point, any rank
+  if (!std::isfinite(ke) || fast.v == HUGE_VAL || ledger.trips(ke, floor_J)) {
+    double p[3] = {0, 0, 0};
+    PetscMPIInt rank;
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    {
+      PointSet::Field<PetscReal> X0;
+      PetscCall(points.get("X0", X0));
+      if (rank == fast.r && imax >= 0)
+        for (int a = 0; a < 3; ++a) p[a] = X0[3 * imax + a];
+    }
+    PetscCallMPI(MPI_Bcast(p, 3, MPI_DOUBLE, fast.r, comm));
+    SETERRQ(comm, PETSC_ERR_NOT_CONVERGED,
+            "divergence guard tripped at step %d, t = %.6g s: kinetic energy %.4g J %s (limit %g x (initial energy + "
+            "|external work|) = %.4g J); fastest point at (%.4g, %.4g, %.4g) m. The time step %.4g s vs stable limit "
+            "%.4g s: reduce -ts_dt to at most the stable limit",
+            (int)stepno, (double)t, ke, std::isfinite(ke) && fast.v != HUGE_VAL ? "is too large" : "is not finite", ledger.guard,
+            ledger.guard * ledger.budget(), p[0], p[1], p[2], step.dt, step.dt_crit);
+  }
+  PetscFunctionReturn(0);
+}
+
+} // namespace icepd

@@ -1,0 +1,65 @@
+// The discrete model: the ice points and their decomposition, the bonds, the structures, the
+// repulsion, the boundary conditions, the time step and the energy ledger; each owns its state
+// and reads its own options.  Model adds the work arrays they share and the functions the
+// integrator and the monitors call: the right-hand side (no side effects), the energies, and
+// the once-a-step post-step.
+#pragma once
+#include "model/bond_system.hpp"
+#include "model/conditions.hpp"
+#include "model/decomposition.hpp"
+#include "model/energy_ledger.hpp"
+#include "model/material.hpp"
+#include "model/point_set.hpp"
+#include "model/repulsion_set.hpp"
+#include "model/structure_set.hpp"
+#include "model/time_step.hpp"
+
+#include <petscvec.h>
+
+#include <vector>
+
+namespace icepd {
+
+struct Model {
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  Material mat;
+  IceLattice lat;
+  BondSystem bonds;
+  StructureSet structures;
+  RepulsionSet repulsion;
+  Conditions conditions;
+  TimeStep step;
+  EnergyLedger ledger;
+  PointSet points;
+  Decomposition dec;
+
+  // work arrays, local numbering (owned, then ghosts)
+  std::vector<double> vol;      // volume (m^3), owned then ghosts: the one copy the kernels read
+  std::vector<double> y4, f4;   // (x, y, z, w) and (fx, fy, fz, -): w = V_i
+  std::vector<double> inv_mass; // 1 / (S rho V) (1/kg), owned
+  std::vector<double> mass;     // S rho V (kg), owned
+  double total_volume = 0;      // m^3
+
+  // Every component's options (each in its own block of -help).
+  PetscErrorCode set_from_options();
+  // Points, decomposition, conditions, bonds, contact and repulsion stiffness, the stable limit.
+  PetscErrorCode set_up(const char *scene); // scene: its name, for the set-up line
+  PetscErrorCode destroy();
+
+  // First-order form of Eq. 1: g = (v, a(u)), a = (bond + contact + repulsion + body forces) / (S rho V).
+  // Scratch outputs (bonds past s0, structure loads, reactions) are kept for the post-step.
+  PetscErrorCode rhs(double t, const double *x, double *g);
+  PetscErrorCode pack_positions(const double *x); // y4 = X0 + u (owned) and the ghosts' positions
+  // Sums over ranks; imax, v2max: this rank's fastest point and its squared speed (NaN if any
+  // state is not finite).
+  PetscErrorCode kinetic_energy(const double *x, double *ke, PetscInt *imax, double *v2max) const;
+  PetscErrorCode strain_energy(const double *x, double *se); // packs y4
+  PetscErrorCode external_power(const double *x, double t, double *P) const;
+  // Once per accepted step, after the scratch outputs are those of the end-of-step state: commit
+  // broken bonds (Eq. 6 is irreversible), update damage (Eq. 8), account the external work, and
+  // stop a diverging run with the guard.
+  PetscErrorCode post_step(double t, PetscInt step, const double *x);
+  size_t n_own() const { return dec.n_own(); }
+};
+
+} // namespace icepd

@@ -1,0 +1,104 @@
+#include "model/point_set.hpp"
+
+#include <algorithm>
+#include <unordered_map>
+
+namespace icepd {
+
+PetscErrorCode PointSet::create(MPI_Comm comm, const std::vector<Ijk> &pts, double dx, const double origin[3], int mask_words) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  comm_ = comm;
+  words_ = mask_words;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCall(DMCreate(comm, &sw_));
+  PetscCall(DMSetType(sw_, DMSWARM));
+  PetscCall(DMSetDimension(sw_, 3));
+  PetscCall(DMSwarmSetType(sw_, DMSWARM_BASIC));
+  PetscCall(DMSwarmInitializeFieldRegister(sw_));
+  for (const PointField &f : kPointFields) PetscCall(DMSwarmRegisterPetscDatatypeField(sw_, f.name, f.bs ? f.bs : words_, f.type));
+  PetscCall(DMSwarmFinalizeFieldRegister(sw_));
+  // All points start on rank 0; distribution over ranks is the decomposition's job.
+  const PetscInt n = rank == 0 ? (PetscInt)pts.size() : 0;
+  PetscCall(DMSwarmSetLocalSizes(sw_, n, 0));
+  {
+    Field<PetscReal> X0, uv, vol, dmg, fam, brk;
+    Field<PetscInt> ijk, mask;
+    PetscCall(get("X0", X0));
+    PetscCall(get("uv", uv));
+    PetscCall(get("vol", vol));
+    PetscCall(get("damage", dmg));
+    PetscCall(get("famvol", fam));
+    PetscCall(get("brokenvol", brk));
+    PetscCall(get("ijk", ijk));
+    PetscCall(get("bmask", mask));
+    for (PetscInt i = 0; i < n; ++i) {
+      for (int a = 0; a < 3; ++a) {
+        ijk[3 * i + a] = pts[i][a];
+        X0[3 * i + a] = origin[a] + (pts[i][a] + 0.5) * dx;
+      }
+      for (int a = 0; a < 6; ++a) uv[6 * i + a] = 0;
+      vol[i] = dx * dx * dx;
+      dmg[i] = fam[i] = brk[i] = 0;
+      for (int w = 0; w < words_; ++w) mask[(size_t)i * words_ + w] = 0;
+    }
+  }
+  n_own_ = (size_t)n;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PointSet::destroy() {
+  PetscFunctionBeginUser;
+  PetscCall(DMDestroy(&sw_));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PointSet::refresh_size() {
+  PetscInt n;
+  PetscFunctionBeginUser;
+  PetscCall(DMSwarmGetLocalSize(sw_, &n));
+  n_own_ = (size_t)n;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PointSet::lattice_indices(std::vector<Ijk> &out) const {
+  Field<PetscInt> ijk;
+  PetscFunctionBeginUser;
+  PetscCall(get("ijk", ijk));
+  out.resize(n_own_);
+  for (size_t i = 0; i < n_own_; ++i) out[i] = {(int32_t)ijk[3 * i], (int32_t)ijk[3 * i + 1], (int32_t)ijk[3 * i + 2]};
+  PetscFunctionReturn(0);
+}
+
+static uint64_t key_of(const Ijk &p) { // lattice index -> 64-bit key (21 bits an axis, offset)
+  return ((uint64_t)(p[0] + (1 << 20)) << 42) | ((uint64_t)(p[1] + (1 << 20)) << 21) | (uint64_t)(p[2] + (1 << 20));
+}
+
+PetscErrorCode PointSet::reorder() {
+  PetscFunctionBeginUser;
+  PetscCall(refresh_size());
+  const size_t n = n_own_;
+  std::vector<Ijk> pts;
+  PetscCall(lattice_indices(pts));
+  std::vector<Ijk> sorted = pts;
+  order_lattice_points(sorted);
+  std::unordered_map<uint64_t, size_t> where;
+  for (size_t i = 0; i < n; ++i) where[key_of(pts[i])] = i;
+  std::vector<size_t> perm(n); // new position k takes old point perm[k]
+  for (size_t k = 0; k < n; ++k) perm[k] = where[key_of(sorted[k])];
+  for (const PointField &pf : kPointFields) {
+    PetscInt bs;
+    PetscDataType type;
+    void *data;
+    size_t sz;
+    PetscCall(DMSwarmGetField(sw_, pf.name, &bs, &type, &data));
+    PetscCall(PetscDataTypeGetSize(type, &sz));
+    const size_t rec = (size_t)bs * sz;
+    std::vector<char> copy((char *)data, (char *)data + rec * n);
+    for (size_t k = 0; k < n; ++k) std::copy_n(&copy[rec * perm[k]], rec, (char *)data + rec * k);
+    PetscCall(DMSwarmRestoreField(sw_, pf.name, &bs, &type, &data));
+  }
+  PetscFunctionReturn(0);
+}
+
+} // namespace icepd

@@ -1,0 +1,37 @@
+// Short-range repulsion between points that no intact bond joins (options -pd_repulsion*): the
+// springs of physics/repulsion.hpp with their Verlet list, on this rank's points and ghosts.
+#pragma once
+#include "lattice/lattice.hpp"
+#include "physics/repulsion.hpp"
+
+#include <petscsys.h>
+
+namespace icepd {
+
+class RepulsionSet {
+public:
+  // options
+  PetscBool on = PETSC_FALSE;
+  double stiffness = 1.0, skin = 0.5; // in units of a nearest-neighbour bond's c V^2 / dx, and of dx
+  PetscErrorCode set_from_options(MPI_Comm comm);
+
+  // Per pair a multiple of a nearest-neighbour bond's stiffness c V_i V_j / dx (vmax: the largest
+  // volume); contact distance dx.
+  void set_up(double c, double vmax, double dx);
+  // Adds the repulsion of points closer than dx to f4 (owned ends); rebuilds the candidate list
+  // when a point has moved half the skin (a cache of the positions: same forces either way).
+  PetscErrorCode forces(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
+                        double *f4);
+  void add_broken(uint32_t i, uint32_t j, size_t n_own) {
+    if (on) list_.add_broken(i, j, n_own);
+  }
+  PetscErrorCode report(MPI_Comm comm, long steps) const;
+
+  RepulsionParams rp;
+
+private:
+  SpatialHash grid_;
+  RepulsionList list_;
+};
+
+} // namespace icepd

@@ -1,0 +1,64 @@
+// The rigid structures: their shapes and motions (options -body_N_*), the penalty contact with
+// the ice (options -contact_*), and the ice load on each, action equals reaction.
+#pragma once
+#include "lattice/lattice.hpp"
+#include "structures/contact.hpp"
+
+#include <petscsys.h>
+
+#include <array>
+#include <vector>
+
+namespace icepd {
+
+enum class ShapeType { cylinder, sphere, box, halfspace, suboff };
+extern const char *const kShapeTypeNames[];
+
+struct PartSpec { // one analytic piece of a structure, in its frame at t = 0 (m)
+  ShapeType type = ShapeType::cylinder;
+  double center[3] = {0, 0, 0}, axis[3] = {0, 1, 0}, normal[3] = {0, 0, 1}, up[3] = {0, 0, 1};
+  double radius = 0, length = 0;
+  Box box{};
+};
+
+struct BodySpec {
+  std::vector<PartSpec> parts;          // the structure is their union
+  std::vector<double> t;                // velocity history breakpoints (s)
+  std::vector<std::array<double, 3>> v; // velocity at each (m/s)
+  double friction = 0;
+};
+
+class StructureSet {
+public:
+  // options
+  std::vector<BodySpec> specs;
+  double contact_factor = 0.25, contact_damping = 0.0, friction_slip = 1e-3; // 1, 1, m/s
+  PetscErrorCode set_from_options(MPI_Comm comm);
+
+  // The shapes, for contact radius dx/2 (a point is a cell of size dx).
+  void build(double dx);
+  bool empty() const { return bodies.empty(); }
+  size_t size() const { return bodies.size(); }
+  // A structure's initial volume holds no ice: removes the lattice points inside one (prints how
+  // many) and says how many start within the contact radius (they start pressed).
+  PetscErrorCode clear_initial_volume(MPI_Comm comm, std::vector<Ijk> &pts, double dx, const double origin[3]) const;
+  // One penalty stiffness for every point, contact_factor times the stiffest point's bond
+  // stiffness (kmax, N/m); the friction cap needs the step (set_step).
+  void set_stiffness(double kmax);
+  void set_step(double dt) { cp.dt = dt; }
+
+  // Adds contact forces to f4 and sets the per-structure load (this rank's points).
+  void forces(size_t n, const double *y4, const double *uv, const double *mass, double t, double *f4);
+  // Power of the structures on the ice (W), this rank's share: minus the load times the velocity.
+  double power(double t) const;
+  // The load on each structure summed over ranks (3 per structure, N).
+  PetscErrorCode loads(MPI_Comm comm, std::vector<double> &F) const;
+  PetscErrorCode report(MPI_Comm comm) const;
+
+  std::vector<RigidBody> bodies;
+  ContactParams cp;
+  std::vector<double> load; // scratch of the last evaluation: force on each structure (N), 3 each, this rank
+  size_t touching = 0;      // points in contact in the last evaluation
+};
+
+} // namespace icepd

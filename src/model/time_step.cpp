@@ -1,0 +1,105 @@
+#include "model/time_step.hpp"
+
+#include "base/option_read.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace icepd {
+
+const char *const kDtLimitNames[] = {"lattice", "silling_askari", "DtLimit", "DT_", nullptr};
+
+PetscErrorCode TimeStep::set_from_options(MPI_Comm comm) {
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, NULL, "IcePD time step (the -ts_* options are PETSc's own)", NULL);
+  PetscCall(PetscOptionsEnum("-pd_dt_limit",
+                             "Stable limit the step is checked against: lattice (2/sqrt(lambda_max) of the lattice's dynamical "
+                             "matrix plus contact and repulsion springs, the sharp one) or silling_askari (the 2005 per-point "
+                             "bound, about half of it: the old default)",
+                             NULL, kDtLimitNames, (PetscEnum)limit_rule, (PetscEnum *)&limit_rule, NULL));
+  ICEPD_OPT_REAL("-pd_dt_safety", "Default time step as a fraction of the stable limit (1)", &safety, NULL);
+  ICEPD_OPT_BOOL("-pd_allow_unstable_dt", "Accept a -ts_dt above the stable limit (stability studies)", &allow_unstable, NULL);
+  PetscOptionsEnd();
+  ICEPD_CHECK_RANGE(safety > 0 && safety <= 1, "-pd_dt_safety", safety, "0 < safety <= 1");
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode TimeStep::compute(MPI_Comm comm, const StepBoundInput &in) {
+  PetscFunctionBeginUser;
+  // Silling-Askari (2005): dt_i = sqrt(2 rho / sum_j V_j c / |xi_j|), with the inertia actually used;
+  // with contact and repulsion, sqrt(2 m_i / (V_i sum_j V_j c/|xi_j| + k_contact + 12 k_repulsion)).
+  double dtmin = 1e300, vmin = 1e300, vmax = 0;
+  for (size_t i = 0; i < in.n_own; ++i) {
+    const double kk = in.w[i] * in.ksum[i] + in.k_contact + 12 * in.k_repulsion;
+    if (kk > 0) dtmin = std::min(dtmin, std::sqrt(2.0 * in.rho_inertia * in.vol[i] / kk));
+    vmin = std::min(vmin, in.vol[i]);
+    vmax = std::max(vmax, in.vol[i]);
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &dtmin, 1, MPI_DOUBLE, MPI_MIN, comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &vmin, 1, MPI_DOUBLE, MPI_MIN, comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &vmax, 1, MPI_DOUBLE, MPI_MAX, comm));
+  dt_sa = dtmin;
+  // The sharp limit: the lattice's dynamical matrix over the Brillouin zone, an upper bound of
+  // lambda_max for any piece of the lattice, plus the springs (Weyl), then the contact damper.
+  // Every point is one cell: mass rho S vmin, partners of volume vmax at most.
+  std::vector<int32_t> off;
+  std::vector<double> kb;
+  for (const Ijk &o : in.st->offsets) {
+    const int d2 = o[0] * o[0] + o[1] * o[1] + o[2] * o[2];
+    off.insert(off.end(), o.begin(), o.end());
+    kb.push_back(in.cb[d2] * vmax * in.inv_xi[d2] / in.rho_inertia); // c V_j / (rho |xi|): V_i cancels
+  }
+  StepLimitInput li;
+  li.nb = kb.size();
+  li.off3 = off.data();
+  li.kb = kb.data();
+  li.corr_max = in.corr_max;
+  li.k_contact = in.k_contact;
+  li.zeta = in.zeta;
+  li.k_repulsion = in.k_repulsion;
+  li.mass = in.rho_inertia * vmin;
+  sharp = verlet_step_limit(li);
+  dt_crit = limit_rule == DtLimit::lattice ? sharp.dt : dt_sa;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode TimeStep::check(TS ts, double dx, double mass_scale, bool corrected) {
+  MPI_Comm comm;
+  PetscReal tstep, tmax;
+  PetscInt smax;
+  PetscFunctionBeginUser;
+  PetscCall(PetscObjectGetComm((PetscObject)ts, &comm));
+  PetscCall(TSGetTimeStep(ts, &tstep));
+  PetscCall(TSGetMaxTime(ts, &tmax));
+  PetscCall(TSGetMaxSteps(ts, &smax));
+  PetscCheck(tstep > 0, comm, PETSC_ERR_USER_INPUT, "-ts_dt %.6g: out of range; allowed: 0 < dt <= %.6g s (stable limit)",
+             (double)tstep, dt_crit);
+  PetscCheck(tmax > 0, comm, PETSC_ERR_USER_INPUT, "-ts_max_time %.6g: out of range; allowed: > 0 s", (double)tmax);
+  PetscCheck(smax > 0, comm, PETSC_ERR_USER_INPUT, "-ts_max_steps %d: out of range; allowed: >= 1", (int)smax);
+  if (tstep > dt_crit && !allow_unstable) {
+    const double S_needed = mass_scale * (tstep / dt_crit) * (tstep / dt_crit);
+    SETERRQ(comm, PETSC_ERR_USER_INPUT,
+            "-ts_dt %g s is above the stable limit %.4g s (-pd_dt_limit %s at -pd_dx %g m, -pd_mass_scale %g); allowed: "
+            "0 < dt <= %.4g s. Remedies: omit -ts_dt (uses -pd_dt_safety %g x the limit), lower it, raise -pd_mass_scale to "
+            "%.3g or more for this dt (quasi-static loading only), or add -pd_allow_unstable_dt to run anyway",
+            (double)tstep, dt_crit, kDtLimitNames[(int)limit_rule], dx, mass_scale, dt_crit, safety, S_needed);
+  }
+  dt = tstep;
+  TSType type;
+  PetscCall(TSGetType(ts, &type));
+  PetscCall(PetscPrintf(comm,
+                        "IcePD stable limit %.4g s (lattice dynamical matrix, rho x %g): lambda bonds %.4g%s + contact %.4g + "
+                        "repulsion %.4g 1/s^2, highest bond mode at k dx = (%.3f, %.3f, %.3f) pi, contact damping factor %.4f; "
+                        "Silling-Askari bound %.4g s (%.3f of it)\n",
+                        sharp.dt, mass_scale, sharp.lambda_bonds, corrected ? " (x the largest correction factor)" : "",
+                        sharp.lambda_contact, sharp.lambda_repulsion, sharp.k_star[0] / M_PI, sharp.k_star[1] / M_PI,
+                        sharp.k_star[2] / M_PI, sharp.damping, dt_sa, dt_sa / sharp.dt));
+  PetscCall(PetscPrintf(comm,
+                        "IcePD time step: stable limit %.4g s (-pd_dt_limit %s), using %.4g s (%.3f of it) with TS %s; "
+                        "end time %g s\n",
+                        dt_crit, kDtLimitNames[(int)limit_rule], (double)tstep, tstep / dt_crit, type, (double)tmax));
+  PetscFunctionReturn(0);
+}
+
+} // namespace icepd

@@ -1,0 +1,46 @@
+// The time step: the stable limit of velocity Verlet for the model at t = 0 (physics/stability.hpp:
+// the lattice's dynamical matrix plus the contact and repulsion springs, or the Silling-Askari
+// bound), the default step (-pd_dt_safety of the limit), and the check of a step the user gives.
+#pragma once
+#include "lattice/lattice.hpp"
+#include "physics/stability.hpp"
+
+#include <petscts.h>
+
+namespace icepd {
+
+enum class DtLimit { lattice, silling_askari };
+extern const char *const kDtLimitNames[];
+
+struct StepBoundInput { // what the limit depends on; every rank passes its own points
+  size_t n_own = 0;
+  const double *w = nullptr;    // bond weights V_i (owned points)
+  const double *ksum = nullptr; // Silling-Askari stiffness sums sum_j V_j c / |xi_j| (owned points)
+  const double *vol = nullptr;  // volumes (owned points)
+  double rho_inertia = 0;       // S rho (kg/m^3)
+  const Stencil *st = nullptr;
+  const double *cb = nullptr, *inv_xi = nullptr; // by bond class (BondSystem)
+  double corr_max = 1;                           // largest surface-correction factor
+  double k_contact = 0, zeta = 0, k_repulsion = 0;
+};
+
+class TimeStep {
+public:
+  // options
+  DtLimit limit_rule = DtLimit::lattice;
+  double safety = 0.9; // the default step as a fraction of the limit (1)
+  PetscBool allow_unstable = PETSC_FALSE;
+  PetscErrorCode set_from_options(MPI_Comm comm);
+
+  PetscErrorCode compute(MPI_Comm comm, const StepBoundInput &in);
+  // After TSSetFromOptions: the step, the end time and the step count as the user set them, checked
+  // against the limit (one error naming the option and the remedy); prints what is used.
+  PetscErrorCode check(TS ts, double dx, double mass_scale, bool corrected);
+
+  StepLimit sharp;   // the lattice limit and its parts
+  double dt_sa = 0;  // Silling-Askari bound (s)
+  double dt_crit = 0; // the limit in use (s)
+  double dt = 0;     // the step (s)
+};
+
+} // namespace icepd
