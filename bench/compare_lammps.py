@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """IcePD against LAMMPS peri/pmb on the same lattice, material and time step, in one run.
 
     python3 bench/compare_lammps.py [--steps 200] [--warmup 20] [--ranks 1,2] [--nx 216 --ny 18 --nz 20]

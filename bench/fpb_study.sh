@@ -49,9 +49,9 @@ for c in $cases; do
     d025_s150)     run $c -scene four_point_bending_dx025 -pd_s0 1.5e-4 -pd_mass_scale 4 -ts_max_time 0.55 ;;
     d025_cal)      S0_CAL_025=$(calibrated d025_s150); echo "calibrated s0 at dx = 0.025: $S0_CAL_025" | tee $OUT/s0_cal_dx025.txt
                    run $c -scene four_point_bending_dx025 -pd_s0 $S0_CAL_025 -pd_mass_scale 4 -ts_max_time 0.5 ;;
-    d025_cal2)     # second step of the calibration, from the low side: peak ~ s0 there (README)
+    d025_cal2)     # second step of the calibration, from the low side: peak ~ s0 there (docs/four_point_bending.md)
                    run $c -scene four_point_bending_dx025 -pd_s0 ${S0_025_2:-1.23e-4} -pd_mass_scale 4 -ts_max_time 0.5 ;;
-    d020_cal2)     # second step from the low side, as at dx = 0.025 (README)
+    d020_cal2)     # second step from the low side, as at dx = 0.025 (docs/four_point_bending.md)
                    run $c -scene four_point_bending -pd_s0 ${S0_020_2:-1.29e-4} -pd_mass_scale 4 -ts_max_time 0.42 ;;
     # one s0 at three spacings (issue 4's convergence plot): the dx = 0.02 calibration, 1.29e-4
     d025_s129)     run $c -scene four_point_bending_dx025 -pd_s0 1.29e-4 -pd_mass_scale 4 -ts_max_time 0.42 ;;

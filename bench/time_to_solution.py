@@ -13,7 +13,7 @@ average beside it.  Configurations, each adding one lever to the one above:
   sweep kernel    the lattice-offset sweep (the defaults of today)
   single          the sweep in single precision (an option, not the default)
 The steps are the first ones (before any bond breaks): the repulsion's cost while cracks run is
-in the README from whole runs.  The machine is shared: compare the ratios of one run.
+in docs/ice_sheets.md from whole runs.  The machine is shared: compare the ratios of one run.
 """
 import argparse, os, re, subprocess, sys, tempfile
 

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Top views of the damage field (seed Eq. 8) from a run's snapshots.h5: one panel per snapshot,
 each lattice column coloured by the largest damage through the sheet's thickness (what the seed's
 Figs. 5 and 8 show).  With cracks.csv in the same folder, a second figure plots the radial crack

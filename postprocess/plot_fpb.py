@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Four-point bending: force on the lower supports against time for several runs, the
 experiment's peak marked, and a table beside seed Table 2.  No physics here.
 The peak is the largest force, averaged over 1 ms (a load cell's view), before the beam breaks

@@ -1,9 +1,10 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plot a run's histories: energies and broken bonds (energy.csv), the ice load on each structure
-(load.csv, vertical component) and the reaction forces of the boundary regions (reactions.csv),
+(load.csv: minus its vertical component, so a structure pushed up against the ice, or a support
+pushing a beam up, shows a positive load; the same sign as plot_fpb.py) and the reaction forces of the boundary regions (reactions.csv),
 where the run has them.  No physics here: it only draws the files.
 
-    python3 postprocess/plot_history.py OUTPUT_DIR      -> OUTPUT_DIR/history.png
+    postprocess/plot_history.py OUTPUT_DIR      -> OUTPUT_DIR/history.png   (time in s, as every plot)
 """
 import csv, os, sys
 
@@ -29,14 +30,16 @@ def main():
     L = read(lpath) if os.path.exists(lpath) else None
     n = 2 + (r is not None) + (L is not None)
     fig, ax = plt.subplots(n, 1, figsize=(8, 2.6 * n), sharex=True)
-    t = [1e3 * x for x in e["time_s"]]
+    t = e["time_s"]
     if L:
-        tl = [1e3 * x for x in L["time_s"]]
+        tl = L["time_s"]
         k = 0
         while "body%d_Fz_N" % k in L:
-            ax[2].plot(tl, [v / 1e3 for v in L["body%d_Fz_N" % k]], lw=0.8, label="structure %d" % k)
+            moves = any(abs(L["body%d_%s_m" % (k, a)][-1]) > 0 for a in "xyz")
+            ax[2].plot(tl, [-v / 1e3 for v in L["body%d_Fz_N" % k]], lw=0.8,
+                       label="structure %d (%s)" % (k, "moving" if moves else "held"))
             k += 1
-        ax[2].set_ylabel("ice load Fz (kN)")
+        ax[2].set_ylabel("ice load -Fz (kN)")
         ax[2].legend(fontsize=8)
     ax[0].plot(t, e["kinetic_J"], label="kinetic")
     ax[0].plot(t, e["strain_J"], label="strain")
@@ -47,7 +50,7 @@ def main():
     ax[1].plot(t, e["broken_bonds"], color="C3")
     ax[1].set_ylabel("broken bonds")
     if r:
-        tr = [1e3 * x for x in r["time_s"]]
+        tr = r["time_s"]
         ax_r = ax[-1]
         for k in sorted({c.split("_")[0] for c in r if c.startswith("bc")}):
             fx = r[k + "_Fx_N"]
@@ -55,7 +58,7 @@ def main():
                 ax_r.plot(tr, [v / 1e3 for v in fx], label=k + " Fx")
         ax_r.set_ylabel("reaction (kN)")
         ax_r.legend(fontsize=8)
-    ax[-1].set_xlabel("time (ms)")
+    ax[-1].set_xlabel("time (s)")
     fig.suptitle(os.path.basename(os.path.normpath(d)))
     fig.tight_layout()
     out = os.path.join(d, "history.png")

@@ -1,5 +1,5 @@
-#!/usr/bin/env python3
-"""Tables of the ice-sheet runs (README "Ice sheets"), from each run's summary.txt, load.csv and
+#!/usr/bin/python3
+"""Tables of the ice-sheet runs (docs/ice_sheets.md), from each run's summary.txt, load.csv and
 cracks.csv, and a figure of the vertical ice load against time with the seed's marks.
 
     python3 postprocess/sheet_report.py cylinder OUT.png LABEL=DIR ...

@@ -30,3 +30,18 @@ foreach(mode cylinder submarine)
 endforeach()
 # Eigen's dense solver under -march=native trips GCC 12's maybe-uninitialized inside its AVX-512 headers
 target_compile_options(test_stability PRIVATE -Wno-maybe-uninitialized)
+
+# Unit tests of the PETSc layers: the decomposition (partition and halo) on 1, 2 and 3 ranks, and
+# option reading with its precedence (presets, variants, command line).
+add_executable(test_decomposition unit_petsc/test_decomposition.cpp)
+target_link_libraries(test_decomposition PRIVATE icepd_model)
+foreach(n 1 2 3)
+  add_test(NAME unit.test_decomposition_${n} COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${n} --oversubscribe
+           $<TARGET_FILE:test_decomposition>)
+  set_tests_properties(unit.test_decomposition_${n} PROPERTIES LABELS "unit;mpi" TIMEOUT 60
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endforeach()
+add_executable(test_options unit_petsc/test_options.cpp)
+target_link_libraries(test_options PRIVATE icepd_app)
+add_test(NAME unit.test_options COMMAND test_options)
+set_tests_properties(unit.test_options PROPERTIES LABELS "unit" TIMEOUT 60)

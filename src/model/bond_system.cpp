@@ -23,7 +23,7 @@ PetscErrorCode BondSystem::set_from_options(MPI_Comm comm) {
                              NULL, kBondKernelNames, (PetscEnum)kernel, (PetscEnum *)&kernel, NULL));
   PetscCall(PetscOptionsEnum("-pd_bond_precision",
                              "Arithmetic of the sweep's bond loop: double, or single (relative-displacement form in float, "
-                             "forces summed in double; README \"Time to solution\" gives its error)",
+                             "forces summed in double; docs/ice_sheets.md, \"Time to solution\", gives its error)",
                              NULL, kBondPrecisionNames, (PetscEnum)precision, (PetscEnum *)&precision, NULL));
   PetscCall(PetscOptionsEnum("-pd_surface_correction",
                              "Bond stiffness correction near free faces: none (seed) or directional (uniaxial-strain energy "

@@ -79,7 +79,7 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
 PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts) const {
   PetscFunctionBeginUser;
   PetscCheck(!regions.empty(), comm, PETSC_ERR_USER_INPUT,
-             "no ice: give at least -region_0_box xmin,ymin,zmin,xmax,ymax,zmax (m), or a -scene");
+             "no ice: give at least -region_0_box xmin,ymin,zmin,xmax,ymax,zmax (m) or -sheet_box, or a -scene");
   pts.clear();
   for (size_t r = 0; r < regions.size(); ++r) {
     const Box &b = regions[r];

@@ -29,6 +29,7 @@ PetscErrorCode Model::set_up(const char *scene) {
   // material points: the lattice of the ice regions, less the structures' initial volume
   std::vector<Ijk> pts;
   PetscCall(lat.generate(comm, pts));
+  PetscCall(structures.seat(comm, pts, lat.dx, lat.origin));
   PetscCall(structures.clear_initial_volume(comm, pts, lat.dx, lat.origin));
   PetscCall(PetscPrintf(comm,
                         "IcePD scene %s: E = %g Pa, rho = %g kg/m^3, nu = %g, s0 = %.5g%s, dx = %g m, delta = %g m, c = %.5g N/m^6\n",

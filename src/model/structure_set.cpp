@@ -50,7 +50,7 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
     PetscCall(read_box_option(PetscOptionsObject, comm, bx.c_str(), "Box xmin,ymin,zmin,xmax,ymax,zmax (m)", p.box, &has));
     PetscCall(need(bx, "xmin,ymin,zmin,xmax,ymax,zmax in m"));
     break;
-  case ShapeType::suboff: // DARPA SUBOFF model scale (suboff-geometry.md)
+  case ShapeType::suboff: // DARPA SUBOFF model scale (docs/suboff_geometry.md)
     PetscCall(read_vec3_option(PetscOptionsObject, comm, c.c_str(), "SUBOFF: position of the bow tip x,y,z (m)", p.center, &has));
     PetscCall(need(c, "the bow tip x,y,z in m"));
     p.axis[0] = 1, p.axis[1] = 0, p.axis[2] = 0;
@@ -119,6 +119,14 @@ PetscErrorCode StructureSet::set_from_options(MPI_Comm comm) {
                                &body.friction, NULL));
     PetscCheck(body.friction >= 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: >= 0", fname.c_str(),
                fmt_num(body.friction).c_str());
+    const std::string sname = std::string(pre) + "seat";
+    PetscCall(read_vec3_option(PetscOptionsObject, comm, sname.c_str(),
+                               "Place the structure at contact before the run: move it along this direction (towards the ice) "
+                               "until its nearest ice point is at the contact radius dx/2 (x,y,z; its centre is the start)",
+                               body.seat_dir, &set));
+    body.seat = set;
+    PetscCheck(!set || std::fabs(body.seat_dir[0]) + std::fabs(body.seat_dir[1]) + std::fabs(body.seat_dir[2]) > 0, comm,
+               PETSC_ERR_USER_INPUT, "%s: the direction must not be zero", sname.c_str());
     specs.push_back(std::move(body));
   }
   ICEPD_OPT_REAL("-contact_stiffness_factor",
@@ -167,6 +175,54 @@ void StructureSet::build(double dx) {
   cp.radius = 0.5 * dx; // a point is a cell of size dx
   cp.v_slip = friction_slip;
   cp.zeta = contact_damping;
+}
+
+PetscErrorCode StructureSet::seat(MPI_Comm comm, const std::vector<Ijk> &pts, double dx, const double origin[3]) {
+  PetscFunctionBeginUser;
+  bool any = false;
+  for (BodySpec &bs : specs) {
+    if (!bs.seat) continue;
+    any = true;
+    const size_t b = &bs - specs.data();
+    Vec3 e(bs.seat_dir[0], bs.seat_dir[1], bs.seat_dir[2]);
+    e.normalize();
+    // gap(h): the nearest ice point's distance from the surface, minus the contact radius, with the
+    // structure moved by h e; it falls as h grows (the structure moves towards the ice).
+    const Shape &S = *bodies[b].shape;
+    auto gap = [&](double h) {
+      double g = HUGE_VAL;
+      Vec3 n;
+      for (const Ijk &q : pts) {
+        const Vec3 x(origin[0] + (q[0] + 0.5) * dx, origin[1] + (q[1] + 0.5) * dx, origin[2] + (q[2] + 0.5) * dx);
+        g = std::min(g, S.sdf(x - h * e, &n));
+      }
+      return g - cp.radius;
+    };
+    double lo = 0, hi = 0, step = dx;
+    if (gap(0) > 0)
+      for (hi = step; gap(hi) > 0 && hi < 1e3 * dx; hi *= 2) lo = hi;
+    else
+      for (lo = -step; gap(lo) <= 0 && lo > -1e3 * dx; lo *= 2) hi = lo;
+    PetscCheck(gap(lo) > 0 && gap(hi) <= 0, comm, PETSC_ERR_USER_INPUT,
+               "-body_%zu_seat: no ice within 1000 dx along the direction (%g, %g, %g)", b, bs.seat_dir[0], bs.seat_dir[1],
+               bs.seat_dir[2]);
+    for (int it = 0; it < 200 && hi - lo > 1e-15 * dx; ++it) { // bisection to round-off
+      const double mid = 0.5 * (lo + hi);
+      (gap(mid) > 0 ? lo : hi) = mid;
+    }
+    const double h = lo; // the last position with no overlap
+    for (PartSpec &p : bs.parts)
+      for (int a = 0; a < 3; ++a) {
+        p.center[a] += h * e[a];
+        p.box.lo[a] += h * e[a];
+        p.box.hi[a] += h * e[a];
+      }
+    const PartSpec &p0 = bs.parts[0];
+    PetscCall(PetscPrintf(comm, "IcePD structure %zu seated at contact: moved %.6g m along (%g, %g, %g), centre (%.10g, %.10g, %.10g) m\n", b,
+                          h, e[0], e[1], e[2], p0.center[0], p0.center[1], p0.center[2]));
+  }
+  if (any) build(2 * cp.radius);
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk> &pts, double dx, const double origin[3]) const {

@@ -26,6 +26,8 @@ struct BodySpec {
   std::vector<double> t;                // velocity history breakpoints (s)
   std::vector<std::array<double, 3>> v; // velocity at each (m/s)
   double friction = 0;
+  bool seat = false;          // -body_N_seat: placed at contact in code (StructureSet::seat)
+  double seat_dir[3] = {0, 0, 0}; // from the structure towards the ice (1)
 };
 
 class StructureSet {
@@ -39,6 +41,10 @@ public:
   void build(double dx);
   bool empty() const { return bodies.empty(); }
   size_t size() const { return bodies.size(); }
+  // Every structure with -body_N_seat is moved along its direction until its nearest ice point
+  // is exactly at the contact radius: touching, no slack and no preload, at any dx (pts: every
+  // lattice point of the ice; the same list on every rank).  Rebuilds the shapes.
+  PetscErrorCode seat(MPI_Comm comm, const std::vector<Ijk> &pts, double dx, const double origin[3]);
   // A structure's initial volume holds no ice: removes the lattice points inside one (prints how
   // many) and says how many start within the contact radius (they start pressed).
   PetscErrorCode clear_initial_volume(MPI_Comm comm, std::vector<Ijk> &pts, double dx, const double origin[3]) const;

@@ -8,7 +8,7 @@ namespace icepd {
 
 namespace suboff {
 
-double hull_radius_ft(double x) { // suboff-geometry.md, "Hull"
+double hull_radius_ft(double x) { // docs/suboff_geometry.md, "Hull"
   const double R = kRmax;
   if (x <= 0 || x >= kHullEnd) return 0;
   if (x <= 3.333333) { // bow
@@ -29,7 +29,7 @@ double hull_radius_ft(double x) { // suboff-geometry.md, "Hull"
   return 0.1175 * R * std::sqrt(std::max(1 - b * b, 0.0));
 }
 
-double sail_half_thickness_ft(double x) { // suboff-geometry.md, "Sail"
+double sail_half_thickness_ft(double x) { // docs/suboff_geometry.md, "Sail"
   const double H = kSailHmax;
   if (x <= kSailX0 || x >= kSailX1) return 0;
   if (x <= 3.358507) {
@@ -149,7 +149,7 @@ double Suboff::hull_sdf(const Vec3 &q, Vec3 *n) const {
 
 // Sail: the planform |y| <= a(x) extruded from its foot (inside the hull) up to the side height
 // z_s (exact distance to the planform polyline), and above it the cap, at each x a half-ellipse
-// of half-width a(x) and height a(x)/2 (suboff-geometry.md), measured over the depth inside the
+// of half-width a(x) and height a(x)/2 (docs/suboff_geometry.md), measured over the depth inside the
 // planform: on the sail's straight middle that is the report's section; towards the nose and
 // tail, where the outline curves, the cap stands slightly lower (the depth there is less than
 // the half-width).

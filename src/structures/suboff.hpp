@@ -1,5 +1,5 @@
 // The DARPA SUBOFF model (Groves, Huang and Chang 1989, DTRC/SHD-1298-01; the formulas restated in
-// shared/reference/suboff-geometry.md): an axisymmetric hull, the sail (conning tower) and four
+// docs/suboff_geometry.md): an axisymmetric hull, the sail (conning tower) and four
 // stern fins, as one analytic rigid shape.  Body frame: x from the bow tip along the axis to the
 // stern, z up through the sail, metres.  The report's formulas are in feet; they are kept in feet
 // here (so each line can be read against the report) and converted at the edges.

@@ -12,6 +12,8 @@ preset_dir = os.path.join(tmp, "presets")
 os.makedirs(preset_dir)
 with open(os.path.join(preset_dir, "broken.opts"), "w") as f:
     f.write("# a preset with a line that is not an option\n-region_0_box 0,0,0,1,1,1\nregion_1_box 0,0,0,1,1,1\n")
+with open(os.path.join(preset_dir, "selfbase.opts"), "w") as f:
+    f.write("-scene_base selfbase\n-region_0_box 0,0,0,1,1,1\n")
 notdir = os.path.join(tmp, "a_file")
 open(notdir, "w").close()
 
@@ -48,6 +50,14 @@ CASES = [
     ("snapshot times not increasing", ["-snapshot_times", "0.2,0.1"], ["-snapshot_times", "increasing"], None),
     ("crack monitor without a centre", ["-monitor_cracks"], ["-monitor_cracks needs -monitor_cracks_center"], None),
     ("negative repulsion stiffness", ["-pd_repulsion_stiffness", "-1"], ["-pd_repulsion_stiffness -1", "allowed: > 0"], None),
+    ("a scene from options alone without an end time", ["--no-scene", "-region_0_box", "0,0,0,0.2,0.2,0.2", "-pd_dx", "0.05"],
+     ["-ts_max_time", "not given", "-ts_max_steps"], None),
+    ("options alone without ice", ["--no-scene", "-ts_max_steps", "3"], ["no ice", "-region_0_box"], None),
+    ("sheet edges without a sheet", ["-sheet_edges", "fixed"], ["-sheet_edges fixed", "needs -sheet_box"], None),
+    ("a preset whose base is itself", ["-scene", "selfbase"], ["-scene selfbase", "-scene_base selfbase", "cycle"],
+     {"ICEPD_OPTIONS_DIR": preset_dir}),
+    ("a seat direction of zero", ["-body_0_shape", "sphere", "-body_0_center", "5,5,5", "-body_0_radius", "0.1", "-body_0_seat",
+                                  "0,0,0"], ["-body_0_seat", "must not be zero"], None),
     ("SUBOFF with the sail along its axis",
      ["-body_0_shape", "suboff", "-body_0_center", "0,0,-1", "-body_0_axis", "0,0,1"], ["-body_0_axis", "not parallel"], None),
 ]
@@ -55,7 +65,9 @@ CASES = [
 for k, (what, args, needles, env) in enumerate(CASES):
     out = os.path.join(tmp, "out%d" % k)
     extra = [] if any(a == "-output_dir" for a in args) else ["-output_dir", out]
-    if "-scene" not in args:  # a small scene, so that input the checks miss would show as a run, not a timeout
+    if "--no-scene" in args:  # a scene from the options alone
+        args = [a for a in args if a != "--no-scene"]
+    elif "-scene" not in args:  # a small scene, so that input the checks miss would show as a run, not a timeout
         extra += ["-scene", "bar_tension"]
     p = run(*args, *extra, expect_ok=False, env=env, timeout=60)
     lines = [l for l in p.stderr.splitlines() if l.strip()]

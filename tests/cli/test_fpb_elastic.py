@@ -13,7 +13,7 @@ G = E / 2.5: K = 8.31 kN/mm.
 usage: test_fpb_elastic.py none|directional
 * none (the seed's model): bond-based PD is softer than beam theory near free faces, and with
   delta = 4 dx = 0.16 m every point of a 9 x 10 cross-section is within delta of a face; a 10 x 10
-  bar in tension measured 0.75 E (README), and bending loads the outer fibres, where the
+  bar in tension measured 0.75 E (docs/four_point_bending.md), and bending loads the outer fibres, where the
   softening is largest.  Allowed K / K_beam in [0.60, 0.80] (measured 0.70).
 * directional (surface correction): per point and axis the uniaxial-strain energy is made
   classical, which also removes the lattice quadrature's 7 % (interior bond factor 1.07).  What

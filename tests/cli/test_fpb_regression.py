@@ -1,11 +1,15 @@
 """Four-point bending regression: the load history up to and past the peak against a stored reference.
 
-Scene four_point_bending_dx040 with the s0 calibrated at this spacing (1.163e-4, README) and its
+Scene four_point_bending_dx040 with the s0 calibrated at this spacing (1.163e-4, docs/four_point_bending.md) and its
 contact damping 0.5, mass scale 4, the lower supports ramped to 6 mm/s (twice the experiment's
-rate, to keep this test near 30 s; the README shows what rate and mass scaling do to the peak), at the
+rate, to keep this test near 30 s; docs/four_point_bending.md shows what rate and mass scaling do to the peak), at the
 step the reference was made with (0.8 of the Silling-Askari bound; the default is now 0.9 of the sharp
 limit, 1.25 times longer here).  Reference:
-tests/reference/fpb_dx040_regression.csv, made by this script with --update.
+tests/reference/fpb_dx040_regression.csv, made by this script with --update.  Remade once when the
+supports' heights went from 10-digit numbers computed by hand to heights computed in code
+(-body_N_seat): the hand heights put the nearest points up to 5e-11 m inside the contact radius.
+The two references differ by 3.2e-6 of the peak before the first break and 2.2e-6 at the peak;
+the new code run with the old hand heights matched the old reference to 1.7e-10.
 
 Tolerances, column by column:
 * time_s: the same sampling, to 1e-12 s.

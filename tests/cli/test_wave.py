@@ -4,7 +4,7 @@ Which speed: the x = 0 face of a wide block is pushed; on the block's axis the f
 plane wave in uniaxial strain, so it travels at the P-wave speed c_P = sqrt((lambda + 2 mu) / rho)
 = sqrt(1.2 E / rho) = 2582 m/s for nu = 1/4 (= 1.095 sqrt(E / rho)), not at the bar speed
 sqrt(E / rho) = 2357 m/s, which needs a slender bar, and a slender bar in PMB with delta = 4 dx
-is mostly surface points and softer (measured in the README).  On the lattice the horizon
+is mostly surface points and softer (measured in docs/verification.md).  On the lattice the horizon
 integral is 0.943 of its exact value (unit test test_kernels), so the long-wave limit is
 c_L = sqrt(0.943) c_P = 2508 m/s.  PD is dispersive and its long waves are the fastest, so the
 leading edge (10 % of the particle velocity) between two probes 0.8 m apart must travel at

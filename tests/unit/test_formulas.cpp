@@ -1,4 +1,4 @@
-// Seed Eqs. 5 and 7 for Table 1, and the Silling-Askari time step of validation-targets.md.
+// Seed Eqs. 5 and 7 for Table 1, and the Silling-Askari time step of docs/paper_targets.md.
 #include "bonds/family.hpp"
 #include "check.hpp"
 #include "physics/pmb.hpp"
@@ -10,7 +10,7 @@ using namespace icepd;
 
 int main() {
   const double E = 5.0e9, nu = 0.25, rho = 900.0;
-  // Bulk modulus k = E / (3 (1 - 2 nu)) = 3.333 GPa (validation-targets.md)
+  // Bulk modulus k = E / (3 (1 - 2 nu)) = 3.333 GPa (docs/paper_targets.md)
   check_close("bulk modulus k (Pa)", bulk_modulus(E, nu), 5.0e9 / 1.5, 1e-15, "closed form");
   for (double dx : {0.025, 0.02, 0.015}) {
     const double delta = 4 * dx;
@@ -26,7 +26,7 @@ int main() {
     check_close(name, pmb_critical_stretch(G0, E, nu, delta), std::sqrt(10 * G0 / (M_PI * c * std::pow(delta, 5))), 1e-14,
                 "two algebraic forms of Eq. 7, rounding only");
   }
-  // c for dx = 0.02 as handed to LAMMPS in lammps-anchor.md: 18 k / (pi 0.08^4)
+  // c for dx = 0.02 as handed to LAMMPS in docs/paper_targets.md: 18 k / (pi 0.08^4)
   check_close("c at dx = 0.02 (N/m^6)", pmb_micromodulus(E, nu, 0.08), 4.6627e14, 1e-4, "4.6627e14 quoted to 5 digits");
 
   // Silling-Askari dt for an interior point of the simple cubic lattice, delta = 4 dx (256 partners).

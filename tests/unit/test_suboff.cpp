@@ -1,4 +1,4 @@
-// The SUBOFF shape against the DTRC formulas (suboff-geometry.md) and the seed's Table 3.
+// The SUBOFF shape against the DTRC formulas (docs/suboff_geometry.md) and the seed's Table 3.
 #include "check.hpp"
 #include "structures/suboff.hpp"
 
@@ -81,7 +81,7 @@ int main() {
   const double tip = zero([&](double z) { return sub.sdf(Vec3(xf, 0, z), &n); }, 0.15, 0.35);
   check_close("top fin tip height (m)", tip, 0.254, 1e-6, "the fins reach r = Rmax");
   check_true("above the fin tip: the normal points up", n.z() > 0.999);
-  check_close("fin chord at the tip (m)", suboff::fin_chord_ft(suboff::kRmax) * ft, 0.152, 5e-3, "suboff-geometry.md: 0.152 m");
+  check_close("fin chord at the tip (m)", suboff::fin_chord_ft(suboff::kRmax) * ft, 0.152, 5e-3, "docs/suboff_geometry.md: 0.152 m");
   // the parallel middle body: distance from above, normal +z, and the sign inside
   check_close("distance 0.1 m above the hull top", sub.sdf(Vec3(2.0, 0, 0.354), &n), 0.1, 1e-6, "exact for a cylinder piece");
   check_true("  normal there is +z", (n - Vec3(0, 0, 1)).norm() < 1e-9);

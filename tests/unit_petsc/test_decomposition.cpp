@@ -1,0 +1,112 @@
+// The decomposition on a small lattice over the ranks it is run on (ctest: 1, 2 and 3): a
+// 13 x 7 x 5 block with a hole cut out, horizon 3 dx.
+//  * Every point is owned by exactly one rank: the owned lattice indices of all ranks, gathered,
+//    are the block's, each once.
+//  * The halo brings each ghost its owner's record exactly: owners write a value computed from
+//    their point's lattice index, and every ghost slot must then hold that value for its own index
+//    (an exact comparison: the halo copies, it does not compute).
+//  * Every partner a point's horizon reaches is local (owned or ghost): no bond is lost at a cut.
+#include "../unit/check.hpp"
+#include "bonds/family.hpp"
+#include "model/decomposition.hpp"
+#include "model/point_set.hpp"
+
+#include <petscsys.h>
+
+#include <algorithm>
+#include <set>
+
+using namespace icepd;
+
+static double code_of(const Ijk &q) { return 1e6 * q[0] + 1e3 * q[1] + q[2] + 0.25; }
+
+static PetscErrorCode run() {
+  PetscMPIInt rank, size;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
+  PetscCallMPI(MPI_Comm_size(PETSC_COMM_WORLD, &size));
+  const Stencil st = Stencil::make(3.0);
+  std::vector<Ijk> all;
+  for (int k = 0; k < 5; ++k)
+    for (int j = 0; j < 7; ++j)
+      for (int i = 0; i < 13; ++i)
+        if (!(i >= 5 && i <= 7 && j >= 2 && j <= 4)) all.push_back({i, j, k}); // a hole through the block
+  order_lattice_points(all);
+  const double origin[3] = {0, 0, 0};
+  PointSet pts;
+  Decomposition dec;
+  PetscCall(pts.create(PETSC_COMM_WORLD, all, 1.0, origin, st.words()));
+  PetscCall(dec.distribute(pts, st));
+  PetscCall(dec.build_halo(pts, st));
+
+  // each point owned once
+  std::vector<Ijk> mine(dec.ijk().begin(), dec.ijk().begin() + dec.n_own());
+  int n = (int)mine.size();
+  std::vector<int> counts(size), displs(size, 0);
+  PetscCallMPI(MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, PETSC_COMM_WORLD));
+  for (int r = 1; r < size; ++r) displs[r] = displs[r - 1] + 3 * counts[r - 1];
+  std::vector<int> c3(size);
+  for (int r = 0; r < size; ++r) c3[r] = 3 * counts[r];
+  std::vector<int32_t> flat(3 * all.size());
+  PetscCallMPI(MPI_Allgatherv(mine.data(), 3 * n, MPI_INT32_T, flat.data(), c3.data(), displs.data(), MPI_INT32_T, PETSC_COMM_WORLD));
+  std::vector<Ijk> got(all.size());
+  for (size_t p = 0; p < all.size(); ++p) got[p] = {flat[3 * p], flat[3 * p + 1], flat[3 * p + 2]};
+  std::sort(got.begin(), got.end());
+  std::vector<Ijk> want = all;
+  std::sort(want.begin(), want.end());
+  if (rank == 0) {
+    char what[96];
+    std::snprintf(what, sizeof(what), "%d rank(s): the %zu points owned once each", size, all.size());
+    check_true(what, got == want);
+  }
+
+  // the halo copies each ghost's record from its owner
+  std::vector<double> a4(4 * dec.n_local(), -1.0);
+  for (size_t i = 0; i < dec.n_own(); ++i)
+    for (int a = 0; a < 4; ++a) a4[4 * i + a] = code_of(dec.ijk()[i]) + a;
+  PetscCall(dec.update(a4.data(), false));
+  int bad = 0;
+  for (size_t i = dec.n_own(); i < dec.n_local(); ++i)
+    for (int a = 0; a < 4; ++a) bad += a4[4 * i + a] != code_of(dec.ijk()[i]) + a;
+  for (size_t i = 0; i < dec.n_own(); ++i) a4[4 * i] += 0.5, a4[4 * i + 3] = -7; // positions only: w must stay
+  PetscCall(dec.update(a4.data(), true));
+  for (size_t i = dec.n_own(); i < dec.n_local(); ++i) bad += a4[4 * i] != code_of(dec.ijk()[i]) + 0.5 || a4[4 * i + 3] != code_of(dec.ijk()[i]) + 3;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &bad, 1, MPI_INT, MPI_SUM, PETSC_COMM_WORLD));
+  long ghosts = (long)dec.n_ghost();
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ghosts, 1, MPI_LONG, MPI_SUM, PETSC_COMM_WORLD));
+  if (rank == 0) {
+    char what[128];
+    std::snprintf(what, sizeof(what), "%d rank(s): %ld ghost records equal their owners' (whole record, then positions only)", size, ghosts);
+    check_true(what, bad == 0 && (size == 1 ? ghosts == 0 : ghosts > 0));
+  }
+
+  // no partner lost: every stencil neighbour in the block is local
+  std::set<Ijk> local(dec.ijk().begin(), dec.ijk().end()), block(all.begin(), all.end());
+  int lost = 0;
+  for (size_t i = 0; i < dec.n_own(); ++i)
+    for (const Ijk &d : st.offsets) {
+      const Ijk q = {dec.ijk()[i][0] + d[0], dec.ijk()[i][1] + d[1], dec.ijk()[i][2] + d[2]};
+      lost += block.count(q) && !local.count(q);
+    }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &lost, 1, MPI_INT, MPI_SUM, PETSC_COMM_WORLD));
+  if (rank == 0) {
+    char what[96];
+    std::snprintf(what, sizeof(what), "%d rank(s): every partner in the horizon is owned or a ghost", size);
+    check_true(what, lost == 0);
+  }
+  PetscCall(dec.destroy());
+  PetscCall(pts.destroy());
+  PetscFunctionReturn(0);
+}
+
+int main(int argc, char **argv) {
+  PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
+  PetscCall(run());
+  int f = g_failures, all = 0;
+  MPI_Allreduce(&f, &all, 1, MPI_INT, MPI_SUM, PETSC_COMM_WORLD);
+  int rank;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  if (rank == 0) std::printf("test_decomposition: %d failure(s)\n", all);
+  PetscCall(PetscFinalize());
+  return all ? 1 : 0;
+}
