@@ -7,6 +7,8 @@ count and each ring's cracked fraction against time, beside the vertical ice loa
     python3 postprocess/plot_damage.py OUTPUT_DIR [--zoom HALF_WIDTH_m] [--side]
         -> OUTPUT_DIR/damage_top.png, OUTPUT_DIR/cracks.png (when cracks.csv exists)
     --side: side views (x, z; largest damage across y) instead, for a beam -> damage_side.png
+    Always also OUTPUT_DIR/damage_deformed.png: every point at its deformed position (side view,
+    x and z, true scale, no zoom), coloured by damage, so that flying fragments show where they are.
 """
 import csv, math, os, sys
 
@@ -42,6 +44,7 @@ def main():
         if not snaps:
             sys.exit("no snapshots in %s/snapshots.h5" % d)
         data = [(float(f[k].attrs["time"]), f[k]["damage"][...]) for k in snaps]
+        deformed = [f[k]["position"][...] for k in snaps]
     n = len(data)
     cols = 1 if side else min(n, 3)
     rows = math.ceil(n / cols)
@@ -63,6 +66,24 @@ def main():
     fig.colorbar(im, ax=axes.ravel().tolist(), shrink=0.8,
                  label="damage (largest across the width)" if side else "damage (largest through the thickness)")
     out = os.path.join(d, "damage_side.png" if side else "damage_top.png")
+    fig.savefig(out, dpi=110)
+    print("wrote", out)
+
+    # deformed positions, side view: where the pieces are, not where they came from
+    fig, axes = plt.subplots(n, 1, figsize=(9, 2.8 * n + 0.8), squeeze=False, constrained_layout=True)
+    lo, hi = np.min([p.min(axis=0) for p in deformed], axis=0), np.max([p.max(axis=0) for p in deformed], axis=0)
+    for k, ((t, dmg), pos) in enumerate(zip(data, deformed)):
+        ax = axes[k][0]
+        order = np.argsort(dmg)
+        sc = ax.scatter(pos[order, 0], pos[order, 2], c=dmg[order], s=2, vmin=0, vmax=1, cmap="inferno_r", linewidths=0)
+        ax.set_xlim(lo[0] - dx, hi[0] + dx)
+        ax.set_ylim(lo[2] - dx, hi[2] + dx)
+        ax.set_aspect("equal")
+        ax.set_title("t = %.3f s: deformed positions (x, z), true scale" % t)
+        ax.set_ylabel("z (m)")
+    axes[-1][0].set_xlabel("x (m)")
+    fig.colorbar(sc, ax=axes.ravel().tolist(), shrink=0.8, label="damage")
+    out = os.path.join(d, "damage_deformed.png")
     fig.savefig(out, dpi=110)
     print("wrote", out)
 

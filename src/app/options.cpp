@@ -21,7 +21,8 @@ std::vector<std::string> available_scenes() {
   if (DIR *d = opendir(options_dir().c_str())) {
     while (dirent *e = readdir(d)) {
       std::string f = e->d_name;
-      if (f.size() > 5 && f.compare(f.size() - 5, 5, ".opts") == 0) names.push_back(f.substr(0, f.size() - 5));
+      if (f.size() > 5 && f.compare(f.size() - 5, 5, ".opts") == 0)
+        names.push_back(f.substr(0, f.size() - 5));
     }
     closedir(d);
   }
@@ -31,19 +32,22 @@ std::vector<std::string> available_scenes() {
 
 static std::string join(const std::vector<std::string> &v) {
   std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+  for (size_t i = 0; i < v.size(); ++i)
+    s += (i ? ", " : "") + v[i];
   return s;
 }
 
 std::string options_file_problem(const std::string &path) {
   std::ifstream in(path);
-  if (!in.good()) return "cannot read " + path;
+  if (!in.good())
+    return "cannot read " + path;
   std::string line;
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
     size_t a = line.find_first_not_of(" \t\r");
-    if (a == std::string::npos || line[a] == '#' || line.compare(a, 6, "alias ") == 0) continue;
+    if (a == std::string::npos || line[a] == '#' || line.compare(a, 6, "alias ") == 0)
+      continue;
     if (!(line[a] == '-' && a + 1 < line.size() && std::isalpha((unsigned char)line[a + 1])))
       return path + ":" + std::to_string(n) + ": malformed line '" + line + "' (expected '-option [value]' or a # comment)";
   }
@@ -58,7 +62,8 @@ static std::string base_of(const std::string &path) {
     std::istringstream ls(line);
     std::string opt, val;
     ls >> opt >> val;
-    if (opt == "-scene_base") base = val;
+    if (opt == "-scene_base")
+      base = val;
   }
   return base;
 }
@@ -70,7 +75,8 @@ static PetscErrorCode scene_path(MPI_Comm comm, const std::string &given, std::s
   if (given.find('/') != std::string::npos || (given.size() > 5 && given.compare(given.size() - 5, 5, ".opts") == 0)) {
     path = given; // a file of the user's own: -scene path/to/my.opts
     std::string base = given.substr(given.find_last_of('/') == std::string::npos ? 0 : given.find_last_of('/') + 1);
-    if (base.size() > 5 && base.compare(base.size() - 5, 5, ".opts") == 0) base.resize(base.size() - 5);
+    if (base.size() > 5 && base.compare(base.size() - 5, 5, ".opts") == 0)
+      base.resize(base.size() - 5);
     name = base;
   } else {
     const std::vector<std::string> known = available_scenes();
@@ -95,7 +101,8 @@ static PetscErrorCode insert_preset(MPI_Comm comm, const std::string &given, std
              "-scene %s: -scene_base %s makes a cycle or a chain longer than 8 presets", chain[0].c_str(), given.c_str());
   chain.push_back(name);
   const std::string base = base_of(path);
-  if (!base.empty()) PetscCall(insert_preset(comm, base, chain));
+  if (!base.empty())
+    PetscCall(insert_preset(comm, base, chain));
   PetscCall(PetscOptionsInsertFile(comm, NULL, path.c_str(), PETSC_TRUE));
   PetscFunctionReturn(0);
 }
@@ -118,8 +125,10 @@ PetscErrorCode load_scene_preset(MPI_Comm comm, int argc, char **argv, std::stri
   PetscCall(insert_preset(comm, name, chain));
   PetscCall(PetscOptionsInsertArgs(NULL, argc, argv)); // the command line overrides the preset
   // s0 and G0 are two ways to give one number: the one typed on the command line replaces the preset's
-  if (on_command_line("-pd_G0") && !on_command_line("-pd_s0")) PetscCall(PetscOptionsClearValue(NULL, "-pd_s0"));
-  if (on_command_line("-pd_s0") && !on_command_line("-pd_G0")) PetscCall(PetscOptionsClearValue(NULL, "-pd_G0"));
+  if (on_command_line("-pd_G0") && !on_command_line("-pd_s0"))
+    PetscCall(PetscOptionsClearValue(NULL, "-pd_s0"));
+  if (on_command_line("-pd_s0") && !on_command_line("-pd_G0"))
+    PetscCall(PetscOptionsClearValue(NULL, "-pd_G0"));
   PetscFunctionReturn(0);
 }
 
@@ -128,12 +137,13 @@ PetscErrorCode AppOptions::set_from_options(MPI_Comm comm) {
   PetscBool set;
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, NULL, "IcePD: bond-based peridynamics (PMB) for ice broken by rigid structures", NULL);
-  const std::string scenes = "Scene preset (options/NAME.opts) or a file path/to/NAME.opts; available: " + join(available_scenes());
+  const std::string scenes =
+      "Scene preset (options/NAME.opts) or a file path/to/NAME.opts; available: " + join(available_scenes());
   PetscCall(PetscOptionsString("-scene", scenes.c_str(), NULL, scene.c_str(), buf, sizeof(buf), NULL));
   const std::string def_out = "output/" + scene;
   PetscCall(PetscStrncpy(buf, def_out.c_str(), sizeof(buf)));
-  PetscCall(PetscOptionsString("-output_dir", "Output folder for energy.csv, load.csv, reactions.csv, probe.csv, fields.h5, ...", NULL,
-                               buf, buf, sizeof(buf), &set));
+  PetscCall(PetscOptionsString("-output_dir", "Output folder for energy.csv, load.csv, reactions.csv, probe.csv, fields.h5, ...",
+                               NULL, buf, buf, sizeof(buf), &set));
   PetscCheck(!set || buf[0], comm, PETSC_ERR_USER_INPUT, "-output_dir: missing value (a folder path)");
   output_dir = buf;
   PetscOptionsEnd();

@@ -39,7 +39,8 @@ static PetscErrorCode post_step(TS ts) {
   // The default integrator's one force evaluation per step is at the end-of-step positions,
   // so its scratch outputs are already those of the committed state; other methods evaluate again.
   PetscCall(PetscObjectTypeCompare((PetscObject)ts, TSPDVERLET, &verlet));
-  if (!verlet) PetscCall(TSComputeRHSFunction(ts, t, X, s->G_scratch));
+  if (!verlet)
+    PetscCall(TSComputeRHSFunction(ts, t, X, s->G_scratch));
   PetscCall(VecGetArrayRead(X, &x));
   PetscCall(s->model.post_step(t, step, x));
   PetscCall(VecRestoreArrayRead(X, &x));
@@ -54,7 +55,8 @@ static PetscErrorCode check_ts_type(MPI_Comm comm) {
   PetscFunctionBeginUser;
   PetscCall(PetscOptionsGetString(NULL, NULL, "-ts_type", type, sizeof(type), &set));
   if (set)
-    for (const char *t : offered) ok = (PetscBool)(ok || !std::strcmp(type, t));
+    for (const char *t : offered)
+      ok = (PetscBool)(ok || !std::strcmp(type, t));
   PetscCheck(!set || ok, comm, PETSC_ERR_USER_INPUT,
              "-ts_type %s: not offered; allowed: pdverlet (default, velocity Verlet, one force evaluation a step), rk, ssp, "
              "euler (explicit methods on the first-order form)",
@@ -93,7 +95,8 @@ static PetscErrorCode setup_ts(Simulation &s) {
   PetscCall(TSSetFromOptions(s.ts));
   PetscCall(m.step.check(s.ts, m.lat.dx, m.mat.mass_scale, m.bonds.surface_correction == SurfaceCorrection::directional));
   m.structures.set_step(m.step.dt); // the friction cap (structures/contact.hpp)
-  for (Monitor *mon : s.monitors) PetscCall(mon->prepare(s.ts));
+  for (Monitor *mon : s.monitors)
+    PetscCall(mon->prepare(s.ts));
   PetscFunctionReturn(0);
 }
 
@@ -123,7 +126,8 @@ PetscErrorCode sim_setup(Simulation &s) {
   PetscCall(PetscOptionsHasName(NULL, NULL, "-help", &help));
   if (help) { // the manual: every component's options and PETSc's TS options, nothing set up or run
     PetscCall(monitors_create(s.model, s.monitors));
-    for (Monitor *mon : s.monitors) delete mon;
+    for (Monitor *mon : s.monitors)
+      delete mon;
     s.monitors.clear();
     PetscCall(TSCreate(s.model.comm, &s.ts));
     PetscCall(TSSetType(s.ts, TSPDVERLET));
@@ -147,8 +151,8 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
   PartialFile sum;
   PetscCall(sum.open(m.comm, s.opt.output_dir + "/summary.txt"));
   if (FILE *f = sum.fp()) { // a summary of the run for scripts (key: value)
-    std::fprintf(f, "scene: %s\npoints: %zu\nbonds: %zu\nsteps: %d\nwall_s: %.3f\ndt_s: %.6e\ndt_crit_s: %.6e\n", s.opt.scene.c_str(),
-                 m.bonds.n_global, m.bonds.pairs_global, (int)steps, wall, m.step.dt, m.step.dt_crit);
+    std::fprintf(f, "scene: %s\npoints: %zu\nbonds: %zu\nsteps: %d\nwall_s: %.3f\ndt_s: %.6e\ndt_crit_s: %.6e\n",
+                 s.opt.scene.c_str(), m.bonds.n_global, m.bonds.pairs_global, (int)steps, wall, m.step.dt, m.step.dt_crit);
     std::fprintf(f,
                  "dt_limit: %s\ndt_lattice_s: %.6e\ndt_silling_askari_s: %.6e\nms_per_step: %.4f\nwall_s_per_simulated_s: %.4g\n"
                  "pair_bond_updates_per_s: %.4g\n",
@@ -156,7 +160,8 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
                  wall / std::max(t_end, 1e-300), pairs * steps / std::max(wall, 1e-9));
     std::fprintf(f, "dx_m: %g\nhorizon_factor: %g\ns0: %.6e\nmass_scale: %g\nbroken_bonds: %zu\n", m.lat.dx, m.lat.m, m.bonds.s0,
                  m.mat.mass_scale, broken);
-    for (const Monitor *mon : s.monitors) mon->summary(f);
+    for (const Monitor *mon : s.monitors)
+      mon->summary(f);
   }
   PetscCall(sum.commit());
   PetscFunctionReturn(0);
@@ -167,10 +172,12 @@ PetscErrorCode sim_run(Simulation &s) {
   PetscBool help;
   PetscFunctionBeginUser;
   PetscCall(PetscOptionsHasName(NULL, NULL, "-help", &help));
-  if (help) PetscFunctionReturn(0); // -help is the manual; it runs nothing and writes nothing
+  if (help)
+    PetscFunctionReturn(0); // -help is the manual; it runs nothing and writes nothing
   // Everything the user asked for has been checked; only now is anything written.
   PetscCall(ensure_output_dir(m.comm, s.opt.output_dir));
-  for (Monitor *mon : s.monitors) PetscCall(mon->open(s.opt.output_dir));
+  for (Monitor *mon : s.monitors)
+    PetscCall(mon->open(s.opt.output_dir));
 
   // initial state: energies and the forces on constrained points
   PetscCall(TSComputeRHSFunction(s.ts, 0.0, s.X, s.G_scratch));
@@ -201,13 +208,15 @@ PetscErrorCode sim_run(Simulation &s) {
   PetscCall(TSGetStepNumber(s.ts, &steps));
   PetscCall(TSGetTime(s.ts, &t_end));
   PetscCall(PetscLogEventBegin(g_ev.output, 0, 0, 0, 0));
-  for (Monitor *mon : s.monitors) PetscCall(mon->finish(s.ts));
+  for (Monitor *mon : s.monitors)
+    PetscCall(mon->finish(s.ts));
   PetscCall(PetscLogEventEnd(g_ev.output, 0, 0, 0, 0));
   const double wall = t1 - s.t_wall0;
   double pairs = m.bonds.intact_pairs(m.n_own()); // intact pairs at the end, over all ranks
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &pairs, 1, MPI_DOUBLE, MPI_SUM, m.comm));
   PetscCall(write_summary(s, steps, wall, t_end, pairs));
-  for (const Monitor *mon : s.monitors) PetscCall(mon->report(m.comm));
+  for (const Monitor *mon : s.monitors)
+    PetscCall(mon->report(m.comm));
   PetscCall(m.repulsion.report(m.comm, (long)steps));
   size_t broken;
   double dmax;
@@ -228,7 +237,8 @@ PetscErrorCode sim_destroy(Simulation &s) {
   PetscCall(TSDestroy(&s.ts)); // destroys the monitors
   s.monitors.clear();
   PetscCall(VecDestroy(&s.G_scratch));
-  if (s.X) PetscCall(DMSwarmDestroyGlobalVectorFromField(s.model.points.dm(), "uv", &s.X));
+  if (s.X)
+    PetscCall(DMSwarmDestroyGlobalVectorFromField(s.model.points.dm(), "uv", &s.X));
   PetscCall(s.model.destroy());
   PetscFunctionReturn(0);
 }

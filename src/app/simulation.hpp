@@ -14,8 +14,8 @@ namespace icepd {
 struct Simulation {
   AppOptions opt;
   Model model;
-  Vec X = nullptr;          // TS state: the swarm field "uv" (u then v per point, block size 6)
-  Vec G_scratch = nullptr;  // for re-evaluating at the end of a step (multi-stage methods)
+  Vec X = nullptr;         // TS state: the swarm field "uv" (u then v per point, block size 6)
+  Vec G_scratch = nullptr; // for re-evaluating at the end of a step (multi-stage methods)
   TS ts = nullptr;
   std::vector<Monitor *> monitors; // owned by the TS (destroyed with it)
   PetscLogDouble t_wall0 = 0;

@@ -27,11 +27,14 @@ PetscErrorCode record(MPI_Comm, int line, const char *func, const char *file, Pe
 }
 } // namespace
 
-PetscErrorCode push_error_handler() { return PetscPushErrorHandler(record, nullptr); }
+PetscErrorCode push_error_handler() {
+  return PetscPushErrorHandler(record, nullptr);
+}
 
 int report_error(MPI_Comm comm, PetscErrorCode ierr) {
   int rank = 0;
-  if (!ierr) return 0;
+  if (!ierr)
+    return 0;
   MPI_Comm_rank(comm, &rank);
   // Internal failures keep where they happened; everything else is about the input or the run.
   const PetscErrorCode c = g_err.code;
@@ -41,12 +44,13 @@ int report_error(MPI_Comm comm, PetscErrorCode ierr) {
   const bool user = !internal;
   if (rank == 0 || !user) {
     std::string m = g_err.have ? g_err.msg : "unknown failure";
-    while (!m.empty() && (m.back() == '\n' || m.back() == ' ')) m.pop_back();
+    while (!m.empty() && (m.back() == '\n' || m.back() == ' '))
+      m.pop_back();
     if (user || !g_err.have)
       std::fprintf(stderr, "icepd: error: %s\n", m.c_str());
     else
-      std::fprintf(stderr, "icepd: error: %s [PETSc error %d in %s() at %s:%d]\n", m.c_str(), (int)g_err.code,
-                   g_err.func.c_str(), g_err.file.c_str(), g_err.line);
+      std::fprintf(stderr, "icepd: error: %s [PETSc error %d in %s() at %s:%d]\n", m.c_str(), (int)g_err.code, g_err.func.c_str(),
+                   g_err.file.c_str(), g_err.line);
     std::fflush(stderr);
   }
   return ierr ? 1 : 0;

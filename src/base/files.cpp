@@ -66,7 +66,8 @@ PetscErrorCode PartialFile::commit() {
 }
 
 PartialFile::~PartialFile() {
-  if (fp_) std::fclose(fp_);
+  if (fp_)
+    std::fclose(fp_);
 }
 
 } // namespace icepd

@@ -14,10 +14,14 @@ PetscErrorCode ensure_output_dir(MPI_Comm comm, const std::string &dir);
 class PartialFile {
 public:
   PetscErrorCode open(MPI_Comm comm, const std::string &path); // rank 0 writes
-  FILE *fp() const { return fp_; }
+  FILE *fp() const {
+    return fp_;
+  }
   PetscErrorCode commit(); // close and rename to the final name
   ~PartialFile();          // a file never committed stays as NAME.partial
-  const std::string &path() const { return path_; }
+  const std::string &path() const {
+    return path_;
+  }
 
 private:
   MPI_Comm comm_ = MPI_COMM_NULL;

@@ -11,8 +11,10 @@ namespace icepd {
 
 static bool parses(const char *tok, OptKind k) {
   char *end = nullptr;
-  if (k == OptKind::integer) std::strtol(tok, &end, 10);
-  else std::strtod(tok, &end);
+  if (k == OptKind::integer)
+    std::strtol(tok, &end, 10);
+  else
+    std::strtod(tok, &end);
   return end != tok && *end == 0;
 }
 
@@ -21,12 +23,14 @@ PetscErrorCode check_option_value(MPI_Comm comm, const char *name, const char *h
   PetscBool has;
   PetscFunctionBeginUser;
   PetscCall(PetscOptionsGetString(NULL, NULL, name, buf, sizeof(buf), &has));
-  if (!has) PetscFunctionReturn(0);
+  if (!has)
+    PetscFunctionReturn(0);
   if (k == OptKind::boolean) {
     std::string v = buf;
-    for (char &ch : v) ch = (char)std::tolower((unsigned char)ch);
-    const bool ok = v.empty() || v == "1" || v == "0" || v == "true" || v == "false" || v == "yes" || v == "no" || v == "on" ||
-                    v == "off";
+    for (char &ch : v)
+      ch = (char)std::tolower((unsigned char)ch);
+    const bool ok =
+        v.empty() || v == "1" || v == "0" || v == "true" || v == "false" || v == "yes" || v == "no" || v == "on" || v == "off";
     PetscCheck(ok, comm, PETSC_ERR_USER_INPUT, "%s %s: not a yes/no value; allowed: true, false, 1, 0 (%s)", name, buf, help);
     PetscFunctionReturn(0);
   }
@@ -54,12 +58,13 @@ PetscErrorCode read_box_option(PetscOptionItems *PetscOptionsObject, MPI_Comm co
   PetscFunctionBeginUser;
   PetscCall(check_option_value(comm, name, help, OptKind::real_list));
   PetscCall(PetscOptionsRealArray(name, help, NULL, v, &n, set));
-  if (!*set) PetscFunctionReturn(0);
+  if (!*set)
+    PetscFunctionReturn(0);
   PetscCheck(n == 6, comm, PETSC_ERR_USER_INPUT, "%s: expected 6 numbers xmin,ymin,zmin,xmax,ymax,zmax (m), got %d", name,
              (int)n);
   for (int a = 0; a < 3; ++a) {
-    PetscCheck(v[a] < v[a + 3], comm, PETSC_ERR_USER_INPUT, "%s: min %g must be below max %g in direction %c", name,
-               (double)v[a], (double)v[a + 3], "xyz"[a]);
+    PetscCheck(v[a] < v[a + 3], comm, PETSC_ERR_USER_INPUT, "%s: min %g must be below max %g in direction %c", name, (double)v[a],
+               (double)v[a + 3], "xyz"[a]);
     b.lo[a] = v[a];
     b.hi[a] = v[a + 3];
   }
@@ -75,7 +80,8 @@ PetscErrorCode read_vec3_option(PetscOptionItems *PetscOptionsObject, MPI_Comm c
   PetscCall(PetscOptionsRealArray(name, help, NULL, v, &n, set));
   if (*set) {
     PetscCheck(n == 3, comm, PETSC_ERR_USER_INPUT, "%s: expected 3 numbers x,y,z, got %d", name, (int)n);
-    for (int a = 0; a < 3; ++a) out[a] = v[a];
+    for (int a = 0; a < 3; ++a)
+      out[a] = v[a];
   }
   PetscFunctionReturn(0);
 }
@@ -85,7 +91,8 @@ static std::vector<std::string> g_command_line; // option names the user typed
 void record_command_line(int argc, char **argv) {
   g_command_line.clear();
   for (int k = 1; k < argc; ++k)
-    if (argv[k][0] == '-' && std::isalpha((unsigned char)argv[k][1])) g_command_line.push_back(argv[k]);
+    if (argv[k][0] == '-' && std::isalpha((unsigned char)argv[k][1]))
+      g_command_line.push_back(argv[k]);
 }
 
 bool on_command_line(const char *name) {

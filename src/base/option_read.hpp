@@ -38,22 +38,22 @@ constexpr int kMaxNumbered = 64;
 } // namespace icepd
 
 // Inside a PetscOptionsBegin block, with `comm` in scope.
-#define ICEPD_OPT_REAL(name, help, v, set)                                                                             \
-  do {                                                                                                                 \
-    PetscCall(::icepd::check_option_value(comm, name, help, ::icepd::OptKind::real));                                  \
-    PetscCall(PetscOptionsReal(name, help, NULL, *(v), v, set));                                                       \
+#define ICEPD_OPT_REAL(name, help, v, set)                                                                                       \
+  do {                                                                                                                           \
+    PetscCall(::icepd::check_option_value(comm, name, help, ::icepd::OptKind::real));                                            \
+    PetscCall(PetscOptionsReal(name, help, NULL, *(v), v, set));                                                                 \
   } while (0)
-#define ICEPD_OPT_INT(name, help, v, set)                                                                              \
-  do {                                                                                                                 \
-    PetscCall(::icepd::check_option_value(comm, name, help, ::icepd::OptKind::integer));                               \
-    PetscCall(PetscOptionsInt(name, help, NULL, *(v), v, set));                                                        \
+#define ICEPD_OPT_INT(name, help, v, set)                                                                                        \
+  do {                                                                                                                           \
+    PetscCall(::icepd::check_option_value(comm, name, help, ::icepd::OptKind::integer));                                         \
+    PetscCall(PetscOptionsInt(name, help, NULL, *(v), v, set));                                                                  \
   } while (0)
-#define ICEPD_OPT_BOOL(name, help, v, set)                                                                             \
-  do {                                                                                                                 \
-    PetscCall(::icepd::check_option_value(comm, name, help, ::icepd::OptKind::boolean));                               \
-    PetscCall(PetscOptionsBool(name, help, NULL, *(v), v, set));                                                       \
+#define ICEPD_OPT_BOOL(name, help, v, set)                                                                                       \
+  do {                                                                                                                           \
+    PetscCall(::icepd::check_option_value(comm, name, help, ::icepd::OptKind::boolean));                                         \
+    PetscCall(PetscOptionsBool(name, help, NULL, *(v), v, set));                                                                 \
   } while (0)
 // The message names the option, the value and what is allowed.
-#define ICEPD_CHECK_RANGE(cond, name, val, range)                                                                      \
-  PetscCheck(cond, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: %s", name,                              \
+#define ICEPD_CHECK_RANGE(cond, name, val, range)                                                                                \
+  PetscCheck(cond, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: %s", name,                                         \
              ::icepd::fmt_num((double)(val)).c_str(), range)

@@ -1,16 +1,25 @@
 #include "io/fields_h5.hpp"
 
-
 #include <hdf5.h>
 
+#include <climits>
 #include <cstdio>
 #include <vector>
 
 namespace icepd {
 
-static PetscErrorCode gather(MPI_Comm comm, const double *local, int nloc, std::vector<double> &all) {
+// Gathers to rank 0 with MPI's int counts: refused, with the limit named, where the whole field
+// has 2^31 values or more (about 715 M points for a 3-column field); issue: collective HDF5 output.
+static PetscErrorCode gather(MPI_Comm comm, const double *local, size_t nloc_, std::vector<double> &all) {
   int size, rank;
   PetscFunctionBeginUser;
+  unsigned long long n64 = nloc_;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &n64, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm));
+  PetscCheck(n64 < (unsigned long long)INT_MAX, comm, PETSC_ERR_SUP,
+             "output: a field of %llu values is more than the gather to rank 0 can count (2^31 - 1); use -write_fields 0 "
+             "and no -snapshot_times for a run this large",
+             n64);
+  const int nloc = (int)nloc_;
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   std::vector<int> counts(size), displs(size, 0);
@@ -43,12 +52,14 @@ static void attr(hid_t f, const char *name, double value) {
   H5Sclose(sp);
 }
 
-static PetscErrorCode gather_cols(const PointData &p, const double *a, int stride, int first, int ncol, std::vector<double> &all) {
+static PetscErrorCode gather_cols(const PointData &p, const double *a, int stride, int first, int ncol,
+                                  std::vector<double> &all) {
   std::vector<double> loc((size_t)ncol * p.n);
   PetscFunctionBeginUser;
   for (size_t i = 0; i < p.n; ++i)
-    for (int c = 0; c < ncol; ++c) loc[(size_t)ncol * i + c] = a[(size_t)stride * i + first + c];
-  PetscCall(gather(p.comm, loc.data(), (int)loc.size(), all));
+    for (int c = 0; c < ncol; ++c)
+      loc[(size_t)ncol * i + c] = a[(size_t)stride * i + first + c];
+  PetscCall(gather(p.comm, loc.data(), loc.size(), all));
   PetscFunctionReturn(0);
 }
 
@@ -66,7 +77,8 @@ PetscErrorCode write_fields_h5(const PointData &p, double t, double dx, double d
   if (rank == 0) {
     const std::string tmp = path + ".partial";
     hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (f < 0) ok = 0;
+    if (f < 0)
+      ok = 0;
     else {
       put(f, "reference_position", X0a, 3);
       put(f, "displacement", ua, 3);
@@ -95,7 +107,8 @@ PetscErrorCode SnapshotFile::open(const PointData &p, double dx, double delta, c
   if (rank == 0) {
     n_ = vola.size();
     fid_ = H5Fcreate((dir + "/snapshots.h5.partial").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (fid_ < 0) ok = 0;
+    if (fid_ < 0)
+      ok = 0;
     else {
       put(fid_, "reference_position", X0a, 3);
       put(fid_, "volume", vola, 1);
@@ -114,15 +127,17 @@ PetscErrorCode SnapshotFile::write(const PointData &p, double t) {
   PetscCallMPI(MPI_Comm_rank(p.comm, &rank));
   std::vector<double> pos(3 * p.n), ua, pa, da;
   for (size_t i = 0; i < p.n; ++i)
-    for (int a = 0; a < 3; ++a) pos[3 * i + a] = p.X0[3 * i + a] + p.uv[6 * i + a];
+    for (int a = 0; a < 3; ++a)
+      pos[3 * i + a] = p.X0[3 * i + a] + p.uv[6 * i + a];
   PetscCall(gather_cols(p, p.uv, 6, 0, 3, ua));
-  PetscCall(gather(p.comm, pos.data(), (int)pos.size(), pa));
+  PetscCall(gather(p.comm, pos.data(), pos.size(), pa));
   PetscCall(gather_cols(p, p.damage, 1, 0, 1, da));
   if (rank == 0) {
     char name[32];
     std::snprintf(name, sizeof(name), "snap_%03zu", times_.size());
     hid_t g = H5Gcreate2(fid_, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (g < 0) ok = 0;
+    if (g < 0)
+      ok = 0;
     else {
       put(g, "position", pa, 3);
       put(g, "displacement", ua, 3);
@@ -132,7 +147,8 @@ PetscErrorCode SnapshotFile::write(const PointData &p, double t) {
     }
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, p.comm));
-  PetscCheck(ok, p.comm, PETSC_ERR_FILE_WRITE, "cannot write snapshot %zu to %s/snapshots.h5.partial", times_.size(), dir_.c_str());
+  PetscCheck(ok, p.comm, PETSC_ERR_FILE_WRITE, "cannot write snapshot %zu to %s/snapshots.h5.partial", times_.size(),
+             dir_.c_str());
   times_.push_back(t);
   PetscFunctionReturn(0);
 }
@@ -146,7 +162,8 @@ PetscErrorCode SnapshotFile::commit(MPI_Comm comm) {
     fid_ = -1;
     const std::string xmf = dir_ + "/snapshots.xmf";
     FILE *f = std::fopen((xmf + ".partial").c_str(), "w");
-    if (!f) ok = 0;
+    if (!f)
+      ok = 0;
     else {
       const size_t N = n_;
       std::fprintf(f, "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
@@ -177,7 +194,8 @@ PetscErrorCode SnapshotFile::commit(MPI_Comm comm) {
 }
 
 SnapshotFile::~SnapshotFile() {
-  if (fid_ >= 0) H5Fclose(fid_); // a run that did not end as asked leaves snapshots.h5.partial
+  if (fid_ >= 0)
+    H5Fclose(fid_); // a run that did not end as asked leaves snapshots.h5.partial
 }
 
 } // namespace icepd

@@ -28,7 +28,8 @@ PetscErrorCode BondSystem::set_from_options(MPI_Comm comm) {
   PetscCall(PetscOptionsEnum("-pd_surface_correction",
                              "Bond stiffness correction near free faces: none (seed) or directional (uniaxial-strain energy "
                              "made classical per point and axis, Madenci and Oterkus 2014)",
-                             NULL, kSurfaceCorrectionNames, (PetscEnum)surface_correction, (PetscEnum *)&surface_correction, NULL));
+                             NULL, kSurfaceCorrectionNames, (PetscEnum)surface_correction, (PetscEnum *)&surface_correction,
+                             NULL));
   PetscOptionsEnd();
   PetscCheck(precision == BondPrecision::dbl || kernel == BondKernel::sweep, comm, PETSC_ERR_USER_INPUT,
              "-pd_bond_precision single needs -pd_bond_kernel sweep (the CSR kernel is double only)");
@@ -47,7 +48,8 @@ void BondSystem::set_constants(const Material &mat, const IceLattice &lat) {
     inv_xi_tab[k] = 1.0 / xi_tab[k];
   }
   cb_tab = partial_volume_weights(st.max_d2, lat.m, lat.partial_volume == PartialVolume::lammps);
-  for (double &w : cb_tab) w *= c;
+  for (double &w : cb_tab)
+    w *= c;
   kp.cb = cb_tab.data();
   kp.s0 = s0;
   kp.xi = xi_tab.data();
@@ -80,21 +82,25 @@ PetscErrorCode BondSystem::build(const PointSet &pts, const Decomposition &dec, 
     std::vector<double> gk(3 * n_loc, 1.0), a4(4 * n_loc, 0.0);
     pmb_surface_factors(n_own, g_, kp, vol.data(), ijk0, delta, gk.data());
     for (size_t i = 0; i < n_own; ++i)
-      for (int a = 0; a < 3; ++a) a4[4 * i + a] = gk[3 * i + a];
+      for (int a = 0; a < 3; ++a)
+        a4[4 * i + a] = gk[3 * i + a];
     PetscCall(dec.update(a4.data(), false)); // the ghosts' factors, from their owners
     for (size_t i = n_own; i < n_loc; ++i)
-      for (int a = 0; a < 3; ++a) gk[3 * i + a] = a4[4 * i + a];
+      for (int a = 0; a < 3; ++a)
+        gk[3 * i + a] = a4[4 * i + a];
     pmb_bond_corrections(n_own, g_, ijk0, gk.data(), &gmin, &corr_max);
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &gmin, 1, MPI_DOUBLE, MPI_MIN, comm));
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &corr_max, 1, MPI_DOUBLE, MPI_MAX, comm));
     PetscCall(PetscPrintf(comm, "IcePD surface correction (directional): bond factors from %.4f to %.4f\n", gmin, corr_max));
   }
-  for (size_t i = 0; i < n_loc; ++i) y4[4 * i + 3] = vol[i]; // bond weights w_i: the V_i the kernels multiply
+  for (size_t i = 0; i < n_loc; ++i)
+    y4[4 * i + 3] = vol[i]; // bond weights w_i: the V_i the kernels multiply
   PetscCall(PetscLogEventEnd(g_ev.build, 0, 0, 0, 0));
 
   // pairs with a ghost are stored on both ranks: count them half
   size_t cross = 0;
-  for (uint32_t j : g_.nbr) cross += j >= n_own;
+  for (uint32_t j : g_.nbr)
+    cross += j >= n_own;
   unsigned long np = fs.points, nb2 = 2 * fs.pairs - cross, nghost = dec.n_ghost();
   double fam_sum = fs.mean_family * fs.points;
   int fmin = fs.min_family, fmax = fs.max_family;
@@ -104,10 +110,12 @@ PetscErrorCode BondSystem::build(const PointSet &pts, const Decomposition &dec, 
     std::vector<unsigned long> mine = {np, (unsigned long)fs.pairs, (unsigned long)cross, nghost}, all(4 * size);
     PetscCallMPI(MPI_Gather(mine.data(), 4, MPI_UNSIGNED_LONG, all.data(), 4, MPI_UNSIGNED_LONG, 0, comm));
     unsigned long cut = 0;
-    for (int r = 0; r < size; ++r) cut += all[4 * r + 2];
+    for (int r = 0; r < size; ++r)
+      cut += all[4 * r + 2];
     PetscCall(PetscPrintf(comm, "IcePD partition (METIS, %d ranks): %lu bonds cross ranks\n", size, cut / 2));
     for (int r = 0; r < size; ++r)
-      PetscCall(PetscPrintf(comm, "  rank %d: %lu points, %lu bonds stored, %lu ghosts\n", r, all[4 * r], all[4 * r + 1], all[4 * r + 3]));
+      PetscCall(PetscPrintf(comm, "  rank %d: %lu points, %lu bonds stored, %lu ghosts\n", r, all[4 * r], all[4 * r + 1],
+                            all[4 * r + 3]));
   }
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &np, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &nb2, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
@@ -137,9 +145,10 @@ PetscErrorCode BondSystem::build(const PointSet &pts, const Decomposition &dec, 
 PetscErrorCode BondSystem::choose_kernel(MPI_Comm comm, const Decomposition &dec, const std::vector<double> &vol,
                                          const IceLattice &lat) {
   PetscFunctionBeginUser;
-  const std::string why = kernel == BondKernel::csr ? std::string("-pd_bond_kernel csr")
-                                                    : lattice_sweep_unsuitable(dec.n_local(), dec.ijk(), vol.data(),
-                                                                               surface_correction != SurfaceCorrection::none, 4.0);
+  const std::string why =
+      kernel == BondKernel::csr
+          ? std::string("-pd_bond_kernel csr")
+          : lattice_sweep_unsuitable(dec.n_local(), dec.ijk(), vol.data(), surface_correction != SurfaceCorrection::none, 4.0);
   int ok = why.empty(), all = ok;
   PetscCallMPI(MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, comm)); // one kernel on every rank
   use_sweep = all;
@@ -152,19 +161,24 @@ PetscErrorCode BondSystem::choose_kernel(MPI_Comm comm, const Decomposition &dec
     PetscCall(PetscPrintf(comm, "IcePD bond kernel: lattice-offset sweep in %s precision (%ld grid cells over all ranks)\n",
                           precision == BondPrecision::single ? "single" : "double", cells));
   else
-    PetscCall(PetscPrintf(comm, "IcePD bond kernel: CSR gather/scatter (%s)\n", ok ? "another rank cannot use the sweep" : why.c_str()));
+    PetscCall(PetscPrintf(comm, "IcePD bond kernel: CSR gather/scatter (%s)\n",
+                          ok ? "another rank cannot use the sweep" : why.c_str()));
   PetscFunctionReturn(0);
 }
 
 void BondSystem::forces(size_t n_own, const double *y4, double *f4) {
   over_.clear();
-  if (use_sweep) lattice_sweep_forces(sweep_, n_own, g_, y4, f4, &over_);
-  else pmb_bond_forces(n_own, g_, kp, y4, f4, &over_);
+  if (use_sweep)
+    lattice_sweep_forces(sweep_, n_own, g_, y4, f4, &over_);
+  else
+    pmb_bond_forces(n_own, g_, kp, y4, f4, &over_);
 }
 
-PetscErrorCode BondSystem::commit(const PointSet &pts, const Decomposition &dec, const std::vector<double> &vol, RepulsionSet *rep) {
+PetscErrorCode BondSystem::commit(const PointSet &pts, const Decomposition &dec, const std::vector<double> &vol,
+                                  RepulsionSet *rep) {
   PetscFunctionBeginUser;
-  if (over_.empty()) PetscFunctionReturn(0);
+  if (over_.empty())
+    PetscFunctionReturn(0);
   const size_t n_own = dec.n_own();
   PetscCall(PetscLogEventBegin(g_ev.commit, 0, 0, 0, 0));
   {
@@ -179,12 +193,16 @@ PetscErrorCode BondSystem::commit(const PointSet &pts, const Decomposition &dec,
     for (const BondRef &r : over_) {
       const uint32_t j = g_.nbr[r.b];
       touched.push_back(r.i);
-      if (j < n_own) touched.push_back(j);
-      if (rep) rep->add_broken(r.i, j, n_own); // a broken pair may repel from now on
-      if (use_sweep) lattice_sweep_clear(sweep_, dec.ijk(), r.i, j);
+      if (j < n_own)
+        touched.push_back(j);
+      if (rep)
+        rep->add_broken(r.i, j, n_own); // a broken pair may repel from now on
+      if (use_sweep)
+        lattice_sweep_clear(sweep_, dec.ijk(), r.i, j);
     }
     size_t cross = 0;
-    for (const BondRef &r : over_) cross += g_.nbr[r.b] >= n_own;
+    for (const BondRef &r : over_)
+      cross += g_.nbr[r.b] >= n_own;
     broken_halves_ += 2 * (over_.size() - cross) + cross; // a pair with a ghost is broken on both ranks
     commit_broken_bonds(st, n_own, dec.ijk().data(), vol.data(), over_, g_, (uint32_t *)mask.data(), brk.data());
     for (uint32_t i : touched) {
@@ -207,14 +225,21 @@ PetscErrorCode BondSystem::totals(MPI_Comm comm, size_t *broken, double *max_dam
   PetscFunctionReturn(0);
 }
 
-double BondSystem::strain_energy(size_t n_own, const double *y4) const { return pmb_strain_energy(n_own, g_, kp, y4); }
-double BondSystem::max_stretch(size_t n_own, const double *y4) const { return pmb_max_stretch(n_own, g_, kp, y4); }
-void BondSystem::stiffness_sum(size_t n_own, const double *w, double *sum) const { pmb_stiffness_sum(n_own, g_, kp, w, sum); }
+double BondSystem::strain_energy(size_t n_own, const double *y4) const {
+  return pmb_strain_energy(n_own, g_, kp, y4);
+}
+double BondSystem::max_stretch(size_t n_own, const double *y4) const {
+  return pmb_max_stretch(n_own, g_, kp, y4);
+}
+void BondSystem::stiffness_sum(size_t n_own, const double *w, double *sum) const {
+  pmb_stiffness_sum(n_own, g_, kp, w, sum);
+}
 
 double BondSystem::intact_pairs(size_t n_own) const {
   double pairs = 0;
   for (size_t i = 0; i < n_own; ++i)
-    for (uint32_t b = g_.start[i]; b < g_.start[i] + g_.count[i]; ++b) pairs += g_.nbr[b] < n_own ? 1.0 : 0.5;
+    for (uint32_t b = g_.start[i]; b < g_.start[i] + g_.count[i]; ++b)
+      pairs += g_.nbr[b] < n_own ? 1.0 : 0.5;
   return pairs;
 }
 

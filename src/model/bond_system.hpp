@@ -42,8 +42,12 @@ public:
   // Bond forces of the positions y4 into f4 (Eqs. 2, 4, 6); the bonds that reached s0 are kept
   // (over()), not committed: a right-hand side has no other effect.
   void forces(size_t n_own, const double *y4, double *f4);
-  const std::vector<BondRef> &over() const { return over_; }
-  void forget_over() { over_.clear(); }
+  const std::vector<BondRef> &over() const {
+    return over_;
+  }
+  void forget_over() {
+    over_.clear();
+  }
   // Once a step: commit the bonds of the last evaluation (Eq. 6 is irreversible), update the
   // damage of their ends (Eq. 8); a broken pair may repel from now on (rep, if any).
   PetscErrorCode commit(const PointSet &pts, const Decomposition &dec, const std::vector<double> &vol, RepulsionSet *rep);
@@ -65,7 +69,9 @@ public:
   // global counts (set by build)
   size_t n_global = 0, pairs_global = 0;
   bool use_sweep = false;
-  const BondCSR &csr() const { return g_; }
+  const BondCSR &csr() const {
+    return g_;
+  }
 
 private:
   BondCSR g_;

@@ -13,26 +13,27 @@ PetscErrorCode Conditions::set_from_options(MPI_Comm comm) {
   PetscBool set;
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, NULL, "IcePD conditions: boundary regions, gravity, initial velocity", NULL);
-    for (int r = 0; r < kMaxNumbered; ++r) {
+  for (int r = 0; r < kMaxNumbered; ++r) {
     char name[64], tname[64], vname[64];
     BCSpec bc;
     PetscCall(PetscSNPrintf(name, sizeof(name), "-bc_%d_box", r));
     PetscCall(PetscSNPrintf(tname, sizeof(tname), "-bc_%d_type", r));
     PetscCall(PetscSNPrintf(vname, sizeof(vname), "-bc_%d_value", r));
-    PetscCall(read_box_option(PetscOptionsObject, comm, name, "Boundary region: points in xmin,ymin,zmin,xmax,ymax,zmax (m)", bc.box,
-                       &set));
-    if (!set) break;
-    PetscCall(PetscOptionsEnum(tname, "Boundary condition type", NULL, kBCTypeNames, (PetscEnum)bc.type,
-                               (PetscEnum *)&bc.type, NULL));
-    PetscCall(read_vec3_option(PetscOptionsObject, comm, vname,
-                        "Boundary value: velocity (m/s) for velocity/initial_velocity, force density (N/m^3) for body_force",
-                        bc.value, &set));
+    PetscCall(read_box_option(PetscOptionsObject, comm, name, "Boundary region: points in xmin,ymin,zmin,xmax,ymax,zmax (m)",
+                              bc.box, &set));
+    if (!set)
+      break;
+    PetscCall(
+        PetscOptionsEnum(tname, "Boundary condition type", NULL, kBCTypeNames, (PetscEnum)bc.type, (PetscEnum *)&bc.type, NULL));
+    PetscCall(read_vec3_option(
+        PetscOptionsObject, comm, vname,
+        "Boundary value: velocity (m/s) for velocity/initial_velocity, force density (N/m^3) for body_force", bc.value, &set));
     PetscCheck(set || bc.type == BCType::fixed, comm, PETSC_ERR_USER_INPUT, "%s %s needs %s vx,vy,vz", tname,
                kBCTypeNames[(int)bc.type], vname);
     bcs.push_back(bc);
   }
   PetscCall(read_vec3_option(PetscOptionsObject, comm, "-pd_gravity", "Gravity acceleration gx,gy,gz (m/s^2); off in the seed",
-                      gravity, &set));
+                             gravity, &set));
   ICEPD_OPT_REAL("-ic_sine_amplitude", "Initial velocity A sin(pi s) over the ice bounding box (m/s)", &ic_sine_amplitude, NULL);
   ICEPD_OPT_INT("-ic_sine_component", "Velocity component of the sine field (0,1,2 = x,y,z)", &ic_sine_component, NULL);
   ICEPD_OPT_INT("-ic_sine_axis", "Axis along which the sine field varies (0,1,2 = x,y,z)", &ic_sine_axis, NULL);
@@ -44,7 +45,8 @@ PetscErrorCode Conditions::set_from_options(MPI_Comm comm) {
 }
 
 void Conditions::add_fixed(const std::vector<Box> &boxes) {
-  if (n_user_ < 0) n_user_ = (int)bcs.size();
+  if (n_user_ < 0)
+    n_user_ = (int)bcs.size();
   for (const Box &b : boxes) {
     BCSpec bc;
     bc.box = b;
@@ -60,50 +62,57 @@ PetscErrorCode Conditions::apply(const PointSet &pts, double dx, double rho) {
   constrained.assign(n, 0);
   std::vector<int> bc_of(n, -1);
   bool any_body = gravity[0] != 0 || gravity[1] != 0 || gravity[2] != 0;
-  for (const BCSpec &b : bcs) any_body |= b.type == BCType::body_force;
-  if (any_body) body_force.assign(3 * n, 0.0);
+  for (const BCSpec &b : bcs)
+    any_body |= b.type == BCType::body_force;
+  if (any_body)
+    body_force.assign(3 * n, 0.0);
   std::vector<size_t> count(bcs.size(), 0);
   {
-  PointSet::Field<PetscReal> X0, uv, vol;
-  PetscCall(pts.get("X0", X0));
-  PetscCall(pts.get("uv", uv));
-  PetscCall(pts.get("vol", vol));
-  // initial velocity field
-  if (ic_sine_amplitude != 0) {
-    double lo = 1e300, hi = -1e300;
-    const int ax = (int)ic_sine_axis;
-    for (size_t i = 0; i < n; ++i) {
-      lo = std::min(lo, (double)X0[3 * i + ax] - 0.5 * dx);
-      hi = std::max(hi, (double)X0[3 * i + ax] + 0.5 * dx);
+    PointSet::Field<PetscReal> X0, uv, vol;
+    PetscCall(pts.get("X0", X0));
+    PetscCall(pts.get("uv", uv));
+    PetscCall(pts.get("vol", vol));
+    // initial velocity field
+    if (ic_sine_amplitude != 0) {
+      double lo = 1e300, hi = -1e300;
+      const int ax = (int)ic_sine_axis;
+      for (size_t i = 0; i < n; ++i) {
+        lo = std::min(lo, (double)X0[3 * i + ax] - 0.5 * dx);
+        hi = std::max(hi, (double)X0[3 * i + ax] + 0.5 * dx);
+      }
+      PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &lo, 1, MPI_DOUBLE, MPI_MIN, comm));
+      PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &hi, 1, MPI_DOUBLE, MPI_MAX, comm));
+      for (size_t i = 0; i < n; ++i)
+        uv[6 * i + 3 + ic_sine_component] = ic_sine_amplitude * std::sin(M_PI * (X0[3 * i + ax] - lo) / (hi - lo));
     }
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &lo, 1, MPI_DOUBLE, MPI_MIN, comm));
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &hi, 1, MPI_DOUBLE, MPI_MAX, comm));
-    for (size_t i = 0; i < n; ++i)
-      uv[6 * i + 3 + ic_sine_component] = ic_sine_amplitude * std::sin(M_PI * (X0[3 * i + ax] - lo) / (hi - lo));
-  }
-  for (size_t i = 0; i < n; ++i) {
-    if (any_body)
-      for (int a = 0; a < 3; ++a) body_force[3 * i + a] = rho * gravity[a] * vol[i]; // weight uses the real mass
-    for (size_t k = 0; k < bcs.size(); ++k) {
-      const BCSpec &b = bcs[k];
-      if (!box_contains(b.box, &X0[3 * i], dx)) continue;
-      ++count[k];
-      switch (b.type) {
-      case BCType::fixed:
-      case BCType::velocity:
-        constrained[i] = 1;
-        bc_of[i] = (int)k;
-        for (int a = 0; a < 3; ++a) uv[6 * i + 3 + a] = b.type == BCType::fixed ? 0.0 : b.value[a];
-        break;
-      case BCType::initial_velocity:
-        for (int a = 0; a < 3; ++a) uv[6 * i + 3 + a] = b.value[a];
-        break;
-      case BCType::body_force:
-        for (int a = 0; a < 3; ++a) body_force[3 * i + a] += b.value[a] * vol[i];
-        break;
+    for (size_t i = 0; i < n; ++i) {
+      if (any_body)
+        for (int a = 0; a < 3; ++a)
+          body_force[3 * i + a] = rho * gravity[a] * vol[i]; // weight uses the real mass
+      for (size_t k = 0; k < bcs.size(); ++k) {
+        const BCSpec &b = bcs[k];
+        if (!box_contains(b.box, &X0[3 * i], dx))
+          continue;
+        ++count[k];
+        switch (b.type) {
+        case BCType::fixed:
+        case BCType::velocity:
+          constrained[i] = 1;
+          bc_of[i] = (int)k;
+          for (int a = 0; a < 3; ++a)
+            uv[6 * i + 3 + a] = b.type == BCType::fixed ? 0.0 : b.value[a];
+          break;
+        case BCType::initial_velocity:
+          for (int a = 0; a < 3; ++a)
+            uv[6 * i + 3 + a] = b.value[a];
+          break;
+        case BCType::body_force:
+          for (int a = 0; a < 3; ++a)
+            body_force[3 * i + a] += b.value[a] * vol[i];
+          break;
+        }
       }
     }
-  }
   }
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, count.data(), (int)count.size(), MPIU_SIZE_T, MPI_SUM, comm));
   for (size_t k = 0; k < count.size(); ++k) {
@@ -127,10 +136,12 @@ PetscErrorCode Conditions::apply(const PointSet &pts, double dx, double rho) {
 double Conditions::power(const double *x) const {
   double p = 0;
   for (size_t k = 0; k < cons_pts.size(); ++k)
-    for (int a = 0; a < 3; ++a) p -= reaction[3 * k + a] * x[6 * cons_pts[k] + 3 + a];
+    for (int a = 0; a < 3; ++a)
+      p -= reaction[3 * k + a] * x[6 * cons_pts[k] + 3 + a];
   if (!body_force.empty())
     for (size_t i = 0; i < constrained.size(); ++i)
-      for (int a = 0; a < 3; ++a) p += body_force[3 * i + a] * x[6 * i + 3 + a];
+      for (int a = 0; a < 3; ++a)
+        p += body_force[3 * i + a] * x[6 * i + 3 + a];
   return p;
 }
 
@@ -138,8 +149,10 @@ PetscErrorCode Conditions::reactions(MPI_Comm comm, std::vector<double> &R) cons
   PetscFunctionBeginUser;
   R.assign(3 * bcs.size(), 0.0);
   for (size_t k = 0; k < cons_pts.size(); ++k)
-    for (int a = 0; a < 3; ++a) R[3 * cons_bc[k] + a] -= reaction[3 * k + a];
-  if (!R.empty()) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, R.data(), (int)R.size(), MPI_DOUBLE, MPI_SUM, comm));
+    for (int a = 0; a < 3; ++a)
+      R[3 * cons_bc[k] + a] -= reaction[3 * k + a];
+  if (!R.empty())
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, R.data(), (int)R.size(), MPI_DOUBLE, MPI_SUM, comm));
   PetscFunctionReturn(0);
 }
 

@@ -24,7 +24,8 @@ PetscErrorCode Decomposition::distribute(PointSet &ps, const Stencil &st) {
   PetscCallMPI(MPI_Comm_rank(comm_, &rank));
   PetscCall(DMSwarmGetLocalSize(ps.dm(), &n));
   n_own_ = (size_t)n;
-  if (size == 1) PetscFunctionReturn(0);
+  if (size == 1)
+    PetscFunctionReturn(0);
   PetscCall(PetscLogEventBegin(g_ev.partition, 0, 0, 0, 0));
   if (rank == 0) {
     // the bond graph, symmetric, from the same cell-list build the solver uses
@@ -41,16 +42,19 @@ PetscErrorCode Decomposition::distribute(PointSet &ps, const Stencil &st) {
     std::vector<idx_t> xadj(n + 1, 0), adj(2 * g.nbr.size()), vw(n);
     for (PetscInt i = 0; i < n; ++i) {
       xadj[i + 1] += g.count[i];
-      for (uint32_t b = g.start[i]; b < g.start[i] + g.count[i]; ++b) xadj[g.nbr[b] + 1]++;
+      for (uint32_t b = g.start[i]; b < g.start[i] + g.count[i]; ++b)
+        xadj[g.nbr[b] + 1]++;
     }
-    for (PetscInt i = 0; i < n; ++i) xadj[i + 1] += xadj[i];
+    for (PetscInt i = 0; i < n; ++i)
+      xadj[i + 1] += xadj[i];
     std::vector<idx_t> fill(xadj.begin(), xadj.end() - 1);
     for (PetscInt i = 0; i < n; ++i)
       for (uint32_t b = g.start[i]; b < g.start[i] + g.count[i]; ++b) {
         adj[fill[i]++] = (idx_t)g.nbr[b];
         adj[fill[g.nbr[b]]++] = (idx_t)i;
       }
-    for (PetscInt i = 0; i < n; ++i) vw[i] = std::max<idx_t>(1, xadj[i + 1] - xadj[i]); // bond work of the point
+    for (PetscInt i = 0; i < n; ++i)
+      vw[i] = std::max<idx_t>(1, xadj[i + 1] - xadj[i]); // bond work of the point
     idx_t nv = (idx_t)n, ncon = 1, nparts = size, cut = 0;
     std::vector<idx_t> part(n, 0);
     idx_t opts[METIS_NOPTIONS];
@@ -61,7 +65,8 @@ PetscErrorCode Decomposition::distribute(PointSet &ps, const Stencil &st) {
     PetscCheck(rc == METIS_OK, PETSC_COMM_SELF, PETSC_ERR_LIB, "METIS_PartGraphKway failed (%d)", rc);
     PointSet::Field<PetscInt> target;
     PetscCall(ps.get(DMSwarmField_rank, target));
-    for (PetscInt i = 0; i < n; ++i) target[i] = (PetscInt)part[i];
+    for (PetscInt i = 0; i < n; ++i)
+      target[i] = (PetscInt)part[i];
   }
   PetscCall(DMSwarmMigrate(ps.dm(), PETSC_TRUE));
   PetscCall(ps.reorder());
@@ -84,24 +89,28 @@ PetscErrorCode Decomposition::build_halo(const PointSet &ps, const Stencil &st) 
     // Who owns which lattice point: every rank's (key, local index).  O(N) per rank, fine to tens
     // of millions of points; a distributed directory keyed by lattice index replaces it beyond.
     std::vector<uint64_t> mine(n_own_);
-    for (size_t i = 0; i < n_own_; ++i) mine[i] = key_of(ijk_[i]);
+    for (size_t i = 0; i < n_own_; ++i)
+      mine[i] = key_of(ijk_[i]);
     int nloc = (int)n_own_;
     std::vector<int> counts(size), displs(size, 0);
     PetscCallMPI(MPI_Allgather(&nloc, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_));
-    for (int r = 1; r < size; ++r) displs[r] = displs[r - 1] + counts[r - 1];
+    for (int r = 1; r < size; ++r)
+      displs[r] = displs[r - 1] + counts[r - 1];
     std::vector<uint64_t> all(displs[size - 1] + counts[size - 1]);
     PetscCallMPI(MPI_Allgatherv(mine.data(), nloc, MPI_UINT64_T, all.data(), counts.data(), displs.data(), MPI_UINT64_T, comm_));
     std::unordered_map<uint64_t, std::pair<int, int>> owner; // key -> (rank, index)
     owner.reserve(all.size());
     for (int r = 0; r < size; ++r)
-      for (int k = 0; k < counts[r]; ++k) owner[all[displs[r] + k]] = {r, k};
+      for (int k = 0; k < counts[r]; ++k)
+        owner[all[displs[r] + k]] = {r, k};
     std::unordered_map<uint64_t, size_t> ghost_of;
     for (size_t i = 0; i < n_own_; ++i)
       for (const Ijk &d : st.offsets) {
         const Ijk q = {ijk_[i][0] + d[0], ijk_[i][1] + d[1], ijk_[i][2] + d[2]};
         const uint64_t k = key_of(q);
         auto it = owner.find(k);
-        if (it == owner.end() || it->second.first == rank || ghost_of.count(k)) continue;
+        if (it == owner.end() || it->second.first == rank || ghost_of.count(k))
+          continue;
         ghost_of[k] = ijk_.size();
         ijk_.push_back(q);
         PetscSFNode nd;
@@ -112,8 +121,8 @@ PetscErrorCode Decomposition::build_halo(const PointSet &ps, const Stencil &st) 
     n_ghost_ = ijk_.size() - n_own_;
   }
   PetscCall(PetscSFCreate(comm_, &halo_));
-  PetscCall(PetscSFSetGraph(halo_, (PetscInt)n_own_, (PetscInt)n_ghost_, NULL, PETSC_COPY_VALUES, remote.data(),
-                            PETSC_COPY_VALUES));
+  PetscCall(
+      PetscSFSetGraph(halo_, (PetscInt)n_own_, (PetscInt)n_ghost_, NULL, PETSC_COPY_VALUES, remote.data(), PETSC_COPY_VALUES));
   PetscCall(PetscSFSetUp(halo_));
   // A step sends only the ghosts' positions, 3 of the 4 reals of a y4 record (the weight w goes
   // once, at set-up, through halo_): a second graph over single reals, from y4 into y4.
@@ -138,7 +147,8 @@ PetscErrorCode Decomposition::build_halo(const PointSet &ps, const Stencil &st) 
 
 PetscErrorCode Decomposition::update(double *a4, bool positions_only) const {
   PetscFunctionBeginUser;
-  if (n_ghost_ == 0) PetscFunctionReturn(0);
+  if (n_ghost_ == 0)
+    PetscFunctionReturn(0);
   PetscCall(PetscLogEventBegin(g_ev.halo, 0, 0, 0, 0));
   if (positions_only) {
     PetscCall(PetscSFBcastBegin(halo_xyz_, MPI_DOUBLE, a4, a4, MPI_REPLACE)); // a4 is double, whatever PetscReal is
@@ -151,12 +161,12 @@ PetscErrorCode Decomposition::update(double *a4, bool positions_only) const {
   PetscFunctionReturn(0);
 }
 
-
 PetscErrorCode Decomposition::destroy() {
   PetscFunctionBeginUser;
   PetscCall(PetscSFDestroy(&halo_));
   PetscCall(PetscSFDestroy(&halo_xyz_));
-  if (unit4_ != MPI_DATATYPE_NULL) PetscCallMPI(MPI_Type_free(&unit4_));
+  if (unit4_ != MPI_DATATYPE_NULL)
+    PetscCallMPI(MPI_Type_free(&unit4_));
   PetscFunctionReturn(0);
 }
 

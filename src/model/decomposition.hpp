@@ -27,17 +27,25 @@ public:
   PetscErrorCode update(double *a4, bool positions_only) const;
   PetscErrorCode destroy();
 
-  const std::vector<Ijk> &ijk() const { return ijk_; } // lattice index, owned then ghosts
-  size_t n_own() const { return n_own_; }
-  size_t n_ghost() const { return n_ghost_; }
-  size_t n_local() const { return n_own_ + n_ghost_; }
+  const std::vector<Ijk> &ijk() const {
+    return ijk_;
+  } // lattice index, owned then ghosts
+  size_t n_own() const {
+    return n_own_;
+  }
+  size_t n_ghost() const {
+    return n_ghost_;
+  }
+  size_t n_local() const {
+    return n_own_ + n_ghost_;
+  }
 
 private:
   MPI_Comm comm_ = MPI_COMM_NULL;
   size_t n_own_ = 0, n_ghost_ = 0;
   std::vector<Ijk> ijk_;
-  PetscSF halo_ = nullptr;               // owned points (roots) to ghost slots (leaves), unit 4 reals
-  PetscSF halo_xyz_ = nullptr;           // the same over the (x, y, z) reals of a4 only: what a step sends
+  PetscSF halo_ = nullptr;                 // owned points (roots) to ghost slots (leaves), unit 4 reals
+  PetscSF halo_xyz_ = nullptr;             // the same over the (x, y, z) reals of a4 only: what a step sends
   MPI_Datatype unit4_ = MPI_DATATYPE_NULL; // an a4 record
 };
 

@@ -18,11 +18,15 @@ public:
     P_prev = P;
     t_prev = t;
   }
-  double balance(double ke, double se) const { return ke + se - ke0 - se0 - W_ext; }
+  double balance(double ke, double se) const {
+    return ke + se - ke0 - se0 - W_ext;
+  }
   // The kinetic energy cannot exceed what the body started with plus what was put in; an unstable
   // step makes it grow exponentially.  floor_J keeps a run that starts from rest from tripping on
   // start-up energy the budget does not count.  Returns whether the guard trips.
-  bool trips(double ke, double floor_J) const { return !(ke <= guard * budget() + floor_J); }
+  bool trips(double ke, double floor_J) const {
+    return !(ke <= guard * budget() + floor_J);
+  }
   double budget() const;
 
   double ke0 = 0, se0 = 0, W_ext = 0, P_prev = 0, t_prev = 0;

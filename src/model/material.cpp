@@ -30,7 +30,8 @@ PetscErrorCode Material::set_from_options(MPI_Comm comm) {
   PetscCheck(std::fabs(nu - 0.25) < 1e-12, comm, PETSC_ERR_USER_INPUT,
              "-pd_nu %g: bond-based peridynamics in 3-D fixes Poisson's ratio at 1/4; only 0.25 is allowed", nu);
   ICEPD_CHECK_RANGE(s0 > 0 && s0 < 1, "-pd_s0", s0, "0 < s0 < 1");
-  if (G0_set) ICEPD_CHECK_RANGE(G0 > 0, "-pd_G0", G0, "> 0 J/m^2");
+  if (G0_set)
+    ICEPD_CHECK_RANGE(G0 > 0, "-pd_G0", G0, "> 0 J/m^2");
   ICEPD_CHECK_RANGE(mass_scale >= 1, "-pd_mass_scale", mass_scale, ">= 1");
   PetscFunctionReturn(0);
 }
@@ -42,21 +43,23 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
   ICEPD_OPT_REAL("-pd_dx", "Lattice spacing dx (m)", &dx, NULL);
   ICEPD_OPT_REAL("-pd_horizon_factor", "Horizon over spacing m = delta/dx (1)", &m, NULL);
   PetscCall(PetscOptionsEnum("-pd_partial_volume",
-                             "Partner volume near the horizon edge: none (whole cells, seed) or lammps ((delta-|xi|)/dx+1/2)", NULL,
-                             kPartialVolumeNames, (PetscEnum)partial_volume, (PetscEnum *)&partial_volume, NULL));
+                             "Partner volume near the horizon edge: none (whole cells, seed) or lammps ((delta-|xi|)/dx+1/2)",
+                             NULL, kPartialVolumeNames, (PetscEnum)partial_volume, (PetscEnum *)&partial_volume, NULL));
   PetscCall(read_vec3_option(PetscOptionsObject, comm, "-pd_lattice_origin", "Lattice origin: points at origin + (i+1/2) dx (m)",
                              origin, &set));
   for (int r = 0; r < kMaxNumbered; ++r) {
     char name[64];
     Box b;
     PetscCall(PetscSNPrintf(name, sizeof(name), "-region_%d_box", r));
-    PetscCall(read_box_option(PetscOptionsObject, comm, name, "Ice region: lattice points in xmin,ymin,zmin,xmax,ymax,zmax (m)", b,
-                              &set));
-    if (!set) break;
+    PetscCall(read_box_option(PetscOptionsObject, comm, name, "Ice region: lattice points in xmin,ymin,zmin,xmax,ymax,zmax (m)",
+                              b, &set));
+    if (!set)
+      break;
     regions.push_back(b);
   }
   PetscCall(read_box_option(PetscOptionsObject, comm, "-sheet_box",
-                            "Ice sheet xmin,ymin,zmin,xmax,ymax,zmax (m), added to the ice regions; see -sheet_edges", sheet, &set));
+                            "Ice sheet xmin,ymin,zmin,xmax,ymax,zmax (m), added to the ice regions; see -sheet_edges", sheet,
+                            &set));
   has_sheet = set;
   PetscCall(PetscOptionsEnum("-sheet_edges",
                              "Edges of -sheet_box: free, or fixed (a band one horizon wide outside the sheet in x and y is ice "
@@ -70,7 +73,8 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
   if (has_sheet) {
     Box b = sheet;
     if (sheet_edges == SheetEdges::fixed)
-      for (int a = 0; a < 2; ++a) b.lo[a] -= delta(), b.hi[a] += delta();
+      for (int a = 0; a < 2; ++a)
+        b.lo[a] -= delta(), b.hi[a] += delta();
     regions.push_back(b);
   }
   PetscFunctionReturn(0);
@@ -91,20 +95,22 @@ PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts) const 
         PetscCall(PetscPrintf(comm, "IcePD note: -region_%d_box extent %g m in %c is not a multiple of -pd_dx %g m\n", (int)r, L,
                               "xyz"[a], dx));
     }
-    PetscCheck(pts.size() > before, comm, PETSC_ERR_USER_INPUT, "-region_%d_box: holds no lattice point at -pd_dx %g m", (int)r, dx);
+    PetscCheck(pts.size() > before, comm, PETSC_ERR_USER_INPUT, "-region_%d_box: holds no lattice point at -pd_dx %g m", (int)r,
+               dx);
   }
   order_lattice_points(pts);
   PetscFunctionReturn(0);
 }
 
 std::vector<Box> IceLattice::clamped_bands() const {
-  if (!has_sheet || sheet_edges != SheetEdges::fixed) return {};
+  if (!has_sheet || sheet_edges != SheetEdges::fixed)
+    return {};
   const double d = delta();
   const Box &s = sheet;
-  return {Box{{s.lo[0] - d, s.lo[1] - d, s.lo[2]}, {s.lo[0], s.hi[1] + d, s.hi[2]}},  // x low, whole y
-          Box{{s.hi[0], s.lo[1] - d, s.lo[2]}, {s.hi[0] + d, s.hi[1] + d, s.hi[2]}},  // x high
-          Box{{s.lo[0], s.lo[1] - d, s.lo[2]}, {s.hi[0], s.lo[1], s.hi[2]}},          // y low, between
-          Box{{s.lo[0], s.hi[1], s.lo[2]}, {s.hi[0], s.hi[1] + d, s.hi[2]}}};         // y high
+  return {Box{{s.lo[0] - d, s.lo[1] - d, s.lo[2]}, {s.lo[0], s.hi[1] + d, s.hi[2]}}, // x low, whole y
+          Box{{s.hi[0], s.lo[1] - d, s.lo[2]}, {s.hi[0] + d, s.hi[1] + d, s.hi[2]}}, // x high
+          Box{{s.lo[0], s.lo[1] - d, s.lo[2]}, {s.hi[0], s.lo[1], s.hi[2]}},         // y low, between
+          Box{{s.lo[0], s.hi[1], s.lo[2]}, {s.hi[0], s.hi[1] + d, s.hi[2]}}};        // y high
 }
 
 Box IceLattice::bounds() const {

@@ -13,8 +13,10 @@ struct Material {
   double E = 5.0e9, rho = 900.0, nu = 0.25; // Pa, kg/m^3, 1 (seed Table 1)
   double s0 = 0.0015, G0 = 0;               // critical stretch (1), or the fracture energy (J/m^2) it follows from
   bool G0_set = false;
-  double mass_scale = 1.0;                  // inertia S rho for quasi-static loading (1)
-  double rho_inertia() const { return mass_scale * rho; }
+  double mass_scale = 1.0; // inertia S rho for quasi-static loading (1)
+  double rho_inertia() const {
+    return mass_scale * rho;
+  }
   PetscErrorCode set_from_options(MPI_Comm comm);
 };
 
@@ -36,7 +38,9 @@ struct IceLattice {
   Box sheet{};
   SheetEdges sheet_edges = SheetEdges::free;
   std::vector<Box> clamped_bands() const; // the four fixed boxes of the band (empty for free edges)
-  double delta() const { return m * dx; }
+  double delta() const {
+    return m * dx;
+  }
   PetscErrorCode set_from_options(MPI_Comm comm);
   // The lattice points of the ice regions, sorted for locality (every rank computes the same list).
   PetscErrorCode generate(MPI_Comm comm, std::vector<Ijk> &pts) const;

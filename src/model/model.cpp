@@ -31,9 +31,9 @@ PetscErrorCode Model::set_up(const char *scene) {
   PetscCall(lat.generate(comm, pts));
   PetscCall(structures.seat(comm, pts, lat.dx, lat.origin));
   PetscCall(structures.clear_initial_volume(comm, pts, lat.dx, lat.origin));
-  PetscCall(PetscPrintf(comm,
-                        "IcePD scene %s: E = %g Pa, rho = %g kg/m^3, nu = %g, s0 = %.5g%s, dx = %g m, delta = %g m, c = %.5g N/m^6\n",
-                        scene, mat.E, mat.rho, mat.nu, bonds.s0, mat.G0_set ? " (from -pd_G0, Eq. 7)" : "", lat.dx, bonds.delta, bonds.c));
+  PetscCall(PetscPrintf(
+      comm, "IcePD scene %s: E = %g Pa, rho = %g kg/m^3, nu = %g, s0 = %.5g%s, dx = %g m, delta = %g m, c = %.5g N/m^6\n", scene,
+      mat.E, mat.rho, mat.nu, bonds.s0, mat.G0_set ? " (from -pd_G0, Eq. 7)" : "", lat.dx, bonds.delta, bonds.c));
   PetscCall(points.create(comm, pts, lat.dx, lat.origin, bonds.st.words()));
   pts.clear();
   pts.shrink_to_fit();
@@ -48,16 +48,20 @@ PetscErrorCode Model::set_up(const char *scene) {
   {
     PointSet::Field<PetscReal> v;
     PetscCall(points.get("vol", v));
-    for (size_t i = 0; i < n; ++i) y4[4 * i + 3] = v[i];
+    for (size_t i = 0; i < n; ++i)
+      y4[4 * i + 3] = v[i];
   }
   PetscCall(dec.update(y4.data(), false));
   vol.resize(n_loc);
-  for (size_t i = 0; i < n_loc; ++i) vol[i] = y4[4 * i + 3];
+  for (size_t i = 0; i < n_loc; ++i)
+    vol[i] = y4[4 * i + 3];
   mass.resize(n);
   inv_mass.resize(n);
-  for (size_t i = 0; i < n; ++i) inv_mass[i] = 1.0 / (mass[i] = mat.rho_inertia() * vol[i]);
+  for (size_t i = 0; i < n; ++i)
+    inv_mass[i] = 1.0 / (mass[i] = mat.rho_inertia() * vol[i]);
   double vtot = 0, vmax = 0;
-  for (size_t i = 0; i < n; ++i) vtot += vol[i], vmax = std::max(vmax, vol[i]);
+  for (size_t i = 0; i < n; ++i)
+    vtot += vol[i], vmax = std::max(vmax, vol[i]);
   PetscCallMPI(MPI_Allreduce(&vtot, &total_volume, 1, MPI_DOUBLE, MPI_SUM, comm));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &vmax, 1, MPI_DOUBLE, MPI_MAX, comm));
 
@@ -71,7 +75,8 @@ PetscErrorCode Model::set_up(const char *scene) {
   std::vector<double> ksum(n);
   bonds.stiffness_sum(n, vol.data(), ksum.data()); // ghost partners are counted from the owned end
   double kmax = 0;
-  for (size_t i = 0; i < n; ++i) kmax = std::max(kmax, vol[i] * ksum[i]);
+  for (size_t i = 0; i < n; ++i)
+    kmax = std::max(kmax, vol[i] * ksum[i]);
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &kmax, 1, MPI_DOUBLE, MPI_MAX, comm));
   structures.set_stiffness(kmax);
   repulsion.set_up(bonds.c, vmax, lat.dx);
@@ -111,7 +116,8 @@ PetscErrorCode Model::pack_positions(const double *x) {
     PointSet::Field<PetscReal> X0;
     PetscCall(points.get("X0", X0));
     for (size_t i = 0; i < n_own(); ++i)
-      for (int a = 0; a < 3; ++a) y4[4 * i + a] = X0[3 * i + a] + x[6 * i + a];
+      for (int a = 0; a < 3; ++a)
+        y4[4 * i + a] = X0[3 * i + a] + x[6 * i + a];
   }
   PetscCall(PetscLogEventEnd(g_ev.pack, 0, 0, 0, 0));
   PetscCall(dec.update(y4.data(), true)); // ghosts' positions: the only data a step sends
@@ -135,7 +141,8 @@ PetscErrorCode Model::rhs(double t, const double *x, double *gv) {
   if (repulsion.on) {
     PointSet::Field<PetscInt> mask;
     PetscCall(points.get("bmask", mask));
-    PetscCall(repulsion.forces(n, dec.n_local(), y4.data(), dec.ijk().data(), bonds.st, (const uint32_t *)mask.data(), f4.data()));
+    PetscCall(
+        repulsion.forces(n, dec.n_local(), y4.data(), dec.ijk().data(), bonds.st, (const uint32_t *)mask.data(), f4.data()));
   }
   const std::vector<double> &bf = conditions.body_force;
   const std::vector<uint8_t> &fixed = conditions.constrained;
@@ -147,7 +154,8 @@ PetscErrorCode Model::rhs(double t, const double *x, double *gv) {
     }
   }
   for (size_t k = 0; k < conditions.cons_pts.size(); ++k)
-    for (int a = 0; a < 3; ++a) conditions.reaction[3 * k + a] = f4[4 * conditions.cons_pts[k] + a];
+    for (int a = 0; a < 3; ++a)
+      conditions.reaction[3 * k + a] = f4[4 * conditions.cons_pts[k] + a];
   PetscFunctionReturn(0);
 }
 
@@ -171,8 +179,10 @@ PetscErrorCode Model::kinetic_energy(const double *x, double *ke, PetscInt *imax
   }
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &k, 1, MPI_DOUBLE, MPI_SUM, comm));
   *ke = k;
-  if (imax) *imax = im;
-  if (v2max) *v2max = vm;
+  if (imax)
+    *imax = im;
+  if (v2max)
+    *v2max = vm;
   PetscFunctionReturn(0);
 }
 
@@ -223,7 +233,8 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
       PointSet::Field<PetscReal> X0;
       PetscCall(points.get("X0", X0));
       if (rank == fast.r && imax >= 0)
-        for (int a = 0; a < 3; ++a) p[a] = X0[3 * imax + a];
+        for (int a = 0; a < 3; ++a)
+          p[a] = X0[3 * imax + a];
     }
     PetscCallMPI(MPI_Bcast(p, 3, MPI_DOUBLE, fast.r, comm));
     SETERRQ(comm, PETSC_ERR_NOT_CONVERGED,

@@ -16,7 +16,8 @@ PetscErrorCode PointSet::create(MPI_Comm comm, const std::vector<Ijk> &pts, doub
   PetscCall(DMSetDimension(sw_, 3));
   PetscCall(DMSwarmSetType(sw_, DMSWARM_BASIC));
   PetscCall(DMSwarmInitializeFieldRegister(sw_));
-  for (const PointField &f : kPointFields) PetscCall(DMSwarmRegisterPetscDatatypeField(sw_, f.name, f.bs ? f.bs : words_, f.type));
+  for (const PointField &f : kPointFields)
+    PetscCall(DMSwarmRegisterPetscDatatypeField(sw_, f.name, f.bs ? f.bs : words_, f.type));
   PetscCall(DMSwarmFinalizeFieldRegister(sw_));
   // All points start on rank 0; distribution over ranks is the decomposition's job.
   const PetscInt n = rank == 0 ? (PetscInt)pts.size() : 0;
@@ -37,10 +38,12 @@ PetscErrorCode PointSet::create(MPI_Comm comm, const std::vector<Ijk> &pts, doub
         ijk[3 * i + a] = pts[i][a];
         X0[3 * i + a] = origin[a] + (pts[i][a] + 0.5) * dx;
       }
-      for (int a = 0; a < 6; ++a) uv[6 * i + a] = 0;
+      for (int a = 0; a < 6; ++a)
+        uv[6 * i + a] = 0;
       vol[i] = dx * dx * dx;
       dmg[i] = fam[i] = brk[i] = 0;
-      for (int w = 0; w < words_; ++w) mask[(size_t)i * words_ + w] = 0;
+      for (int w = 0; w < words_; ++w)
+        mask[(size_t)i * words_ + w] = 0;
     }
   }
   n_own_ = (size_t)n;
@@ -66,7 +69,8 @@ PetscErrorCode PointSet::lattice_indices(std::vector<Ijk> &out) const {
   PetscFunctionBeginUser;
   PetscCall(get("ijk", ijk));
   out.resize(n_own_);
-  for (size_t i = 0; i < n_own_; ++i) out[i] = {(int32_t)ijk[3 * i], (int32_t)ijk[3 * i + 1], (int32_t)ijk[3 * i + 2]};
+  for (size_t i = 0; i < n_own_; ++i)
+    out[i] = {(int32_t)ijk[3 * i], (int32_t)ijk[3 * i + 1], (int32_t)ijk[3 * i + 2]};
   PetscFunctionReturn(0);
 }
 
@@ -83,9 +87,11 @@ PetscErrorCode PointSet::reorder() {
   std::vector<Ijk> sorted = pts;
   order_lattice_points(sorted);
   std::unordered_map<uint64_t, size_t> where;
-  for (size_t i = 0; i < n; ++i) where[key_of(pts[i])] = i;
+  for (size_t i = 0; i < n; ++i)
+    where[key_of(pts[i])] = i;
   std::vector<size_t> perm(n); // new position k takes old point perm[k]
-  for (size_t k = 0; k < n; ++k) perm[k] = where[key_of(sorted[k])];
+  for (size_t k = 0; k < n; ++k)
+    perm[k] = where[key_of(sorted[k])];
   for (const PointField &pf : kPointFields) {
     PetscInt bs;
     PetscDataType type;
@@ -95,7 +101,8 @@ PetscErrorCode PointSet::reorder() {
     PetscCall(PetscDataTypeGetSize(type, &sz));
     const size_t rec = (size_t)bs * sz;
     std::vector<char> copy((char *)data, (char *)data + rec * n);
-    for (size_t k = 0; k < n; ++k) std::copy_n(&copy[rec * perm[k]], rec, (char *)data + rec * k);
+    for (size_t k = 0; k < n; ++k)
+      std::copy_n(&copy[rec * perm[k]], rec, (char *)data + rec * k);
     PetscCall(DMSwarmRestoreField(sw_, pf.name, &bs, &type, &data));
   }
   PetscFunctionReturn(0);

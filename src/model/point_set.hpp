@@ -23,14 +23,10 @@ struct PointField {
   const char *what;
 };
 inline constexpr PointField kPointFields[] = {
-    {"X0", 3, PETSC_REAL, "reference position (m)"},
-    {"uv", 6, PETSC_REAL, "displacement (m), velocity (m/s): the TS state"},
-    {"vol", 1, PETSC_REAL, "volume (m^3)"},
-    {"damage", 1, PETSC_REAL, "damage, Eq. 8"},
-    {"famvol", 1, PETSC_REAL, "family volume (m^3)"},
-    {"brokenvol", 1, PETSC_REAL, "broken part of it (m^3)"},
-    {"ijk", 3, PETSC_INT, "lattice index"},
-    {"bmask", 0, PETSC_INT, "broken-bond bits over the stencil"},
+    {"X0", 3, PETSC_REAL, "reference position (m)"},  {"uv", 6, PETSC_REAL, "displacement (m), velocity (m/s): the TS state"},
+    {"vol", 1, PETSC_REAL, "volume (m^3)"},           {"damage", 1, PETSC_REAL, "damage, Eq. 8"},
+    {"famvol", 1, PETSC_REAL, "family volume (m^3)"}, {"brokenvol", 1, PETSC_REAL, "broken part of it (m^3)"},
+    {"ijk", 3, PETSC_INT, "lattice index"},           {"bmask", 0, PETSC_INT, "broken-bond bits over the stencil"},
 };
 
 class PointSet {
@@ -42,10 +38,15 @@ public:
     Field(const Field &) = delete;
     Field &operator=(const Field &) = delete;
     ~Field() {
-      if (p_) PetscCallAbort(PETSC_COMM_SELF, DMSwarmRestoreField(sw_, name_, NULL, NULL, (void **)&p_));
+      if (p_)
+        PetscCallAbort(PETSC_COMM_SELF, DMSwarmRestoreField(sw_, name_, NULL, NULL, (void **)&p_));
     }
-    T *data() const { return p_; }
-    T &operator[](size_t i) const { return p_[i]; }
+    T *data() const {
+      return p_;
+    }
+    T &operator[](size_t i) const {
+      return p_[i];
+    }
 
   private:
     friend class PointSet;
@@ -71,10 +72,18 @@ public:
   PetscErrorCode refresh_size();
   PetscErrorCode lattice_indices(std::vector<Ijk> &ijk) const; // owned points'
 
-  MPI_Comm comm() const { return comm_; }
-  DM dm() const { return sw_; }
-  size_t n_own() const { return n_own_; }
-  int mask_words() const { return words_; }
+  MPI_Comm comm() const {
+    return comm_;
+  }
+  DM dm() const {
+    return sw_;
+  }
+  size_t n_own() const {
+    return n_own_;
+  }
+  int mask_words() const {
+    return words_;
+  }
 
 private:
   MPI_Comm comm_ = MPI_COMM_NULL;

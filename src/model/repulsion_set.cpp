@@ -15,7 +15,8 @@ PetscErrorCode RepulsionSet::set_from_options(MPI_Comm comm) {
   ICEPD_OPT_REAL("-pd_repulsion_stiffness", "Repulsion stiffness per pair in units of a nearest-neighbour bond's, c V^2 / dx (1)",
                  &stiffness, NULL);
   ICEPD_OPT_REAL("-pd_repulsion_skin",
-                 "Skin of the repulsion's candidate list in units of dx: rebuilt when a point has moved half of it (1)", &skin, NULL);
+                 "Skin of the repulsion's candidate list in units of dx: rebuilt when a point has moved half of it (1)", &skin,
+                 NULL);
   PetscOptionsEnd();
   ICEPD_CHECK_RANGE(stiffness > 0, "-pd_repulsion_stiffness", stiffness, "> 0");
   ICEPD_CHECK_RANGE(skin >= 0 && skin <= 2, "-pd_repulsion_skin", skin, "0 <= skin <= 2 (dx)");
@@ -31,7 +32,8 @@ void RepulsionSet::set_up(double c, double vmax, double dx) {
 PetscErrorCode RepulsionSet::forces(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st,
                                     const uint32_t *mask, double *f4) {
   PetscFunctionBeginUser;
-  if (!on) PetscFunctionReturn(0);
+  if (!on)
+    PetscFunctionReturn(0);
   PetscCall(PetscLogEventBegin(g_ev.repulsion, 0, 0, 0, 0));
   if (list_.stale(n_local, y4)) {
     PetscCall(PetscLogEventBegin(g_ev.repulsion_list, 0, 0, 0, 0));
@@ -45,12 +47,14 @@ PetscErrorCode RepulsionSet::forces(size_t n_own, size_t n_local, const double *
 
 PetscErrorCode RepulsionSet::report(MPI_Comm comm, long steps) const {
   PetscFunctionBeginUser;
-  if (!on) PetscFunctionReturn(0);
+  if (!on)
+    PetscFunctionReturn(0);
   unsigned long nb = list_.builds, np = list_.i.size();
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &nb, 1, MPI_UNSIGNED_LONG, MPI_MAX, comm));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &np, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
-  PetscCall(PetscPrintf(comm, "IcePD repulsion: candidate list built %lu times in %ld steps (skin %g dx), %lu candidate pairs at the end\n",
-                        nb, steps, skin, np));
+  PetscCall(PetscPrintf(
+      comm, "IcePD repulsion: candidate list built %lu times in %ld steps (skin %g dx), %lu candidate pairs at the end\n", nb,
+      steps, skin, np));
   PetscFunctionReturn(0);
 }
 

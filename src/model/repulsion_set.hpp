@@ -23,7 +23,8 @@ public:
   PetscErrorCode forces(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
                         double *f4);
   void add_broken(uint32_t i, uint32_t j, size_t n_own) {
-    if (on) list_.add_broken(i, j, n_own);
+    if (on)
+      list_.add_broken(i, j, n_own);
   }
   PetscErrorCode report(MPI_Comm comm, long steps) const;
 

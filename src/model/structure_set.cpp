@@ -18,7 +18,8 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
   const std::string shape = pre + "shape";
   PetscCall(PetscOptionsEnum(shape.c_str(), "Structure shape (choose one of the list)", NULL, kShapeTypeNames, (PetscEnum)p.type,
                              (PetscEnum *)&p.type, set));
-  if (!*set) PetscFunctionReturn(0);
+  if (!*set)
+    PetscFunctionReturn(0);
   auto need = [&](const std::string &name, const char *what) -> PetscErrorCode {
     PetscFunctionBeginUser;
     PetscCheck(has, comm, PETSC_ERR_USER_INPUT, "%s %s needs %s (%s)", shape.c_str(), kShapeTypeNames[(int)p.type], name.c_str(),
@@ -35,8 +36,10 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
     PetscCall(check_option_value(comm, r.c_str(), "radius (m)", OptKind::real));
     PetscCall(PetscOptionsReal(r.c_str(), "Radius (m)", NULL, p.radius, &p.radius, &has));
     PetscCall(need(r, "m"));
-    PetscCheck(p.radius > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: > 0 m", r.c_str(), fmt_num(p.radius).c_str());
-    if (p.type == ShapeType::sphere) break;
+    PetscCheck(p.radius > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: > 0 m", r.c_str(),
+               fmt_num(p.radius).c_str());
+    if (p.type == ShapeType::sphere)
+      break;
     PetscCall(read_vec3_option(PetscOptionsObject, comm, ax.c_str(), "Cylinder axis direction x,y,z (1)", p.axis, &has));
     PetscCall(need(ax, "a direction x,y,z"));
     PetscCheck(std::fabs(p.axis[0]) + std::fabs(p.axis[1]) + std::fabs(p.axis[2]) > 0, comm, PETSC_ERR_USER_INPUT,
@@ -44,7 +47,8 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
     PetscCall(check_option_value(comm, l.c_str(), "length (m)", OptKind::real));
     PetscCall(PetscOptionsReal(l.c_str(), "Cylinder length along its axis (m)", NULL, p.length, &p.length, &has));
     PetscCall(need(l, "m"));
-    PetscCheck(p.length > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: > 0 m", l.c_str(), fmt_num(p.length).c_str());
+    PetscCheck(p.length > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: > 0 m", l.c_str(),
+               fmt_num(p.length).c_str());
     break;
   case ShapeType::box:
     PetscCall(read_box_option(PetscOptionsObject, comm, bx.c_str(), "Box xmin,ymin,zmin,xmax,ymax,zmax (m)", p.box, &has));
@@ -54,12 +58,14 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
     PetscCall(read_vec3_option(PetscOptionsObject, comm, c.c_str(), "SUBOFF: position of the bow tip x,y,z (m)", p.center, &has));
     PetscCall(need(c, "the bow tip x,y,z in m"));
     p.axis[0] = 1, p.axis[1] = 0, p.axis[2] = 0;
-    PetscCall(read_vec3_option(PetscOptionsObject, comm, ax.c_str(), "SUBOFF: hull axis from bow to stern x,y,z (1)", p.axis, &has));
+    PetscCall(
+        read_vec3_option(PetscOptionsObject, comm, ax.c_str(), "SUBOFF: hull axis from bow to stern x,y,z (1)", p.axis, &has));
     PetscCall(read_vec3_option(PetscOptionsObject, comm, up.c_str(), "SUBOFF: direction of the sail x,y,z (1)", p.up, &has));
     {
       const double *a = p.axis, *u = p.up;
       const double cx = a[1] * u[2] - a[2] * u[1], cy = a[2] * u[0] - a[0] * u[2], cz = a[0] * u[1] - a[1] * u[0];
-      const double na = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]), nu = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+      const double na = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]),
+                   nu = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
       PetscCheck(na > 0 && std::sqrt(cx * cx + cy * cy + cz * cz) > 1e-6 * na * nu, comm, PETSC_ERR_USER_INPUT,
                  "%s, %s: the axis must be non-zero and the sail direction not parallel to it", ax.c_str(), up.c_str());
     }
@@ -67,7 +73,8 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
   case ShapeType::halfspace:
     PetscCall(read_vec3_option(PetscOptionsObject, comm, c.c_str(), "A point on the plane x,y,z (m)", p.center, &has));
     PetscCall(need(c, "a point on the plane, x,y,z in m"));
-    PetscCall(read_vec3_option(PetscOptionsObject, comm, nm.c_str(), "Outward normal of the half-space x,y,z (1)", p.normal, &has));
+    PetscCall(
+        read_vec3_option(PetscOptionsObject, comm, nm.c_str(), "Outward normal of the half-space x,y,z (1)", p.normal, &has));
     PetscCall(need(nm, "the outward normal x,y,z"));
     break;
   }
@@ -78,29 +85,33 @@ PetscErrorCode StructureSet::set_from_options(MPI_Comm comm) {
   PetscBool set;
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, NULL, "IcePD structures: rigid bodies and their contact with the ice", NULL);
-    // Rigid structures: -body_N_* is part 0 of structure N, -body_N_part_K_* further parts (their union)
+  // Rigid structures: -body_N_* is part 0 of structure N, -body_N_part_K_* further parts (their union)
   for (int b = 0; b < kMaxNumbered; ++b) {
     BodySpec body;
     char pre[64];
     PetscCall(PetscSNPrintf(pre, sizeof(pre), "-body_%d_", b));
     for (int k = 0; k < kMaxNumbered; ++k) {
       char ppre[96];
-      if (k == 0) PetscCall(PetscStrncpy(ppre, pre, sizeof(ppre)));
-      else PetscCall(PetscSNPrintf(ppre, sizeof(ppre), "-body_%d_part_%d_", b, k));
+      if (k == 0)
+        PetscCall(PetscStrncpy(ppre, pre, sizeof(ppre)));
+      else
+        PetscCall(PetscSNPrintf(ppre, sizeof(ppre), "-body_%d_part_%d_", b, k));
       PartSpec part;
       PetscCall(read_part(PetscOptionsObject, comm, ppre, part, &set));
-      if (!set) break;
+      if (!set)
+        break;
       body.parts.push_back(part);
     }
-    if (body.parts.empty()) break;
+    if (body.parts.empty())
+      break;
     const std::string vname = std::string(pre) + "velocity", fname = std::string(pre) + "friction";
     PetscReal hist[4 * 64] = {0, 0, 0};
     PetscInt nh = 4 * 64;
     PetscBool hset;
     PetscCall(check_option_value(comm, vname.c_str(), "vx,vy,vz or t0,vx0,vy0,vz0,t1,... (m/s, s)", OptKind::real_list));
-    PetscCall(PetscOptionsRealArray(vname.c_str(),
-                                    "Velocity: constant vx,vy,vz (m/s), or a piecewise-linear history t0,vx0,vy0,vz0,t1,... (s, m/s)",
-                                    NULL, hist, &nh, &hset));
+    PetscCall(PetscOptionsRealArray(
+        vname.c_str(), "Velocity: constant vx,vy,vz (m/s), or a piecewise-linear history t0,vx0,vy0,vz0,t1,... (s, m/s)", NULL,
+        hist, &nh, &hset));
     if (!hset || nh == 3) {
       body.t.push_back(0);
       body.v.push_back({hist[0], hist[1], hist[2]});
@@ -108,8 +119,8 @@ PetscErrorCode StructureSet::set_from_options(MPI_Comm comm) {
       PetscCheck(nh >= 4 && nh % 4 == 0, comm, PETSC_ERR_USER_INPUT,
                  "%s: expected vx,vy,vz or groups of 4 numbers t,vx,vy,vz (s, m/s), got %d numbers", vname.c_str(), (int)nh);
       for (int k = 0; k < nh / 4; ++k) {
-        PetscCheck(k == 0 || hist[4 * k] > hist[4 * k - 4], comm, PETSC_ERR_USER_INPUT,
-                   "%s: times must increase (%s after %s)", vname.c_str(), fmt_num(hist[4 * k]).c_str(), fmt_num(hist[4 * k - 4]).c_str());
+        PetscCheck(k == 0 || hist[4 * k] > hist[4 * k - 4], comm, PETSC_ERR_USER_INPUT, "%s: times must increase (%s after %s)",
+                   vname.c_str(), fmt_num(hist[4 * k]).c_str(), fmt_num(hist[4 * k - 4]).c_str());
         body.t.push_back(hist[4 * k]);
         body.v.push_back({hist[4 * k + 1], hist[4 * k + 2], hist[4 * k + 3]});
       }
@@ -130,12 +141,13 @@ PetscErrorCode StructureSet::set_from_options(MPI_Comm comm) {
     specs.push_back(std::move(body));
   }
   ICEPD_OPT_REAL("-contact_stiffness_factor",
-           "Penalty stiffness per point as a fraction of an interior point's bond stiffness V sum c V_j/|xi_j| (1)",
-           &contact_factor, NULL);
+                 "Penalty stiffness per point as a fraction of an interior point's bond stiffness V sum c V_j/|xi_j| (1)",
+                 &contact_factor, NULL);
   ICEPD_OPT_REAL("-contact_damping",
-           "Normal contact damping as a fraction of critical for one point on its penalty spring (1); 0 = elastic contact",
-           &contact_damping, NULL);
-  ICEPD_OPT_REAL("-contact_friction_slip", "Slip speed above which friction reaches its Coulomb value (m/s)", &friction_slip, NULL);
+                 "Normal contact damping as a fraction of critical for one point on its penalty spring (1); 0 = elastic contact",
+                 &contact_damping, NULL);
+  ICEPD_OPT_REAL("-contact_friction_slip", "Slip speed above which friction reaches its Coulomb value (m/s)", &friction_slip,
+                 NULL);
   PetscOptionsEnd();
   ICEPD_CHECK_RANGE(contact_factor > 0, "-contact_stiffness_factor", contact_factor, "> 0");
   ICEPD_CHECK_RANGE(contact_damping >= 0 && contact_damping <= 1, "-contact_damping", contact_damping, "0 to 1");
@@ -154,11 +166,16 @@ void StructureSet::build(double dx) {
       case ShapeType::cylinder:
         B.shape->add(std::make_unique<Cylinder>(c, Vec3(p.axis[0], p.axis[1], p.axis[2]), p.radius, p.length));
         break;
-      case ShapeType::sphere: B.shape->add(std::make_unique<Sphere>(c, p.radius)); break;
-      case ShapeType::box:
-        B.shape->add(std::make_unique<BoxShape>(Vec3(p.box.lo[0], p.box.lo[1], p.box.lo[2]), Vec3(p.box.hi[0], p.box.hi[1], p.box.hi[2])));
+      case ShapeType::sphere:
+        B.shape->add(std::make_unique<Sphere>(c, p.radius));
         break;
-      case ShapeType::halfspace: B.shape->add(std::make_unique<HalfSpace>(c, Vec3(p.normal[0], p.normal[1], p.normal[2]))); break;
+      case ShapeType::box:
+        B.shape->add(
+            std::make_unique<BoxShape>(Vec3(p.box.lo[0], p.box.lo[1], p.box.lo[2]), Vec3(p.box.hi[0], p.box.hi[1], p.box.hi[2])));
+        break;
+      case ShapeType::halfspace:
+        B.shape->add(std::make_unique<HalfSpace>(c, Vec3(p.normal[0], p.normal[1], p.normal[2])));
+        break;
       case ShapeType::suboff:
         B.shape->add(std::make_unique<Suboff>(c, Vec3(p.axis[0], p.axis[1], p.axis[2]), Vec3(p.up[0], p.up[1], p.up[2]),
                                               0.5 * dx)); // the contact radius
@@ -167,7 +184,8 @@ void StructureSet::build(double dx) {
     }
     B.shape->bounds(B.lo, B.hi);
     B.motion.t = bs.t;
-    for (const auto &v : bs.v) B.motion.v.push_back(Vec3(v[0], v[1], v[2]));
+    for (const auto &v : bs.v)
+      B.motion.v.push_back(Vec3(v[0], v[1], v[2]));
     B.friction = bs.friction;
     bodies.push_back(std::move(B));
   }
@@ -181,7 +199,8 @@ PetscErrorCode StructureSet::seat(MPI_Comm comm, const std::vector<Ijk> &pts, do
   PetscFunctionBeginUser;
   bool any = false;
   for (BodySpec &bs : specs) {
-    if (!bs.seat) continue;
+    if (!bs.seat)
+      continue;
     any = true;
     const size_t b = &bs - specs.data();
     Vec3 e(bs.seat_dir[0], bs.seat_dir[1], bs.seat_dir[2]);
@@ -200,9 +219,11 @@ PetscErrorCode StructureSet::seat(MPI_Comm comm, const std::vector<Ijk> &pts, do
     };
     double lo = 0, hi = 0, step = dx;
     if (gap(0) > 0)
-      for (hi = step; gap(hi) > 0 && hi < 1e3 * dx; hi *= 2) lo = hi;
+      for (hi = step; gap(hi) > 0 && hi < 1e3 * dx; hi *= 2)
+        lo = hi;
     else
-      for (lo = -step; gap(lo) <= 0 && lo > -1e3 * dx; lo *= 2) hi = lo;
+      for (lo = -step; gap(lo) <= 0 && lo > -1e3 * dx; lo *= 2)
+        hi = lo;
     PetscCheck(gap(lo) > 0 && gap(hi) <= 0, comm, PETSC_ERR_USER_INPUT,
                "-body_%zu_seat: no ice within 1000 dx along the direction (%g, %g, %g)", b, bs.seat_dir[0], bs.seat_dir[1],
                bs.seat_dir[2]);
@@ -218,27 +239,33 @@ PetscErrorCode StructureSet::seat(MPI_Comm comm, const std::vector<Ijk> &pts, do
         p.box.hi[a] += h * e[a];
       }
     const PartSpec &p0 = bs.parts[0];
-    PetscCall(PetscPrintf(comm, "IcePD structure %zu seated at contact: moved %.6g m along (%g, %g, %g), centre (%.10g, %.10g, %.10g) m\n", b,
-                          h, e[0], e[1], e[2], p0.center[0], p0.center[1], p0.center[2]));
+    PetscCall(PetscPrintf(
+        comm, "IcePD structure %zu seated at contact: moved %.6g m along (%g, %g, %g), centre (%.10g, %.10g, %.10g) m\n", b, h,
+        e[0], e[1], e[2], p0.center[0], p0.center[1], p0.center[2]));
   }
-  if (any) build(2 * cp.radius);
+  if (any)
+    build(2 * cp.radius);
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk> &pts, double dx, const double origin[3]) const {
   PetscFunctionBeginUser;
-  if (bodies.empty()) PetscFunctionReturn(0);
+  if (bodies.empty())
+    PetscFunctionReturn(0);
   const size_t before = pts.size();
   std::vector<size_t> pressed(bodies.size(), 0);
   pts.erase(std::remove_if(pts.begin(), pts.end(),
                            [&](const Ijk &q) {
-                             const Vec3 x(origin[0] + (q[0] + 0.5) * dx, origin[1] + (q[1] + 0.5) * dx, origin[2] + (q[2] + 0.5) * dx);
+                             const Vec3 x(origin[0] + (q[0] + 0.5) * dx, origin[1] + (q[1] + 0.5) * dx,
+                                          origin[2] + (q[2] + 0.5) * dx);
                              Vec3 n;
                              bool inside = false;
                              for (size_t b = 0; b < bodies.size(); ++b) {
                                const double d = bodies[b].shape->sdf(x, &n);
-                               if (d < 0) inside = true;
-                               else if (d < cp.radius - 1e-6 * dx) ++pressed[b]; // not the round-off of a support set at the radius
+                               if (d < 0)
+                                 inside = true;
+                               else if (d < cp.radius - 1e-6 * dx)
+                                 ++pressed[b]; // not the round-off of a support set at the radius
                              }
                              return inside;
                            }),
@@ -255,10 +282,13 @@ PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk
   PetscFunctionReturn(0);
 }
 
-void StructureSet::set_stiffness(double kmax) { cp.k = bodies.empty() ? 0.0 : contact_factor * kmax; }
+void StructureSet::set_stiffness(double kmax) {
+  cp.k = bodies.empty() ? 0.0 : contact_factor * kmax;
+}
 
 void StructureSet::forces(size_t n, const double *y4, const double *uv, const double *mass, double t, double *f4) {
-  if (bodies.empty()) return;
+  if (bodies.empty())
+    return;
   touching = contact_forces(n, y4, uv, mass, t, bodies, cp, f4, load.data());
 }
 
@@ -266,7 +296,8 @@ double StructureSet::power(double t) const {
   double p = 0;
   for (size_t b = 0; b < bodies.size(); ++b) { // a structure pushes the ice with minus its load
     const Vec3 V = bodies[b].motion.velocity(t);
-    for (int a = 0; a < 3; ++a) p -= load[3 * b + a] * V[a];
+    for (int a = 0; a < 3; ++a)
+      p -= load[3 * b + a] * V[a];
   }
   return p;
 }
@@ -274,15 +305,17 @@ double StructureSet::power(double t) const {
 PetscErrorCode StructureSet::loads(MPI_Comm comm, std::vector<double> &F) const {
   PetscFunctionBeginUser;
   F = load;
-  if (!F.empty()) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, F.data(), (int)F.size(), MPI_DOUBLE, MPI_SUM, comm));
+  if (!F.empty())
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, F.data(), (int)F.size(), MPI_DOUBLE, MPI_SUM, comm));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode StructureSet::report(MPI_Comm comm) const {
   PetscFunctionBeginUser;
   if (!bodies.empty())
-    PetscCall(PetscPrintf(comm, "IcePD contact: %zu structure(s), penalty stiffness %.4g N/m per point (%g x the stiffest point's bonds)\n",
-                          bodies.size(), cp.k, contact_factor));
+    PetscCall(PetscPrintf(
+        comm, "IcePD contact: %zu structure(s), penalty stiffness %.4g N/m per point (%g x the stiffest point's bonds)\n",
+        bodies.size(), cp.k, contact_factor));
   PetscFunctionReturn(0);
 }
 

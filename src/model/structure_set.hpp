@@ -26,7 +26,7 @@ struct BodySpec {
   std::vector<double> t;                // velocity history breakpoints (s)
   std::vector<std::array<double, 3>> v; // velocity at each (m/s)
   double friction = 0;
-  bool seat = false;          // -body_N_seat: placed at contact in code (StructureSet::seat)
+  bool seat = false;              // -body_N_seat: placed at contact in code (StructureSet::seat)
   double seat_dir[3] = {0, 0, 0}; // from the structure towards the ice (1)
 };
 
@@ -39,8 +39,12 @@ public:
 
   // The shapes, for contact radius dx/2 (a point is a cell of size dx).
   void build(double dx);
-  bool empty() const { return bodies.empty(); }
-  size_t size() const { return bodies.size(); }
+  bool empty() const {
+    return bodies.empty();
+  }
+  size_t size() const {
+    return bodies.size();
+  }
   // Every structure with -body_N_seat is moved along its direction until its nearest ice point
   // is exactly at the contact radius: touching, no slack and no preload, at any dx (pts: every
   // lattice point of the ice; the same list on every rank).  Rebuilds the shapes.
@@ -51,7 +55,9 @@ public:
   // One penalty stiffness for every point, contact_factor times the stiffest point's bond
   // stiffness (kmax, N/m); the friction cap needs the step (set_step).
   void set_stiffness(double kmax);
-  void set_step(double dt) { cp.dt = dt; }
+  void set_step(double dt) {
+    cp.dt = dt;
+  }
 
   // Adds contact forces to f4 and sets the per-structure load (this rank's points).
   void forces(size_t n, const double *y4, const double *uv, const double *mass, double t, double *f4);

@@ -32,7 +32,8 @@ PetscErrorCode TimeStep::compute(MPI_Comm comm, const StepBoundInput &in) {
   double dtmin = 1e300, vmin = 1e300, vmax = 0;
   for (size_t i = 0; i < in.n_own; ++i) {
     const double kk = in.w[i] * in.ksum[i] + in.k_contact + 12 * in.k_repulsion;
-    if (kk > 0) dtmin = std::min(dtmin, std::sqrt(2.0 * in.rho_inertia * in.vol[i] / kk));
+    if (kk > 0)
+      dtmin = std::min(dtmin, std::sqrt(2.0 * in.rho_inertia * in.vol[i] / kk));
     vmin = std::min(vmin, in.vol[i]);
     vmax = std::max(vmax, in.vol[i]);
   }

@@ -37,10 +37,10 @@ public:
   // against the limit (one error naming the option and the remedy); prints what is used.
   PetscErrorCode check(TS ts, double dx, double mass_scale, bool corrected);
 
-  StepLimit sharp;   // the lattice limit and its parts
-  double dt_sa = 0;  // Silling-Askari bound (s)
+  StepLimit sharp;    // the lattice limit and its parts
+  double dt_sa = 0;   // Silling-Askari bound (s)
   double dt_crit = 0; // the limit in use (s)
-  double dt = 0;     // the step (s)
+  double dt = 0;      // the step (s)
 };
 
 } // namespace icepd

@@ -29,7 +29,8 @@ public:
       assign_ring_bins(rings_, m_.n_own(), X0.data(), bin_of_);
     }
     unsigned long n = 0;
-    for (int b : bin_of_) n += b >= 0;
+    for (int b : bin_of_)
+      n += b >= 0;
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_UNSIGNED_LONG, MPI_SUM, m_.comm));
     PetscCheck(n > 0, m_.comm, PETSC_ERR_USER_INPUT, "-monitor_cracks_radii: no ring holds a material point");
     PetscFunctionReturn(0);
@@ -39,29 +40,34 @@ public:
     PetscCall(file_.open(m_.comm, dir + "/cracks.csv"));
     if (FILE *f = file_.fp()) {
       std::fprintf(f, "step,time_s");
-      for (double r : rings_.radii) std::fprintf(f, ",r%g_crossings,r%g_cracked_fraction", r, r);
+      for (double r : rings_.radii)
+        std::fprintf(f, ",r%g_crossings,r%g_cracked_fraction", r, r);
       std::fprintf(f, ",radial_cracks\n");
     }
     PetscFunctionReturn(0);
   }
   PetscErrorCode observe(TS ts, PetscInt step, PetscReal t, Vec) override {
     PetscFunctionBeginUser;
-    if (step % every_ && !last_step(ts)) PetscFunctionReturn(0);
+    if (step % every_ && !last_step(ts))
+      PetscFunctionReturn(0);
     std::vector<double> bins(rings_.total_bins, -1.0);
     {
       PointSet::Field<PetscReal> dmg;
       PetscCall(m_.points.get("damage", dmg));
       for (size_t i = 0; i < m_.n_own(); ++i)
-        if (bin_of_[i] >= 0) bins[bin_of_[i]] = std::max(bins[bin_of_[i]], (double)dmg[i]);
+        if (bin_of_[i] >= 0)
+          bins[bin_of_[i]] = std::max(bins[bin_of_[i]], (double)dmg[i]);
     }
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, bins.data(), (int)bins.size(), MPI_DOUBLE, MPI_MAX, m_.comm));
     FILE *f = file_.fp();
-    if (f) std::fprintf(f, "%d,%.9e", (int)step, (double)t);
+    if (f)
+      std::fprintf(f, "%d,%.9e", (int)step, (double)t);
     int radial = 0;
     for (size_t k = 0; k < rings_.radii.size(); ++k) {
       double cov;
       const int n = count_crossings(bins.data() + rings_.first[k], rings_.nbins[k], threshold_, &cov);
-      if (f) std::fprintf(f, ",%d,%.4f", n, cov);
+      if (f)
+        std::fprintf(f, ",%d,%.4f", n, cov);
       if (cov >= closed_) {
         if (closed_t_ < 0) {
           closed_t_ = t;
@@ -69,17 +75,22 @@ public:
           PetscCall(PetscPrintf(m_.comm, "IcePD cracks: circumferential crack closed on the ring r = %g m at t = %.5g s\n",
                                 rings_.radii[k], (double)t));
         }
-      } else radial = std::max(radial, n);
+      } else
+        radial = std::max(radial, n);
     }
-    if (f) std::fprintf(f, ",%d\n", radial);
-    if (radial > 0 && first_radial_t_ < 0) first_radial_t_ = t;
+    if (f)
+      std::fprintf(f, ",%d\n", radial);
+    if (radial > 0 && first_radial_t_ < 0)
+      first_radial_t_ = t;
     if (radial > max_radial_) {
       max_radial_ = radial;
       max_radial_t_ = t;
     }
     PetscFunctionReturn(0);
   }
-  PetscErrorCode finish(TS) override { return file_.commit(); }
+  PetscErrorCode finish(TS) override {
+    return file_.commit();
+  }
   void summary(FILE *f) const override { // -1: not seen
     std::fprintf(f,
                  "cracks_first_radial_time_s: %.6e\ncracks_max_radial: %d\ncracks_max_radial_time_s: %.6e\n"
@@ -121,9 +132,11 @@ PetscErrorCode crack_monitor_create(Model &m, std::vector<Monitor *> &out) {
   PetscReal v[64];
   PetscInt nv = 2;
   PetscCall(check_option_value(comm, "-monitor_cracks_center", "x,y (m)", OptKind::real_list));
-  PetscCall(PetscOptionsRealArray("-monitor_cracks_center", "Centre of the crack rings in the sheet's plane x,y (m)", NULL, v, &nv, &set));
+  PetscCall(PetscOptionsRealArray("-monitor_cracks_center", "Centre of the crack rings in the sheet's plane x,y (m)", NULL, v,
+                                  &nv, &set));
   PetscCheck(!set || nv == 2, comm, PETSC_ERR_USER_INPUT, "-monitor_cracks_center: expected 2 numbers x,y (m), got %d", (int)nv);
-  if (set) center[0] = v[0], center[1] = v[1];
+  if (set)
+    center[0] = v[0], center[1] = v[1];
   PetscCheck(!on || set, comm, PETSC_ERR_USER_INPUT, "-monitor_cracks needs -monitor_cracks_center x,y (m)");
   nv = 64;
   PetscCall(check_option_value(comm, "-monitor_cracks_radii", "r1,r2,... (m)", OptKind::real_list));
@@ -134,7 +147,8 @@ PetscErrorCode crack_monitor_create(Model &m, std::vector<Monitor *> &out) {
                "-monitor_cracks_radii: %s out of range; allowed: > 0 m and increasing", fmt_num(v[k]).c_str());
     radii.push_back(v[k]);
   }
-  ICEPD_OPT_REAL("-monitor_cracks_threshold", "Damage (Eq. 8) at or above which a ring bin counts as cracked (1)", &threshold, NULL);
+  ICEPD_OPT_REAL("-monitor_cracks_threshold", "Damage (Eq. 8) at or above which a ring bin counts as cracked (1)", &threshold,
+                 NULL);
   ICEPD_OPT_REAL("-monitor_cracks_closed", "Fraction of a ring cracked at which it counts as a closed circumferential crack (1)",
                  &closed, NULL);
   ICEPD_OPT_INT("-monitor_cracks_every", "Crack row (cracks.csv) every k steps (steps)", &every, NULL);
@@ -142,7 +156,8 @@ PetscErrorCode crack_monitor_create(Model &m, std::vector<Monitor *> &out) {
   ICEPD_CHECK_RANGE(threshold > 0 && threshold <= 1, "-monitor_cracks_threshold", threshold, "0 < damage <= 1");
   ICEPD_CHECK_RANGE(closed > 0 && closed <= 1, "-monitor_cracks_closed", closed, "0 < fraction <= 1");
   ICEPD_CHECK_RANGE(every >= 1, "-monitor_cracks_every", every, ">= 1 step");
-  if (on) out.push_back(new CrackMonitor(m, center, radii, threshold, closed, every));
+  if (on)
+    out.push_back(new CrackMonitor(m, center, radii, threshold, closed, every));
   PetscFunctionReturn(0);
 }
 

@@ -28,7 +28,8 @@ public:
     PetscFunctionReturn(0);
   }
   ~PointView() {
-    if (x_) PetscCallAbort(PETSC_COMM_SELF, VecRestoreArrayRead(X_, &x_));
+    if (x_)
+      PetscCallAbort(PETSC_COMM_SELF, VecRestoreArrayRead(X_, &x_));
   }
   PointData d;
 
@@ -48,7 +49,8 @@ public:
     PetscCall(TSGetMaxTime(ts, &tmax));
     if (!on_command_line("-snapshot_times") && times_.back() > tmax) { // the preset's list, a shorter run
       size_t keep = 0;
-      while (keep < times_.size() && times_[keep] <= tmax) ++keep;
+      while (keep < times_.size() && times_[keep] <= tmax)
+        ++keep;
       PetscCall(PetscPrintf(m_.comm, "IcePD note: the scene's snapshots after -ts_max_time %g s dropped (%zu of %zu kept)\n",
                             (double)tmax, keep, times_.size()));
       times_.resize(keep);
@@ -59,7 +61,8 @@ public:
   }
   PetscErrorCode open(const std::string &dir) override {
     PetscFunctionBeginUser;
-    if (times_.empty()) PetscFunctionReturn(0);
+    if (times_.empty())
+      PetscFunctionReturn(0);
     PointData d;
     PointSet::Field<PetscReal> X0;
     PetscCall(m_.points.get("X0", X0));
@@ -73,7 +76,8 @@ public:
   }
   PetscErrorCode observe(TS, PetscInt, PetscReal t, Vec X) override {
     PetscFunctionBeginUser;
-    if (!opened_ || next_ >= times_.size() || t < times_[next_] * (1 - 1e-12)) PetscFunctionReturn(0);
+    if (!opened_ || next_ >= times_.size() || t < times_[next_] * (1 - 1e-12))
+      PetscFunctionReturn(0);
     PetscCall(PetscLogEventBegin(g_ev.output, 0, 0, 0, 0));
     {
       PointView v;
@@ -81,12 +85,14 @@ public:
       PetscCall(file_.write(v.d, t));
     }
     PetscCall(PetscLogEventEnd(g_ev.output, 0, 0, 0, 0));
-    while (next_ < times_.size() && t >= times_[next_] * (1 - 1e-12)) ++next_;
+    while (next_ < times_.size() && t >= times_[next_] * (1 - 1e-12))
+      ++next_;
     PetscFunctionReturn(0);
   }
   PetscErrorCode finish(TS) override {
     PetscFunctionBeginUser;
-    if (opened_) PetscCall(file_.commit(m_.comm));
+    if (opened_)
+      PetscCall(file_.commit(m_.comm));
     PetscFunctionReturn(0);
   }
 
@@ -106,7 +112,9 @@ public:
     path_ = dir + "/fields.h5";
     return 0;
   }
-  PetscErrorCode observe(TS, PetscInt, PetscReal, Vec) override { return 0; }
+  PetscErrorCode observe(TS, PetscInt, PetscReal, Vec) override {
+    return 0;
+  }
   PetscErrorCode finish(TS ts) override {
     Vec X;
     PetscReal t;
@@ -139,7 +147,8 @@ PetscErrorCode output_monitors_create(Model &m, std::vector<Monitor *> &out) {
   PetscReal v[64];
   PetscInt nv = 64;
   PetscCall(check_option_value(comm, "-snapshot_times", "t1,t2,... (s)", OptKind::real_list));
-  PetscCall(PetscOptionsRealArray("-snapshot_times", "Times of damage/displacement snapshots to snapshots.h5 and snapshots.xmf (s), increasing",
+  PetscCall(PetscOptionsRealArray("-snapshot_times",
+                                  "Times of damage/displacement snapshots to snapshots.h5 and snapshots.xmf (s), increasing",
                                   NULL, v, &nv, &set));
   for (int k = 0; set && k < nv; ++k) {
     PetscCheck(v[k] >= 0 && (k == 0 || v[k] > v[k - 1]), comm, PETSC_ERR_USER_INPUT,
@@ -148,8 +157,10 @@ PetscErrorCode output_monitors_create(Model &m, std::vector<Monitor *> &out) {
   }
   ICEPD_OPT_BOOL("-write_fields", "Write the final fields (damage, displacement, ...) to fields.h5", &fields, NULL);
   PetscOptionsEnd();
-  if (!times.empty()) out.push_back(new SnapshotMonitor(m, times));
-  if (fields) out.push_back(new FieldsMonitor(m));
+  if (!times.empty())
+    out.push_back(new SnapshotMonitor(m, times));
+  if (fields)
+    out.push_back(new FieldsMonitor(m));
   PetscFunctionReturn(0);
 }
 

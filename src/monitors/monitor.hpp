@@ -18,16 +18,24 @@ class Monitor {
 public:
   virtual ~Monitor() = default;
   // Checks that need the set-up model and the end time (before anything is written).
-  virtual PetscErrorCode prepare(TS) { return 0; }
+  virtual PetscErrorCode prepare(TS) {
+    return 0;
+  }
   // Open the files (every option has been checked by then).
-  virtual PetscErrorCode open(const std::string & /*dir*/) { return 0; }
+  virtual PetscErrorCode open(const std::string & /*dir*/) {
+    return 0;
+  }
   // TS calls it after every step (and before the first).
   virtual PetscErrorCode observe(TS ts, PetscInt step, PetscReal t, Vec X) = 0;
   // The run ended as asked: give the files their final names.
-  virtual PetscErrorCode finish(TS) { return 0; }
+  virtual PetscErrorCode finish(TS) {
+    return 0;
+  }
   // What the monitor found, as "key: value" lines of summary.txt, and on the terminal.
   virtual void summary(FILE *) const {}
-  virtual PetscErrorCode report(MPI_Comm) const { return 0; }
+  virtual PetscErrorCode report(MPI_Comm) const {
+    return 0;
+  }
 };
 
 // The monitors the options ask for (each reads its own options).

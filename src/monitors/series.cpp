@@ -11,7 +11,8 @@ namespace icepd {
 
 bool last_step(TS ts) {
   TSConvergedReason reason = TS_CONVERGED_ITERATING;
-  if (TSGetConvergedReason(ts, &reason)) return false;
+  if (TSGetConvergedReason(ts, &reason))
+    return false;
   return reason != TS_CONVERGED_ITERATING;
 }
 
@@ -25,7 +26,9 @@ public:
     PetscFunctionBeginUser;
     PetscCall(file_.open(m_.comm, dir + "/energy.csv"));
     if (FILE *f = file_.fp())
-      std::fprintf(f, "step,time_s,kinetic_J,strain_J,external_work_J,balance_J,kinetic_over_strain,broken_bonds,max_damage,max_stretch\n");
+      std::fprintf(
+          f,
+          "step,time_s,kinetic_J,strain_J,external_work_J,balance_J,kinetic_over_strain,broken_bonds,max_damage,max_stretch\n");
     PetscFunctionReturn(0);
   }
   PetscErrorCode observe(TS ts, PetscInt step, PetscReal t, Vec X) override {
@@ -33,7 +36,8 @@ public:
     double ke, se, dmax;
     size_t broken;
     PetscFunctionBeginUser;
-    if (step % every_ && !last_step(ts)) PetscFunctionReturn(0);
+    if (step % every_ && !last_step(ts))
+      PetscFunctionReturn(0);
     PetscCall(VecGetArrayRead(X, &x));
     PetscCall(m_.kinetic_energy(x, &ke, NULL, NULL));
     PetscCall(m_.strain_energy(x, &se));
@@ -50,7 +54,9 @@ public:
     }
     PetscFunctionReturn(0);
   }
-  PetscErrorCode finish(TS) override { return file_.commit(); }
+  PetscErrorCode finish(TS) override {
+    return file_.commit();
+  }
 
 private:
   Model &m_;
@@ -67,7 +73,8 @@ public:
     PetscCall(file_.open(m_.comm, dir + "/reactions.csv"));
     if (FILE *f = file_.fp()) {
       std::fprintf(f, "step,time_s");
-      for (size_t k = 0; k < m_.conditions.bcs.size(); ++k) std::fprintf(f, ",bc%zu_Fx_N,bc%zu_Fy_N,bc%zu_Fz_N", k, k, k);
+      for (size_t k = 0; k < m_.conditions.bcs.size(); ++k)
+        std::fprintf(f, ",bc%zu_Fx_N,bc%zu_Fy_N,bc%zu_Fz_N", k, k, k);
       std::fprintf(f, "\n");
     }
     PetscFunctionReturn(0);
@@ -75,16 +82,20 @@ public:
   PetscErrorCode observe(TS ts, PetscInt step, PetscReal t, Vec) override {
     std::vector<double> R;
     PetscFunctionBeginUser;
-    if (step % every_ && !last_step(ts)) PetscFunctionReturn(0);
+    if (step % every_ && !last_step(ts))
+      PetscFunctionReturn(0);
     PetscCall(m_.conditions.reactions(m_.comm, R));
     if (FILE *f = file_.fp()) {
       std::fprintf(f, "%d,%.9e", (int)step, (double)t);
-      for (double r : R) std::fprintf(f, ",%.9e", r);
+      for (double r : R)
+        std::fprintf(f, ",%.9e", r);
       std::fprintf(f, "\n");
     }
     PetscFunctionReturn(0);
   }
-  PetscErrorCode finish(TS) override { return file_.commit(); }
+  PetscErrorCode finish(TS) override {
+    return file_.commit();
+  }
 
 private:
   Model &m_;
@@ -96,7 +107,8 @@ private:
 // tracked every step, not only on the rows.
 class LoadMonitor : public Monitor {
 public:
-  LoadMonitor(Model &m, PetscInt every) : m_(m), every_(every), peak_(m.structures.size(), 0.0), peak_t_(m.structures.size(), 0.0) {}
+  LoadMonitor(Model &m, PetscInt every)
+      : m_(m), every_(every), peak_(m.structures.size(), 0.0), peak_t_(m.structures.size(), 0.0) {}
   PetscErrorCode open(const std::string &dir) override {
     PetscFunctionBeginUser;
     PetscCall(file_.open(m_.comm, dir + "/load.csv"));
@@ -115,9 +127,11 @@ public:
     if (step > 0) // the state after a step (step 0: before the first)
       for (size_t b = 0; b < peak_.size(); ++b) {
         const double a = std::sqrt(F[3 * b] * F[3 * b] + F[3 * b + 1] * F[3 * b + 1] + F[3 * b + 2] * F[3 * b + 2]);
-        if (a > peak_[b]) peak_[b] = a, peak_t_[b] = t;
+        if (a > peak_[b])
+          peak_[b] = a, peak_t_[b] = t;
       }
-    if (step % every_ && !last_step(ts)) PetscFunctionReturn(0);
+    if (step % every_ && !last_step(ts))
+      PetscFunctionReturn(0);
     if (FILE *f = file_.fp()) {
       std::fprintf(f, "%d,%.9e", (int)step, (double)t);
       for (size_t b = 0; b < m_.structures.size(); ++b) {
@@ -128,7 +142,9 @@ public:
     }
     PetscFunctionReturn(0);
   }
-  PetscErrorCode finish(TS) override { return file_.commit(); }
+  PetscErrorCode finish(TS) override {
+    return file_.commit();
+  }
   void summary(FILE *f) const override {
     for (size_t b = 0; b < peak_.size(); ++b)
       std::fprintf(f, "body%zu_peak_N: %.6e\nbody%zu_peak_time_s: %.6e\n", b, peak_[b], b, peak_t_[b]);
@@ -159,7 +175,8 @@ public:
       PetscCall(m_.points.get("X0", X0));
       for (size_t p = 0; p < boxes_.size(); ++p)
         for (size_t i = 0; i < m_.n_own(); ++i)
-          if (box_contains(boxes_[p], &X0[3 * i], m_.lat.dx)) pts_[p].push_back((uint32_t)i);
+          if (box_contains(boxes_[p], &X0[3 * i], m_.lat.dx))
+            pts_[p].push_back((uint32_t)i);
     }
     for (size_t p = 0; p < boxes_.size(); ++p) {
       unsigned long n = pts_[p].size();
@@ -182,12 +199,14 @@ public:
   PetscErrorCode observe(TS ts, PetscInt step, PetscReal t, Vec X) override {
     const PetscScalar *x;
     PetscFunctionBeginUser;
-    if (step % every_ && !last_step(ts)) PetscFunctionReturn(0);
+    if (step % every_ && !last_step(ts))
+      PetscFunctionReturn(0);
     PetscCall(VecGetArrayRead(X, &x));
     std::vector<double> m(7 * pts_.size(), 0.0);
     for (size_t p = 0; p < pts_.size(); ++p) {
       for (uint32_t i : pts_[p])
-        for (int a = 0; a < 6; ++a) m[7 * p + a] += x[6 * i + a];
+        for (int a = 0; a < 6; ++a)
+          m[7 * p + a] += x[6 * i + a];
       m[7 * p + 6] = (double)pts_[p].size();
     }
     PetscCall(VecRestoreArrayRead(X, &x));
@@ -195,12 +214,15 @@ public:
     if (FILE *f = file_.fp()) {
       std::fprintf(f, "%d,%.9e", (int)step, (double)t);
       for (size_t p = 0; p < pts_.size(); ++p)
-        for (int a = 0; a < 6; ++a) std::fprintf(f, ",%.9e", m[7 * p + a] / m[7 * p + 6]);
+        for (int a = 0; a < 6; ++a)
+          std::fprintf(f, ",%.9e", m[7 * p + a] / m[7 * p + 6]);
       std::fprintf(f, "\n");
     }
     PetscFunctionReturn(0);
   }
-  PetscErrorCode finish(TS) override { return file_.commit(); }
+  PetscErrorCode finish(TS) override {
+    return file_.commit();
+  }
 
 private:
   Model &m_;
@@ -223,7 +245,8 @@ public:
       last_step_ = 0;
       PetscFunctionReturn(0);
     }
-    if (now - last_ < interval_ && !last_step(ts)) PetscFunctionReturn(0);
+    if (now - last_ < interval_ && !last_step(ts))
+      PetscFunctionReturn(0);
     PetscReal tmax;
     PetscInt smax;
     PetscCall(TSGetMaxTime(ts, &tmax));
@@ -231,10 +254,11 @@ public:
     const double frac = std::min(1.0, std::max(t / tmax, (double)step / smax));
     const double rate = (step - last_step_) / std::max(now - last_, 1e-9);
     const double left = frac > 0 ? (now - start_) * (1 - frac) / frac : 0;
-    PetscCall(PetscPrintf(comm_,
-                          "IcePD progress: t = %.5g s (%5.1f%%), step %d, %.1f steps/s, %.3g s of simulated time per wall second, "
-                          "about %.0f s left\n",
-                          (double)t, 100 * frac, (int)step, rate, t / std::max(now - start_, 1e-9), left));
+    PetscCall(
+        PetscPrintf(comm_,
+                    "IcePD progress: t = %.5g s (%5.1f%%), step %d, %.1f steps/s, %.3g s of simulated time per wall second, "
+                    "about %.0f s left\n",
+                    (double)t, 100 * frac, (int)step, rate, t / std::max(now - start_, 1e-9), left));
     last_ = now;
     last_step_ = step;
     PetscFunctionReturn(0);
@@ -265,10 +289,11 @@ PetscErrorCode series_monitors_create(Model &m, std::vector<Monitor *> &out) {
     char name[64];
     Box b;
     PetscCall(PetscSNPrintf(name, sizeof(name), "-probe_%d_box", r));
-    PetscCall(read_box_option(PetscOptionsObject, comm, name,
-                              "Probe: mean displacement and velocity of the points in xmin,ymin,zmin,xmax,ymax,zmax (m) to probe.csv",
-                              b, &set));
-    if (!set) break;
+    PetscCall(read_box_option(
+        PetscOptionsObject, comm, name,
+        "Probe: mean displacement and velocity of the points in xmin,ymin,zmin,xmax,ymax,zmax (m) to probe.csv", b, &set));
+    if (!set)
+      break;
     probes.push_back(b);
   }
   ICEPD_OPT_INT("-monitor_probe_every", "Probe row every k steps (steps)", &probe_every, NULL);
@@ -278,11 +303,16 @@ PetscErrorCode series_monitors_create(Model &m, std::vector<Monitor *> &out) {
   ICEPD_CHECK_RANGE(energy_every >= 1, "-monitor_energy_every", energy_every, ">= 1 step");
   ICEPD_CHECK_RANGE(probe_every >= 1, "-monitor_probe_every", probe_every, ">= 1 step");
   ICEPD_CHECK_RANGE(interval > 0, "-monitor_progress_interval", interval, "> 0 s");
-  if (energy) out.push_back(new EnergyMonitor(m, energy_every));
-  if (!m.conditions.bcs.empty()) out.push_back(new ReactionMonitor(m, energy_every)); // whether or not energy.csv is written
-  if (!probes.empty()) out.push_back(new ProbeMonitor(m, probes, probe_every));
-  if (!m.structures.empty()) out.push_back(new LoadMonitor(m, load_every));
-  if (progress) out.push_back(new ProgressMonitor(comm, interval));
+  if (energy)
+    out.push_back(new EnergyMonitor(m, energy_every));
+  if (!m.conditions.bcs.empty())
+    out.push_back(new ReactionMonitor(m, energy_every)); // whether or not energy.csv is written
+  if (!probes.empty())
+    out.push_back(new ProbeMonitor(m, probes, probe_every));
+  if (!m.structures.empty())
+    out.push_back(new LoadMonitor(m, load_every));
+  if (progress)
+    out.push_back(new ProgressMonitor(comm, interval));
   PetscFunctionReturn(0);
 }
 
@@ -306,7 +336,8 @@ static PetscErrorCode monitor_destroy(void **ctx) {
 
 PetscErrorCode monitors_attach(TS ts, const std::vector<Monitor *> &mons) {
   PetscFunctionBeginUser;
-  for (Monitor *mon : mons) PetscCall(TSMonitorSet(ts, monitor_call, mon, monitor_destroy));
+  for (Monitor *mon : mons)
+    PetscCall(TSMonitorSet(ts, monitor_call, mon, monitor_destroy));
   PetscFunctionReturn(0);
 }
 

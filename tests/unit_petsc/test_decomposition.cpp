@@ -18,7 +18,9 @@
 
 using namespace icepd;
 
-static double code_of(const Ijk &q) { return 1e6 * q[0] + 1e3 * q[1] + q[2] + 0.25; }
+static double code_of(const Ijk &q) {
+  return 1e6 * q[0] + 1e3 * q[1] + q[2] + 0.25;
+}
 
 static PetscErrorCode run() {
   PetscMPIInt rank, size;
@@ -30,7 +32,8 @@ static PetscErrorCode run() {
   for (int k = 0; k < 5; ++k)
     for (int j = 0; j < 7; ++j)
       for (int i = 0; i < 13; ++i)
-        if (!(i >= 5 && i <= 7 && j >= 2 && j <= 4)) all.push_back({i, j, k}); // a hole through the block
+        if (!(i >= 5 && i <= 7 && j >= 2 && j <= 4))
+          all.push_back({i, j, k}); // a hole through the block
   order_lattice_points(all);
   const double origin[3] = {0, 0, 0};
   PointSet pts;
@@ -44,13 +47,17 @@ static PetscErrorCode run() {
   int n = (int)mine.size();
   std::vector<int> counts(size), displs(size, 0);
   PetscCallMPI(MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, PETSC_COMM_WORLD));
-  for (int r = 1; r < size; ++r) displs[r] = displs[r - 1] + 3 * counts[r - 1];
+  for (int r = 1; r < size; ++r)
+    displs[r] = displs[r - 1] + 3 * counts[r - 1];
   std::vector<int> c3(size);
-  for (int r = 0; r < size; ++r) c3[r] = 3 * counts[r];
+  for (int r = 0; r < size; ++r)
+    c3[r] = 3 * counts[r];
   std::vector<int32_t> flat(3 * all.size());
-  PetscCallMPI(MPI_Allgatherv(mine.data(), 3 * n, MPI_INT32_T, flat.data(), c3.data(), displs.data(), MPI_INT32_T, PETSC_COMM_WORLD));
+  PetscCallMPI(
+      MPI_Allgatherv(mine.data(), 3 * n, MPI_INT32_T, flat.data(), c3.data(), displs.data(), MPI_INT32_T, PETSC_COMM_WORLD));
   std::vector<Ijk> got(all.size());
-  for (size_t p = 0; p < all.size(); ++p) got[p] = {flat[3 * p], flat[3 * p + 1], flat[3 * p + 2]};
+  for (size_t p = 0; p < all.size(); ++p)
+    got[p] = {flat[3 * p], flat[3 * p + 1], flat[3 * p + 2]};
   std::sort(got.begin(), got.end());
   std::vector<Ijk> want = all;
   std::sort(want.begin(), want.end());
@@ -63,20 +70,25 @@ static PetscErrorCode run() {
   // the halo copies each ghost's record from its owner
   std::vector<double> a4(4 * dec.n_local(), -1.0);
   for (size_t i = 0; i < dec.n_own(); ++i)
-    for (int a = 0; a < 4; ++a) a4[4 * i + a] = code_of(dec.ijk()[i]) + a;
+    for (int a = 0; a < 4; ++a)
+      a4[4 * i + a] = code_of(dec.ijk()[i]) + a;
   PetscCall(dec.update(a4.data(), false));
   int bad = 0;
   for (size_t i = dec.n_own(); i < dec.n_local(); ++i)
-    for (int a = 0; a < 4; ++a) bad += a4[4 * i + a] != code_of(dec.ijk()[i]) + a;
-  for (size_t i = 0; i < dec.n_own(); ++i) a4[4 * i] += 0.5, a4[4 * i + 3] = -7; // positions only: w must stay
+    for (int a = 0; a < 4; ++a)
+      bad += a4[4 * i + a] != code_of(dec.ijk()[i]) + a;
+  for (size_t i = 0; i < dec.n_own(); ++i)
+    a4[4 * i] += 0.5, a4[4 * i + 3] = -7; // positions only: w must stay
   PetscCall(dec.update(a4.data(), true));
-  for (size_t i = dec.n_own(); i < dec.n_local(); ++i) bad += a4[4 * i] != code_of(dec.ijk()[i]) + 0.5 || a4[4 * i + 3] != code_of(dec.ijk()[i]) + 3;
+  for (size_t i = dec.n_own(); i < dec.n_local(); ++i)
+    bad += a4[4 * i] != code_of(dec.ijk()[i]) + 0.5 || a4[4 * i + 3] != code_of(dec.ijk()[i]) + 3;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &bad, 1, MPI_INT, MPI_SUM, PETSC_COMM_WORLD));
   long ghosts = (long)dec.n_ghost();
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ghosts, 1, MPI_LONG, MPI_SUM, PETSC_COMM_WORLD));
   if (rank == 0) {
     char what[128];
-    std::snprintf(what, sizeof(what), "%d rank(s): %ld ghost records equal their owners' (whole record, then positions only)", size, ghosts);
+    std::snprintf(what, sizeof(what), "%d rank(s): %ld ghost records equal their owners' (whole record, then positions only)",
+                  size, ghosts);
     check_true(what, bad == 0 && (size == 1 ? ghosts == 0 : ghosts > 0));
   }
 
@@ -106,7 +118,8 @@ int main(int argc, char **argv) {
   MPI_Allreduce(&f, &all, 1, MPI_INT, MPI_SUM, PETSC_COMM_WORLD);
   int rank;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  if (rank == 0) std::printf("test_decomposition: %d failure(s)\n", all);
+  if (rank == 0)
+    std::printf("test_decomposition: %d failure(s)\n", all);
   PetscCall(PetscFinalize());
   return all ? 1 : 0;
 }

@@ -18,13 +18,16 @@
 
 using namespace icepd;
 
-static void write(const std::string &path, const std::string &text) { std::ofstream(path) << text; }
+static void write(const std::string &path, const std::string &text) {
+  std::ofstream(path) << text;
+}
 
 static PetscErrorCode load(const std::vector<std::string> &args, std::string &scene) {
   std::vector<char *> argv;
   static std::string prog = "test_options";
   argv.push_back(&prog[0]);
-  for (const std::string &a : args) argv.push_back(const_cast<char *>(a.c_str()));
+  for (const std::string &a : args)
+    argv.push_back(const_cast<char *>(a.c_str()));
   PetscFunctionBeginUser;
   PetscCall(PetscOptionsClear(NULL));
   PetscCall(PetscOptionsInsertArgs(NULL, (int)argv.size(), argv.data())); // what PetscInitialize does with argv
@@ -65,13 +68,15 @@ static PetscErrorCode run(const std::string &dir) {
     PetscCall(lat.set_from_options(PETSC_COMM_WORLD));
     check_true("no -scene: nothing merged, the scene is 'custom'", scene == "custom");
     const Box b = lat.regions.at(0);
-    check_close("-sheet_edges fixed: the ice reaches one horizon (0.3 m) below x = 0", b.lo[0], -0.3, 1e-15, "3 x 0.1 in floating point");
+    check_close("-sheet_edges fixed: the ice reaches one horizon (0.3 m) below x = 0", b.lo[0], -0.3, 1e-15,
+                "3 x 0.1 in floating point");
     check_close("... and beyond y = 1 m", b.hi[1], 1.3, 1e-15, "1 + 3 x 0.1 in floating point");
     check_close("... but not through the thickness", b.hi[2], 0.2, 0, "exact");
     const std::vector<Box> band = lat.clamped_bands();
     check_true("the clamped band is four boxes", band.size() == 4);
     double area = 0; // plan area of the band: the grown sheet less the sheet
-    for (const Box &q : band) area += (q.hi[0] - q.lo[0]) * (q.hi[1] - q.lo[1]);
+    for (const Box &q : band)
+      area += (q.hi[0] - q.lo[0]) * (q.hi[1] - q.lo[1]);
     check_close("the band's plan area is (2.6 x 1.6) - (2 x 1) m^2, no overlap", area, 2.6 * 1.6 - 2.0, 1e-12, "floating point");
   }
 
@@ -100,10 +105,12 @@ int main(int argc, char **argv) {
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
   char tmpl[] = "/tmp/icepd-opts-XXXXXX";
   const char *dir = mkdtemp(tmpl);
-  if (!dir) return 1;
+  if (!dir)
+    return 1;
   PetscCall(run(dir));
   const int rc = finish("test_options");
   PetscCall(PetscFinalize());
-  if (std::system((std::string("rm -rf ") + dir).c_str())) std::printf("note: could not remove %s\n", dir);
+  if (std::system((std::string("rm -rf ") + dir).c_str()))
+    std::printf("note: could not remove %s\n", dir);
   return rc;
 }
