@@ -97,6 +97,14 @@ PetscErrorCode BondSystem::build(const PointSet &pts, const Decomposition &dec, 
     y4[4 * i + 3] = vol[i]; // bond weights w_i: the V_i the kernels multiply
   PetscCall(PetscLogEventEnd(g_ev.build, 0, 0, 0, 0));
 
+  PetscCall(report(pts.comm(), fs, dec));
+  PetscFunctionReturn(0);
+}
+
+// Global counts, the partition's quality and the memory per point, printed at set-up.
+PetscErrorCode BondSystem::report(MPI_Comm comm, const FamilyStats &fs, const Decomposition &dec) {
+  const size_t n_own = dec.n_own();
+  PetscFunctionBeginUser;
   // pairs with a ghost are stored on both ranks: count them half
   size_t cross = 0;
   for (uint32_t j : g_.nbr)

@@ -74,6 +74,7 @@ public:
   }
 
 private:
+  PetscErrorCode report(MPI_Comm comm, const FamilyStats &fs, const Decomposition &dec);
   BondCSR g_;
   LatticeSweep sweep_;
   std::vector<BondRef> over_; // scratch of the last evaluation

@@ -22,6 +22,22 @@ PetscErrorCode Model::set_from_options() {
 }
 
 PetscErrorCode Model::set_up(const char *scene) {
+  double vmax;
+  PetscFunctionBeginUser;
+  PetscCall(make_points(scene));
+  PetscCall(make_work_arrays(&vmax));
+  PetscCall(PetscLogStagePush(g_ev.bonds));
+  PetscCall(bonds.build(points, dec, vol, y4.data()));
+  PetscCall(bonds.choose_kernel(comm, dec, vol, lat));
+  PetscCall(PetscLogStagePop());
+
+  PetscCall(set_springs_and_step(vmax));
+  PetscFunctionReturn(0);
+}
+
+// The lattice of the ice regions, less the structures' initial volume, on a swarm, distributed,
+// with the boundary conditions applied and the halo built.
+PetscErrorCode Model::make_points(const char *scene) {
   PetscFunctionBeginUser;
   bonds.set_constants(mat, lat);
   structures.build(lat.dx);
@@ -40,8 +56,12 @@ PetscErrorCode Model::set_up(const char *scene) {
   PetscCall(dec.distribute(points, bonds.st));
   PetscCall(conditions.apply(points, lat.dx, mat.rho));
   PetscCall(dec.build_halo(points, bonds.st));
+  PetscFunctionReturn(0);
+}
 
-  // work arrays; the ghosts' volumes from their owners
+// The work arrays: volumes of owned points and ghosts (the ghosts' from their owners), masses.
+PetscErrorCode Model::make_work_arrays(double *vmax_out) {
+  PetscFunctionBeginUser;
   const size_t n = dec.n_own(), n_loc = dec.n_local();
   y4.assign(4 * n_loc, 0.0);
   f4.assign(4 * n_loc, 0.0);
@@ -64,12 +84,14 @@ PetscErrorCode Model::set_up(const char *scene) {
     vtot += vol[i], vmax = std::max(vmax, vol[i]);
   PetscCallMPI(MPI_Allreduce(&vtot, &total_volume, 1, MPI_DOUBLE, MPI_SUM, comm));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &vmax, 1, MPI_DOUBLE, MPI_MAX, comm));
+  *vmax_out = vmax;
+  PetscFunctionReturn(0);
+}
 
-  PetscCall(PetscLogStagePush(g_ev.bonds));
-  PetscCall(bonds.build(points, dec, vol, y4.data()));
-  PetscCall(bonds.choose_kernel(comm, dec, vol, lat));
-  PetscCall(PetscLogStagePop());
-
+// Contact and repulsion stiffness from the bonds', then the stable step with all of them.
+PetscErrorCode Model::set_springs_and_step(double vmax) {
+  const size_t n = dec.n_own();
+  PetscFunctionBeginUser;
   // Contact: one penalty stiffness, a fraction of the stiffest point's bond stiffness
   // V_i sum_j c V_j / |xi_j| (N/m).  Repulsion: per pair a multiple of a nearest-neighbour bond's.
   std::vector<double> ksum(n);
