@@ -8,6 +8,7 @@
 #include <dirent.h>
 #include <fstream>
 #include <sstream>
+#include <sys/stat.h>
 
 namespace icepd {
 
@@ -37,21 +38,55 @@ static std::string join(const std::vector<std::string> &v) {
   return s;
 }
 
-std::string options_file_problem(const std::string &path) {
+static std::string file_problem(const std::string &path, std::vector<std::string> &chain) {
+  struct stat st;
+  if (stat(path.c_str(), &st) != 0)
+    return "cannot read " + path;
+  if (S_ISDIR(st.st_mode))
+    return path + " is a folder, not a file";
+  if (!S_ISREG(st.st_mode))
+    return path + " is not a regular file (a device or a pipe cannot be an options file)";
+  if (st.st_size > (1 << 20))
+    return path + " is larger than 1 MB: not an options file";
+  if (std::find(chain.begin(), chain.end(), path) != chain.end() || chain.size() > 8)
+    return path + " includes itself through -options_file (or a chain longer than 8)";
+  chain.push_back(path);
   std::ifstream in(path);
   if (!in.good())
     return "cannot read " + path;
   std::string line;
-  int n = 0;
+  int n = 0, options = 0;
   while (std::getline(in, line)) {
     ++n;
+    const std::string where = path + ":" + std::to_string(n) + ": ";
     size_t a = line.find_first_not_of(" \t\r");
     if (a == std::string::npos || line[a] == '#' || line.compare(a, 6, "alias ") == 0)
       continue;
     if (!(line[a] == '-' && a + 1 < line.size() && std::isalpha((unsigned char)line[a + 1])))
-      return path + ":" + std::to_string(n) + ": malformed line '" + line + "' (expected '-option [value]' or a # comment)";
+      return where + "malformed line '" + line + "' (expected '-option [value]' or a # comment)";
+    std::istringstream ls(line.substr(0, line.find('#')));
+    std::vector<std::string> tok;
+    for (std::string t; ls >> t;)
+      tok.push_back(t);
+    if (tok.size() > 2 || (tok.size() == 2 && tok[1].size() > 1 && tok[1][0] == '-' && std::isalpha((unsigned char)tok[1][1])))
+      return where + "two options on one line ('" + line + "'): one '-option [value]' a line";
+    if (++options > 500)
+      return path + ": more than 500 options in one file (PETSc's options table holds 512)";
+    if (tok[0] == "-options_file") {
+      if (tok.size() < 2)
+        return where + "-options_file without a file";
+      const std::string inner = file_problem(tok[1], chain);
+      if (!inner.empty())
+        return inner;
+    }
   }
+  chain.pop_back();
   return "";
+}
+
+std::string options_file_problem(const std::string &path) {
+  std::vector<std::string> chain;
+  return file_problem(path, chain);
 }
 
 // The preset's own base (a line "-scene_base NAME"), or "".
@@ -139,9 +174,11 @@ PetscErrorCode AppOptions::set_from_options(MPI_Comm comm) {
   PetscOptionsBegin(comm, NULL, "IcePD: bond-based peridynamics (PMB) for ice broken by rigid structures", NULL);
   const std::string scenes =
       "Scene preset (options/NAME.opts) or a file path/to/NAME.opts; available: " + join(available_scenes());
+  note_option("-scene");
   PetscCall(PetscOptionsString("-scene", scenes.c_str(), NULL, scene.c_str(), buf, sizeof(buf), NULL));
   const std::string def_out = "output/" + scene;
   PetscCall(PetscStrncpy(buf, def_out.c_str(), sizeof(buf)));
+  note_option("-output_dir");
   PetscCall(PetscOptionsString("-output_dir", "Output folder for energy.csv, load.csv, reactions.csv, probe.csv, fields.h5, ...",
                                NULL, buf, buf, sizeof(buf), &set));
   PetscCheck(!set || buf[0], comm, PETSC_ERR_USER_INPUT, "-output_dir: missing value (a folder path)");

@@ -2,6 +2,7 @@
 
 #include "base/events.hpp"
 #include "base/files.hpp"
+#include "base/option_read.hpp"
 #include "integrate/pdverlet.hpp"
 
 #include <algorithm>
@@ -61,6 +62,10 @@ static PetscErrorCode check_ts_type(MPI_Comm comm) {
              "-ts_type %s: not offered; allowed: pdverlet (default, velocity Verlet, one force evaluation a step), rk, ssp, "
              "euler (explicit methods on the first-order form)",
              type);
+  // PETSc's parser neither names the option nor refuses an empty value or a wrapped integer
+  PetscCall(check_option_value(comm, "-ts_dt", "the time step (s)", OptKind::real));
+  PetscCall(check_option_value(comm, "-ts_max_time", "the end of the run (s)", OptKind::real));
+  PetscCall(check_option_value(comm, "-ts_max_steps", "the number of steps", OptKind::integer));
   PetscCall(PetscOptionsHasName(NULL, NULL, "-ts_max_time", &has_time));
   PetscCall(PetscOptionsHasName(NULL, NULL, "-ts_max_steps", &has_steps));
   PetscCheck(has_time || has_steps, comm, PETSC_ERR_USER_INPUT,
@@ -95,25 +100,72 @@ static PetscErrorCode setup_ts(Simulation &s) {
   PetscCall(TSSetFromOptions(s.ts));
   PetscCall(m.step.check(s.ts, m.lat.dx, m.mat.mass_scale, m.bonds.surface_correction == SurfaceCorrection::directional));
   m.structures.set_step(m.step.dt); // the friction cap (structures/contact.hpp)
+  PetscCall(m.structures.check_speed(m.comm, m.step.dt, m.lat.dx));
   for (Monitor *mon : s.monitors)
     PetscCall(mon->prepare(s.ts));
   PetscFunctionReturn(0);
 }
 
-// An option nobody read is most likely a typo.
-static PetscErrorCode warn_unused_options(MPI_Comm comm) {
+// An option nobody read is most likely a typo: refused before the run, with the nearest known name,
+// unless -allow_unused_options (scripts that pass extra options on purpose; then a warning).
+static PetscErrorCode check_unused_options(MPI_Comm comm) {
+  static const char *const skip_exact[] = {"scene", "scene_base", "help", "info", "allow_unused_options", "version"};
+  static const char *const skip_prefix[] = {"log",
+                                            "options_",
+                                            "malloc",
+                                            "on_error",
+                                            "no_signal_handler",
+                                            "fp_trap",
+                                            "mpi_",
+                                            "viewer",
+                                            "check_pointer",
+                                            "history",
+                                            "debugger",
+                                            "start_in_debugger",
+                                            "stop_for_debugger",
+                                            "display",
+                                            "nox",
+                                            "skip_petscrc",
+                                            "objects_dump",
+                                            "memory_view",
+                                            "saws",
+                                            "use_gpu",
+                                            "device",
+                                            "sf_",
+                                            "vecscatter",
+                                            "petsc"};
+  // PETSc's TS options a user is likely to mistype (the ones IcePD itself reads are known already)
+  static const std::vector<std::string> ts_options = {"-ts_dt",      "-ts_max_time",   "-ts_max_steps",
+                                                      "-ts_type",    "-ts_adapt_type", "-ts_monitor",
+                                                      "-ts_rk_type", "-ts_ssp_type",   "-ts_exact_final_time"};
   PetscInt n;
   char **names, **values;
+  PetscBool allow;
   PetscFunctionBeginUser;
+  PetscCall(PetscOptionsHasName(NULL, NULL, "-allow_unused_options", &allow));
   PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
+  std::string first, hint;
   for (PetscInt k = 0; k < n; ++k) {
-    if (!std::strcmp(names[k], "scene") || !std::strcmp(names[k], "scene_base") || !std::strncmp(names[k], "log", 3) ||
-        !std::strncmp(names[k], "options_", 8) || !std::strncmp(names[k], "malloc", 6) || !std::strcmp(names[k], "help") ||
-        !std::strcmp(names[k], "info"))
+    bool skip = false;
+    for (const char *e : skip_exact)
+      skip = skip || !std::strcmp(names[k], e);
+    for (const char *p : skip_prefix)
+      skip = skip || !std::strncmp(names[k], p, std::strlen(p));
+    if (skip)
       continue;
-    PetscCall(PetscPrintf(comm, "IcePD warning: option -%s was not used (a typo? -help lists the options)\n", names[k]));
+    const std::string name = std::string("-") + names[k];
+    const std::string near = nearest_option(name, ts_options);
+    const std::string h = near.empty() ? "" : " (did you mean " + near + "?)";
+    if (allow)
+      PetscCall(PetscPrintf(comm, "IcePD warning: option %s was not used%s\n", name.c_str(), h.c_str()));
+    else if (first.empty())
+      first = name, hint = h;
   }
   PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
+  PetscCheck(
+      first.empty(), comm, PETSC_ERR_USER_INPUT,
+      "%s: unknown option%s; -help lists them (numbered options start at 0 with no gaps; -allow_unused_options runs anyway)",
+      first.c_str(), hint.c_str());
   PetscFunctionReturn(0);
 }
 
@@ -137,7 +189,7 @@ PetscErrorCode sim_setup(Simulation &s) {
   }
   PetscCall(s.model.set_up(s.opt.scene.c_str()));
   PetscCall(setup_ts(s));
-  PetscCall(warn_unused_options(s.model.comm));
+  PetscCall(check_unused_options(s.model.comm));
   PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
 }
@@ -208,8 +260,9 @@ PetscErrorCode sim_run(Simulation &s) {
   PetscCall(TSGetStepNumber(s.ts, &steps));
   PetscCall(TSGetTime(s.ts, &t_end));
   PetscCall(PetscLogEventBegin(g_ev.output, 0, 0, 0, 0));
-  for (Monitor *mon : s.monitors)
-    PetscCall(mon->finish(s.ts));
+  // the last created first (fields.h5, snapshots): a write that fails leaves every file .partial
+  for (auto it = s.monitors.rbegin(); it != s.monitors.rend(); ++it)
+    PetscCall((*it)->finish(s.ts));
   PetscCall(PetscLogEventEnd(g_ev.output, 0, 0, 0, 0));
   const double wall = t1 - s.t_wall0;
   double pairs = m.bonds.intact_pairs(m.n_own()); // intact pairs at the end, over all ranks

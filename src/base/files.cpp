@@ -1,6 +1,7 @@
 #include "base/files.hpp"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -40,28 +41,47 @@ PetscErrorCode ensure_output_dir(MPI_Comm comm, const std::string &dir) {
   PetscFunctionReturn(0);
 }
 
+// Both are collective: rank 0 writes, every rank learns whether it worked (no rank waits for one
+// that has stopped).
 PetscErrorCode PartialFile::open(MPI_Comm comm, const std::string &path) {
-  int rank;
+  int rank, ok = 1;
+  char why[256] = "";
   PetscFunctionBeginUser;
   comm_ = comm;
   path_ = path;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank == 0) {
     fp_ = std::fopen((path + ".partial").c_str(), "w");
-    PetscCheck(fp_, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s.partial (%s)", path.c_str(), strerror(errno));
+    if (!fp_)
+      ok = 0, snprintf(why, sizeof(why), "%s", strerror(errno));
   }
+  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
+  PetscCallMPI(MPI_Bcast(why, sizeof(why), MPI_CHAR, 0, comm));
+  PetscCheck(ok, comm, PETSC_ERR_FILE_OPEN, "cannot write %s.partial (%s)", path.c_str(), why);
   PetscFunctionReturn(0);
 }
 
+// A write that failed at any time (a full disk, even for a moment) leaves the stream's error flag
+// set: the file then keeps its .partial name and the run fails, naming it.
 PetscErrorCode PartialFile::commit() {
+  int rank, ok = 1;
+  char why[256] = "";
   PetscFunctionBeginUser;
-  if (fp_) {
-    PetscCheck(std::fclose(fp_) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot finish %s.partial (%s)", path_.c_str(),
-               strerror(errno));
-    fp_ = nullptr;
-    PetscCheck(std::rename((path_ + ".partial").c_str(), path_.c_str()) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE,
-               "cannot rename %s.partial (%s)", path_.c_str(), strerror(errno));
+  PetscCallMPI(MPI_Comm_rank(comm_, &rank));
+  if (rank == 0 && fp_) {
+    FILE *f = fp_;
+    fp_ = nullptr; // closed once, whatever happens
+    const bool werr = std::fflush(f) != 0 || std::ferror(f);
+    const int e1 = errno;
+    const bool cerr = std::fclose(f) != 0;
+    if (werr || cerr)
+      ok = 0, snprintf(why, sizeof(why), "a write failed: %s", strerror(werr ? e1 : errno));
+    else if (std::rename((path_ + ".partial").c_str(), path_.c_str()) != 0)
+      ok = 0, snprintf(why, sizeof(why), "cannot rename it (%s)", strerror(errno));
   }
+  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm_));
+  PetscCallMPI(MPI_Bcast(why, sizeof(why), MPI_CHAR, 0, comm_));
+  PetscCheck(ok, comm_, PETSC_ERR_FILE_WRITE, "output %s.partial: %s; it keeps its .partial name", path_.c_str(), why);
   PetscFunctionReturn(0);
 }
 

@@ -2,26 +2,49 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <set>
 #include <sstream>
 
 namespace icepd {
 
-static bool parses(const char *tok, OptKind k) {
-  char *end = nullptr;
-  if (k == OptKind::integer)
-    std::strtol(tok, &end, 10);
-  else
-    std::strtod(tok, &end);
-  return end != tok && *end == 0;
+static std::set<std::string> g_known; // option names IcePD asked about
+
+void note_option(const char *name) {
+  g_known.insert(name);
 }
 
-PetscErrorCode check_option_value(MPI_Comm comm, const char *name, const char *help, OptKind k) {
+// "" when tok is a number of kind k, else what it is not.
+static std::string not_a(const std::string &tok, OptKind k) {
+  if (tok.find_first_of("xX") != std::string::npos)
+    return "a decimal number (no hexadecimal)";
+  char *end = nullptr;
+  errno = 0;
+  if (k == OptKind::integer) {
+    const long long v = std::strtoll(tok.c_str(), &end, 10);
+    if (end == tok.c_str() || *end)
+      return "a whole number";
+    if (errno == ERANGE || v > PETSC_MAX_INT || v < PETSC_MIN_INT)
+      return "a whole number that fits (|n| < 2^31)";
+    return "";
+  }
+  const double v = std::strtod(tok.c_str(), &end);
+  if (end == tok.c_str() || *end)
+    return "a number";
+  if (!std::isfinite(v))
+    return "a finite number";
+  return "";
+}
+
+PetscErrorCode check_option_value(MPI_Comm comm, const char *name, const char *help, OptKind k, int count, int max_count) {
   char buf[PETSC_MAX_PATH_LEN];
   PetscBool has;
   PetscFunctionBeginUser;
+  note_option(name);
   PetscCall(PetscOptionsGetString(NULL, NULL, name, buf, sizeof(buf), &has));
   if (!has)
     PetscFunctionReturn(0);
@@ -39,10 +62,51 @@ PetscErrorCode check_option_value(MPI_Comm comm, const char *name, const char *h
   std::string v = buf;
   std::stringstream ss(v);
   std::string tok;
-  while (std::getline(ss, tok, k == OptKind::real_list ? ',' : '\0'))
-    PetscCheck(parses(tok.c_str(), k), comm, PETSC_ERR_USER_INPUT, "%s %s: '%s' is not %s (%s)", name, buf, tok.c_str(),
-               k == OptKind::integer ? "a whole number" : "a number", help);
+  int n = 0;
+  while (std::getline(ss, tok, k == OptKind::real_list ? ',' : '\0')) {
+    const std::string what = not_a(tok, k);
+    PetscCheck(what.empty(), comm, PETSC_ERR_USER_INPUT, "%s %s: '%s' is not %s (%s)", name, buf, tok.c_str(), what.c_str(),
+               help);
+    ++n;
+  }
+  if (k == OptKind::real_list && !v.empty() && v.back() == ',')
+    ++n; // a trailing comma is an empty entry
+  PetscCheck(count < 0 || n == count, comm, PETSC_ERR_USER_INPUT, "%s %s: expected %d numbers, got %d (%s)", name, buf, count, n,
+             help);
+  PetscCheck(max_count < 0 || n <= max_count, comm, PETSC_ERR_USER_INPUT, "%s: %d numbers; allowed: at most %d (%s)", name, n,
+             max_count, help);
   PetscFunctionReturn(0);
+}
+
+static size_t edit_distance(const std::string &a, const std::string &b) {
+  std::vector<size_t> d(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j)
+    d[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t prev = d[0];
+    d[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t cur = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] != b[j - 1])});
+      prev = cur;
+    }
+  }
+  return d[b.size()];
+}
+
+std::string nearest_option(const std::string &name, const std::vector<std::string> &extra) {
+  std::string best;
+  size_t bd = name.size() / 3 + 1;
+  auto consider = [&](const std::string &c) {
+    const size_t e = edit_distance(name, c);
+    if (e < bd)
+      bd = e, best = c;
+  };
+  for (const std::string &c : g_known)
+    consider(c);
+  for (const std::string &c : extra)
+    consider(c);
+  return best;
 }
 
 std::string fmt_num(double v) {
@@ -56,7 +120,7 @@ PetscErrorCode read_box_option(PetscOptionItems *PetscOptionsObject, MPI_Comm co
   PetscReal v[6] = {0, 0, 0, 0, 0, 0};
   PetscInt n = 6;
   PetscFunctionBeginUser;
-  PetscCall(check_option_value(comm, name, help, OptKind::real_list));
+  PetscCall(check_option_value(comm, name, help, OptKind::real_list, 6));
   PetscCall(PetscOptionsRealArray(name, help, NULL, v, &n, set));
   if (!*set)
     PetscFunctionReturn(0);
@@ -76,7 +140,7 @@ PetscErrorCode read_vec3_option(PetscOptionItems *PetscOptionsObject, MPI_Comm c
   PetscReal v[3] = {out[0], out[1], out[2]};
   PetscInt n = 3;
   PetscFunctionBeginUser;
-  PetscCall(check_option_value(comm, name, help, OptKind::real_list));
+  PetscCall(check_option_value(comm, name, help, OptKind::real_list, 3));
   PetscCall(PetscOptionsRealArray(name, help, NULL, v, &n, set));
   if (*set) {
     PetscCheck(n == 3, comm, PETSC_ERR_USER_INPUT, "%s: expected 3 numbers x,y,z, got %d", name, (int)n);

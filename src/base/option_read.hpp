@@ -14,8 +14,17 @@ namespace icepd {
 
 enum class OptKind { real, integer, real_list, boolean };
 
-// Error if the option is given with a value that is not of kind k (help: what is expected).
-PetscErrorCode check_option_value(MPI_Comm comm, const char *name, const char *help, OptKind k);
+// Error if the option is given with a value that is not of kind k (help: what is expected):
+// numbers must parse whole, be finite and not hexadecimal; whole numbers must fit in PetscInt;
+// a list must have exactly `count` entries (when >= 0) and at most `max_count` (when >= 0).
+// Every name checked here is recorded as a known option (for the unknown-option check).
+PetscErrorCode check_option_value(MPI_Comm comm, const char *name, const char *help, OptKind k, int count = -1,
+                                  int max_count = -1);
+// Record an option read some other way (an enum, a string) as known.
+void note_option(const char *name);
+// The options IcePD asked about so far, and the one nearest to `name` among them and `extra`
+// ("" if none is close: an edit distance above a third of the name's length).
+std::string nearest_option(const std::string &name, const std::vector<std::string> &extra);
 
 // %g without PETSc's trailing dot (for messages).
 std::string fmt_num(double v);
@@ -38,6 +47,11 @@ constexpr int kMaxNumbered = 64;
 } // namespace icepd
 
 // Inside a PetscOptionsBegin block, with `comm` in scope.
+#define ICEPD_OPT_ENUM(name, help, list, v, set)                                                                                 \
+  do {                                                                                                                           \
+    ::icepd::note_option(name);                                                                                                  \
+    PetscCall(PetscOptionsEnum(name, help, NULL, list, (PetscEnum)(v), (PetscEnum *)&(v), set));                                 \
+  } while (0)
 #define ICEPD_OPT_REAL(name, help, v, set)                                                                                       \
   do {                                                                                                                           \
     PetscCall(::icepd::check_option_value(comm, name, help, ::icepd::OptKind::real));                                            \

@@ -10,6 +10,11 @@ namespace icepd {
 
 // Gathers to rank 0 with MPI's int counts: refused, with the limit named, where the whole field
 // has 2^31 values or more (about 715 M points for a 3-column field); issue: collective HDF5 output.
+// HDF5 prints its own error stack by default; IcePD reports a failed write in one line instead.
+static void quiet_hdf5() {
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+}
+
 static PetscErrorCode gather(MPI_Comm comm, const double *local, size_t nloc_, std::vector<double> &all) {
   int size, rank;
   PetscFunctionBeginUser;
@@ -35,21 +40,32 @@ static PetscErrorCode gather(MPI_Comm comm, const double *local, size_t nloc_, s
   PetscFunctionReturn(0);
 }
 
-static void put(hid_t f, const char *name, const std::vector<double> &v, hsize_t ncol) {
+// Each returns whether every HDF5 call succeeded; nothing is used after a failed call.
+static bool put(hid_t f, const char *name, const std::vector<double> &v, hsize_t ncol) {
   hsize_t dims[2] = {v.size() / ncol, ncol};
-  hid_t sp = H5Screate_simple(ncol > 1 ? 2 : 1, dims, NULL);
-  hid_t ds = H5Dcreate2(f, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-  H5Dclose(ds);
-  H5Sclose(sp);
+  bool ok = false;
+  const hid_t sp = H5Screate_simple(ncol > 1 ? 2 : 1, dims, NULL);
+  if (sp < 0)
+    return false;
+  const hid_t ds = H5Dcreate2(f, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (ds >= 0) {
+    ok = H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0;
+    ok = H5Dclose(ds) >= 0 && ok;
+  }
+  return H5Sclose(sp) >= 0 && ok;
 }
 
-static void attr(hid_t f, const char *name, double value) {
-  hid_t sp = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(f, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(a, H5T_NATIVE_DOUBLE, &value);
-  H5Aclose(a);
-  H5Sclose(sp);
+static bool attr(hid_t f, const char *name, double value) {
+  bool ok = false;
+  const hid_t sp = H5Screate(H5S_SCALAR);
+  if (sp < 0)
+    return false;
+  const hid_t a = H5Acreate2(f, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
+  if (a >= 0) {
+    ok = H5Awrite(a, H5T_NATIVE_DOUBLE, &value) >= 0;
+    ok = H5Aclose(a) >= 0 && ok;
+  }
+  return H5Sclose(sp) >= 0 && ok;
 }
 
 static PetscErrorCode gather_cols(const PointData &p, const double *a, int stride, int first, int ncol,
@@ -76,19 +92,15 @@ PetscErrorCode write_fields_h5(const PointData &p, double t, double dx, double d
   int ok = 1;
   if (rank == 0) {
     const std::string tmp = path + ".partial";
+    quiet_hdf5();
     hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (f < 0)
       ok = 0;
     else {
-      put(f, "reference_position", X0a, 3);
-      put(f, "displacement", ua, 3);
-      put(f, "velocity", va, 3);
-      put(f, "damage", da, 1);
-      put(f, "volume", vola, 1);
-      attr(f, "time", t);
-      attr(f, "dx", dx);
-      attr(f, "delta", delta);
-      ok = H5Fclose(f) >= 0 && std::rename(tmp.c_str(), path.c_str()) == 0;
+      ok = put(f, "reference_position", X0a, 3) && put(f, "displacement", ua, 3) && put(f, "velocity", va, 3) &&
+           put(f, "damage", da, 1) && put(f, "volume", vola, 1) && attr(f, "time", t) && attr(f, "dx", dx) &&
+           attr(f, "delta", delta);
+      ok = H5Fclose(f) >= 0 && ok && std::rename(tmp.c_str(), path.c_str()) == 0;
     }
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, p.comm));
@@ -106,14 +118,13 @@ PetscErrorCode SnapshotFile::open(const PointData &p, double dx, double delta, c
   PetscCall(gather_cols(p, p.vol, 1, 0, 1, vola));
   if (rank == 0) {
     n_ = vola.size();
+    quiet_hdf5();
     fid_ = H5Fcreate((dir + "/snapshots.h5.partial").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (fid_ < 0)
       ok = 0;
     else {
-      put(fid_, "reference_position", X0a, 3);
-      put(fid_, "volume", vola, 1);
-      attr(fid_, "dx", dx);
-      attr(fid_, "delta", delta);
+      ok = put(fid_, "reference_position", X0a, 3) && put(fid_, "volume", vola, 1) && attr(fid_, "dx", dx) &&
+           attr(fid_, "delta", delta);
     }
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, p.comm));
@@ -139,11 +150,8 @@ PetscErrorCode SnapshotFile::write(const PointData &p, double t) {
     if (g < 0)
       ok = 0;
     else {
-      put(g, "position", pa, 3);
-      put(g, "displacement", ua, 3);
-      put(g, "damage", da, 1);
-      attr(g, "time", t);
-      ok = H5Gclose(g) >= 0 && H5Fflush(fid_, H5F_SCOPE_GLOBAL) >= 0;
+      ok = put(g, "position", pa, 3) && put(g, "displacement", ua, 3) && put(g, "damage", da, 1) && attr(g, "time", t);
+      ok = H5Gclose(g) >= 0 && ok && H5Fflush(fid_, H5F_SCOPE_GLOBAL) >= 0;
     }
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, p.comm));
@@ -183,8 +191,10 @@ PetscErrorCode SnapshotFile::commit(MPI_Comm comm) {
                      k, times_[k], N, N, g, N, g, N, g);
       }
       std::fprintf(f, "</Grid>\n</Domain>\n</Xdmf>\n");
-      ok = ok && std::fclose(f) == 0;
-      ok = ok && std::rename((dir_ + "/snapshots.h5.partial").c_str(), (dir_ + "/snapshots.h5").c_str()) == 0 &&
+      const bool werr = std::fflush(f) != 0 || std::ferror(f);
+      const bool closed = std::fclose(f) == 0; // closed once, whatever happened before
+      ok = ok && !werr && closed &&
+           std::rename((dir_ + "/snapshots.h5.partial").c_str(), (dir_ + "/snapshots.h5").c_str()) == 0 &&
            std::rename((xmf + ".partial").c_str(), xmf.c_str()) == 0;
     }
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unistd.h>
 
 namespace icepd {
 
@@ -25,14 +26,16 @@ PetscErrorCode Material::set_from_options(MPI_Comm comm) {
              fmt_num(G0).c_str());
   ICEPD_OPT_REAL("-pd_mass_scale", "Mass (density) scaling factor S >= 1 for quasi-static loading (1)", &mass_scale, NULL);
   PetscOptionsEnd();
-  ICEPD_CHECK_RANGE(E > 0, "-pd_E", E, "> 0 Pa");
-  ICEPD_CHECK_RANGE(rho > 0, "-pd_rho", rho, "> 0 kg/m^3");
+  // upper ends beyond any solid (diamond: E = 1.2e12 Pa; osmium: rho = 2.26e4 kg/m^3), so a slip of
+  // the exponent is refused rather than run to absurd energies
+  ICEPD_CHECK_RANGE(E > 0 && E <= 1e13, "-pd_E", E, "0 < E <= 1e13 Pa");
+  ICEPD_CHECK_RANGE(rho > 0 && rho <= 1e5, "-pd_rho", rho, "0 < rho <= 1e5 kg/m^3");
   PetscCheck(std::fabs(nu - 0.25) < 1e-12, comm, PETSC_ERR_USER_INPUT,
              "-pd_nu %g: bond-based peridynamics in 3-D fixes Poisson's ratio at 1/4; only 0.25 is allowed", nu);
   ICEPD_CHECK_RANGE(s0 > 0 && s0 < 1, "-pd_s0", s0, "0 < s0 < 1");
   if (G0_set)
-    ICEPD_CHECK_RANGE(G0 > 0, "-pd_G0", G0, "> 0 J/m^2");
-  ICEPD_CHECK_RANGE(mass_scale >= 1, "-pd_mass_scale", mass_scale, ">= 1");
+    ICEPD_CHECK_RANGE(G0 > 0 && G0 <= 1e9, "-pd_G0", G0, "0 < G0 <= 1e9 J/m^2");
+  ICEPD_CHECK_RANGE(mass_scale >= 1 && mass_scale <= 1e8, "-pd_mass_scale", mass_scale, "1 <= S <= 1e8");
   PetscFunctionReturn(0);
 }
 
@@ -42,6 +45,7 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
   PetscOptionsBegin(comm, NULL, "IcePD lattice: spacing, horizon and the ice regions", NULL);
   ICEPD_OPT_REAL("-pd_dx", "Lattice spacing dx (m)", &dx, NULL);
   ICEPD_OPT_REAL("-pd_horizon_factor", "Horizon over spacing m = delta/dx (1)", &m, NULL);
+  note_option("-pd_partial_volume");
   PetscCall(PetscOptionsEnum("-pd_partial_volume",
                              "Partner volume near the horizon edge: none (whole cells, seed) or lammps ((delta-|xi|)/dx+1/2)",
                              NULL, kPartialVolumeNames, (PetscEnum)partial_volume, (PetscEnum *)&partial_volume, NULL));
@@ -61,6 +65,7 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
                             "Ice sheet xmin,ymin,zmin,xmax,ymax,zmax (m), added to the ice regions; see -sheet_edges", sheet,
                             &set));
   has_sheet = set;
+  note_option("-sheet_edges");
   PetscCall(PetscOptionsEnum("-sheet_edges",
                              "Edges of -sheet_box: free, or fixed (a band one horizon wide outside the sheet in x and y is ice "
                              "held fixed)",
@@ -84,6 +89,23 @@ PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts) const 
   PetscFunctionBeginUser;
   PetscCheck(!regions.empty(), comm, PETSC_ERR_USER_INPUT,
              "no ice: give at least -region_0_box xmin,ymin,zmin,xmax,ymax,zmax (m) or -sheet_box, or a -scene");
+  // Before allocating anything: the points the regions hold and the memory they need, against
+  // the machine's (a dx that needs terabytes is refused, not allocated until the kernel kills it).
+  double n_est = 0;
+  for (const Box &b : regions) {
+    double cells = 1;
+    for (int a = 0; a < 3; ++a)
+      cells *= std::max(0.0, std::ceil((b.hi[a] - b.lo[a]) / dx) + 1);
+    n_est += cells;
+  }
+  const double family = 4.0 / 3.0 * M_PI * m * m * m;         // bonds of an interior point
+  const double bytes = n_est * (5.0 * family / 2 + 12 + 400); // bond rows, the lattice list, fields and work
+  const double phys = (double)sysconf(_SC_PHYS_PAGES) * (double)sysconf(_SC_PAGESIZE);
+  PetscCheck(
+      n_est < 2e9 && (phys <= 0 || bytes < 0.8 * phys), comm, PETSC_ERR_USER_INPUT,
+      "-pd_dx %g m: the ice regions would hold about %.3g points, about %.3g GB (%.0f B a point at -pd_horizon_factor %g); "
+      "this machine has %.3g GB: use a larger -pd_dx or smaller regions",
+      dx, n_est, bytes / 1e9, bytes / std::max(n_est, 1.0), m, phys / 1e9);
   pts.clear();
   for (size_t r = 0; r < regions.size(); ++r) {
     const Box &b = regions[r];

@@ -40,6 +40,8 @@ PetscErrorCode Model::set_up(const char *scene) {
 PetscErrorCode Model::make_points(const char *scene) {
   PetscFunctionBeginUser;
   bonds.set_constants(mat, lat);
+  PetscCheck(bonds.s0 > 0 && bonds.s0 < 1, comm, PETSC_ERR_USER_INPUT,
+             "-pd_G0 %g J/m^2 gives s0 = %g by Eq. 7 at delta = %g m; allowed: 0 < s0 < 1", mat.G0, bonds.s0, bonds.delta);
   structures.build(lat.dx);
 
   // material points: the lattice of the ice regions, less the structures' initial volume

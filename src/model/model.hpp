@@ -59,7 +59,9 @@ struct Model {
   // broken bonds (Eq. 6 is irreversible), update damage (Eq. 8), account the external work, and
   // stop a diverging run with the guard.
   PetscErrorCode post_step(double t, PetscInt step, const double *x);
-  size_t n_own() const { return dec.n_own(); }
+  size_t n_own() const {
+    return dec.n_own();
+  }
 
 private:
   PetscErrorCode make_points(const char *scene);

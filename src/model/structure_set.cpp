@@ -16,6 +16,7 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
   PetscBool has;
   PetscFunctionBeginUser;
   const std::string shape = pre + "shape";
+  note_option(shape.c_str());
   PetscCall(PetscOptionsEnum(shape.c_str(), "Structure shape (choose one of the list)", NULL, kShapeTypeNames, (PetscEnum)p.type,
                              (PetscEnum *)&p.type, set));
   if (!*set)
@@ -76,6 +77,8 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
     PetscCall(
         read_vec3_option(PetscOptionsObject, comm, nm.c_str(), "Outward normal of the half-space x,y,z (1)", p.normal, &has));
     PetscCall(need(nm, "the outward normal x,y,z"));
+    PetscCheck(std::fabs(p.normal[0]) + std::fabs(p.normal[1]) + std::fabs(p.normal[2]) > 0, comm, PETSC_ERR_USER_INPUT,
+               "%s: the normal must not be zero", nm.c_str());
     break;
   }
   PetscFunctionReturn(0);
@@ -108,7 +111,8 @@ PetscErrorCode StructureSet::set_from_options(MPI_Comm comm) {
     PetscReal hist[4 * 64] = {0, 0, 0};
     PetscInt nh = 4 * 64;
     PetscBool hset;
-    PetscCall(check_option_value(comm, vname.c_str(), "vx,vy,vz or t0,vx0,vy0,vz0,t1,... (m/s, s)", OptKind::real_list));
+    PetscCall(
+        check_option_value(comm, vname.c_str(), "vx,vy,vz or t0,vx0,vy0,vz0,t1,... (m/s, s)", OptKind::real_list, -1, 4 * 64));
     PetscCall(PetscOptionsRealArray(
         vname.c_str(), "Velocity: constant vx,vy,vz (m/s), or a piecewise-linear history t0,vx0,vy0,vz0,t1,... (s, m/s)", NULL,
         hist, &nh, &hset));
@@ -279,6 +283,20 @@ PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk
                             "radius %g m to its surface at t = 0 and start pressed (a preload, not a contact the loading made); "
                             "move it by at least dx/2 from the ice if that is not meant\n",
                             b, pressed[b], cp.radius));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode StructureSet::check_speed(MPI_Comm comm, double dt, double dx) const {
+  PetscFunctionBeginUser;
+  for (size_t b = 0; b < specs.size(); ++b) {
+    double vmax = 0;
+    for (const auto &v : specs[b].v)
+      vmax = std::max(vmax, std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+    PetscCheck(vmax * dt <= 0.25 * dx, comm, PETSC_ERR_USER_INPUT,
+               "-body_%zu_velocity: %g m/s moves the structure %g m a step (dt %g s), more than dx/4 = %g m, which contact "
+               "cannot resolve; allowed: at most %g m/s at this step (or a smaller -ts_dt)",
+               b, vmax, vmax * dt, dt, 0.25 * dx, 0.25 * dx / dt);
+  }
   PetscFunctionReturn(0);
 }
 

@@ -58,6 +58,9 @@ public:
   void set_step(double dt) {
     cp.dt = dt;
   }
+  // A structure must not move more than dx/4 in one step (contact could not resolve it: a point
+  // would pass through a thin part unseen); refused with the speed and the step.
+  PetscErrorCode check_speed(MPI_Comm comm, double dt, double dx) const;
 
   // Adds contact forces to f4 and sets the per-structure load (this rank's points).
   void forces(size_t n, const double *y4, const double *uv, const double *mass, double t, double *f4);

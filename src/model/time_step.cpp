@@ -13,6 +13,7 @@ const char *const kDtLimitNames[] = {"lattice", "silling_askari", "DtLimit", "DT
 PetscErrorCode TimeStep::set_from_options(MPI_Comm comm) {
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, NULL, "IcePD time step (the -ts_* options are PETSc's own)", NULL);
+  note_option("-pd_dt_limit");
   PetscCall(PetscOptionsEnum("-pd_dt_limit",
                              "Stable limit the step is checked against: lattice (2/sqrt(lambda_max) of the lattice's dynamical "
                              "matrix plus contact and repulsion springs, the sharp one) or silling_askari (the 2005 per-point "

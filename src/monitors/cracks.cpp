@@ -131,7 +131,7 @@ PetscErrorCode crack_monitor_create(Model &m, std::vector<Monitor *> &out) {
                  &on, NULL);
   PetscReal v[64];
   PetscInt nv = 2;
-  PetscCall(check_option_value(comm, "-monitor_cracks_center", "x,y (m)", OptKind::real_list));
+  PetscCall(check_option_value(comm, "-monitor_cracks_center", "x,y (m)", OptKind::real_list, 2));
   PetscCall(PetscOptionsRealArray("-monitor_cracks_center", "Centre of the crack rings in the sheet's plane x,y (m)", NULL, v,
                                   &nv, &set));
   PetscCheck(!set || nv == 2, comm, PETSC_ERR_USER_INPUT, "-monitor_cracks_center: expected 2 numbers x,y (m), got %d", (int)nv);
@@ -139,7 +139,7 @@ PetscErrorCode crack_monitor_create(Model &m, std::vector<Monitor *> &out) {
     center[0] = v[0], center[1] = v[1];
   PetscCheck(!on || set, comm, PETSC_ERR_USER_INPUT, "-monitor_cracks needs -monitor_cracks_center x,y (m)");
   nv = 64;
-  PetscCall(check_option_value(comm, "-monitor_cracks_radii", "r1,r2,... (m)", OptKind::real_list));
+  PetscCall(check_option_value(comm, "-monitor_cracks_radii", "r1,r2,... (m)", OptKind::real_list, -1, 64));
   PetscCall(PetscOptionsRealArray("-monitor_cracks_radii", "Radii of the crack rings r1,r2,... (m)", NULL, v, &nv, &set));
   PetscCheck(!on || set, comm, PETSC_ERR_USER_INPUT, "-monitor_cracks needs -monitor_cracks_radii r1,r2,... (m)");
   for (int k = 0; set && k < nv; ++k) {

@@ -146,7 +146,7 @@ PetscErrorCode output_monitors_create(Model &m, std::vector<Monitor *> &out) {
   PetscOptionsBegin(comm, NULL, "IcePD output: snapshots and final fields", NULL);
   PetscReal v[64];
   PetscInt nv = 64;
-  PetscCall(check_option_value(comm, "-snapshot_times", "t1,t2,... (s)", OptKind::real_list));
+  PetscCall(check_option_value(comm, "-snapshot_times", "t1,t2,... (s)", OptKind::real_list, -1, 64));
   PetscCall(PetscOptionsRealArray("-snapshot_times",
                                   "Times of damage/displacement snapshots to snapshots.h5 and snapshots.xmf (s), increasing",
                                   NULL, v, &nv, &set));

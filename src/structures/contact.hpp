@@ -22,7 +22,7 @@ struct RigidBody {
 struct ContactParams {
   double k = 0;          // penalty stiffness per point (N/m)
   double radius = 0;     // contact radius of a point (m)
-  double v_slip = 1e-3;  // friction regularisation speed (m/s): full Coulomb force above it
+  double v_slip = 0;     // friction regularisation speed (m/s), from -contact_friction_slip: full Coulomb above it (0: at any slip)
   double zeta = 0;       // normal damping as a fraction of critical for one point on the penalty spring (1)
   double dt = 0;         // time step (s): friction below v_slip is a viscous term, capped at m/dt (0: no cap)
 };

@@ -14,6 +14,12 @@ with open(os.path.join(preset_dir, "broken.opts"), "w") as f:
     f.write("# a preset with a line that is not an option\n-region_0_box 0,0,0,1,1,1\nregion_1_box 0,0,0,1,1,1\n")
 with open(os.path.join(preset_dir, "selfbase.opts"), "w") as f:
     f.write("-scene_base selfbase\n-region_0_box 0,0,0,1,1,1\n")
+selfinc = os.path.join(tmp, "self.opts")
+with open(selfinc, "w") as f:
+    f.write("-options_file %s\n" % selfinc)
+twoopts = os.path.join(tmp, "two.opts")
+with open(twoopts, "w") as f:
+    f.write("-pd_dx 0.02 -pd_E 5e9\n")
 notdir = os.path.join(tmp, "a_file")
 open(notdir, "w").close()
 
@@ -28,7 +34,7 @@ CASES = [
     ("missing scene name", ["-scene"], ["-scene", "missing value"], None),
     ("missing value", ["-pd_dx"], ["-pd_dx", "missing value"], None),
     ("negative value", ["-pd_dx", "-0.01"], ["-pd_dx -0.01", "allowed: > 0 m"], None),
-    ("negative density", ["-pd_rho", "-900"], ["-pd_rho -900", "allowed: > 0"], None),
+    ("negative density", ["-pd_rho", "-900"], ["-pd_rho -900", "allowed: 0 < rho"], None),
     ("not a number", ["-pd_E", "five"], ["-pd_E five", "not a number"], None),
     ("Poisson's ratio other than 1/4", ["-pd_nu", "0.3"], ["-pd_nu 0.3", "only 0.25"], None),
     ("s0 and G0 both", ["-pd_s0", "0.001", "-pd_G0", "3"], ["-pd_s0", "-pd_G0"], None),
@@ -58,6 +64,26 @@ CASES = [
      {"ICEPD_OPTIONS_DIR": preset_dir}),
     ("a seat direction of zero", ["-body_0_shape", "sphere", "-body_0_center", "5,5,5", "-body_0_radius", "0.1", "-body_0_seat",
                                   "0,0,0"], ["-body_0_seat", "must not be zero"], None),
+    ("a typo in an IcePD option", ["-pd_dxx", "0.02"], ["-pd_dxx", "unknown option", "did you mean -pd_dx?"], None),
+    ("a typo in a PETSc option", ["-ts_max_step", "10"], ["-ts_max_step", "did you mean -ts_max_steps?"], None),
+    ("an empty step count", ["-ts_max_steps", ""], ["-ts_max_steps", "missing value"], None),
+    ("a step count that would wrap", ["-ts_max_steps", "4294967316"], ["-ts_max_steps 4294967316", "fits"], None),
+    ("a hexadecimal number", ["-pd_dx", "0x10"], ["-pd_dx 0x10", "no hexadecimal"], None),
+    ("an infinite fracture energy", ["-pd_G0", "inf"], ["-pd_G0 inf", "not a finite number"], None),
+    ("a box of 7 numbers", ["-region_0_box", "0,0,0,1,1,1,5"], ["-region_0_box", "expected 6 numbers, got 7"], None),
+    ("a NaN velocity", ["-body_0_shape", "sphere", "-body_0_center", "0.3,0.05,0.3", "-body_0_radius", "0.02",
+                        "-body_0_velocity", "nan,0,0"], ["-body_0_velocity", "not a finite number"], None),
+    ("a half-space with a zero normal", ["-body_0_shape", "halfspace", "-body_0_center", "0,0,-1", "-body_0_normal", "0,0,0"],
+     ["-body_0_normal", "must not be zero"], None),
+    ("a modulus beyond any solid", ["-pd_E", "1e300"], ["-pd_E 1e+300", "0 < E <= 1e13 Pa"], None),
+    ("a spacing that needs terabytes", ["-pd_dx", "1e-5"], ["-pd_dx 1e-05", "GB", "this machine has"], None),
+    ("an options file that includes itself", ["-options_file", selfinc], ["-options_file", "includes itself"], None),
+    ("a device as the options file", ["-options_file", "/dev/zero"], ["-options_file", "not a regular file"], None),
+    ("a folder as the options file", ["-options_file", tmp], ["-options_file", "is a folder"], None),
+    ("two options on one line", ["-options_file", twoopts], ["-options_file", "two options on one line"], None),
+    ("a structure faster than contact can resolve", ["-body_0_shape", "sphere", "-body_0_center", "0.3,0.05,0.5",
+                                                      "-body_0_radius", "0.02", "-body_0_velocity", "0,0,1e4"],
+     ["-body_0_velocity", "more than dx/4"], None),
     ("SUBOFF with the sail along its axis",
      ["-body_0_shape", "suboff", "-body_0_center", "0,0,-1", "-body_0_axis", "0,0,1"], ["-body_0_axis", "not parallel"], None),
 ]

@@ -1,0 +1,32 @@
+"""A full disk: the output folder on a tiny tmpfs (mounted here when running as root; skipped
+with a message otherwise).  Whichever file fills the disk first, the run must exit non-zero with
+one error line naming the file, and no file may get its final name (every one stays .partial).
+
+* 16 kB with fields.h5 on: fields.h5 is written first at the end and fails.
+* 8 kB with -write_fields 0: the CSV rows themselves fail mid-run (the stream's error flag).
+"""
+import os, subprocess, sys, tempfile
+from icepd_test import *
+
+if os.geteuid() != 0:
+    print("SKIP: mounting a tmpfs needs root")
+    sys.exit(77)
+mnt = tempfile.mkdtemp(prefix="icepd-tinyfs-")
+for size, extra in (("16k", []), ("8k", ["-write_fields", "0"])):
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=" + size, "tmpfs", mnt]).returncode != 0:
+        print("SKIP: cannot mount a tmpfs here")
+        sys.exit(77)
+    try:
+        out = os.path.join(mnt, "out")
+        p = run("-scene", "bar_tension", "-output_dir", out, "-monitor_progress", "0", "-monitor_energy_every", "1", *extra,
+                expect_ok=False)
+        err = [l for l in p.stderr.splitlines() if l.strip()]
+        files = sorted(os.listdir(out)) if os.path.isdir(out) else []
+        check("%s disk: non-zero exit" % size, p.returncode != 0, "exit %d" % p.returncode)
+        check("%s disk: one error line naming the file" % size,
+              len(err) == 1 and err[0].startswith("icepd: error:") and (".csv" in err[0] or ".h5" in err[0]), repr(err[:3]))
+        check("%s disk: no file with its final name" % size, files and all(f.endswith(".partial") for f in files), str(files))
+    finally:
+        subprocess.run(["umount", mnt])
+os.rmdir(mnt)
+finish()
