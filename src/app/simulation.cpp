@@ -228,6 +228,9 @@ PetscErrorCode sim_run(Simulation &s) {
     PetscFunctionReturn(0); // -help is the manual; it runs nothing and writes nothing
   // Everything the user asked for has been checked; only now is anything written.
   PetscCall(ensure_output_dir(m.comm, s.opt.output_dir));
+  PetscCall(clear_earlier_output(m.comm, s.opt.output_dir,
+                                 {"energy.csv", "reactions.csv", "load.csv", "probe.csv", "cracks.csv", "summary.txt",
+                                  "fields.h5", "snapshots.h5", "snapshots.xmf"}));
   for (Monitor *mon : s.monitors)
     PetscCall(mon->open(s.opt.output_dir));
 

@@ -41,6 +41,32 @@ PetscErrorCode ensure_output_dir(MPI_Comm comm, const std::string &dir) {
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode clear_earlier_output(MPI_Comm comm, const std::string &dir, const std::vector<std::string> &names) {
+  int rank, removed = 0, failed = 0;
+  char what[256] = "";
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0)
+    for (const std::string &n : names)
+      for (const std::string &f : {dir + "/" + n, dir + "/" + n + ".partial"}) {
+        struct stat st;
+        if (lstat(f.c_str(), &st) != 0)
+          continue;
+        if (S_ISREG(st.st_mode) && std::remove(f.c_str()) == 0)
+          ++removed;
+        else if (!failed++)
+          snprintf(what, sizeof(what), "%s (%s)", f.c_str(), S_ISREG(st.st_mode) ? strerror(errno) : "not a file");
+      }
+  PetscCallMPI(MPI_Bcast(&removed, 1, MPI_INT, 0, comm));
+  PetscCallMPI(MPI_Bcast(&failed, 1, MPI_INT, 0, comm));
+  PetscCallMPI(MPI_Bcast(what, sizeof(what), MPI_CHAR, 0, comm));
+  PetscCheck(!failed, comm, PETSC_ERR_FILE_OPEN, "-output_dir %s: cannot remove an earlier run's %s; give another folder",
+             dir.c_str(), what);
+  if (removed)
+    PetscCall(PetscPrintf(comm, "IcePD: removed %d file(s) an earlier run left in %s\n", removed, dir.c_str()));
+  PetscFunctionReturn(0);
+}
+
 // Both are collective: rank 0 writes, every rank learns whether it worked (no rank waits for one
 // that has stopped).
 PetscErrorCode PartialFile::open(MPI_Comm comm, const std::string &path) {

@@ -5,11 +5,17 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace icepd {
 
 // Create the folder (and parents) and check it is writable; nothing is left in it.
 PetscErrorCode ensure_output_dir(MPI_Comm comm, const std::string &dir);
+
+// Remove what an earlier run left in the folder under IcePD's own output names (NAME and
+// NAME.partial for each name given), so that no file of another run sits beside this run's;
+// says how many.  Other files are left alone.
+PetscErrorCode clear_earlier_output(MPI_Comm comm, const std::string &dir, const std::vector<std::string> &names);
 
 class PartialFile {
 public:

@@ -7,6 +7,7 @@
   -snapshot_times list typed on the command line beyond the end is still refused (one error line,
   exit 1, nothing written).
 * -monitor_energy 0 drops energy.csv only: reactions.csv is its own monitor's, row for row the same.
+* A run in a folder an earlier run used removes that run's files first (IcePD's names only).
 """
 import os, shutil
 from icepd_test import *
@@ -39,4 +40,10 @@ run("-scene", "bar_tension", "-monitor_energy", "0", "-output_dir", ra, "-monito
 run("-scene", "bar_tension", "-output_dir", rb, "-monitor_progress", "0", "-write_fields", "0")
 check("-monitor_energy 0: no energy.csv, and reactions.csv as with it",
       not os.path.exists(ra + "/energy.csv") and open(ra + "/reactions.csv").read() == open(rb + "/reactions.csv").read())
+# a second run in the same folder: nothing of the first may sit beside its files
+rc_ = os.path.join(d, "again")
+run("-scene", "bar_tension", "-output_dir", rc_, "-monitor_progress", "0", "-ts_max_steps", "5")
+p = run("-scene", "bar_tension", "-output_dir", rc_, "-monitor_progress", "0", "-ts_max_steps", "5", "-write_fields", "0")
+check("a run in a used folder removes the earlier run's files (no stale fields.h5)",
+      "removed" in p.stdout and not os.path.exists(rc_ + "/fields.h5") and os.path.exists(rc_ + "/energy.csv"))
 finish()
