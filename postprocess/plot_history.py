@@ -35,7 +35,7 @@ def main():
         tl = L["time_s"]
         k = 0
         while "body%d_Fz_N" % k in L:
-            moves = any(abs(L["body%d_%s_m" % (k, a)][-1]) > 0 for a in "xyz")
+            moves = any(abs(L["body%d_u%s_m" % (k, a)][-1]) > 0 for a in "xyz")
             ax[2].plot(tl, [-v / 1e3 for v in L["body%d_Fz_N" % k]], lw=0.8,
                        label="structure %d (%s)" % (k, "moving" if moves else "held"))
             k += 1
