@@ -239,13 +239,14 @@ PetscErrorCode sim_run(Simulation &s) {
   m.bonds.forget_over(); // nothing is stretched past s0 in the reference configuration
   {
     const PetscScalar *x;
-    double ke0, se0, P0;
+    double ke0, se0, ue0, P0, Q0;
     PetscCall(VecGetArrayRead(s.X, &x));
     PetscCall(m.kinetic_energy(x, &ke0, NULL, NULL));
-    PetscCall(m.external_power(x, 0.0, &P0));
+    PetscCall(m.external_power(x, 0.0, &P0, &Q0));
+    PetscCall(m.spring_energy(&ue0));
     PetscCall(m.strain_energy(x, &se0));
     PetscCall(VecRestoreArrayRead(s.X, &x));
-    m.ledger.start(ke0, se0, P0);
+    m.ledger.start(ke0, se0, ue0, P0, Q0);
   }
   PetscCall(PetscTime(&s.t_wall0));
   PetscCall(PetscLogStagePush(g_ev.solve));

@@ -1,5 +1,6 @@
-// The energy ledger: the initial kinetic and strain energy, the work of the external actions
-// (trapezoid rule over the power, once a step), and the divergence guard built on them.
+// The energy ledger: the initial kinetic, bond and spring energy, the work of the external actions
+// and the energy contact damping and friction dissipate (trapezoid rule over their powers, once a
+// step), and the divergence guard built on them.
 #pragma once
 #include <petscsys.h>
 
@@ -10,16 +11,21 @@ public:
   double guard = 10.0; // stop when the kinetic energy exceeds this factor times the budget (1)
   PetscErrorCode set_from_options(MPI_Comm comm);
 
-  void start(double ke0_, double se0_, double P0) {
-    ke0 = ke0_, se0 = se0_, P_prev = P0, t_prev = 0, W_ext = 0;
+  // ke, se: kinetic and bond energy; ue: the contact and repulsion springs'; P: external power;
+  // Q: the power contact damping and friction dissipate (all summed over ranks).
+  void start(double ke0_, double se0_, double ue0_, double P0, double Q0) {
+    ke0 = ke0_, se0 = se0_, ue0 = ue0_, P_prev = P0, Q_prev = Q0, t_prev = 0, W_ext = 0, D = 0;
   }
-  void add_power(double t, double P) { // trapezoid rule
+  void add_power(double t, double P, double Q) { // trapezoid rule
     W_ext += 0.5 * (t - t_prev) * (P_prev + P);
+    D += 0.5 * (t - t_prev) * (Q_prev + Q);
     P_prev = P;
+    Q_prev = Q;
     t_prev = t;
   }
-  double balance(double ke, double se) const {
-    return ke + se - ke0 - se0 - W_ext;
+  // Zero while nothing breaks, to the time-integration error; negative by what broken bonds took.
+  double balance(double ke, double se, double ue) const {
+    return ke + se + ue + D - ke0 - se0 - ue0 - W_ext;
   }
   // The kinetic energy cannot exceed what the body started with plus what was put in; an unstable
   // step makes it grow exponentially.  floor_J keeps a run that starts from rest from tripping on
@@ -29,7 +35,7 @@ public:
   }
   double budget() const;
 
-  double ke0 = 0, se0 = 0, W_ext = 0, P_prev = 0, t_prev = 0;
+  double ke0 = 0, se0 = 0, ue0 = 0, W_ext = 0, D = 0, P_prev = 0, Q_prev = 0, t_prev = 0;
 };
 
 } // namespace icepd

@@ -222,21 +222,31 @@ PetscErrorCode Model::strain_energy(const double *x, double *se) {
 }
 
 // Power of the external actions on the ice (W): structures, prescribed-velocity regions, body forces.
-PetscErrorCode Model::external_power(const double *x, double t, double *P) const {
+PetscErrorCode Model::external_power(const double *x, double t, double *P, double *Q) const {
   PetscFunctionBeginUser;
-  double p = structures.power(t) + conditions.power(x);
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &p, 1, MPI_DOUBLE, MPI_SUM, comm));
-  *P = p;
+  double pq[2] = {structures.power(t) + conditions.power(x), structures.empty() ? 0.0 : structures.tally.dissipation};
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, pq, 2, MPI_DOUBLE, MPI_SUM, comm));
+  *P = pq[0];
+  if (Q)
+    *Q = pq[1];
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Model::spring_energy(double *ue) const {
+  PetscFunctionBeginUser;
+  double u = (structures.empty() ? 0.0 : structures.tally.energy) + (repulsion.on ? repulsion.energy : 0.0);
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &u, 1, MPI_DOUBLE, MPI_SUM, comm));
+  *ue = u;
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
   PetscFunctionBeginUser;
   PetscCall(bonds.commit(points, dec, vol, &repulsion));
-  double P, ke, v2max;
+  double P, Q, ke, v2max;
   PetscInt imax;
-  PetscCall(external_power(x, t, &P));
-  ledger.add_power(t, P);
+  PetscCall(external_power(x, t, &P, &Q));
+  ledger.add_power(t, P, Q);
   PetscCall(kinetic_energy(x, &ke, &imax, &v2max));
 
   // The guard's floor: 1e-3 of the strain energy the whole body would hold in a uniform

@@ -54,7 +54,11 @@ struct Model {
   // state is not finite).
   PetscErrorCode kinetic_energy(const double *x, double *ke, PetscInt *imax, double *v2max) const;
   PetscErrorCode strain_energy(const double *x, double *se); // packs y4
-  PetscErrorCode external_power(const double *x, double t, double *P) const;
+  // External power P (W) and the power Q that contact damping and friction dissipate (W), summed
+  // over ranks in one reduction; both from the last evaluation.
+  PetscErrorCode external_power(const double *x, double t, double *P, double *Q = nullptr) const;
+  // Energy of the contact and repulsion springs in the last evaluation, summed over ranks (J).
+  PetscErrorCode spring_energy(double *ue) const;
   // Once per accepted step, after the scratch outputs are those of the end-of-step state: commit
   // broken bonds (Eq. 6 is irreversible), update damage (Eq. 8), account the external work, and
   // stop a diverging run with the guard.

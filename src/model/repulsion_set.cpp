@@ -40,7 +40,7 @@ PetscErrorCode RepulsionSet::forces(size_t n_own, size_t n_local, const double *
     repulsion_build(n_own, n_local, y4, ijk, st, mask, rp, grid_, list_);
     PetscCall(PetscLogEventEnd(g_ev.repulsion_list, 0, 0, 0, 0));
   }
-  repulsion_list_forces(list_, y4, rp, f4);
+  repulsion_list_forces(list_, y4, rp, f4, &energy);
   PetscCall(PetscLogEventEnd(g_ev.repulsion, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }

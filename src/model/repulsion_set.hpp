@@ -29,6 +29,7 @@ public:
   PetscErrorCode report(MPI_Comm comm, long steps) const;
 
   RepulsionParams rp;
+  double energy = 0; // the springs' energy in the last evaluation, this rank's share (J)
 
 private:
   SpatialHash grid_;

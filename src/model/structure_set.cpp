@@ -307,7 +307,7 @@ void StructureSet::set_stiffness(double kmax) {
 void StructureSet::forces(size_t n, const double *y4, const double *uv, const double *mass, double t, double *f4) {
   if (bodies.empty())
     return;
-  touching = contact_forces(n, y4, uv, mass, t, bodies, cp, f4, load.data());
+  touching = contact_forces(n, y4, uv, mass, t, bodies, cp, f4, load.data(), &tally);
 }
 
 double StructureSet::power(double t) const {

@@ -74,6 +74,7 @@ public:
   ContactParams cp;
   std::vector<double> load; // scratch of the last evaluation: force on each structure (N), 3 each, this rank
   size_t touching = 0;      // points in contact in the last evaluation
+  ContactTally tally;       // its penalty energy and dissipated power, this rank
 };
 
 } // namespace icepd

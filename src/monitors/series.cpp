@@ -26,9 +26,8 @@ public:
     PetscFunctionBeginUser;
     PetscCall(file_.open(m_.comm, dir + "/energy.csv"));
     if (FILE *f = file_.fp())
-      std::fprintf(
-          f,
-          "step,time_s,kinetic_J,strain_J,external_work_J,balance_J,kinetic_over_strain,broken_bonds,max_damage,max_stretch\n");
+      std::fprintf(f, "step,time_s,kinetic_J,strain_J,external_work_J,balance_J,kinetic_over_strain,broken_bonds,max_damage,"
+                      "max_stretch,springs_J,dissipated_J\n");
     PetscFunctionReturn(0);
   }
   PetscErrorCode observe(TS ts, PetscInt step, PetscReal t, Vec X) override {
@@ -45,12 +44,14 @@ public:
     double smax = m_.bonds.max_stretch(m_.n_own(), m_.y4.data()); // y4 packed by strain_energy
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &smax, 1, MPI_DOUBLE, MPI_MAX, m_.comm));
     PetscCall(m_.bonds.totals(m_.comm, &broken, &dmax));
+    double ue;
+    PetscCall(m_.spring_energy(&ue));
     if (FILE *f = file_.fp()) {
-      const double balance = m_.ledger.balance(ke, se);
+      const double balance = m_.ledger.balance(ke, se, ue);
       // kinetic over strain energy: "inf" while the body holds (almost) no strain energy
       const double ratio = se > 1e-12 * (ke + se) ? ke / se : INFINITY;
-      std::fprintf(f, "%d,%.9e,%.9e,%.9e,%.9e,%.9e,%.6e,%lu,%.6f,%.6e\n", (int)step, (double)t, ke, se, m_.ledger.W_ext, balance,
-                   ratio, (unsigned long)broken, dmax, smax);
+      std::fprintf(f, "%d,%.9e,%.9e,%.9e,%.9e,%.9e,%.6e,%lu,%.6f,%.6e,%.9e,%.9e\n", (int)step, (double)t, ke, se, m_.ledger.W_ext,
+                   balance, ratio, (unsigned long)broken, dmax, smax, ue, m_.ledger.D);
     }
     PetscFunctionReturn(0);
   }

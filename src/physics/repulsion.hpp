@@ -22,13 +22,13 @@ struct RepulsionParams {
   double d = 0; // contact distance (m)
 };
 
-struct SpatialHash { // scratch, reused between builds
+struct SpatialHash {               // scratch, reused between builds
   std::vector<int32_t> head, next; // first point of each bucket, next point in the same bucket
   std::vector<uint64_t> cell;      // each point's cell
 };
 
 struct RepulsionList {
-  std::vector<uint32_t> i, j; // directed candidate pairs: i owned, j local (owned or ghost)
+  std::vector<uint32_t> i, j;  // directed candidate pairs: i owned, j local (owned or ghost)
   std::vector<double> y_build; // local positions (3 per point) when the list was built
   double skin = 0;             // (m)
   size_t builds = 0;           // how many times it was built
@@ -46,11 +46,13 @@ void repulsion_build(size_t n_own, size_t n_local, const double *y4, const Ijk *
                      const RepulsionParams &rp, SpatialHash &grid, RepulsionList &list);
 
 // Adds to f4 (4 per point) the repulsion of the listed pairs closer than rp.d, on their owned end i.
-// Returns the number of repelling (i, j) pairs.
-size_t repulsion_list_forces(const RepulsionList &list, const double *y4, const RepulsionParams &rp, double *f4);
+// *energy (if given): the springs' energy 1/2 k (d - r)^2, each listed direction counting half (a
+// pair is listed from both ends, on one rank or two).  Returns the number of repelling (i, j) pairs.
+size_t repulsion_list_forces(const RepulsionList &list, const double *y4, const RepulsionParams &rp, double *f4,
+                             double *energy = nullptr);
 
 // One-shot form (no skin, built and used at once): the same forces as a list of skin 0.
-size_t repulsion_forces(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st,
-                        const uint32_t *mask, const RepulsionParams &rp, SpatialHash &grid, double *f4);
+size_t repulsion_forces(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
+                        const RepulsionParams &rp, SpatialHash &grid, double *f4);
 
 } // namespace icepd

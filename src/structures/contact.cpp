@@ -5,8 +5,10 @@
 namespace icepd {
 
 size_t contact_forces(size_t n, const double *y4, const double *uv, const double *m, double t,
-                      const std::vector<RigidBody> &bodies, const ContactParams &cp, double *f4, double *load) {
+                      const std::vector<RigidBody> &bodies, const ContactParams &cp, double *f4, double *load,
+                      ContactTally *tally) {
   size_t touching = 0;
+  double energy = 0, dissipation = 0;
   for (size_t b = 0; b < bodies.size(); ++b) {
     const RigidBody &B = bodies[b];
     const Vec3 off = B.motion.displacement(t), V = B.motion.velocity(t);
@@ -14,29 +16,43 @@ size_t contact_forces(size_t n, const double *y4, const double *uv, const double
     Vec3 F = Vec3::Zero();
     for (size_t i = 0; i < n; ++i) {
       const double *p = y4 + 4 * i;
-      if (p[0] < lo[0] || p[0] > hi[0] || p[1] < lo[1] || p[1] > hi[1] || p[2] < lo[2] || p[2] > hi[2]) continue;
+      if (p[0] < lo[0] || p[0] > hi[0] || p[1] < lo[1] || p[1] > hi[1] || p[2] < lo[2] || p[2] > hi[2])
+        continue;
       Vec3 nrm;
       const double d = B.shape->sdf(Vec3(p[0], p[1], p[2]) - off, &nrm);
-      if (d >= cp.radius) continue;
+      if (d >= cp.radius)
+        continue;
       ++touching;
       const Vec3 vrel = Vec3(uv[6 * i + 3], uv[6 * i + 4], uv[6 * i + 5]) - V;
-      double fn = cp.k * (cp.radius - d); // > 0, along the outward normal
-      if (cp.zeta > 0) fn = std::max(0.0, fn - 2 * cp.zeta * std::sqrt(cp.k * m[i]) * vrel.dot(nrm));
+      const double fs = cp.k * (cp.radius - d); // the spring, > 0, along the outward normal
+      double fn = fs;
+      energy += 0.5 * fs * (cp.radius - d);
+      if (cp.zeta > 0) {
+        const double vn = vrel.dot(nrm);
+        fn = std::max(0.0, fs - 2 * cp.zeta * std::sqrt(cp.k * m[i]) * vn);
+        dissipation += (fs - fn) * vn; // the damper's share of the normal force, against the normal motion
+      }
       Vec3 f = fn * nrm;
       if (B.friction > 0) {
         const Vec3 vt = vrel - vrel.dot(nrm) * nrm;
         const double s = vt.norm();
         if (s > 0) {
           double ft = B.friction * fn * std::min(1.0, s / cp.v_slip);
-          if (cp.dt > 0) ft = std::min(ft, m[i] * s / cp.dt); // stability cap, see contact.hpp
+          if (cp.dt > 0)
+            ft = std::min(ft, m[i] * s / cp.dt); // stability cap, see contact.hpp
           f -= ft * (vt / s);
+          dissipation += ft * s;
         }
       }
-      for (int a = 0; a < 3; ++a) f4[4 * i + a] += f[a];
+      for (int a = 0; a < 3; ++a)
+        f4[4 * i + a] += f[a];
       F -= f;
     }
-    for (int a = 0; a < 3; ++a) load[3 * b + a] = F[a];
+    for (int a = 0; a < 3; ++a)
+      load[3 * b + a] = F[a];
   }
+  if (tally)
+    tally->energy = energy, tally->dissipation = dissipation;
   return touching;
 }
 

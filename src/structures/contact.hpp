@@ -20,11 +20,11 @@ struct RigidBody {
 };
 
 struct ContactParams {
-  double k = 0;          // penalty stiffness per point (N/m)
-  double radius = 0;     // contact radius of a point (m)
-  double v_slip = 0;     // friction regularisation speed (m/s), from -contact_friction_slip: full Coulomb above it (0: at any slip)
-  double zeta = 0;       // normal damping as a fraction of critical for one point on the penalty spring (1)
-  double dt = 0;         // time step (s): friction below v_slip is a viscous term, capped at m/dt (0: no cap)
+  double k = 0;      // penalty stiffness per point (N/m)
+  double radius = 0; // contact radius of a point (m)
+  double v_slip = 0; // friction regularisation speed (m/s), from -contact_friction_slip: full Coulomb above it (0: at any slip)
+  double zeta = 0;   // normal damping as a fraction of critical for one point on the penalty spring (1)
+  double dt = 0;     // time step (s): friction below v_slip is a viscous term, capped at m/dt (0: no cap)
 };
 
 // Adds contact forces at time t to f4 (4 per point) for points [0, n) with deformed positions y4
@@ -33,8 +33,14 @@ struct ContactParams {
 // Friction below v_slip is viscous, mu fn / v_slip per m/s; an explicit step is stable for a viscous
 // coefficient below 2 m / dt, so it is capped at m / dt (the friction can stop a point's sliding in one
 // step, never reverse it).
+// *tally (if given): the penalty springs' energy 1/2 k (r - d)^2 (J) and the power the damper and
+// friction take out of the relative motion (W, >= 0), for the energy ledger.
 // Returns the number of points in contact.
+struct ContactTally {
+  double energy = 0, dissipation = 0;
+};
 size_t contact_forces(size_t n, const double *y4, const double *uv, const double *m, double t,
-                      const std::vector<RigidBody> &bodies, const ContactParams &cp, double *f4, double *load);
+                      const std::vector<RigidBody> &bodies, const ContactParams &cp, double *f4, double *load,
+                      ContactTally *tally = nullptr);
 
 } // namespace icepd
