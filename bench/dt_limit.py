@@ -3,18 +3,23 @@
 
     python3 bench/dt_limit.py [--steps 1000] [--iters 5] [SCENE ...]    (default: every options/*.opts)
 
-For each scene: the predicted limit is what icepd prints at set-up (-pd_dt_limit lattice: the
-lattice's dynamical matrix over the Brillouin zone, plus the contact and repulsion springs, times
-the contact damper's factor).  The empirical limit is found by bisection on f = dt / predicted:
-short runs of --steps steps at -ts_dt f x predicted with -pd_allow_unstable_dt, the divergence
-guard as the judge (an unstable Verlet step grows the highest mode by a factor 1 + sqrt(8 (f - 1))
-a step from rounding, so 1,000 steps find an excess of 0.1 %).  Prints predicted / empirical
-(bracketed) and the Silling-Askari bound / empirical; the claim is 0.85 <= predicted / empirical <= 1.
+For each scene: the predicted limit is what icepd prints at set-up (-pd_dt_limit lanczos, the
+default: Lanczos on the model's own linearised operator at t = 0, with the penalty spring on every
+point a structure can reach, times the contact damper's factor; the lattice bound and the
+Silling-Askari bound are printed beside it).  The empirical limit is found by bisection on
+f = dt / predicted: short runs of --steps steps (or the scene's end time, if sooner) at -ts_dt
+f x predicted with -pd_allow_unstable_dt, the guards as the judge: the kinetic-energy guard, and
+the created-energy guard (an unstable step in a brittle scene breaks bonds instead of blowing up:
+bar_tension at 1.2e-5 s broke 2.9 times the bonds and created +1.9 J of 5.2 J of work, with the
+kinetic guard silent).  An unstable Verlet step grows the highest mode by a factor
+1 + sqrt(8 (f - 1)) a step from rounding, so 1,000 steps find an excess of 0.1 %.  Prints
+predicted / empirical (bracketed) and the Silling-Askari bound / empirical; the claim is
+0.85 <= predicted / empirical <= 1.
 """
 import argparse, glob, os, re, subprocess, sys, tempfile, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-ICEPD = os.path.join(ROOT, "build", "bin", "icepd")
+ICEPD = os.environ.get("ICEPD", os.path.join(ROOT, "build", "bin", "icepd"))
 
 
 def run(scene, extra, steps, out):
@@ -22,7 +27,7 @@ def run(scene, extra, steps, out):
            "-output_dir", out] + extra
     p = subprocess.run(cmd, text=True, capture_output=True)
     text = p.stdout + p.stderr
-    if p.returncode and "divergence guard" not in text:
+    if p.returncode and "guard tripped" not in text:  # the kinetic or the created-energy guard
         sys.exit("icepd failed on %s: %s\n%s" % (scene, " ".join(cmd), text[-2000:]))
     return p.returncode == 0, text
 
@@ -40,7 +45,7 @@ def main():
                                                   "wall s", "load"))
     for sc in scenes:
         t0 = time.time()
-        ok, text = run(sc, ["-ts_max_steps", "1", "-pd_dt_limit", "lattice"], 1, os.path.join(tmp, sc))
+        ok, text = run(sc, ["-ts_max_steps", "1"], 1, os.path.join(tmp, sc))
         m = re.search(r"IcePD stable limit ([0-9.e+-]+) s .*Silling-Askari bound ([0-9.e+-]+) s", text)
         pred, sa = float(m.group(1)), float(m.group(2))
         lo, hi = 0.0, None

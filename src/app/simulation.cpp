@@ -206,9 +206,10 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
     std::fprintf(f, "scene: %s\npoints: %zu\nbonds: %zu\nsteps: %d\nwall_s: %.3f\ndt_s: %.6e\ndt_crit_s: %.6e\n",
                  s.opt.scene.c_str(), m.bonds.n_global, m.bonds.pairs_global, (int)steps, wall, m.step.dt, m.step.dt_crit);
     std::fprintf(f,
-                 "dt_limit: %s\ndt_lattice_s: %.6e\ndt_silling_askari_s: %.6e\nms_per_step: %.4f\nwall_s_per_simulated_s: %.4g\n"
-                 "pair_bond_updates_per_s: %.4g\n",
-                 kDtLimitNames[(int)m.step.limit_rule], m.step.sharp.dt, m.step.dt_sa, 1e3 * wall / std::max<PetscInt>(steps, 1),
+                 "dt_limit: %s\ndt_lanczos_s: %.6e\nlanczos_iterations: %d\ndt_lattice_s: %.6e\ndt_silling_askari_s: %.6e\n"
+                 "ms_per_step: %.4f\nwall_s_per_simulated_s: %.4g\npair_bond_updates_per_s: %.4g\n",
+                 kDtLimitNames[(int)m.step.limit_rule], m.step.lz.done ? m.step.lz.dt : 0.0, m.step.lz.iterations, m.step.sharp.dt,
+                 m.step.dt_sa, 1e3 * wall / std::max<PetscInt>(steps, 1),
                  wall / std::max(t_end, 1e-300), pairs * steps / std::max(wall, 1e-9));
     std::fprintf(f, "dx_m: %g\nhorizon_factor: %g\ns0: %.6e\nmass_scale: %g\nbroken_bonds: %zu\n", m.lat.dx, m.lat.m, m.bonds.s0,
                  m.mat.mass_scale, broken);

@@ -22,6 +22,7 @@ PetscErrorCode register_log_events() {
   PetscCall(PetscLogEventRegister("PDPartition", cid, &g_ev.partition));
   PetscCall(PetscLogEventRegister("PDRepulsion", cid, &g_ev.repulsion));
   PetscCall(PetscLogEventRegister("PDRepulsionList", cid, &g_ev.repulsion_list));
+  PetscCall(PetscLogEventRegister("PDStepEstimate", cid, &g_ev.step_estimate));
   PetscFunctionReturn(0);
 }
 

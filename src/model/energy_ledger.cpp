@@ -12,8 +12,16 @@ PetscErrorCode EnergyLedger::set_from_options(MPI_Comm comm) {
   ICEPD_OPT_REAL("-pd_energy_guard",
                  "Divergence guard: stop when kinetic energy exceeds this factor times (initial energy + external work) (1)",
                  &guard, NULL);
+  ICEPD_OPT_REAL("-pd_energy_created_guard",
+                 "Created-energy guard: stop when the energy balance exceeds this fraction of (initial energy + external "
+                 "work); 0 = off (1)",
+                 &created_guard, NULL);
+  ICEPD_OPT_INT("-pd_energy_check_every", "Steps between created-energy checks (each costs one bond-energy sweep) (1)",
+                &check_every, NULL);
   PetscOptionsEnd();
   ICEPD_CHECK_RANGE(guard > 1, "-pd_energy_guard", guard, "> 1");
+  ICEPD_CHECK_RANGE(created_guard >= 0, "-pd_energy_created_guard", created_guard, ">= 0");
+  ICEPD_CHECK_RANGE(check_every >= 1, "-pd_energy_check_every", (double)check_every, ">= 1");
   PetscFunctionReturn(0);
 }
 

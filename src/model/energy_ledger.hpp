@@ -8,7 +8,9 @@ namespace icepd {
 
 class EnergyLedger {
 public:
-  double guard = 10.0; // stop when the kinetic energy exceeds this factor times the budget (1)
+  double guard = 10.0;         // stop when the kinetic energy exceeds this factor times the budget (1)
+  double created_guard = 0.1;  // stop when the balance exceeds this fraction of the budget: energy created (1)
+  PetscInt check_every = 50;   // steps between the created-energy checks (each costs a bond-energy sweep)
   PetscErrorCode set_from_options(MPI_Comm comm);
 
   // ke, se: kinetic and bond energy; ue: the contact and repulsion springs'; P: external power;
@@ -34,6 +36,12 @@ public:
     return !(ke <= guard * budget() + floor_J);
   }
   double budget() const;
+  // Energy created: the balance (zero to the integration error while nothing breaks, negative once
+  // bonds break) above created_guard times the budget.  An unstable step whose growth breaks bonds
+  // (the kinetic guard never sees it: the broken bonds take the energy away) shows here.
+  bool creates(double balance_J, double floor_J) const {
+    return created_guard > 0 && !(balance_J <= created_guard * budget() + floor_J);
+  }
 
   double ke0 = 0, se0 = 0, ue0 = 0, W_ext = 0, D = 0, P_prev = 0, Q_prev = 0, t_prev = 0;
 };

@@ -1,9 +1,11 @@
 #include "model/model.hpp"
 
 #include "base/events.hpp"
+#include "physics/stability.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_set>
 
 namespace icepd {
 
@@ -123,6 +125,99 @@ PetscErrorCode Model::set_springs_and_step(double vmax) {
   in.zeta = structures.cp.zeta;
   in.k_repulsion = repulsion.rp.k;
   PetscCall(step.compute(comm, in));
+  if (step.limit_rule == DtLimit::lanczos)
+    PetscCall(estimate_step());
+  PetscFunctionReturn(0);
+}
+
+// The sharp limit: Lanczos on M^-1/2 K M^-1/2 of the free points, K the model's own bond forces
+// linearised at t = 0 (every weight, correction and cut bond as the run has them) plus the
+// penalty spring k_contact (isotropic: above the normal-only spring) on every point a structure
+// can reach by the end time.  The repulsion acts only between points that no intact bond joins,
+// which an intact lattice does not have: it is not in the operator (the lattice bound has it).
+PetscErrorCode Model::estimate_step() {
+  const size_t n = n_own(), n3 = 3 * n;
+  PetscFunctionBeginUser;
+  std::vector<double> X0(n3);
+  {
+    PointSet::Field<PetscReal> X;
+    PetscCall(points.get("X0", X));
+    std::copy(X.data(), X.data() + n3, X0.begin());
+  }
+  PetscReal t_end = 0;
+  PetscBool has_end = PETSC_FALSE;
+  PetscCall(PetscOptionsGetReal(NULL, NULL, "-ts_max_time", &t_end, &has_end));
+  std::vector<uint8_t> reach;
+  unsigned long n_reach = 0;
+  if (has_end && t_end > 0)
+    n_reach = structures.reach(n, X0.data(), t_end, reach);
+  else
+    reach.assign(n, 1), n_reach = structures.empty() ? 0 : n; // no end time: every point may touch
+  if (structures.empty())
+    std::fill(reach.begin(), reach.end(), 0), n_reach = 0;
+  // Of those, the ice's surface points (a face neighbour missing): while the ice is intact a
+  // structure touches only its surface; a point a crack exposes later has lost bonds with it.
+  {
+    std::unordered_set<uint64_t> have;
+    const std::vector<Ijk> &ijk = dec.ijk();
+    auto key = [](int32_t i, int32_t j, int32_t k) {
+      return ((uint64_t)(uint32_t)(i + (1 << 20)) << 42) | ((uint64_t)(uint32_t)(j + (1 << 20)) << 21) |
+             (uint64_t)(uint32_t)(k + (1 << 20));
+    };
+    for (const Ijk &p : ijk)
+      have.insert(key(p[0], p[1], p[2]));
+    static const int face[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    n_reach = 0;
+    for (size_t i = 0; i < n; ++i) {
+      if (!reach[i])
+        continue;
+      bool surface = false;
+      for (const auto &f : face)
+        surface = surface || !have.count(key(ijk[i][0] + f[0], ijk[i][1] + f[1], ijk[i][2] + f[2]));
+      reach[i] = surface;
+      n_reach += surface;
+    }
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &n_reach, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+
+  const std::vector<uint8_t> &fixed = conditions.constrained;
+  std::vector<double> s(n), v0(n3), w(n3);
+  for (size_t i = 0; i < n; ++i) {
+    s[i] = fixed[i] ? 0.0 : 1.0 / std::sqrt(mass[i]);
+    lattice_keyed_vector(dec.ijk()[i].data(), &v0[3 * i]);
+    for (int a = 0; a < 3; ++a)
+      v0[3 * i + a] *= fixed[i] ? 0.0 : 1.0;
+  }
+  const double kc = structures.cp.k;
+  auto apply = [&](const double *v, double *Av) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    double wmax = 0;
+    for (size_t i = 0; i < n3; ++i)
+      wmax = std::max(wmax, std::fabs(w[i] = v[i] * s[i / 3]));
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &wmax, 1, MPI_DOUBLE, MPI_MAX, comm));
+    const double eps = wmax > 0 ? 1e-6 * lat.dx / wmax : 1.0; // stretches of about 1e-6: linear to 1e-6
+    for (size_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a)
+        y4[4 * i + a] = X0[3 * i + a] + eps * w[3 * i + a];
+    PetscCall(dec.update(y4.data(), true));
+    std::fill(f4.begin(), f4.end(), 0.0);
+    bonds.forces(n, y4.data(), f4.data());
+    bonds.forget_over();
+    for (size_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a)
+        Av[3 * i + a] = (-f4[4 * i + a] / eps + (reach[i] ? kc * w[3 * i + a] : 0.0)) * s[i];
+    PetscFunctionReturn(0);
+  };
+  PetscCall(PetscLogEventBegin(g_ev.step_estimate, 0, 0, 0, 0));
+  PetscCall(step.refine(comm, n3, v0.data(), apply));
+  PetscCall(PetscLogEventEnd(g_ev.step_estimate, 0, 0, 0, 0));
+  for (size_t i = 0; i < n; ++i) // back to the reference state
+    for (int a = 0; a < 3; ++a)
+      y4[4 * i + a] = X0[3 * i + a];
+  PetscCall(dec.update(y4.data(), true));
+  std::fill(f4.begin(), f4.end(), 0.0);
+  PetscCall(PetscPrintf(comm, "IcePD stable-step estimate: the penalty spring on the %lu surface points a structure can reach by %g s\n",
+                        n_reach, has_end ? (double)t_end : 0.0));
   PetscFunctionReturn(0);
 }
 
@@ -277,6 +372,17 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
             "%.4g s: reduce -ts_dt to at most the stable limit",
             (int)stepno, (double)t, ke, std::isfinite(ke) && fast.v != HUGE_VAL ? "is too large" : "is not finite", ledger.guard,
             ledger.guard * ledger.budget(), p[0], p[1], p[2], step.dt, step.dt_crit);
+  }
+  if (ledger.created_guard > 0 && stepno % ledger.check_every == 0) {
+    double se, ue;
+    PetscCall(strain_energy(x, &se));
+    PetscCall(spring_energy(&ue));
+    const double bal = ledger.balance(ke, se, ue);
+    PetscCheck(!ledger.creates(bal, floor_J), comm, PETSC_ERR_NOT_CONVERGED,
+               "created-energy guard tripped at step %d, t = %.6g s: the energy balance is %+.4g J, above %g x (initial "
+               "energy + |external work|) = %.4g J (-pd_energy_created_guard): the step creates energy. The time step %.4g s "
+               "vs stable limit %.4g s: reduce -ts_dt to at most the stable limit",
+               (int)stepno, (double)t, bal, ledger.created_guard, ledger.created_guard * ledger.budget(), step.dt, step.dt_crit);
   }
   PetscFunctionReturn(0);
 }

@@ -71,6 +71,7 @@ private:
   PetscErrorCode make_points(const char *scene);
   PetscErrorCode make_work_arrays(double *vmax);
   PetscErrorCode set_springs_and_step(double vmax);
+  PetscErrorCode estimate_step();
 };
 
 } // namespace icepd

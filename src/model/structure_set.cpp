@@ -338,3 +338,39 @@ PetscErrorCode StructureSet::report(MPI_Comm comm) const {
 }
 
 } // namespace icepd
+
+namespace icepd {
+size_t StructureSet::reach(size_t n, const double *X0, double t_end, std::vector<uint8_t> &mark) const {
+  mark.assign(n, 0);
+  size_t count = 0;
+  for (const RigidBody &B : bodies) {
+    // the displacement's extremes: at the velocity breakpoints and on a fine sampling between
+    std::vector<double> ts = B.motion.t;
+    const int ns = 1000;
+    for (int k = 0; k <= ns; ++k)
+      ts.push_back(t_end * k / ns);
+    Vec3 dlo = Vec3::Zero(), dhi = Vec3::Zero();
+    for (double t : ts) {
+      if (t < 0 || t > t_end)
+        continue;
+      const Vec3 d = B.motion.displacement(t);
+      dlo = dlo.cwiseMin(d);
+      dhi = dhi.cwiseMax(d);
+    }
+    // one sampling interval's travel at the largest speed, so nothing between samples is missed
+    double vmax = 0;
+    for (const Vec3 &v : B.motion.v)
+      vmax = std::max(vmax, v.norm());
+    const double pad = cp.radius + vmax * t_end / ns;
+    const Vec3 lo = B.lo + dlo - Vec3::Constant(pad), hi = B.hi + dhi + Vec3::Constant(pad);
+    for (size_t i = 0; i < n; ++i) {
+      const double *p = X0 + 3 * i;
+      if (!mark[i] && p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1] && p[2] >= lo[2] && p[2] <= hi[2]) {
+        mark[i] = 1;
+        ++count;
+      }
+    }
+  }
+  return count;
+}
+} // namespace icepd

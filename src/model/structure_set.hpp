@@ -62,6 +62,11 @@ public:
   // would pass through a thin part unseen); refused with the speed and the step.
   PetscErrorCode check_speed(MPI_Comm comm, double dt, double dx) const;
 
+  // The points a structure can touch by t_end: 1 for an owned point whose reference position lies
+  // in the box the structure's bounds sweep over [0, t_end], grown by the contact radius (X0: 3
+  // per point).  The stable-step estimate puts the penalty spring on these.  Returns how many.
+  size_t reach(size_t n, const double *X0, double t_end, std::vector<uint8_t> &mark) const;
+
   // Adds contact forces to f4 and sets the per-structure load (this rank's points).
   void forces(size_t n, const double *y4, const double *uv, const double *mass, double t, double *f4);
   // Power of the structures on the ice (W), this rank's share: minus the load times the velocity.

@@ -5,24 +5,32 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 namespace icepd {
 
-const char *const kDtLimitNames[] = {"lattice", "silling_askari", "DtLimit", "DT_", nullptr};
+const char *const kDtLimitNames[] = {"lanczos", "lattice", "silling_askari", "DtLimit", "DT_", nullptr};
 
 PetscErrorCode TimeStep::set_from_options(MPI_Comm comm) {
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, NULL, "IcePD time step (the -ts_* options are PETSc's own)", NULL);
   note_option("-pd_dt_limit");
   PetscCall(PetscOptionsEnum("-pd_dt_limit",
-                             "Stable limit the step is checked against: lattice (2/sqrt(lambda_max) of the lattice's dynamical "
-                             "matrix plus contact and repulsion springs, the sharp one) or silling_askari (the 2005 per-point "
-                             "bound, about half of it: the old default)",
+                             "Stable limit the step is checked against: lanczos (the largest eigenvalue of the model's own "
+                             "linearised operator at t = 0, bonds with their weights and a contact spring on every point a "
+                             "structure can reach, by Lanczos: the sharp one), lattice (the infinite lattice's dynamical matrix "
+                             "plus every spring on every point, Weyl's sum: a bound, looser) or silling_askari (the 2005 "
+                             "per-point bound, about half of the real limit: the old default)",
                              NULL, kDtLimitNames, (PetscEnum)limit_rule, (PetscEnum *)&limit_rule, NULL));
+  ICEPD_OPT_INT("-pd_lanczos_max_it", "Lanczos steps at most for -pd_dt_limit lanczos (1)", &lanczos_max_it, NULL);
+  ICEPD_OPT_REAL("-pd_lanczos_rtol", "Lanczos stops when the top Ritz pair's residual is below this fraction of it (1)",
+                 &lanczos_rtol, NULL);
   ICEPD_OPT_REAL("-pd_dt_safety", "Default time step as a fraction of the stable limit (1)", &safety, NULL);
   ICEPD_OPT_BOOL("-pd_allow_unstable_dt", "Accept a -ts_dt above the stable limit (stability studies)", &allow_unstable, NULL);
   PetscOptionsEnd();
   ICEPD_CHECK_RANGE(safety > 0 && safety <= 1, "-pd_dt_safety", safety, "0 < safety <= 1");
+  ICEPD_CHECK_RANGE(lanczos_max_it >= 10 && lanczos_max_it <= 10000, "-pd_lanczos_max_it", (double)lanczos_max_it, "10 to 10000");
+  ICEPD_CHECK_RANGE(lanczos_rtol > 0 && lanczos_rtol < 0.1, "-pd_lanczos_rtol", lanczos_rtol, "0 < rtol < 0.1");
   PetscFunctionReturn(0);
 }
 
@@ -62,7 +70,40 @@ PetscErrorCode TimeStep::compute(MPI_Comm comm, const StepBoundInput &in) {
   li.k_repulsion = in.k_repulsion;
   li.mass = in.rho_inertia * vmin;
   sharp = verlet_step_limit(li);
-  dt_crit = limit_rule == DtLimit::lattice ? sharp.dt : dt_sa;
+  dt_crit = limit_rule == DtLimit::silling_askari ? dt_sa : sharp.dt; // lanczos: refine() lowers it
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode TimeStep::refine(MPI_Comm comm, size_t n3, const double *v0, const Apply &apply) {
+  PetscFunctionBeginUser;
+  if (limit_rule != DtLimit::lanczos)
+    PetscFunctionReturn(0);
+  PetscErrorCode ierr = 0;
+  auto dot = [&](const double *a, const double *b) {
+    double s = 0, r = 0;
+    for (size_t i = 0; i < n3; ++i)
+      s += a[i] * b[i];
+    if (!ierr)
+      ierr = MPI_Allreduce(&s, &r, 1, MPI_DOUBLE, MPI_SUM, comm);
+    return r;
+  };
+  auto op = [&](const double *v, double *Av) { return (int)apply(v, Av); };
+  const LanczosTop L = lanczos_top(n3, v0, op, dot, (int)lanczos_max_it, lanczos_rtol);
+  PetscCallMPI(ierr);
+  PetscCall((PetscErrorCode)L.error);
+  if (L.iterations == 0) // no free point: nothing moves, the lattice bound stays
+    PetscFunctionReturn(0);
+  const RitzTop top = L.top;
+  lz.done = true;
+  lz.iterations = L.iterations;
+  lz.theta = top.theta;
+  lz.residual = top.residual;
+  const double weyl = sharp.lambda_bonds + sharp.lambda_contact + sharp.lambda_repulsion;
+  lz.lambda = std::min(top.theta + top.residual, weyl);
+  lz.zeta_mode = lz.lambda > 0 ? std::min(1.0, sharp.zeta_mode * std::sqrt(weyl / lz.lambda)) : 0.0; // zeta sqrt(l_c / l)
+  lz.damping = damped_stability_factor(lz.zeta_mode);
+  lz.dt = round_down_4(2.0 / std::sqrt(lz.lambda) * lz.damping);
+  dt_crit = lz.dt;
   PetscFunctionReturn(0);
 }
 
@@ -90,13 +131,22 @@ PetscErrorCode TimeStep::check(TS ts, double dx, double mass_scale, bool correct
   dt = tstep;
   TSType type;
   PetscCall(TSGetType(ts, &type));
-  PetscCall(PetscPrintf(comm,
-                        "IcePD stable limit %.4g s (lattice dynamical matrix, rho x %g): lambda bonds %.4g%s + contact %.4g + "
-                        "repulsion %.4g 1/s^2, highest bond mode at k dx = (%.3f, %.3f, %.3f) pi, contact damping factor %.4f; "
-                        "Silling-Askari bound %.4g s (%.3f of it)\n",
-                        sharp.dt, mass_scale, sharp.lambda_bonds, corrected ? " (x the largest correction factor)" : "",
-                        sharp.lambda_contact, sharp.lambda_repulsion, sharp.k_star[0] / M_PI, sharp.k_star[1] / M_PI,
-                        sharp.k_star[2] / M_PI, sharp.damping, dt_sa, dt_sa / sharp.dt));
+  if (lz.done)
+    PetscCall(PetscPrintf(comm,
+                          "IcePD stable limit %.4g s (Lanczos on the model at t = 0, rho x %g: %d steps, top Ritz value %.5g "
+                          "+ residual %.3g = %.5g 1/s^2, contact damping factor %.4f); lattice bound %.4g s (%.3f of it: "
+                          "lambda bonds %.4g%s + contact %.4g + repulsion %.4g 1/s^2); Silling-Askari bound %.4g s (%.3f of it)\n",
+                          lz.dt, mass_scale, lz.iterations, lz.theta, lz.residual, lz.lambda, lz.damping, sharp.dt,
+                          sharp.dt / lz.dt, sharp.lambda_bonds, corrected ? " (x the largest correction factor)" : "",
+                          sharp.lambda_contact, sharp.lambda_repulsion, dt_sa, dt_sa / lz.dt));
+  else
+    PetscCall(PetscPrintf(comm,
+                          "IcePD stable limit %.4g s (lattice dynamical matrix, rho x %g): lambda bonds %.4g%s + contact %.4g + "
+                          "repulsion %.4g 1/s^2, highest bond mode at k dx = (%.3f, %.3f, %.3f) pi, contact damping factor %.4f; "
+                          "Silling-Askari bound %.4g s (%.3f of it)\n",
+                          sharp.dt, mass_scale, sharp.lambda_bonds, corrected ? " (x the largest correction factor)" : "",
+                          sharp.lambda_contact, sharp.lambda_repulsion, sharp.k_star[0] / M_PI, sharp.k_star[1] / M_PI,
+                          sharp.k_star[2] / M_PI, sharp.damping, dt_sa, dt_sa / sharp.dt));
   PetscCall(PetscPrintf(comm,
                         "IcePD time step: stable limit %.4g s (-pd_dt_limit %s), using %.4g s (%.3f of it) with TS %s; "
                         "end time %g s\n",

@@ -7,9 +7,11 @@
 
 #include <petscts.h>
 
+#include <functional>
+
 namespace icepd {
 
-enum class DtLimit { lattice, silling_askari };
+enum class DtLimit { lanczos, lattice, silling_askari };
 extern const char *const kDtLimitNames[];
 
 struct StepBoundInput { // what the limit depends on; every rank passes its own points
@@ -27,17 +29,31 @@ struct StepBoundInput { // what the limit depends on; every rank passes its own 
 class TimeStep {
 public:
   // options
-  DtLimit limit_rule = DtLimit::lattice;
+  DtLimit limit_rule = DtLimit::lanczos;
+  PetscInt lanczos_max_it = 300; // Lanczos steps at most (1)
+  double lanczos_rtol = 1e-4;    // stop when the top Ritz pair's residual is below this fraction of it (1)
   double safety = 0.9; // the default step as a fraction of the limit (1)
   PetscBool allow_unstable = PETSC_FALSE;
   PetscErrorCode set_from_options(MPI_Comm comm);
 
   PetscErrorCode compute(MPI_Comm comm, const StepBoundInput &in);
+  // The Lanczos estimate of lambda_max of the symmetric operator apply (M^-1/2 K M^-1/2 on the free
+  // points, n3 local entries, start vector v0), used from above as theta + residual and never above
+  // the lattice bound; with -pd_dt_limit lanczos it sets the limit.  lambda_contact: k_contact / m,
+  // for the damper's share on the top mode.
+  using Apply = std::function<PetscErrorCode(const double *v, double *Av)>;
+  PetscErrorCode refine(MPI_Comm comm, size_t n3, const double *v0, const Apply &apply);
   // After TSSetFromOptions: the step, the end time and the step count as the user set them, checked
   // against the limit (one error naming the option and the remedy); prints what is used.
   PetscErrorCode check(TS ts, double dx, double mass_scale, bool corrected);
 
   StepLimit sharp;    // the lattice limit and its parts
+  struct Lanczos {
+    bool done = false;
+    int iterations = 0;
+    double theta = 0, residual = 0, lambda = 0; // 1/s^2: top Ritz value, its residual, the estimate used
+    double zeta_mode = 0, damping = 1, dt = 0;  // the contact damper on that mode, and the step (s)
+  } lz;
   double dt_sa = 0;   // Silling-Askari bound (s)
   double dt_crit = 0; // the limit in use (s)
   double dt = 0;      // the step (s)

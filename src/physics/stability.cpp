@@ -103,3 +103,78 @@ StepLimit verlet_step_limit(const StepLimitInput &in) {
   return L;
 }
 } // namespace icepd
+
+#include <Eigen/Eigenvalues>
+
+namespace icepd {
+RitzTop tridiagonal_top(size_t k, const double *alpha, const double *beta) {
+  RitzTop r;
+  if (k == 0)
+    return r;
+  Eigen::VectorXd d(k), e(k > 1 ? k - 1 : 1);
+  for (size_t j = 0; j < k; ++j)
+    d[j] = alpha[j];
+  for (size_t j = 0; j + 1 < k; ++j)
+    e[j] = beta[j];
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
+  es.computeFromTridiagonal(d, e.head(k - 1), Eigen::ComputeEigenvectors);
+  const Eigen::Index top = (Eigen::Index)k - 1; // eigenvalues ascending
+  r.theta = es.eigenvalues()[top];
+  r.residual = std::fabs(beta[k - 1] * es.eigenvectors()(top, top));
+  return r;
+}
+
+LanczosTop lanczos_top(size_t n, const double *v0, const std::function<int(const double *, double *)> &apply,
+                       const std::function<double(const double *, const double *)> &dot, int max_it, double rtol) {
+  LanczosTop out;
+  std::vector<double> q(v0, v0 + n), qp(n, 0.0), w(n), alpha, beta;
+  const double nn = dot(q.data(), q.data());
+  if (!(nn > 0))
+    return out;
+  for (double &a : q)
+    a /= std::sqrt(nn);
+  double b_prev = 0;
+  for (int j = 0; j < max_it; ++j) {
+    if ((out.error = apply(q.data(), w.data())))
+      return out;
+    const double a = dot(q.data(), w.data());
+    for (size_t i = 0; i < n; ++i)
+      w[i] -= a * q[i] + b_prev * qp[i];
+    alpha.push_back(a);
+    beta.push_back(std::sqrt(dot(w.data(), w.data())));
+    const bool last = j + 1 == max_it || beta.back() <= 1e-14 * std::fabs(a);
+    if ((j + 1) % 10 == 0 || last) {
+      out.top = tridiagonal_top(alpha.size(), alpha.data(), beta.data());
+      out.iterations = (int)alpha.size();
+      if (out.top.residual <= rtol * out.top.theta || last)
+        break;
+    }
+    b_prev = beta.back();
+    qp.swap(q);
+    for (size_t i = 0; i < n; ++i)
+      q[i] = w[i] / b_prev;
+  }
+  return out;
+}
+
+void lattice_keyed_vector(const int32_t ijk[3], double out[3]) {
+  // splitmix64 of the packed index, three draws
+  uint64_t s = ((uint64_t)(uint32_t)ijk[0] * 0x9E3779B97F4A7C15ull) ^ ((uint64_t)(uint32_t)ijk[1] * 0xC2B2AE3D27D4EB4Full) ^
+               ((uint64_t)(uint32_t)ijk[2] * 0x165667B19E3779F9ull);
+  for (int a = 0; a < 3; ++a) {
+    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    out[a] = (double)(z >> 11) * 0x1.0p-52 - 1.0;
+  }
+}
+
+double round_down_4(double dt) {
+  if (!(dt > 0) || !std::isfinite(dt))
+    return dt;
+  const double p = std::pow(10.0, std::floor(std::log10(dt)) - 3);
+  const double r = std::floor(dt / p * (1 - 1e-12)) * p;
+  return r > 0 ? r : dt;
+}
+} // namespace icepd

@@ -4,6 +4,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 
 namespace icepd {
 
@@ -48,4 +49,39 @@ struct StepLimit {
   double dt = 0;         // 2 / sqrt(lambda) x damping, rounded down (s)
 };
 StepLimit verlet_step_limit(const StepLimitInput &in);
+} // namespace icepd
+
+namespace icepd {
+// The top of the spectrum from k steps of Lanczos on a symmetric operator A: alpha (k diagonal
+// entries of the tridiagonal T_k) and beta (k off-diagonals: beta[j] = |w_j| after step j, so
+// beta[k-1] is the norm of the last residual).  theta is T_k's largest eigenvalue (a Ritz value,
+// never above lambda_max(A)); residual = beta[k-1] |s_k|, s the eigenvector's last component, is
+// |A y - theta y| for the Ritz vector y: some eigenvalue of A lies within it of theta.
+// theta + residual is the estimate of lambda_max used from above (exact arithmetic and a converged
+// top pair; loss of orthogonality only repeats converged values, it does not move them).
+struct RitzTop {
+  double theta = 0, residual = 0;
+};
+RitzTop tridiagonal_top(size_t k, const double *alpha, const double *beta);
+
+// Plain Lanczos for the top eigenvalue of a symmetric operator on vectors of n local entries
+// (no reorthogonalisation: the top pair converges first, and lost orthogonality only repeats a
+// converged value).  apply(v, Av) returns nonzero on failure (returned as is); dot(a, b) is the
+// global inner product (a sum over ranks).  Stops when T_k's top residual is at most rtol of it
+// (checked every 10 steps), after max_it steps, or on an invariant subspace.
+struct LanczosTop {
+  RitzTop top;
+  int iterations = 0;
+  int error = 0;
+};
+LanczosTop lanczos_top(size_t n, const double *v0, const std::function<int(const double *, double *)> &apply,
+                       const std::function<double(const double *, const double *)> &dot, int max_it, double rtol);
+
+// A start vector that depends on the point's lattice index only (so on any rank count the same
+// vector): 3 numbers in [-1, 1) from a hash of (i, j, k).
+void lattice_keyed_vector(const int32_t ijk[3], double out[3]);
+
+// dt rounded down to 4 significant digits: the same step from estimates that differ in the
+// last bits (sums over a different number of ranks).
+double round_down_4(double dt);
 } // namespace icepd

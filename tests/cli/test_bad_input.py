@@ -25,7 +25,7 @@ open(notdir, "w").close()
 
 # (what, arguments, text the one error line must contain, environment)
 CASES = [
-    ("unknown stable-limit rule", ["-pd_dt_limit", "foo"], ["foo", "-pd_dt_limit", "lattice silling_askari"], None),
+    ("unknown stable-limit rule", ["-pd_dt_limit", "foo"], ["foo", "-pd_dt_limit", "lanczos lattice silling_askari"], None),
     ("repulsion skin out of range", ["-pd_repulsion_skin", "5"], ["-pd_repulsion_skin 5", "0 <= skin <= 2"], None),
     ("unknown bond kernel", ["-pd_bond_kernel", "fast"], ["fast", "-pd_bond_kernel", "sweep csr"], None),
     ("single precision without the sweep", ["-pd_bond_kernel", "csr", "-pd_bond_precision", "single"],

@@ -7,13 +7,17 @@ block_vibration: 1,000 free points with a smooth initial velocity field, 10,000 
   mean over the last tenth of the run may differ from that over the first tenth by at most 1e-3.
 * The deviation is second order: at 0.4 of the bound it must be 3 to 5 times smaller (4 in
   the limit).
-* The sharp limit (-pd_dt_limit lattice, the default): at 0.95 of it the run stays bounded for
-  10,000 steps (energy within 5 % of its initial value: (omega dt)^2 is near 4 for the highest
-  modes there, so the shadow energy differs by more, but nothing grows), and the limit printed is
-  between 2.0 and 2.1 times the Silling-Askari bound (2.026 for m = 4: physics/stability).
-* At 1.15 times the sharp limit (above the empirical limit, 1.055 to 1.062 times it by
-  bench/dt_limit.py) with -pd_allow_unstable_dt, the guard stops the run: non-zero exit, one error
-  line naming the step, and no energy.csv passed off as a result (only energy.csv.partial).
+* The sharp limit (-pd_dt_limit lanczos, the default: Lanczos on the model's own operator): at
+  0.95 of it the run stays bounded for 10,000 steps (energy within 5 % of its initial value:
+  (omega dt)^2 is near 4 for the highest modes there, so the shadow energy differs by more, but
+  nothing grows).  The lattice bound printed beside it is between 2.0 and 2.1 times the
+  Silling-Askari bound (2.026 for m = 4: physics/stability), and the Lanczos limit between 1.0 and
+  1.1 times the lattice bound (a finite block's top mode is below the infinite lattice's; 1.054
+  measured).
+* At 1.05 times the Lanczos limit (above the empirical limit, which bench/dt_limit.py brackets
+  in 1.000 to 1.008 times it) with -pd_allow_unstable_dt, the guard stops the run: non-zero exit,
+  one error line naming the step, and no energy.csv passed off as a result (only
+  energy.csv.partial).  So the prediction is within 5 % of the real limit, from below.
 """
 import os, re
 from icepd_test import *
@@ -39,16 +43,19 @@ dev4, drift4, _, _ = energy_error(0.4)
 print("dt = 0.4 dt_SA: max |E - E0| / E0 = %.3e" % dev4)
 check("second order: deviation ratio 0.8 / 0.4 between 3 and 5", 3 <= dev8 / dev4 <= 5, "ratio %.2f" % (dev8 / dev4))
 
-devS, driftS, rowsS, out = energy_error(0.95, "lattice", 10000)
-m = re.search(r"IcePD stable limit ([0-9.e+-]+) s .*Silling-Askari bound ([0-9.e+-]+) s", out)
-dt_lat, dt_sa = float(m.group(1)), float(m.group(2))
-print("sharp limit %.4e s = %.4f x the Silling-Askari bound %.4e s; at 0.95 of it: max |E - E0| / E0 = %.3e over %d rows"
-      % (dt_lat, dt_lat / dt_sa, dt_sa, devS, rowsS))
-check("sharp limit between 2.0 and 2.1 x the Silling-Askari bound", 2.0 <= dt_lat / dt_sa <= 2.1, "%.4f" % (dt_lat / dt_sa))
-check("bounded at 0.95 of the sharp limit for 10,000 steps (energy within 5 %)", devS < 0.05 and rowsS >= 10000 // 20, "%.3e" % devS)
+devS, driftS, rowsS, out = energy_error(0.95, "lanczos", 10000)
+m = re.search(r"IcePD stable limit ([0-9.e+-]+) s \(Lanczos.*lattice bound ([0-9.e+-]+) s .*Silling-Askari bound ([0-9.e+-]+) s", out)
+dt_lz, dt_lat, dt_sa = float(m.group(1)), float(m.group(2)), float(m.group(3))
+print("Lanczos limit %.4e s = %.4f x the lattice bound %.4e s = %.4f x the Silling-Askari bound %.4e s; at 0.95 of it: "
+      "max |E - E0| / E0 = %.3e over %d rows" % (dt_lz, dt_lz / dt_lat, dt_lat, dt_lat / dt_sa, dt_sa, devS, rowsS))
+check("lattice bound between 2.0 and 2.1 x the Silling-Askari bound", 2.0 <= dt_lat / dt_sa <= 2.1, "%.4f" % (dt_lat / dt_sa))
+check("Lanczos limit between 1.0 and 1.1 x the lattice bound", 1.0 <= dt_lz / dt_lat <= 1.1, "%.4f" % (dt_lz / dt_lat))
+check("bounded at 0.95 of the Lanczos limit for 10,000 steps (energy within 5 %)", devS < 0.05 and rowsS >= 10000 // 20,
+      "%.3e" % devS)
+dt_lat = dt_lz
 
 d = outdir("unstable")
-p = run("-scene", "block_vibration", "-output_dir", d, "-monitor_progress", "0", "-ts_dt", "%.6e" % (1.15 * dt_lat),
+p = run("-scene", "block_vibration", "-output_dir", d, "-monitor_progress", "0", "-ts_dt", "%.6e" % (1.05 * dt_lat),
         "-pd_allow_unstable_dt", expect_ok=False)
 err = [l for l in p.stderr.splitlines() if l.strip()]
 print("stderr:", err)

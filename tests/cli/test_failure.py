@@ -1,9 +1,11 @@
 """A bar pulled apart breaks where the stretch passes s0, and the damage field shows the crack.
 
 bar_tension (60 x 10 x 10 points, both ends pulled at 0.5 m/s, s0 = 0.0015), energy row every step.
-* While no bond is broken the largest stretch stays below s0, and in the step before the
-  first break it is within 10 % of s0 (the stretch grows by about 6 % of s0 per step here),
-  so the breaking starts where Eq. 6 says.
+* While no bond is broken the largest stretch stays below s0, and the first break comes in the
+  first step that the stretch's growth can carry it past s0: the step before, s + 1.5 x (its last
+  increase) >= s0 (the largest stretch jumps with the waves from the grips, by 6 to 20 % of s0 a
+  step at the default step; 1.5 allows the growth to speed up by half), so the breaking starts
+  where Eq. 6 says, not earlier.
 * The count then climbs past one full cut of the cross-section: 186 bonds cross a plane per
   lattice cell at m = 4, so 18,600 for the 10 x 10 section.  (The first few breaks come at the
   corners where the grips end and arrest; the through-crack follows some 50 steps later.)
@@ -23,8 +25,9 @@ print("first broken bonds at step %d, t = %.4e s; stretch the step before: %.4e"
     e["step"][first], e["time_s"][first], e["max_stretch"][first - 1]))
 check("no bond breaks while the largest stretch is below s0",
       all(s < S0 for s, b in zip(e["max_stretch"], e["broken_bonds"]) if b == 0))
-check("the step before the first break is within 10 % of s0", e["max_stretch"][first - 1] >= 0.9 * S0,
-      "%.4e" % e["max_stretch"][first - 1])
+s1, s2 = e["max_stretch"][first - 1], e["max_stretch"][first - 2]
+check("the first break comes in the first step the stretch can pass s0 (s + 1.5 x its last increase >= s0)",
+      s1 + 1.5 * (s1 - s2) >= S0, "s = %.4e, last increase %.4e" % (s1, s1 - s2))
 CUT = 186 * 10 * 10
 past = next((k for k, b in enumerate(e["broken_bonds"]) if b >= CUT), None)
 check("the broken-bond count climbs past one cut of the cross-section (18,600)", past is not None,

@@ -4,7 +4,10 @@
 //    lambda_max must be at most the zone maximum and within the grid's reach of it;
 //  * a finite cube with free faces (families cut) and a cube with a third of its bonds broken at
 //    random: lambda_max must be at most the zone maximum (the claim the time step rests on);
-// and the damped factor against the closed form of Verlet's recursion for one damped spring.
+// and the damped factor against the closed form of Verlet's recursion for one damped spring;
+// and the Lanczos estimate (lanczos_top) of the same cube with broken bonds and penalty springs on
+// one face against the dense eigenvalues: theta never above lambda_max, theta + residual within
+// 1e-4 of it.
 #include "check.hpp"
 #include "lattice/lattice.hpp"
 #include "physics/stability.hpp"
@@ -17,7 +20,8 @@
 using namespace icepd;
 
 // K u = sum over bonds kb e e^T (u_i - u_j), assembled densely for n^3 points (periodic or cut)
-static double dense_lambda_max(const Stencil &st, const std::vector<double> &kb, int n, bool periodic, double broken_fraction) {
+static Eigen::MatrixXd dense_stiffness(const Stencil &st, const std::vector<double> &kb, int n, bool periodic,
+                                       double broken_fraction) {
   const int N = n * n * n;
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(3 * N, 3 * N);
   std::mt19937 rng(3);
@@ -42,7 +46,11 @@ static double dense_lambda_max(const Stencil &st, const std::vector<double> &kb,
           K.block<3, 3>(3 * i, 3 * j) -= B;
           K.block<3, 3>(3 * j, 3 * i) -= B;
         }
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(K, Eigen::EigenvaluesOnly);
+  return K;
+}
+
+static double dense_lambda_max(const Stencil &st, const std::vector<double> &kb, int n, bool periodic, double broken_fraction) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(dense_stiffness(st, kb, n, periodic, broken_fraction), Eigen::EigenvaluesOnly);
   return es.eigenvalues().maxCoeff();
 }
 
@@ -69,6 +77,55 @@ int main() {
                 cube / zone, cut / zone);
     check_below("finite cube with free faces: lambda_max <= zone maximum", cube, zone * (1 + 1e-12), "Cauchy interlacing");
     check_below("cube with broken bonds: lambda_max <= zone maximum", cut, zone * (1 + 1e-12), "removing bonds lowers K");
+  }
+  {
+    // Lanczos on a 9^3 cube, m = 3, a third of the bonds broken, a spring of 0.25 of the zone
+    // maximum on the points of the face z = 0 (as the contact springs are), start vector keyed on
+    // the lattice index
+    const Stencil st = Stencil::make(3.0);
+    std::vector<double> kb;
+    for (const Ijk &o : st.offsets)
+      kb.push_back(1.0 / std::sqrt((double)(o[0] * o[0] + o[1] * o[1] + o[2] * o[2])));
+    const int n = 9, N = n * n * n;
+    Eigen::MatrixXd K = dense_stiffness(st, kb, n, false, 0.33);
+    for (int x = 0; x < n; ++x)
+      for (int y = 0; y < n; ++y)
+        for (int a = 0; a < 3; ++a)
+          K(3 * ((x * n + y) * n) + a, 3 * ((x * n + y) * n) + a) += 0.25 * 30.0;
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(K, Eigen::EigenvaluesOnly);
+    const double exact = es.eigenvalues().maxCoeff();
+    std::vector<double> v0(3 * N);
+    for (int x = 0; x < n; ++x)
+      for (int y = 0; y < n; ++y)
+        for (int z = 0; z < n; ++z) {
+          const int32_t ijk[3] = {x, y, z};
+          lattice_keyed_vector(ijk, &v0[3 * ((x * n + y) * n + z)]);
+        }
+    auto apply = [&](const double *v, double *Av) {
+      Eigen::Map<Eigen::VectorXd>(Av, 3 * N) = K * Eigen::Map<const Eigen::VectorXd>(v, 3 * N);
+      return 0;
+    };
+    auto dot = [&](const double *a, const double *b) {
+      double s = 0;
+      for (int i = 0; i < 3 * N; ++i)
+        s += a[i] * b[i];
+      return s;
+    };
+    const LanczosTop L = lanczos_top(3 * N, v0.data(), apply, dot, 1000, 1e-5);
+    std::printf("      Lanczos on the damaged cube with a sprung face: %d steps, theta %.8f + residual %.2e; dense %.8f\n",
+                L.iterations, L.top.theta, L.top.residual, exact);
+    check_below("Lanczos: theta <= lambda_max (a Rayleigh quotient)", L.top.theta, exact * (1 + 1e-12), "T_k is a compression of K");
+    check_close("Lanczos: theta + residual within 1e-4 of lambda_max", L.top.theta + L.top.residual, exact, 1e-4,
+                "the converged top pair, rtol 1e-5");
+    double a[3], b[3];
+    const int32_t ijk[3] = {7, -3, 12};
+    lattice_keyed_vector(ijk, a);
+    lattice_keyed_vector(ijk, b);
+    check_close("start vector depends on the lattice index only", a[0] + 2 * a[1] + 3 * a[2], b[0] + 2 * b[1] + 3 * b[2], 0.0,
+                "a hash of (i, j, k)");
+    check_below("start vector entries in [-1, 1)", std::max({std::fabs(a[0]), std::fabs(a[1]), std::fabs(a[2])}), 1.0, "uniform");
+    check_close("round_down_4(2.04679e-5) = 2.046e-5", round_down_4(2.04679e-5), 2.046e-5, 1e-12, "4 significant digits, down");
+    check_below("round_down_4 never rounds up", round_down_4(9.99999e-3), 9.99999e-3, "floor");
   }
   // Verlet on one spring with a damper at the half-step velocity: x' = x + h v', v' = (1 - 2 zeta w h) v - w^2 h x.
   // Its last stable w h is where an eigenvalue of the recursion reaches -1.
