@@ -8,9 +8,10 @@ the time step, ms per step (TSStep over the steps), the bond forces' and the rep
 the steps to the scene's end time and the projected wall time (steps x ms per step), with the load
 average beside it.  Configurations, each adding one lever to the one above:
   before          0.8 of the Silling-Askari bound, CSR kernel, repulsion neighbour search every step
-  sharp step      0.9 of the sharp limit (-pd_dt_limit lattice)
-  repulsion list  the Verlet list with a 0.5 dx skin
-  sweep kernel    the lattice-offset sweep (the defaults of today)
+  lattice step    0.9 of the lattice bound (-pd_dt_limit lattice)
+  repulsion list  the Verlet list with a skin of dx
+  sweep kernel    the lattice-offset sweep
+  Lanczos step    0.9 of the Lanczos limit (-pd_dt_limit lanczos; the defaults of today)
   single          the sweep in single precision (an option, not the default)
 The steps are the first ones (before any bond breaks): the repulsion's cost while cracks run is
 in docs/ice_sheets.md from whole runs.  The machine is shared: compare the ratios of one run.
@@ -18,12 +19,13 @@ in docs/ice_sheets.md from whole runs.  The machine is shared: compare the ratio
 import argparse, os, re, subprocess, sys, tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-ICEPD = os.path.join(ROOT, "build", "bin", "icepd")
+ICEPD = os.environ.get("ICEPD", os.path.join(ROOT, "build", "bin", "icepd"))
 LEVERS = [("before", ["-pd_dt_limit", "silling_askari", "-pd_dt_safety", "0.8", "-pd_bond_kernel", "csr",
                       "-pd_repulsion_skin", "0"]),
-          ("+ sharp step", ["-pd_bond_kernel", "csr", "-pd_repulsion_skin", "0"]),
-          ("+ repulsion list", ["-pd_bond_kernel", "csr"]),
-          ("+ sweep kernel (default)", []),
+          ("+ lattice step", ["-pd_dt_limit", "lattice", "-pd_bond_kernel", "csr", "-pd_repulsion_skin", "0"]),
+          ("+ repulsion list", ["-pd_dt_limit", "lattice", "-pd_bond_kernel", "csr"]),
+          ("+ sweep kernel", ["-pd_dt_limit", "lattice"]),
+          ("+ Lanczos step (default)", []),
           ("+ single precision (option)", ["-pd_bond_precision", "single"])]
 
 

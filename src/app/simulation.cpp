@@ -276,6 +276,7 @@ PetscErrorCode sim_run(Simulation &s) {
   for (const Monitor *mon : s.monitors)
     PetscCall(mon->report(m.comm));
   PetscCall(m.repulsion.report(m.comm, (long)steps));
+  PetscCall(m.structures.report_cull(m.comm));
   size_t broken;
   double dmax;
   PetscCall(m.bonds.totals(m.comm, &broken, &dmax));

@@ -18,8 +18,13 @@ PetscErrorCode EnergyLedger::set_from_options(MPI_Comm comm) {
                  &created_guard, NULL);
   ICEPD_OPT_INT("-pd_energy_check_every", "Steps between created-energy checks (each costs one bond-energy sweep) (1)",
                 &check_every, NULL);
+  ICEPD_OPT_REAL("-pd_speed_guard",
+                 "Speed guard: stop when a point moves faster than this times the ice's P-wave speed sqrt(1.2 E / (S rho)); "
+                 "0 = off (1)",
+                 &speed_guard, NULL);
   PetscOptionsEnd();
   ICEPD_CHECK_RANGE(guard > 1, "-pd_energy_guard", guard, "> 1");
+  ICEPD_CHECK_RANGE(speed_guard >= 0, "-pd_speed_guard", speed_guard, ">= 0");
   ICEPD_CHECK_RANGE(created_guard >= 0, "-pd_energy_created_guard", created_guard, ">= 0");
   ICEPD_CHECK_RANGE(check_every >= 1, "-pd_energy_check_every", (double)check_every, ">= 1");
   PetscFunctionReturn(0);

@@ -10,7 +10,8 @@ class EnergyLedger {
 public:
   double guard = 10.0;         // stop when the kinetic energy exceeds this factor times the budget (1)
   double created_guard = 0.1;  // stop when the balance exceeds this fraction of the budget: energy created (1)
-  PetscInt check_every = 50;   // steps between the created-energy checks (each costs a bond-energy sweep)
+  PetscInt check_every = 100;  // steps between the created-energy checks (each costs a bond-energy sweep)
+  double speed_guard = 1.0;    // stop when a point moves faster than this times the P-wave speed (1)
   PetscErrorCode set_from_options(MPI_Comm comm);
 
   // ke, se: kinetic and bond energy; ue: the contact and repulsion springs'; P: external power;

@@ -354,7 +354,21 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
   } fast = {std::isfinite(v2max) ? v2max : HUGE_VAL, 0};
   PetscCallMPI(MPI_Comm_rank(comm, &fast.r));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &fast, 1, MPI_DOUBLE_INT, MPI_MAXLOC, comm)); // the fastest point, any rank
-  if (!std::isfinite(ke) || fast.v == HUGE_VAL || ledger.trips(ke, floor_J)) {
+  // The speed guard: no point of a brittle solid moves faster than its P-wave speed (bond-based
+  // PD fixes nu = 1/4, so lambda + 2 mu = 1.2 E); a point that does was thrown by an unstable step
+  // or a contact that jumped, however small its share of the kinetic energy.
+  // The reference is the P-wave speed, or a faster speed the scene prescribes (a structure, a
+  // boundary region, an initial velocity).
+  double c_p = std::sqrt(1.2 * mat.E / mat.rho_inertia());
+  for (const BCSpec &b : conditions.bcs)
+    if (b.type == BCType::velocity || b.type == BCType::initial_velocity)
+      c_p = std::max(c_p, std::sqrt(b.value[0] * b.value[0] + b.value[1] * b.value[1] + b.value[2] * b.value[2]));
+  c_p = std::max(c_p, std::fabs(conditions.ic_sine_amplitude));
+  for (const RigidBody &B : structures.bodies)
+    for (const Vec3 &v : B.motion.v)
+      c_p = std::max(c_p, v.norm());
+  const bool too_fast = ledger.speed_guard > 0 && fast.v != HUGE_VAL && fast.v > std::pow(ledger.speed_guard * c_p, 2);
+  if (!std::isfinite(ke) || fast.v == HUGE_VAL || ledger.trips(ke, floor_J) || too_fast) {
     double p[3] = {0, 0, 0};
     PetscMPIInt rank;
     PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -366,6 +380,11 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
           p[a] = X0[3 * imax + a];
     }
     PetscCallMPI(MPI_Bcast(p, 3, MPI_DOUBLE, fast.r, comm));
+    PetscCheck(!too_fast || !std::isfinite(ke) || ledger.trips(ke, floor_J), comm, PETSC_ERR_NOT_CONVERGED,
+               "speed guard tripped at step %d, t = %.6g s: the point that started at (%.4g, %.4g, %.4g) m moves at %.4g m/s, "
+               "above %g x the P-wave speed (or the fastest prescribed speed) %.4g m/s (-pd_speed_guard). The time step %.4g s vs stable limit %.4g s: reduce "
+               "-ts_dt, or the contact or repulsion stiffness",
+               (int)stepno, (double)t, p[0], p[1], p[2], std::sqrt(fast.v), ledger.speed_guard, c_p, step.dt, step.dt_crit);
     SETERRQ(comm, PETSC_ERR_NOT_CONVERGED,
             "divergence guard tripped at step %d, t = %.6g s: kinetic energy %.4g J %s (limit %g x (initial energy + "
             "|external work|) = %.4g J); fastest point at (%.4g, %.4g, %.4g) m. The time step %.4g s vs stable limit "

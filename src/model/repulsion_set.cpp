@@ -15,7 +15,7 @@ PetscErrorCode RepulsionSet::set_from_options(MPI_Comm comm) {
   ICEPD_OPT_REAL("-pd_repulsion_stiffness", "Repulsion stiffness per pair in units of a nearest-neighbour bond's, c V^2 / dx (1)",
                  &stiffness, NULL);
   ICEPD_OPT_REAL("-pd_repulsion_skin",
-                 "Skin of the repulsion's candidate list in units of dx: rebuilt when a point has moved half of it (1)", &skin,
+                 "Skin of the repulsion's candidate list in units of dx: rebuilt when the two points that moved most have moved it together (1)", &skin,
                  NULL);
   PetscOptionsEnd();
   ICEPD_CHECK_RANGE(stiffness > 0, "-pd_repulsion_stiffness", stiffness, "> 0");

@@ -150,6 +150,10 @@ PetscErrorCode StructureSet::set_from_options(MPI_Comm comm) {
   ICEPD_OPT_REAL("-contact_damping",
                  "Normal contact damping as a fraction of critical for one point on its penalty spring (1); 0 = elastic contact",
                  &contact_damping, NULL);
+  ICEPD_OPT_BOOL("-contact_cull",
+                 "Skip the distance query of a point that cannot have reached a structure since its last query (the same "
+                 "forces, fewer queries)",
+                 &cull, NULL);
   ICEPD_OPT_REAL("-contact_friction_slip", "Slip speed above which friction reaches its Coulomb value (m/s)", &friction_slip,
                  NULL);
   PetscOptionsEnd();
@@ -307,7 +311,7 @@ void StructureSet::set_stiffness(double kmax) {
 void StructureSet::forces(size_t n, const double *y4, const double *uv, const double *mass, double t, double *f4) {
   if (bodies.empty())
     return;
-  touching = contact_forces(n, y4, uv, mass, t, bodies, cp, f4, load.data(), &tally);
+  touching = contact_forces(n, y4, uv, mass, t, bodies, cp, f4, load.data(), &tally, cull ? &cache_ : nullptr);
 }
 
 double StructureSet::power(double t) const {
@@ -334,6 +338,19 @@ PetscErrorCode StructureSet::report(MPI_Comm comm) const {
     PetscCall(PetscPrintf(
         comm, "IcePD contact: %zu structure(s), penalty stiffness %.4g N/m per point (%g x the stiffest point's bonds)\n",
         bodies.size(), cp.k, contact_factor));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode StructureSet::report_cull(MPI_Comm comm) const {
+  PetscFunctionBeginUser;
+  if (bodies.empty() || !cull)
+    PetscFunctionReturn(0);
+  unsigned long qs[2] = {0, 0};
+  for (const ContactCache &c : cache_)
+    qs[0] += c.queries, qs[1] += c.skipped;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, qs, 2, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+  PetscCall(PetscPrintf(comm, "IcePD contact: %lu distance queries, %lu skipped by the cull (%.1f %%)\n", qs[0], qs[1],
+                        100.0 * (double)qs[1] / std::max(1.0, (double)(qs[0] + qs[1]))));
   PetscFunctionReturn(0);
 }
 

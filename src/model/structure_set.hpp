@@ -35,6 +35,7 @@ public:
   // options
   std::vector<BodySpec> specs;
   double contact_factor = 0.25, contact_damping = 0.0, friction_slip = 1e-3; // 1, 1, m/s
+  PetscBool cull = PETSC_TRUE;
   PetscErrorCode set_from_options(MPI_Comm comm);
 
   // The shapes, for contact radius dx/2 (a point is a cell of size dx).
@@ -74,12 +75,15 @@ public:
   // The load on each structure summed over ranks (3 per structure, N).
   PetscErrorCode loads(MPI_Comm comm, std::vector<double> &F) const;
   PetscErrorCode report(MPI_Comm comm) const;
+  PetscErrorCode report_cull(MPI_Comm comm) const; // at the end of a run: distance queries made and skipped
 
   std::vector<RigidBody> bodies;
   ContactParams cp;
   std::vector<double> load; // scratch of the last evaluation: force on each structure (N), 3 each, this rank
   size_t touching = 0;      // points in contact in the last evaluation
   ContactTally tally;       // its penalty energy and dissipated power, this rank
+  // the distance cull's memo (contact_forces): which points cannot touch yet; it changes no force
+  std::vector<ContactCache> cache_;
 };
 
 } // namespace icepd

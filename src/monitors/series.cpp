@@ -18,14 +18,41 @@ bool last_step(TS ts) {
 
 namespace {
 
-// energy.csv: kinetic, strain, external work, balance, broken bonds, damage, stretch.
-class EnergyMonitor : public Monitor {
+// What the CSV monitors share: the model, a row every `every` steps (and at the last step), and
+// the file, written whole (PartialFile: committed only when the run ends as asked).
+class CsvMonitor : public Monitor {
 public:
-  EnergyMonitor(Model &m, PetscInt every) : m_(m), every_(every) {}
-  PetscErrorCode open(const std::string &dir) override {
+  CsvMonitor(Model &m, PetscInt every, const char *name) : m_(m), every_(every), name_(name) {}
+  PetscErrorCode finish(TS) override {
+    return file_.commit();
+  }
+
+protected:
+  bool due(TS ts, PetscInt step) const {
+    return step % every_ == 0 || last_step(ts);
+  }
+  // Opens DIR/NAME and returns its stream on rank 0 (null elsewhere), for the header.
+  PetscErrorCode open_file(const std::string &dir, FILE **f) {
     PetscFunctionBeginUser;
-    PetscCall(file_.open(m_.comm, dir + "/energy.csv"));
-    if (FILE *f = file_.fp())
+    PetscCall(file_.open(m_.comm, dir + "/" + name_));
+    *f = file_.fp();
+    PetscFunctionReturn(0);
+  }
+  Model &m_;
+  PetscInt every_;
+  PartialFile file_;
+  const char *name_;
+};
+
+// energy.csv: kinetic, strain, external work, balance, broken bonds, damage, stretch.
+class EnergyMonitor : public CsvMonitor {
+public:
+  EnergyMonitor(Model &m, PetscInt every) : CsvMonitor(m, every, "energy.csv") {}
+  PetscErrorCode open(const std::string &dir) override {
+    FILE *f = nullptr;
+    PetscFunctionBeginUser;
+    PetscCall(open_file(dir, &f));
+    if (f)
       std::fprintf(f, "step,time_s,kinetic_J,strain_J,external_work_J,balance_J,kinetic_over_strain,broken_bonds,max_damage,"
                       "max_stretch,springs_J,dissipated_J\n");
     PetscFunctionReturn(0);
@@ -35,7 +62,7 @@ public:
     double ke, se, dmax;
     size_t broken;
     PetscFunctionBeginUser;
-    if (step % every_ && !last_step(ts))
+    if (!due(ts, step))
       PetscFunctionReturn(0);
     PetscCall(VecGetArrayRead(X, &x));
     PetscCall(m_.kinetic_energy(x, &ke, NULL, NULL));
@@ -55,24 +82,17 @@ public:
     }
     PetscFunctionReturn(0);
   }
-  PetscErrorCode finish(TS) override {
-    return file_.commit();
-  }
-
-private:
-  Model &m_;
-  PetscInt every_;
-  PartialFile file_;
 };
 
 // reactions.csv: the reaction of each boundary region (N), minus the internal force on its points.
-class ReactionMonitor : public Monitor {
+class ReactionMonitor : public CsvMonitor {
 public:
-  ReactionMonitor(Model &m, PetscInt every) : m_(m), every_(every) {}
+  ReactionMonitor(Model &m, PetscInt every) : CsvMonitor(m, every, "reactions.csv") {}
   PetscErrorCode open(const std::string &dir) override {
+    FILE *f = nullptr;
     PetscFunctionBeginUser;
-    PetscCall(file_.open(m_.comm, dir + "/reactions.csv"));
-    if (FILE *f = file_.fp()) {
+    PetscCall(open_file(dir, &f));
+    if (f) {
       std::fprintf(f, "step,time_s");
       for (size_t k = 0; k < m_.conditions.bcs.size(); ++k)
         std::fprintf(f, ",bc%zu_Fx_N,bc%zu_Fy_N,bc%zu_Fz_N", k, k, k);
@@ -83,7 +103,7 @@ public:
   PetscErrorCode observe(TS ts, PetscInt step, PetscReal t, Vec) override {
     std::vector<double> R;
     PetscFunctionBeginUser;
-    if (step % every_ && !last_step(ts))
+    if (!due(ts, step))
       PetscFunctionReturn(0);
     PetscCall(m_.conditions.reactions(m_.comm, R));
     if (FILE *f = file_.fp()) {
@@ -94,26 +114,19 @@ public:
     }
     PetscFunctionReturn(0);
   }
-  PetscErrorCode finish(TS) override {
-    return file_.commit();
-  }
-
-private:
-  Model &m_;
-  PetscInt every_;
-  PartialFile file_;
 };
 
 // load.csv: the ice load on each structure (N) and its displacement (m); the peak of |F| is
 // tracked every step, not only on the rows.
-class LoadMonitor : public Monitor {
+class LoadMonitor : public CsvMonitor {
 public:
   LoadMonitor(Model &m, PetscInt every)
-      : m_(m), every_(every), peak_(m.structures.size(), 0.0), peak_t_(m.structures.size(), 0.0) {}
+      : CsvMonitor(m, every, "load.csv"), peak_(m.structures.size(), 0.0), peak_t_(m.structures.size(), 0.0) {}
   PetscErrorCode open(const std::string &dir) override {
+    FILE *f = nullptr;
     PetscFunctionBeginUser;
-    PetscCall(file_.open(m_.comm, dir + "/load.csv"));
-    if (FILE *f = file_.fp()) {
+    PetscCall(open_file(dir, &f));
+    if (f) {
       std::fprintf(f, "step,time_s");
       for (size_t b = 0; b < m_.structures.size(); ++b)
         std::fprintf(f, ",body%zu_Fx_N,body%zu_Fy_N,body%zu_Fz_N,body%zu_ux_m,body%zu_uy_m,body%zu_uz_m", b, b, b, b, b, b);
@@ -131,7 +144,7 @@ public:
         if (a > peak_[b])
           peak_[b] = a, peak_t_[b] = t;
       }
-    if (step % every_ && !last_step(ts))
+    if (!due(ts, step))
       PetscFunctionReturn(0);
     if (FILE *f = file_.fp()) {
       std::fprintf(f, "%d,%.9e", (int)step, (double)t);
@@ -142,9 +155,6 @@ public:
       std::fprintf(f, "\n");
     }
     PetscFunctionReturn(0);
-  }
-  PetscErrorCode finish(TS) override {
-    return file_.commit();
   }
   void summary(FILE *f) const override {
     for (size_t b = 0; b < peak_.size(); ++b)
@@ -158,16 +168,13 @@ public:
   }
 
 private:
-  Model &m_;
-  PetscInt every_;
-  PartialFile file_;
   std::vector<double> peak_, peak_t_; // largest |F| on each structure over the run (N, s)
 };
 
 // probe.csv: the mean displacement and velocity of the points in each probe box.
-class ProbeMonitor : public Monitor {
+class ProbeMonitor : public CsvMonitor {
 public:
-  ProbeMonitor(Model &m, std::vector<Box> boxes, PetscInt every) : m_(m), boxes_(std::move(boxes)), every_(every) {}
+  ProbeMonitor(Model &m, std::vector<Box> boxes, PetscInt every) : CsvMonitor(m, every, "probe.csv"), boxes_(std::move(boxes)) {}
   PetscErrorCode prepare(TS) override {
     PetscFunctionBeginUser;
     pts_.assign(boxes_.size(), {});
@@ -187,9 +194,10 @@ public:
     PetscFunctionReturn(0);
   }
   PetscErrorCode open(const std::string &dir) override {
+    FILE *f = nullptr;
     PetscFunctionBeginUser;
-    PetscCall(file_.open(m_.comm, dir + "/probe.csv"));
-    if (FILE *f = file_.fp()) {
+    PetscCall(open_file(dir, &f));
+    if (f) {
       std::fprintf(f, "step,time_s");
       for (size_t p = 0; p < boxes_.size(); ++p)
         std::fprintf(f, ",p%zu_ux_m,p%zu_uy_m,p%zu_uz_m,p%zu_vx_m/s,p%zu_vy_m/s,p%zu_vz_m/s", p, p, p, p, p, p);
@@ -200,7 +208,7 @@ public:
   PetscErrorCode observe(TS ts, PetscInt step, PetscReal t, Vec X) override {
     const PetscScalar *x;
     PetscFunctionBeginUser;
-    if (step % every_ && !last_step(ts))
+    if (!due(ts, step))
       PetscFunctionReturn(0);
     PetscCall(VecGetArrayRead(X, &x));
     std::vector<double> m(7 * pts_.size(), 0.0);
@@ -221,16 +229,9 @@ public:
     }
     PetscFunctionReturn(0);
   }
-  PetscErrorCode finish(TS) override {
-    return file_.commit();
-  }
-
 private:
-  Model &m_;
   std::vector<Box> boxes_;
-  PetscInt every_;
   std::vector<std::vector<uint32_t>> pts_;
-  PartialFile file_;
 };
 
 // Progress on the terminal: percent of the end, steps per second, time left.

@@ -17,14 +17,21 @@ static inline uint64_t bucket_of(uint64_t id, int bits) {
 bool RepulsionList::stale(size_t n_local, const double *y4) const {
   if (y_build.size() != 3 * n_local)
     return true;
-  const double lim2 = 0.25 * skin * skin;
+  // A pair not listed was at least d + skin apart at the build; it can be closer than d only
+  // once its two ends have moved skin together, so the two largest moves decide.
+  double m1 = 0, m2 = 0; // the largest and second largest squared moves
   for (size_t p = 0; p < n_local; ++p) {
     const double ex = y4[4 * p] - y_build[3 * p], ey = y4[4 * p + 1] - y_build[3 * p + 1],
                  ez = y4[4 * p + 2] - y_build[3 * p + 2];
-    if (ex * ex + ey * ey + ez * ez > lim2)
-      return true;
+    const double e2 = ex * ex + ey * ey + ez * ez;
+    if (e2 > m2) {
+      if (e2 > m1)
+        m2 = m1, m1 = e2;
+      else
+        m2 = e2;
+    }
   }
-  return false;
+  return std::sqrt(m1) + std::sqrt(m2) > skin;
 }
 
 void RepulsionList::add_broken(uint32_t a, uint32_t b, size_t n_own) {

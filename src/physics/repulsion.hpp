@@ -32,7 +32,8 @@ struct RepulsionList {
   std::vector<double> y_build; // local positions (3 per point) when the list was built
   double skin = 0;             // (m)
   size_t builds = 0;           // how many times it was built
-  // Whether some local point moved more than skin / 2 since the build (or there was none).
+  // Whether the two local points that moved most since the build moved more than skin together
+  // (or there was no build).
   bool stale(size_t n_local, const double *y4) const;
   // A bond between owned i and local j broke: the pair becomes a candidate (both directions when
   // j is owned too).

@@ -6,20 +6,44 @@ namespace icepd {
 
 size_t contact_forces(size_t n, const double *y4, const double *uv, const double *m, double t,
                       const std::vector<RigidBody> &bodies, const ContactParams &cp, double *f4, double *load,
-                      ContactTally *tally) {
+                      ContactTally *tally, std::vector<ContactCache> *cache) {
   size_t touching = 0;
+  if (cache && cache->size() != bodies.size())
+    cache->resize(bodies.size());
   double energy = 0, dissipation = 0;
   for (size_t b = 0; b < bodies.size(); ++b) {
     const RigidBody &B = bodies[b];
     const Vec3 off = B.motion.displacement(t), V = B.motion.velocity(t);
     const Vec3 lo = B.lo + off - Vec3::Constant(cp.radius), hi = B.hi + off + Vec3::Constant(cp.radius);
     Vec3 F = Vec3::Zero();
+    ContactCache *C = cache ? &(*cache)[b] : nullptr;
+    if (C && C->d0.size() != n) {
+      C->d0.assign(n, -1.0); // no query yet: every point is queried once
+      C->p0.assign(3 * n, 0.0);
+      C->o0.assign(3 * n, 0.0);
+    }
     for (size_t i = 0; i < n; ++i) {
       const double *p = y4 + 4 * i;
       if (p[0] < lo[0] || p[0] > hi[0] || p[1] < lo[1] || p[1] > hi[1] || p[2] < lo[2] || p[2] > hi[2])
         continue;
+      if (C) {
+        const double *p0 = &C->p0[3 * i], *o0 = &C->o0[3 * i];
+        const double dp = std::sqrt((p[0] - p0[0]) * (p[0] - p0[0]) + (p[1] - p0[1]) * (p[1] - p0[1]) + (p[2] - p0[2]) * (p[2] - p0[2]));
+        const double dof = std::sqrt((off[0] - o0[0]) * (off[0] - o0[0]) + (off[1] - o0[1]) * (off[1] - o0[1]) +
+                                     (off[2] - o0[2]) * (off[2] - o0[2]));
+        if (C->d0[i] - C->lipschitz * (dp + dof) > cp.radius) {
+          ++C->skipped;
+          continue;
+        }
+        ++C->queries;
+      }
       Vec3 nrm;
       const double d = B.shape->sdf(Vec3(p[0], p[1], p[2]) - off, &nrm);
+      if (C) {
+        C->d0[i] = d;
+        for (int a = 0; a < 3; ++a)
+          C->p0[3 * i + a] = p[a], C->o0[3 * i + a] = off[a];
+      }
       if (d >= cp.radius)
         continue;
       ++touching;

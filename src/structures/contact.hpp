@@ -39,8 +39,18 @@ struct ContactParams {
 struct ContactTally {
   double energy = 0, dissipation = 0;
 };
+// The distance cull (cache, if given; one per body): a point's distance to a structure changes by
+// at most L times how far the point and the structure have moved since it was last evaluated (a
+// distance is 1-Lipschitz; L = 2 leaves room for SUBOFF's normalised section distances), so while
+// d0 - L (|p - p0| + |o - o0|) > r the point cannot touch and its distance query is skipped.  It
+// only skips queries whose answer is "no contact": the forces are the same with or without it.
+struct ContactCache {
+  std::vector<double> d0, p0, o0; // per point: distance, position and structure offset at the last query
+  double lipschitz = 2;
+  size_t queries = 0, skipped = 0; // counters, for the report
+};
 size_t contact_forces(size_t n, const double *y4, const double *uv, const double *m, double t,
                       const std::vector<RigidBody> &bodies, const ContactParams &cp, double *f4, double *load,
-                      ContactTally *tally = nullptr);
+                      ContactTally *tally = nullptr, std::vector<ContactCache> *cache = nullptr);
 
 } // namespace icepd

@@ -26,6 +26,11 @@ open(notdir, "w").close()
 # (what, arguments, text the one error line must contain, environment)
 CASES = [
     ("unknown stable-limit rule", ["-pd_dt_limit", "foo"], ["foo", "-pd_dt_limit", "lanczos lattice silling_askari"], None),
+    ("Lanczos tolerance out of range", ["-pd_lanczos_rtol", "0.5"], ["-pd_lanczos_rtol 0.5", "0 < rtol < 0.1"], None),
+    ("Lanczos steps out of range", ["-pd_lanczos_max_it", "5"], ["-pd_lanczos_max_it 5", "10 to 10000"], None),
+    ("negative created-energy guard", ["-pd_energy_created_guard", "-1"], ["-pd_energy_created_guard -1", ">= 0"], None),
+    ("zero check interval", ["-pd_energy_check_every", "0"], ["-pd_energy_check_every 0", ">= 1"], None),
+    ("negative speed guard", ["-pd_speed_guard", "-2"], ["-pd_speed_guard -2", ">= 0"], None),
     ("repulsion skin out of range", ["-pd_repulsion_skin", "5"], ["-pd_repulsion_skin 5", "0 <= skin <= 2"], None),
     ("unknown bond kernel", ["-pd_bond_kernel", "fast"], ["fast", "-pd_bond_kernel", "sweep csr"], None),
     ("single precision without the sweep", ["-pd_bond_kernel", "csr", "-pd_bond_precision", "single"],

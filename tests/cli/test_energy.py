@@ -18,6 +18,9 @@ block_vibration: 1,000 free points with a smooth initial velocity field, 10,000 
   in 1.000 to 1.008 times it) with -pd_allow_unstable_dt, the guard stops the run: non-zero exit,
   one error line naming the step, and no energy.csv passed off as a result (only
   energy.csv.partial).  So the prediction is within 5 % of the real limit, from below.
+* The speed guard names the point: with -pd_speed_guard 1e-6 (a limit of 2.6 mm/s, below the
+  block's 0.1 m/s initial velocity) the run stops at its first step with one error line "speed
+  guard tripped at step 1" giving the point's position and speed.
 """
 import os, re
 from icepd_test import *
@@ -64,4 +67,12 @@ check("unstable dt: one error line from the divergence guard",
       len(err) == 1 and err[0].startswith("icepd: error: divergence guard tripped at step"))
 check("unstable dt: no energy.csv, only energy.csv.partial",
       not os.path.exists(d + "/energy.csv") and os.path.exists(d + "/energy.csv.partial"))
+
+d = outdir("speed")
+p = run("-scene", "block_vibration", "-output_dir", d, "-monitor_progress", "0", "-pd_speed_guard", "1e-6", expect_ok=False)
+err = [l for l in p.stderr.splitlines() if l.strip()]
+print("stderr:", err)
+check("speed guard: non-zero exit, one error line naming the step and the point",
+      p.returncode != 0 and len(err) == 1 and err[0].startswith("icepd: error: speed guard tripped at step 1,")
+      and "the point that started at (" in err[0] and "m/s" in err[0])
 finish()

@@ -6,6 +6,11 @@ bar_tension (60 x 10 x 10 points, both ends pulled at 0.5 m/s, s0 = 0.0015), ene
   increase) >= s0 (the largest stretch jumps with the waves from the grips, by 6 to 20 % of s0 a
   step at the default step; 1.5 allows the growth to speed up by half), so the breaking starts
   where Eq. 6 says, not earlier.
+* An unstable step in this brittle scene does not blow up: the growing mode breaks bonds and
+  takes the energy with it, so the kinetic guard never trips (at 1.2e-5 s, 1.15 x the limit, the
+  run used to finish with 2.9 times the bonds broken and +1.9 J created of 5.2 J of work).  The
+  created-energy guard must stop it: non-zero exit, one error line naming the step and the
+  balance, and no energy.csv passed off as a result.
 * The count then climbs past one full cut of the cross-section: 186 bonds cross a plane per
   lattice cell at m = 4, so 18,600 for the 10 x 10 section.  (The first few breaks come at the
   corners where the grips end and arrest; the through-crack follows some 50 steps later.)
@@ -13,6 +18,7 @@ bar_tension (60 x 10 x 10 points, both ends pulled at 0.5 m/s, s0 = 0.0015), ene
   20 times the median jump (the bar has come apart there), and the points on both sides of
   that plane have mean damage above 0.4 (a point beside a full cut loses about half its family).
 """
+import os
 import h5py, numpy as np
 from icepd_test import *
 
@@ -46,4 +52,15 @@ print("largest layer-to-layer jump %.3e m between x = %.3f and %.3f (median %.3e
     jump[k], xs[k], xs[k + 1], np.median(jump), dm[k], dm[k + 1]))
 check("the bar has come apart at one plane", jump[k] > 20 * np.median(jump))
 check("damage on both sides of that plane above 0.4", dm[k] > 0.4 and dm[k + 1] > 0.4)
+
+d2 = outdir("failure_unstable")
+p = run("-scene", "bar_tension", "-output_dir", d2, "-monitor_progress", "0", "-ts_dt", "1.2e-5", "-pd_allow_unstable_dt",
+        expect_ok=False)
+err = [l for l in p.stderr.splitlines() if l.strip()]
+print("unstable step:", err)
+check("unstable step: non-zero exit", p.returncode != 0)
+check("unstable step: one error line from the created-energy guard",
+      len(err) == 1 and err[0].startswith("icepd: error: created-energy guard tripped at step") and "balance is +" in err[0])
+check("unstable step: no energy.csv, only energy.csv.partial",
+      not os.path.exists(d2 + "/energy.csv") and os.path.exists(d2 + "/energy.csv.partial"))
 finish()
