@@ -32,7 +32,7 @@ public:
   DtLimit limit_rule = DtLimit::lanczos;
   PetscInt lanczos_max_it = 300; // Lanczos steps at most (1)
   double lanczos_rtol = 1e-4;    // stop when the top Ritz pair's residual is below this fraction of it (1)
-  double safety = 0.9; // the default step as a fraction of the limit (1)
+  double safety = 0.6; // the default step as a fraction of the limit (1): docs/design.md, "The step and fracture"
   PetscBool allow_unstable = PETSC_FALSE;
   PetscErrorCode set_from_options(MPI_Comm comm);
 
