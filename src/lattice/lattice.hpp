@@ -10,6 +10,12 @@ namespace icepd {
 
 using Ijk = std::array<int32_t, 3>;
 
+// A lattice index as one 64-bit key (21 bits an axis, offset by 2^20), for hash maps and sets.
+inline uint64_t lattice_key(const Ijk &p) {
+  return ((uint64_t)(uint32_t)(p[0] + (1 << 20)) << 42) | ((uint64_t)(uint32_t)(p[1] + (1 << 20)) << 21) |
+         (uint64_t)(uint32_t)(p[2] + (1 << 20));
+}
+
 struct Box {
   double lo[3], hi[3];
 };

@@ -11,10 +11,6 @@
 
 namespace icepd {
 
-static uint64_t key_of(const Ijk &p) { // lattice index -> 64-bit key (21 bits an axis, offset)
-  return ((uint64_t)(p[0] + (1 << 20)) << 42) | ((uint64_t)(p[1] + (1 << 20)) << 21) | (uint64_t)(p[2] + (1 << 20));
-}
-
 PetscErrorCode Decomposition::distribute(PointSet &ps, const Stencil &st) {
   PetscMPIInt size, rank;
   PetscInt n;
@@ -90,7 +86,7 @@ PetscErrorCode Decomposition::build_halo(const PointSet &ps, const Stencil &st) 
     // of millions of points; a distributed directory keyed by lattice index replaces it beyond.
     std::vector<uint64_t> mine(n_own_);
     for (size_t i = 0; i < n_own_; ++i)
-      mine[i] = key_of(ijk_[i]);
+      mine[i] = lattice_key(ijk_[i]);
     int nloc = (int)n_own_;
     std::vector<int> counts(size), displs(size, 0);
     PetscCallMPI(MPI_Allgather(&nloc, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_));
@@ -107,7 +103,7 @@ PetscErrorCode Decomposition::build_halo(const PointSet &ps, const Stencil &st) 
     for (size_t i = 0; i < n_own_; ++i)
       for (const Ijk &d : st.offsets) {
         const Ijk q = {ijk_[i][0] + d[0], ijk_[i][1] + d[1], ijk_[i][2] + d[2]};
-        const uint64_t k = key_of(q);
+        const uint64_t k = lattice_key(q);
         auto it = owner.find(k);
         if (it == owner.end() || it->second.first == rank || ghost_of.count(k))
           continue;

@@ -160,12 +160,8 @@ PetscErrorCode Model::estimate_step() {
   {
     std::unordered_set<uint64_t> have;
     const std::vector<Ijk> &ijk = dec.ijk();
-    auto key = [](int32_t i, int32_t j, int32_t k) {
-      return ((uint64_t)(uint32_t)(i + (1 << 20)) << 42) | ((uint64_t)(uint32_t)(j + (1 << 20)) << 21) |
-             (uint64_t)(uint32_t)(k + (1 << 20));
-    };
     for (const Ijk &p : ijk)
-      have.insert(key(p[0], p[1], p[2]));
+      have.insert(lattice_key(p));
     static const int face[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
     n_reach = 0;
     for (size_t i = 0; i < n; ++i) {
@@ -173,7 +169,7 @@ PetscErrorCode Model::estimate_step() {
         continue;
       bool surface = false;
       for (const auto &f : face)
-        surface = surface || !have.count(key(ijk[i][0] + f[0], ijk[i][1] + f[1], ijk[i][2] + f[2]));
+        surface = surface || !have.count(lattice_key({ijk[i][0] + f[0], ijk[i][1] + f[1], ijk[i][2] + f[2]}));
       reach[i] = surface;
       n_reach += surface;
     }
@@ -335,6 +331,22 @@ PetscErrorCode Model::spring_energy(double *ue) const {
   PetscFunctionReturn(0);
 }
 
+// The speed guard's reference: the P-wave speed, or a faster speed the scene prescribes (a
+// structure, a boundary region, an initial velocity); computed once.
+double Model::reference_speed() {
+  if (v_ref_ > 0)
+    return v_ref_;
+  double c = std::sqrt(1.2 * mat.E / mat.rho_inertia());
+  for (const BCSpec &b : conditions.bcs)
+    if (b.type == BCType::velocity || b.type == BCType::initial_velocity)
+      c = std::max(c, std::sqrt(b.value[0] * b.value[0] + b.value[1] * b.value[1] + b.value[2] * b.value[2]));
+  c = std::max(c, std::fabs(conditions.ic_sine_amplitude));
+  for (const RigidBody &B : structures.bodies)
+    for (const Vec3 &v : B.motion.v)
+      c = std::max(c, v.norm());
+  return v_ref_ = c;
+}
+
 PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
   PetscFunctionBeginUser;
   PetscCall(bonds.commit(points, dec, vol, &repulsion));
@@ -357,16 +369,7 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
   // The speed guard: no point of a brittle solid moves faster than its P-wave speed (bond-based
   // PD fixes nu = 1/4, so lambda + 2 mu = 1.2 E); a point that does was thrown by an unstable step
   // or a contact that jumped, however small its share of the kinetic energy.
-  // The reference is the P-wave speed, or a faster speed the scene prescribes (a structure, a
-  // boundary region, an initial velocity).
-  double c_p = std::sqrt(1.2 * mat.E / mat.rho_inertia());
-  for (const BCSpec &b : conditions.bcs)
-    if (b.type == BCType::velocity || b.type == BCType::initial_velocity)
-      c_p = std::max(c_p, std::sqrt(b.value[0] * b.value[0] + b.value[1] * b.value[1] + b.value[2] * b.value[2]));
-  c_p = std::max(c_p, std::fabs(conditions.ic_sine_amplitude));
-  for (const RigidBody &B : structures.bodies)
-    for (const Vec3 &v : B.motion.v)
-      c_p = std::max(c_p, v.norm());
+  const double c_p = reference_speed();
   const bool too_fast = ledger.speed_guard > 0 && fast.v != HUGE_VAL && fast.v > std::pow(ledger.speed_guard * c_p, 2);
   if (!std::isfinite(ke) || fast.v == HUGE_VAL || ledger.trips(ke, floor_J) || too_fast) {
     double p[3] = {0, 0, 0};

@@ -72,6 +72,8 @@ private:
   PetscErrorCode make_work_arrays(double *vmax);
   PetscErrorCode set_springs_and_step(double vmax);
   PetscErrorCode estimate_step();
+  double reference_speed(); // the speed guard's reference (m/s)
+  double v_ref_ = 0;
 };
 
 } // namespace icepd

@@ -74,10 +74,6 @@ PetscErrorCode PointSet::lattice_indices(std::vector<Ijk> &out) const {
   PetscFunctionReturn(0);
 }
 
-static uint64_t key_of(const Ijk &p) { // lattice index -> 64-bit key (21 bits an axis, offset)
-  return ((uint64_t)(p[0] + (1 << 20)) << 42) | ((uint64_t)(p[1] + (1 << 20)) << 21) | (uint64_t)(p[2] + (1 << 20));
-}
-
 PetscErrorCode PointSet::reorder() {
   PetscFunctionBeginUser;
   PetscCall(refresh_size());
@@ -88,10 +84,10 @@ PetscErrorCode PointSet::reorder() {
   order_lattice_points(sorted);
   std::unordered_map<uint64_t, size_t> where;
   for (size_t i = 0; i < n; ++i)
-    where[key_of(pts[i])] = i;
+    where[lattice_key(pts[i])] = i;
   std::vector<size_t> perm(n); // new position k takes old point perm[k]
   for (size_t k = 0; k < n; ++k)
-    perm[k] = where[key_of(sorted[k])];
+    perm[k] = where[lattice_key(sorted[k])];
   for (const PointField &pf : kPointFields) {
     PetscInt bs;
     PetscDataType type;
