@@ -55,10 +55,10 @@ add_library(icepd_kernels INTERFACE) # every kernel, for the unit tests and kern
 target_link_libraries(icepd_kernels INTERFACE icepd_lattice icepd_physics icepd_bonds icepd_structures icepd_metrics)
 
 # PETSc plumbing
-icepd_layer(base SOURCES base/errors.cpp base/events.cpp base/files.cpp base/option_read.cpp DEPENDS lattice
+icepd_layer(base SOURCES base/errors.cpp base/events.cpp base/files.cpp base/option_read.cpp base/signals.cpp DEPENDS lattice
             LINK PkgConfig::PETSC MPI::MPI_CXX)
 icepd_layer(integrate SOURCES integrate/pdverlet.cpp LINK PkgConfig::PETSC MPI::MPI_CXX)
-icepd_layer(io SOURCES io/fields_h5.cpp LINK PkgConfig::PETSC MPI::MPI_CXX ${HDF5_C_LIBRARIES})
+icepd_layer(io SOURCES io/fields_h5.cpp io/h5_util.cpp io/checkpoint_h5.cpp LINK PkgConfig::PETSC MPI::MPI_CXX ${HDF5_C_LIBRARIES})
 target_include_directories(icepd_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 icepd_layer(model
             SOURCES model/point_set.cpp model/decomposition.cpp model/material.cpp model/bond_system.cpp model/conditions.cpp
@@ -66,8 +66,15 @@ icepd_layer(model
             DEPENDS lattice physics bonds structures base LINK ${METIS_LIBRARY})
 target_include_directories(icepd_model SYSTEM PRIVATE ${METIS_INCLUDE_DIR})
 icepd_layer(monitors SOURCES monitors/series.cpp monitors/cracks.cpp monitors/fields.cpp DEPENDS model metrics io base)
-icepd_layer(app SOURCES app/options.cpp app/simulation.cpp DEPENDS monitors model integrate base)
-target_compile_definitions(icepd_app PRIVATE ICEPD_OPTIONS_DIR="${ICEPD_OPTIONS_DIR}")
+icepd_layer(app SOURCES app/options.cpp app/simulation.cpp app/checkpoint.cpp DEPENDS monitors model integrate base)
+set(ICEPD_GIT_SUFFIX "")
+execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} rev-parse --short HEAD OUTPUT_VARIABLE ICEPD_GIT ERROR_QUIET
+                OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(ICEPD_GIT)
+  set(ICEPD_GIT_SUFFIX "-${ICEPD_GIT}")
+endif()
+target_compile_definitions(icepd_app PRIVATE ICEPD_OPTIONS_DIR="${ICEPD_OPTIONS_DIR}"
+                                             ICEPD_VERSION="${PROJECT_VERSION}${ICEPD_GIT_SUFFIX}")
 
 add_executable(icepd main.cpp)
 target_link_libraries(icepd PRIVATE icepd_app)

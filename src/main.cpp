@@ -3,6 +3,7 @@
 #include "app/simulation.hpp"
 #include "base/errors.hpp"
 #include "base/events.hpp"
+#include "base/signals.hpp"
 #include "integrate/pdverlet.hpp"
 
 #include <cstdio>
@@ -13,14 +14,16 @@ static const char help[] = "IcePD: bond-based peridynamics for ice broken by rig
                            "  icepd -scene NAME [options]   (scene presets live in options/NAME.opts)\n"
                            "  icepd [options]               (a scene from the options alone: ice regions and an end time needed)\n\n";
 
-static PetscErrorCode run(int argc, char **argv) {
+static PetscErrorCode run(int argc, char **argv, bool *interrupted) {
   icepd::Simulation s;
   PetscFunctionBeginUser;
+  s.args.assign(argv, argv + argc);
   PetscCall(icepd::register_log_events());
   PetscCall(icepd::register_pdverlet());
   PetscCall(icepd::load_scene_preset(PETSC_COMM_WORLD, argc, argv, s.opt.scene));
   PetscErrorCode ierr = icepd::sim_setup(s);
   if (!ierr) ierr = icepd::sim_run(s);
+  *interrupted = s.interrupted;
   PetscCall(icepd::sim_destroy(s));
   PetscCall(ierr);
   PetscFunctionReturn(0);
@@ -41,9 +44,11 @@ int main(int argc, char **argv) {
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) return 1;
   icepd::push_error_handler();
-  ierr = run(argc, argv);
+  icepd::install_stop_signals(); // after PetscInitialize: they replace PETSc's handlers for these two
+  bool interrupted = false;
+  ierr = run(argc, argv, &interrupted);
   const int code = icepd::report_error(PETSC_COMM_WORLD, ierr);
   PetscPopErrorHandler();
   PetscFinalize();
-  return code;
+  return code ? code : interrupted ? icepd::kExitInterrupted : 0;
 }

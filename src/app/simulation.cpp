@@ -6,6 +6,7 @@
 #include "integrate/pdverlet.hpp"
 
 #include <algorithm>
+#include <csignal>
 #include <cstring>
 #include <sys/resource.h>
 
@@ -45,6 +46,7 @@ static PetscErrorCode post_step(TS ts) {
   PetscCall(VecGetArrayRead(X, &x));
   PetscCall(s->model.post_step(t, step, x));
   PetscCall(VecRestoreArrayRead(X, &x));
+  PetscCall(s->ckpt.poll(ts, step));
   PetscFunctionReturn(0);
 }
 
@@ -95,6 +97,7 @@ static PetscErrorCode setup_ts(Simulation &s) {
     PetscCall(TSAdaptSetType(adapt, TSADAPTNONE)); // fixed step unless -ts_adapt_type says otherwise
   }
   PetscCall(monitors_create(m, s.monitors));
+  s.monitors.push_back(s.ckpt.make_monitor(m, s.monitors)); // the last: it saves what the others made of a step
   PetscCall(monitors_attach(s.ts, s.monitors)); // before TSSetFromOptions, as PETSc's tutorials do
   PetscCall(check_ts_type(m.comm));
   PetscCall(TSSetFromOptions(s.ts));
@@ -103,6 +106,8 @@ static PetscErrorCode setup_ts(Simulation &s) {
   PetscCall(m.structures.check_speed(m.comm, m.step.dt, m.lat.dx));
   for (Monitor *mon : s.monitors)
     PetscCall(mon->prepare(s.ts));
+  if (s.ckpt.restarting())
+    PetscCall(s.ckpt.restore_monitors(s.monitors));
   PetscFunctionReturn(0);
 }
 
@@ -174,6 +179,7 @@ PetscErrorCode sim_setup(Simulation &s) {
   PetscFunctionBeginUser;
   PetscCall(PetscLogStagePush(g_ev.setup));
   PetscCall(s.opt.set_from_options(s.model.comm));
+  PetscCall(s.ckpt.set_from_options(s.model.comm, s.opt.output_dir));
   PetscCall(s.model.set_from_options());
   PetscCall(PetscOptionsHasName(NULL, NULL, "-help", &help));
   if (help) { // the manual: every component's options and PETSc's TS options, nothing set up or run
@@ -187,7 +193,11 @@ PetscErrorCode sim_setup(Simulation &s) {
     PetscCall(PetscLogStagePop());
     PetscFunctionReturn(0);
   }
-  PetscCall(s.model.set_up(s.opt.scene.c_str()));
+  if (s.ckpt.restarting())
+    PetscCall(s.ckpt.read(s.model.comm)); // refused here, before anything is written, if it does not fit
+  PetscCall(s.model.set_up(s.opt.scene.c_str(), s.ckpt.points()));
+  if (s.ckpt.restarting())
+    PetscCall(s.ckpt.restore_model(s.model));
   PetscCall(setup_ts(s));
   PetscCall(check_unused_options(s.model.comm));
   PetscCall(PetscLogStagePop());
@@ -220,6 +230,36 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
   PetscFunctionReturn(0);
 }
 
+// A signal stopped the run after a step: the checkpoint is written (by the checkpoint monitor at that
+// step), the output files so far stay NAME.partial, and the command that resumes it is printed.
+static PetscErrorCode stopped(Simulation &s) {
+  PetscInt step;
+  PetscReal t;
+  PetscMPIInt size;
+  PetscFunctionBeginUser;
+  PetscCall(TSGetStepNumber(s.ts, &step));
+  PetscCall(TSGetTime(s.ts, &t));
+  if (!s.ckpt.wrote_at_stop)
+    PetscCall(s.ckpt.write(s.ts, s.model, s.monitors, step, t));
+  PetscCallMPI(MPI_Comm_size(s.model.comm, &size));
+  std::string cmd;
+  for (size_t k = 0; k < s.args.size(); ++k) {
+    if (s.args[k] == "-restart" || s.args[k] == "-checkpoint_test_stop_step") {
+      ++k; // replaced below, or a test's
+      continue;
+    }
+    cmd += (cmd.empty() ? "" : " ") + s.args[k];
+  }
+  cmd += " -restart " + s.ckpt.file;
+  PetscCall(PetscPrintf(s.model.comm,
+                        "IcePD stopped by %s after step %d, t = %.9g s: checkpoint %s written; the output so far is in %s as "
+                        "NAME.partial. Resume with (on %d rank(s), or any other count):\n  %s\n",
+                        s.ckpt.stopped_by == SIGINT ? "SIGINT" : "SIGTERM", (int)step, (double)t, s.ckpt.file.c_str(),
+                        s.opt.output_dir.c_str(), (int)size, cmd.c_str()));
+  s.interrupted = true;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode sim_run(Simulation &s) {
   Model &m = s.model;
   PetscBool help;
@@ -229,16 +269,20 @@ PetscErrorCode sim_run(Simulation &s) {
     PetscFunctionReturn(0); // -help is the manual; it runs nothing and writes nothing
   // Everything the user asked for has been checked; only now is anything written.
   PetscCall(ensure_output_dir(m.comm, s.opt.output_dir));
-  PetscCall(clear_earlier_output(m.comm, s.opt.output_dir,
-                                 {"energy.csv", "reactions.csv", "load.csv", "probe.csv", "cracks.csv", "summary.txt",
-                                  "fields.h5", "snapshots.h5", "snapshots.xmf"}));
+  std::vector<std::string> earlier = {"energy.csv", "reactions.csv", "load.csv", "probe.csv", "cracks.csv", "summary.txt",
+                                      "fields.h5", "snapshots.h5", "snapshots.xmf"};
+  if (!s.ckpt.restarting()) // a restart continues its checkpoint's run; a new run leaves no other run's checkpoint beside it
+    earlier.push_back("checkpoint.h5");
+  PetscCall(clear_earlier_output(m.comm, s.opt.output_dir, earlier));
   for (Monitor *mon : s.monitors)
     PetscCall(mon->open(s.opt.output_dir));
 
-  // initial state: energies and the forces on constrained points
-  PetscCall(TSComputeRHSFunction(s.ts, 0.0, s.X, s.G_scratch));
-  m.bonds.forget_over(); // nothing is stretched past s0 in the reference configuration
-  {
+  if (s.ckpt.restarting()) {
+    PetscCall(TSSetUp(s.ts));
+    PetscCall(s.ckpt.restore_ts(s.ts, m));
+  } else { // initial state: energies and the forces on constrained points
+    PetscCall(TSComputeRHSFunction(s.ts, 0.0, s.X, s.G_scratch));
+    m.bonds.forget_over(); // nothing is stretched past s0 in the reference configuration
     const PetscScalar *x;
     double ke0, se0, ue0, P0, Q0;
     PetscCall(VecGetArrayRead(s.X, &x));
@@ -250,12 +294,15 @@ PetscErrorCode sim_run(Simulation &s) {
     m.ledger.start(ke0, se0, ue0, P0, Q0);
   }
   PetscCall(PetscTime(&s.t_wall0));
+  s.ckpt.wall0 = s.t_wall0;
   PetscCall(PetscLogStagePush(g_ev.solve));
   PetscCall(TSSolve(s.ts, s.X));
   PetscCall(PetscLogStagePop());
 
   TSConvergedReason reason;
   PetscCall(TSGetConvergedReason(s.ts, &reason));
+  if (reason == TS_CONVERGED_USER && s.ckpt.stopped_by)
+    PetscFunctionReturn(stopped(s));
   PetscCheck(reason == TS_CONVERGED_TIME || reason == TS_CONVERGED_ITS, m.comm, PETSC_ERR_NOT_CONVERGED,
              "the run stopped before -ts_max_time or -ts_max_steps: %s", TSConvergedReasons[reason]);
   PetscLogDouble t1;
@@ -269,7 +316,7 @@ PetscErrorCode sim_run(Simulation &s) {
   for (auto it = s.monitors.rbegin(); it != s.monitors.rend(); ++it)
     PetscCall((*it)->finish(s.ts));
   PetscCall(PetscLogEventEnd(g_ev.output, 0, 0, 0, 0));
-  const double wall = t1 - s.t_wall0;
+  const double wall = t1 - s.t_wall0 + s.ckpt.wall_before; // a restart: the runs before it too
   double pairs = m.bonds.intact_pairs(m.n_own()); // intact pairs at the end, over all ranks
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &pairs, 1, MPI_DOUBLE, MPI_SUM, m.comm));
   PetscCall(write_summary(s, steps, wall, t_end, pairs));

@@ -1,6 +1,7 @@
 // The application: a model (model/), the TS that advances it, and the monitors that record it.
 // set_up reads like a PETSc TS tutorial: options, model, TS, monitors; run solves and reports.
 #pragma once
+#include "app/checkpoint.hpp"
 #include "app/options.hpp"
 #include "model/model.hpp"
 #include "monitors/monitor.hpp"
@@ -19,6 +20,9 @@ struct Simulation {
   TS ts = nullptr;
   std::vector<Monitor *> monitors; // owned by the TS (destroyed with it)
   PetscLogDouble t_wall0 = 0;
+  Checkpointer ckpt;
+  std::vector<std::string> args; // the command line, for the resume command
+  bool interrupted = false;      // stopped by a signal, checkpoint written (exit kExitInterrupted)
 };
 
 PetscErrorCode sim_setup(Simulation &s);

@@ -80,6 +80,8 @@ PetscErrorCode PartialFile::open(MPI_Comm comm, const std::string &path) {
     fp_ = std::fopen((path + ".partial").c_str(), "w");
     if (!fp_)
       ok = 0, snprintf(why, sizeof(why), "%s", strerror(errno));
+    else if (resumed_ && (std::fwrite(resume_.data(), 1, resume_.size(), fp_) != resume_.size() || std::fflush(fp_) != 0))
+      ok = 0, snprintf(why, sizeof(why), "%s", strerror(errno));
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
   PetscCallMPI(MPI_Bcast(why, sizeof(why), MPI_CHAR, 0, comm));
@@ -108,6 +110,32 @@ PetscErrorCode PartialFile::commit() {
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm_));
   PetscCallMPI(MPI_Bcast(why, sizeof(why), MPI_CHAR, 0, comm_));
   PetscCheck(ok, comm_, PETSC_ERR_FILE_WRITE, "output %s.partial: %s; it keeps its .partial name", path_.c_str(), why);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PartialFile::contents(std::string &text) {
+  int rank, ok = 1;
+  char why[256] = "";
+  PetscFunctionBeginUser;
+  text.clear();
+  PetscCallMPI(MPI_Comm_rank(comm_, &rank));
+  if (rank == 0 && fp_) {
+    if (std::fflush(fp_) != 0 || std::ferror(fp_))
+      ok = 0, snprintf(why, sizeof(why), "a write failed: %s", strerror(errno));
+    else if (FILE *r = std::fopen((path_ + ".partial").c_str(), "rb")) {
+      char buf[1 << 16];
+      size_t got;
+      while ((got = std::fread(buf, 1, sizeof(buf), r)) > 0)
+        text.append(buf, got);
+      if (std::ferror(r))
+        ok = 0, snprintf(why, sizeof(why), "cannot read it back: %s", strerror(errno));
+      std::fclose(r);
+    } else
+      ok = 0, snprintf(why, sizeof(why), "cannot read it back: %s", strerror(errno));
+  }
+  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm_));
+  PetscCallMPI(MPI_Bcast(why, sizeof(why), MPI_CHAR, 0, comm_));
+  PetscCheck(ok, comm_, PETSC_ERR_FILE_WRITE, "checkpoint: output %s.partial: %s", path_.c_str(), why);
   PetscFunctionReturn(0);
 }
 

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace icepd {
@@ -24,6 +25,17 @@ public:
     return fp_;
   }
   PetscErrorCode commit(); // close and rename to the final name
+  // A checkpoint: what the file holds so far (rank 0; "" elsewhere), flushed first.
+  PetscErrorCode contents(std::string &text);
+  // A restart: open() writes this text (the checkpoint's rows so far, header included) instead of
+  // leaving the file empty; the caller then writes no header.
+  void resume_with(std::string text) {
+    resume_ = std::move(text);
+    resumed_ = true;
+  }
+  bool resumed() const {
+    return resumed_;
+  }
   ~PartialFile();          // a file never committed stays as NAME.partial
   const std::string &path() const {
     return path_;
@@ -32,7 +44,8 @@ public:
 private:
   MPI_Comm comm_ = MPI_COMM_NULL;
   FILE *fp_ = nullptr;
-  std::string path_;
+  std::string path_, resume_;
+  bool resumed_ = false;
 };
 
 } // namespace icepd

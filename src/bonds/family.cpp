@@ -112,8 +112,10 @@ FamilyStats build_bond_family(const Stencil &st, size_t n_own, const std::vector
 size_t commit_broken_bonds(const Stencil &st, size_t n_own, const Ijk *ijk, const double *vol, std::vector<BondRef> &over,
                            BondCSR &g, uint32_t *mask, double *broken_vol) {
   const int W = st.words();
-  // Walk backwards: slots of one row come in increasing order, so swapping the last intact
-  // bond into slot b never moves a bond that is still to be committed.
+  // Walk backwards: slots of one row come in increasing order, so moving the row's later bonds
+  // down by one never moves a bond that is still to be committed.  The intact bonds keep their
+  // order (partners in memory order, as built), so a row depends only on which bonds are broken,
+  // never on the order they broke in: a family rebuilt from the masks (a restart) is the same.
   for (size_t k = over.size(); k-- > 0;) {
     const uint32_t i = over[k].i, b = over[k].b, j = g.nbr[b];
     const Ijk d = {ijk[j][0] - ijk[i][0], ijk[j][1] - ijk[i][1], ijk[j][2] - ijk[i][2]};
@@ -125,9 +127,9 @@ size_t commit_broken_bonds(const Stencil &st, size_t n_own, const Ijk *ijk, cons
       broken_vol[j] += vol[i];
     }
     const uint32_t last = g.start[i] + g.count[i] - 1;
-    std::swap(g.nbr[b], g.nbr[last]);
-    std::swap(g.cls[b], g.cls[last]);
-    if (!g.corr.empty()) std::swap(g.corr[b], g.corr[last]);
+    std::rotate(g.nbr.begin() + b, g.nbr.begin() + b + 1, g.nbr.begin() + last + 1);
+    std::rotate(g.cls.begin() + b, g.cls.begin() + b + 1, g.cls.begin() + last + 1);
+    if (!g.corr.empty()) std::rotate(g.corr.begin() + b, g.corr.begin() + b + 1, g.corr.begin() + last + 1);
     g.count[i]--;
   }
   const size_t n = over.size();

@@ -2,7 +2,7 @@
 //  * Persistent, on the DMSwarm (migrates with its point): the point's lattice index and a
 //    broken-bond bit mask over the stencil (one bit per direction, 32 bytes at m = 4).
 //  * Working, per rank (rebuilt after migration): BondCSR with 32-bit local partner
-//    indices, each pair once; broken bonds are swapped out of a row so later steps skip them.
+//    indices, each pair once; broken bonds are moved out of a row (the rest keep their order) so later steps skip them.
 // Local numbering: owned points [0, n_own), ghosts [n_own, n_local).  An owned-owned pair is
 // stored at the end it points forward from; an owned-ghost pair at the owned end (its force
 // on the ghost is discarded; the ghost's owner computes the same bond with the same numbers).

@@ -112,6 +112,28 @@ PetscErrorCode create(TS ts) {
 }
 } // namespace
 
+PetscErrorCode pdverlet_get_rhs(TS ts, Vec *G) {
+  PetscBool is;
+  PetscFunctionBegin;
+  *G = nullptr;
+  PetscCall(PetscObjectTypeCompare((PetscObject)ts, TSPDVERLET, &is));
+  if (is && ts->data && ((PDVerlet *)ts->data)->sol) *G = ((PDVerlet *)ts->data)->G;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode pdverlet_set_rhs(TS ts, Vec G) {
+  PetscBool is;
+  PetscFunctionBegin;
+  PetscCall(PetscObjectTypeCompare((PetscObject)ts, TSPDVERLET, &is));
+  PetscCheck(is && ts->data && ((PDVerlet *)ts->data)->G, PetscObjectComm((PetscObject)ts), PETSC_ERR_ORDER,
+             "pdverlet_set_rhs: the TS is not a set-up TSPDVERLET");
+  PDVerlet *vv = (PDVerlet *)ts->data;
+  PetscCall(VecCopy(G, vv->G));
+  vv->sol = ts->vec_sol;
+  PetscCall(PetscObjectStateGet((PetscObject)ts->vec_sol, &vv->state));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode register_pdverlet() {
   PetscFunctionBegin;
   PetscCall(TSRegister(TSPDVERLET, create));

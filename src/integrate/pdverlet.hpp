@@ -10,4 +10,11 @@
 
 namespace icepd {
 PetscErrorCode register_pdverlet();
+// The right-hand side (v, a) the next step will start from, for a checkpoint (*G: null when the
+// TS is not TSPDVERLET or has none yet; owned by the TS).
+PetscErrorCode pdverlet_get_rhs(TS ts, Vec *G);
+// A restart: the next step starts from G (copied), not from a fresh evaluation of the current
+// solution, exactly as the run that wrote the checkpoint would have.  Call after TSSetUp and after
+// the last change to the solution.
+PetscErrorCode pdverlet_set_rhs(TS ts, Vec G);
 }

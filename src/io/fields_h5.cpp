@@ -1,5 +1,7 @@
 #include "io/fields_h5.hpp"
 
+#include "io/h5_util.hpp"
+
 #include <hdf5.h>
 
 #include <climits>
@@ -8,74 +10,26 @@
 
 namespace icepd {
 
-// Gathers to rank 0 with MPI's int counts: refused, with the limit named, where the whole field
-// has 2^31 values or more (about 715 M points for a 3-column field); issue: collective HDF5 output.
-// HDF5 prints its own error stack by default; IcePD reports a failed write in one line instead.
-static void quiet_hdf5() {
-  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-}
+using h5::put;
+using h5::attr;
 
-static PetscErrorCode gather(MPI_Comm comm, const double *local, size_t nloc_, std::vector<double> &all) {
-  int size, rank;
-  PetscFunctionBeginUser;
-  unsigned long long n64 = nloc_;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &n64, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm));
-  PetscCheck(n64 < (unsigned long long)INT_MAX, comm, PETSC_ERR_SUP,
-             "output: a field of %llu values is more than the gather to rank 0 can count (2^31 - 1); use -write_fields 0 "
-             "and no -snapshot_times for a run this large",
-             n64);
-  const int nloc = (int)nloc_;
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  std::vector<int> counts(size), displs(size, 0);
-  PetscCallMPI(MPI_Gather(&nloc, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm));
-  int total = 0;
-  if (rank == 0)
-    for (int r = 0; r < size; ++r) {
-      displs[r] = total;
-      total += counts[r];
-    }
-  all.resize(rank == 0 ? total : 0);
-  PetscCallMPI(MPI_Gatherv(local, nloc, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, comm));
-  PetscFunctionReturn(0);
-}
-
-// Each returns whether every HDF5 call succeeded; nothing is used after a failed call.
-static bool put(hid_t f, const char *name, const std::vector<double> &v, hsize_t ncol) {
-  hsize_t dims[2] = {v.size() / ncol, ncol};
-  bool ok = false;
-  const hid_t sp = H5Screate_simple(ncol > 1 ? 2 : 1, dims, NULL);
-  if (sp < 0)
-    return false;
-  const hid_t ds = H5Dcreate2(f, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (ds >= 0) {
-    ok = H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0;
-    ok = H5Dclose(ds) >= 0 && ok;
-  }
-  return H5Sclose(sp) >= 0 && ok;
-}
-
-static bool attr(hid_t f, const char *name, double value) {
-  bool ok = false;
-  const hid_t sp = H5Screate(H5S_SCALAR);
-  if (sp < 0)
-    return false;
-  const hid_t a = H5Acreate2(f, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
-  if (a >= 0) {
-    ok = H5Awrite(a, H5T_NATIVE_DOUBLE, &value) >= 0;
-    ok = H5Aclose(a) >= 0 && ok;
-  }
-  return H5Sclose(sp) >= 0 && ok;
-}
-
-static PetscErrorCode gather_cols(const PointData &p, const double *a, int stride, int first, int ncol,
-                                  std::vector<double> &all) {
+// Gathers to rank 0 (h5_util.hpp: refused past 2^31 values), in lattice-key order when the points
+// carry keys, so the files are the same on any rank count.
+static PetscErrorCode gather_cols(const PointData &p, const h5::KeyOrder &order, const double *a, int stride, int first,
+                                  int ncol, std::vector<double> &all) {
   std::vector<double> loc((size_t)ncol * p.n);
   PetscFunctionBeginUser;
   for (size_t i = 0; i < p.n; ++i)
     for (int c = 0; c < ncol; ++c)
       loc[(size_t)ncol * i + c] = a[(size_t)stride * i + first + c];
-  PetscCall(gather(p.comm, loc.data(), loc.size(), all));
+  PetscCall(h5::gather_rows(p.comm, order, loc.data(), p.n, ncol, all));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode order_of(const PointData &p, h5::KeyOrder &order) {
+  PetscFunctionBeginUser;
+  if (p.key)
+    PetscCall(h5::key_order(p.comm, p.key, p.n, order));
   PetscFunctionReturn(0);
 }
 
@@ -84,15 +38,17 @@ PetscErrorCode write_fields_h5(const PointData &p, double t, double dx, double d
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(p.comm, &rank));
   std::vector<double> X0a, ua, va, da, vola;
-  PetscCall(gather_cols(p, p.X0, 3, 0, 3, X0a));
-  PetscCall(gather_cols(p, p.vol, 1, 0, 1, vola));
-  PetscCall(gather_cols(p, p.damage, 1, 0, 1, da));
-  PetscCall(gather_cols(p, p.uv, 6, 0, 3, ua));
-  PetscCall(gather_cols(p, p.uv, 6, 3, 3, va));
+  h5::KeyOrder order;
+  PetscCall(order_of(p, order));
+  PetscCall(gather_cols(p, order, p.X0, 3, 0, 3, X0a));
+  PetscCall(gather_cols(p, order, p.vol, 1, 0, 1, vola));
+  PetscCall(gather_cols(p, order, p.damage, 1, 0, 1, da));
+  PetscCall(gather_cols(p, order, p.uv, 6, 0, 3, ua));
+  PetscCall(gather_cols(p, order, p.uv, 6, 3, 3, va));
   int ok = 1;
   if (rank == 0) {
     const std::string tmp = path + ".partial";
-    quiet_hdf5();
+    h5::quiet();
     hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (f < 0)
       ok = 0;
@@ -114,11 +70,13 @@ PetscErrorCode SnapshotFile::open(const PointData &p, double dx, double delta, c
   PetscCallMPI(MPI_Comm_rank(p.comm, &rank));
   dir_ = dir;
   std::vector<double> X0a, vola;
-  PetscCall(gather_cols(p, p.X0, 3, 0, 3, X0a));
-  PetscCall(gather_cols(p, p.vol, 1, 0, 1, vola));
+  h5::KeyOrder order;
+  PetscCall(order_of(p, order));
+  PetscCall(gather_cols(p, order, p.X0, 3, 0, 3, X0a));
+  PetscCall(gather_cols(p, order, p.vol, 1, 0, 1, vola));
   if (rank == 0) {
     n_ = vola.size();
-    quiet_hdf5();
+    h5::quiet();
     fid_ = H5Fcreate((dir + "/snapshots.h5.partial").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (fid_ < 0)
       ok = 0;
@@ -140,9 +98,11 @@ PetscErrorCode SnapshotFile::write(const PointData &p, double t) {
   for (size_t i = 0; i < p.n; ++i)
     for (int a = 0; a < 3; ++a)
       pos[3 * i + a] = p.X0[3 * i + a] + p.uv[6 * i + a];
-  PetscCall(gather_cols(p, p.uv, 6, 0, 3, ua));
-  PetscCall(gather(p.comm, pos.data(), pos.size(), pa));
-  PetscCall(gather_cols(p, p.damage, 1, 0, 1, da));
+  h5::KeyOrder order;
+  PetscCall(order_of(p, order));
+  PetscCall(gather_cols(p, order, p.uv, 6, 0, 3, ua));
+  PetscCall(gather_cols(p, order, pos.data(), 3, 0, 3, pa));
+  PetscCall(gather_cols(p, order, p.damage, 1, 0, 1, da));
   if (rank == 0) {
     char name[32];
     std::snprintf(name, sizeof(name), "snap_%03zu", times_.size());
@@ -200,6 +160,46 @@ PetscErrorCode SnapshotFile::commit(MPI_Comm comm) {
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
   PetscCheck(ok, comm, PETSC_ERR_FILE_WRITE, "cannot finish %s/snapshots.h5 and snapshots.xmf", dir_.c_str());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapshotFile::save(MPI_Comm comm, int64_t ckpt, std::vector<double> &times) const {
+  int rank, ok = 1;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  times = times_;
+  if (rank == 0) {
+    ok = H5Fflush(fid_, H5F_SCOPE_GLOBAL) >= 0;
+    const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+    H5Pset_create_intermediate_group(lcpl, 1);
+    for (size_t k = 0; ok && k < times_.size(); ++k) {
+      char src[32], dst[48];
+      std::snprintf(src, sizeof(src), "snap_%03zu", k);
+      std::snprintf(dst, sizeof(dst), "snapshots/snap_%03zu", k);
+      ok = H5Ocopy(fid_, src, ckpt, dst, H5P_DEFAULT, lcpl) >= 0;
+    }
+    H5Pclose(lcpl);
+  }
+  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
+  PetscCheck(ok, comm, PETSC_ERR_FILE_WRITE, "checkpoint: cannot copy the snapshots of %s/snapshots.h5.partial", dir_.c_str());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapshotFile::restore(MPI_Comm comm, int64_t ckpt, const std::vector<double> &times) {
+  int rank, ok = 1;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0)
+    for (size_t k = 0; ok && k < times.size(); ++k) {
+      char src[48], dst[32];
+      std::snprintf(src, sizeof(src), "snapshots/snap_%03zu", k);
+      std::snprintf(dst, sizeof(dst), "snap_%03zu", k);
+      ok = H5Ocopy(ckpt, src, fid_, dst, H5P_DEFAULT, H5P_DEFAULT) >= 0;
+    }
+  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
+  PetscCheck(ok, comm, PETSC_ERR_FILE_READ, "-restart: cannot copy the checkpoint's snapshots into %s/snapshots.h5.partial",
+             dir_.c_str());
+  times_ = times;
   PetscFunctionReturn(0);
 }
 

@@ -1,4 +1,4 @@
-// Point fields to HDF5 (rank 0 writes after a gather): the final state (fields.h5) and damage
+// Point fields to HDF5 (rank 0 writes after a gather, points in lattice-key order): the final state (fields.h5) and damage
 // snapshots at chosen times (snapshots.h5 with an XDMF index, snapshots.xmf, that ParaView opens).
 #pragma once
 #include <petscsys.h>
@@ -16,6 +16,7 @@ struct PointData {
   const double *uv = nullptr;  // displacement then velocity (6 per point, m and m/s)
   const double *vol = nullptr; // volume (m^3)
   const double *damage = nullptr; // Eq. 8
+  const uint64_t *key = nullptr;  // lattice key (lattice_key), if given: files list the points in key order
 };
 // Datasets: reference_position (N x 3, m), displacement (N x 3, m), velocity (N x 3, m/s),
 // damage (N, Eq. 8), volume (N, m^3); attributes time (s), dx (m), delta (m).
@@ -29,6 +30,10 @@ public:
   PetscErrorCode open(const PointData &p, double dx, double delta, const std::string &dir);
   PetscErrorCode write(const PointData &p, double t);
   PetscErrorCode commit(MPI_Comm comm);
+  // A checkpoint holds the snapshots written so far (groups copied into snapshots/ of the HDF5
+  // file ckpt, a hid_t on rank 0); a restart copies them back into a freshly opened file.
+  PetscErrorCode save(MPI_Comm comm, int64_t ckpt, std::vector<double> &times) const;
+  PetscErrorCode restore(MPI_Comm comm, int64_t ckpt, const std::vector<double> &times);
   ~SnapshotFile();
   size_t count() const { return times_.size(); }
 

@@ -226,6 +226,24 @@ PetscErrorCode BondSystem::commit(const PointSet &pts, const Decomposition &dec,
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode BondSystem::restore_totals(const PointSet &pts, size_t n_own) {
+  PetscFunctionBeginUser;
+  PointSet::Field<PetscInt> mask;
+  PointSet::Field<PetscReal> dmg;
+  PetscCall(pts.get("bmask", mask));
+  PetscCall(pts.get("damage", dmg));
+  const uint32_t *m = (const uint32_t *)mask.data();
+  const int W = st.words();
+  broken_halves_ = 0;
+  max_damage_ = 0;
+  for (size_t i = 0; i < n_own; ++i) {
+    for (int w = 0; w < W; ++w)
+      broken_halves_ += (size_t)__builtin_popcount(m[(size_t)W * i + w]);
+    max_damage_ = std::max(max_damage_, (double)dmg[i]);
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode BondSystem::totals(MPI_Comm comm, size_t *broken, double *max_damage) const {
   unsigned long h = broken_halves_;
   double d = max_damage_;

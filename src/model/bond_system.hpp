@@ -51,6 +51,9 @@ public:
   // Once a step: commit the bonds of the last evaluation (Eq. 6 is irreversible), update the
   // damage of their ends (Eq. 8); a broken pair may repel from now on (rep, if any).
   PetscErrorCode commit(const PointSet &pts, const Decomposition &dec, const std::vector<double> &vol, RepulsionSet *rep);
+  // A restart: this rank's count of broken halves and largest damage from the masks and damage
+  // put back into the swarm (each broken bond is one bit at each end, as the commits counted).
+  PetscErrorCode restore_totals(const PointSet &pts, size_t n_own);
   // Broken pairs and the largest damage over all ranks (two reductions: called when needed).
   PetscErrorCode totals(MPI_Comm comm, size_t *broken, double *max_damage) const;
 

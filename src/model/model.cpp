@@ -23,17 +23,77 @@ PetscErrorCode Model::set_from_options() {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode Model::set_up(const char *scene) {
+PetscErrorCode Model::set_up(const char *scene, const PointRestart *restart) {
   double vmax;
   PetscFunctionBeginUser;
   PetscCall(make_points(scene));
+  if (restart)
+    PetscCall(restore_points(*restart, false));
   PetscCall(make_work_arrays(&vmax));
   PetscCall(PetscLogStagePush(g_ev.bonds));
   PetscCall(bonds.build(points, dec, vol, y4.data()));
   PetscCall(bonds.choose_kernel(comm, dec, vol, lat));
   PetscCall(PetscLogStagePop());
+  if (restart)
+    PetscCall(restore_points(*restart, true));
 
-  PetscCall(set_springs_and_step(vmax));
+  PetscCall(set_springs_and_step(vmax, !restart));
+  PetscFunctionReturn(0);
+}
+
+// A restart: each owned point's state from the checkpoint, found by its lattice key.  Before the
+// bonds are built: the state and the broken-bond bits (the families are built without them);
+// after: the broken volume and the damage as the first run had summed them (the same bits, but
+// the first run added the volumes in the order the bonds broke, so the last bit could differ).
+PetscErrorCode Model::restore_points(const PointRestart &r, bool after_build) {
+  const size_t n = n_own();
+  const int W = bonds.st.words();
+  PetscFunctionBeginUser;
+  PetscCheck(r.words == W, comm, PETSC_ERR_FILE_UNEXPECTED,
+             "-restart: the checkpoint's bond masks have %d words a point, this model's %d: a checkpoint of another model", r.words,
+             W);
+  std::vector<size_t> row(n);
+  int missing = 0;
+  Ijk first{};
+  for (size_t i = 0; i < n; ++i) {
+    const uint64_t k = lattice_key(dec.ijk()[i]);
+    const auto it = std::lower_bound(r.key.begin(), r.key.end(), k);
+    if (it == r.key.end() || *it != k) {
+      if (!missing++)
+        first = dec.ijk()[i];
+      continue;
+    }
+    row[i] = (size_t)(it - r.key.begin());
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &missing, 1, MPI_INT, MPI_SUM, comm));
+  PetscCheck(!missing, comm, PETSC_ERR_FILE_UNEXPECTED,
+             "-restart: %d points of this model are not in the checkpoint (one at lattice index %d,%d,%d): a checkpoint of another "
+             "model",
+             missing, first[0], first[1], first[2]);
+  if (!after_build) {
+    PointSet::Field<PetscReal> uv;
+    PointSet::Field<PetscInt> mask;
+    PetscCall(points.get("uv", uv));
+    PetscCall(points.get("bmask", mask));
+    uint32_t *m = (uint32_t *)mask.data();
+    for (size_t i = 0; i < n; ++i) {
+      for (int a = 0; a < 6; ++a)
+        uv[6 * i + a] = r.uv[6 * row[i] + a];
+      for (int w = 0; w < W; ++w)
+        m[(size_t)W * i + w] = r.bmask[(size_t)W * row[i] + w];
+    }
+    PetscFunctionReturn(0);
+  }
+  {
+    PointSet::Field<PetscReal> brk, dmg;
+    PetscCall(points.get("brokenvol", brk));
+    PetscCall(points.get("damage", dmg));
+    for (size_t i = 0; i < n; ++i) {
+      brk[i] = r.brokenvol[row[i]];
+      dmg[i] = r.damage[row[i]];
+    }
+  }
+  PetscCall(bonds.restore_totals(points, n));
   PetscFunctionReturn(0);
 }
 
@@ -93,7 +153,7 @@ PetscErrorCode Model::make_work_arrays(double *vmax_out) {
 }
 
 // Contact and repulsion stiffness from the bonds', then the stable step with all of them.
-PetscErrorCode Model::set_springs_and_step(double vmax) {
+PetscErrorCode Model::set_springs_and_step(double vmax, bool estimate) {
   const size_t n = dec.n_own();
   PetscFunctionBeginUser;
   // Contact: one penalty stiffness, a fraction of the stiffest point's bond stiffness
@@ -125,7 +185,7 @@ PetscErrorCode Model::set_springs_and_step(double vmax) {
   in.zeta = structures.cp.zeta;
   in.k_repulsion = repulsion.rp.k;
   PetscCall(step.compute(comm, in));
-  if (step.limit_rule == DtLimit::lanczos)
+  if (step.limit_rule == DtLimit::lanczos && estimate) // a restart takes the first run's (app/checkpoint.cpp)
     PetscCall(estimate_step());
   PetscFunctionReturn(0);
 }

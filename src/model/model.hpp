@@ -20,6 +20,15 @@
 
 namespace icepd {
 
+// A restart's per-point state, over all points in lattice-key order (app/checkpoint.cpp reads it).
+struct PointRestart {
+  std::vector<uint64_t> key;            // sorted
+  std::vector<double> uv;               // 6 a point: displacement (m), velocity (m/s)
+  std::vector<uint32_t> bmask;          // words a point: the broken-bond bits
+  std::vector<double> brokenvol, damage; // m^3, Eq. 8
+  int words = 0;
+};
+
 struct Model {
   MPI_Comm comm = PETSC_COMM_WORLD;
   Material mat;
@@ -43,7 +52,9 @@ struct Model {
   // Every component's options (each in its own block of -help).
   PetscErrorCode set_from_options();
   // Points, decomposition, conditions, bonds, contact and repulsion stiffness, the stable limit.
-  PetscErrorCode set_up(const char *scene); // scene: its name, for the set-up line
+  // scene: its name, for the set-up line.  restart (if given): the points' state is put back by
+  // lattice key before the bonds are built, and the stable step is left to the checkpoint.
+  PetscErrorCode set_up(const char *scene, const PointRestart *restart = nullptr);
   PetscErrorCode destroy();
 
   // First-order form of Eq. 1: g = (v, a(u)), a = (bond + contact + repulsion + body forces) / (S rho V).
@@ -69,8 +80,9 @@ struct Model {
 
 private:
   PetscErrorCode make_points(const char *scene);
+  PetscErrorCode restore_points(const PointRestart &r, bool after_build);
   PetscErrorCode make_work_arrays(double *vmax);
-  PetscErrorCode set_springs_and_step(double vmax);
+  PetscErrorCode set_springs_and_step(double vmax, bool estimate);
   PetscErrorCode estimate_step();
   double reference_speed(); // the speed guard's reference (m/s)
   double v_ref_ = 0;

@@ -3,6 +3,8 @@
 #include "base/events.hpp"
 #include "base/option_read.hpp"
 
+#include <cstring>
+
 namespace icepd {
 
 PetscErrorCode RepulsionSet::set_from_options(MPI_Comm comm) {
@@ -43,6 +45,33 @@ PetscErrorCode RepulsionSet::forces(size_t n_own, size_t n_local, const double *
   repulsion_list_forces(list_, y4, rp, f4, &energy);
   PetscCall(PetscLogEventEnd(g_ev.repulsion, 0, 0, 0, 0));
   PetscFunctionReturn(0);
+}
+
+std::string RepulsionSet::export_state(uint64_t local_keys) const {
+  const uint64_t head[4] = {local_keys, list_.i.size(), list_.y_build.size(), list_.builds};
+  std::string b((const char *)head, sizeof(head));
+  b.append((const char *)list_.i.data(), list_.i.size() * sizeof(uint32_t));
+  b.append((const char *)list_.j.data(), list_.j.size() * sizeof(uint32_t));
+  b.append((const char *)list_.y_build.data(), list_.y_build.size() * sizeof(double));
+  return b;
+}
+
+bool RepulsionSet::import_state(const std::string &b, uint64_t local_keys) {
+  uint64_t head[4];
+  if (b.size() < sizeof(head))
+    return false;
+  std::memcpy(head, b.data(), sizeof(head));
+  if (head[0] != local_keys || b.size() != sizeof(head) + 2 * head[1] * sizeof(uint32_t) + head[2] * sizeof(double))
+    return false;
+  const char *p = b.data() + sizeof(head);
+  list_.i.resize(head[1]);
+  list_.j.resize(head[1]);
+  list_.y_build.resize(head[2]);
+  std::memcpy(list_.i.data(), p, head[1] * sizeof(uint32_t));
+  std::memcpy(list_.j.data(), p + head[1] * sizeof(uint32_t), head[1] * sizeof(uint32_t));
+  std::memcpy(list_.y_build.data(), p + 2 * head[1] * sizeof(uint32_t), head[2] * sizeof(double));
+  list_.builds = head[3];
+  return true;
 }
 
 PetscErrorCode RepulsionSet::report(MPI_Comm comm, long steps) const {

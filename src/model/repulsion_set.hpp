@@ -6,6 +6,8 @@
 
 #include <petscsys.h>
 
+#include <string>
+
 namespace icepd {
 
 class RepulsionSet {
@@ -27,6 +29,12 @@ public:
       list_.add_broken(i, j, n_own);
   }
   PetscErrorCode report(MPI_Comm comm, long steps) const;
+  // The candidate list as bytes, for a checkpoint: it is a cache, but its order is the order the
+  // forces are summed in, so a restart on the same decomposition takes it back (import: whether it
+  // fitted; if not, the list is rebuilt at the first step, the same forces to round-off).
+  // local_keys: a checksum of the local points' lattice indices (owned, then ghosts).
+  std::string export_state(uint64_t local_keys) const;
+  bool import_state(const std::string &bytes, uint64_t local_keys);
 
   RepulsionParams rp;
   double energy = 0; // the springs' energy in the last evaluation, this rank's share (J)

@@ -38,7 +38,7 @@ public:
   PetscErrorCode open(const std::string &dir) override {
     PetscFunctionBeginUser;
     PetscCall(file_.open(m_.comm, dir + "/cracks.csv"));
-    if (FILE *f = file_.fp()) {
+    if (FILE *f = file_.resumed() ? nullptr : file_.fp()) { // a restart's file has its header
       std::fprintf(f, "step,time_s");
       for (double r : rings_.radii)
         std::fprintf(f, ",r%g_crossings,r%g_cracked_fraction", r, r);
@@ -90,6 +90,26 @@ public:
   }
   PetscErrorCode finish(TS) override {
     return file_.commit();
+  }
+  PetscErrorCode save(CheckpointWriter &w, const std::string &at) override {
+    std::string text;
+    PetscFunctionBeginUser;
+    PetscCall(file_.contents(text));
+    w.put((at + "/file").c_str(), text);
+    w.put((at + "/timeline").c_str(), std::vector<double>{first_radial_t_, max_radial_t_, closed_t_, closed_r_, (double)max_radial_});
+    PetscFunctionReturn(0);
+  }
+  PetscErrorCode load(const CheckpointReader &r, const std::string &at) override {
+    std::string text;
+    std::vector<double> v;
+    PetscFunctionBeginUser;
+    PetscCall(r.get((at + "/file").c_str(), text));
+    PetscCall(r.get((at + "/timeline").c_str(), v));
+    PetscCheck(v.size() == 5, m_.comm, PETSC_ERR_FILE_UNEXPECTED, "-restart %s: its crack timeline has %zu values, not 5",
+               r.path().c_str(), v.size());
+    file_.resume_with(text);
+    first_radial_t_ = v[0], max_radial_t_ = v[1], closed_t_ = v[2], closed_r_ = v[3], max_radial_ = (int)v[4];
+    PetscFunctionReturn(0);
   }
   void summary(FILE *f) const override { // -1: not seen
     std::fprintf(f,

@@ -25,6 +25,10 @@ public:
     d.uv = x_;
     d.vol = m.vol.data();
     d.damage = dmg_.data();
+    key_.resize(d.n);
+    for (size_t i = 0; i < d.n; ++i)
+      key_[i] = lattice_key(m.dec.ijk()[i]);
+    d.key = key_.data();
     PetscFunctionReturn(0);
   }
   ~PointView() {
@@ -37,6 +41,7 @@ private:
   Vec X_ = nullptr;
   const PetscScalar *x_ = nullptr;
   PointSet::Field<PetscReal> X0_, dmg_;
+  std::vector<uint64_t> key_;
 };
 
 // Damage snapshots at -snapshot_times: written at the first step at or after each time.
@@ -70,8 +75,14 @@ public:
     d.n = m_.n_own();
     d.X0 = X0.data();
     d.vol = m_.vol.data();
+    std::vector<uint64_t> key(d.n);
+    for (size_t i = 0; i < d.n; ++i)
+      key[i] = lattice_key(m_.dec.ijk()[i]);
+    d.key = key.data();
     PetscCall(file_.open(d, m_.lat.dx, m_.bonds.delta, dir));
     opened_ = true;
+    if (resume_) // a restart: the snapshots the first run wrote, from the checkpoint
+      PetscCall(file_.restore(m_.comm, resume_->file(), resume_times_));
     PetscFunctionReturn(0);
   }
   PetscErrorCode observe(TS, PetscInt, PetscReal t, Vec X) override {
@@ -95,12 +106,35 @@ public:
       PetscCall(file_.commit(m_.comm));
     PetscFunctionReturn(0);
   }
+  PetscErrorCode save(CheckpointWriter &w, const std::string &at) override {
+    std::vector<double> written;
+    PetscFunctionBeginUser;
+    if (opened_)
+      PetscCall(file_.save(m_.comm, w.file(), written));
+    w.put((at + "/times").c_str(), written);
+    w.attr((at + ":next").c_str(), (long long)next_);
+    PetscFunctionReturn(0);
+  }
+  PetscErrorCode load(const CheckpointReader &r, const std::string &at) override {
+    long long next;
+    PetscFunctionBeginUser;
+    PetscCall(r.get((at + "/times").c_str(), resume_times_));
+    PetscCall(r.attr((at + ":next").c_str(), &next));
+    PetscCheck(next >= 0 && (size_t)next <= times_.size(), m_.comm, PETSC_ERR_FILE_UNEXPECTED,
+               "-restart %s: its snapshot count %lld does not fit -snapshot_times (%zu times)", r.path().c_str(), next,
+               times_.size());
+    next_ = (size_t)next;
+    resume_ = &r;
+    PetscFunctionReturn(0);
+  }
 
 private:
   Model &m_;
   std::vector<double> times_;
   size_t next_ = 0;
   bool opened_ = false;
+  const CheckpointReader *resume_ = nullptr; // a restart's checkpoint, open until the files are
+  std::vector<double> resume_times_;
   SnapshotFile file_;
 };
 

@@ -4,6 +4,7 @@
 //   structures), probe.csv (-probe_N_box), cracks.csv (-monitor_cracks), snapshots.h5 and
 //   snapshots.xmf (-snapshot_times), fields.h5 (-write_fields), progress lines (-monitor_progress).
 #pragma once
+#include "io/checkpoint_h5.hpp"
 #include "model/model.hpp"
 
 #include <petscts.h>
@@ -36,6 +37,17 @@ public:
   virtual PetscErrorCode report(MPI_Comm) const {
     return 0;
   }
+  // A checkpoint holds the monitor's running state and its file so far, under the group `at`
+  // (save is collective); a restart puts them back (load: after prepare, before open).
+  virtual PetscErrorCode save(CheckpointWriter &, const std::string & /*at*/) {
+    return 0;
+  }
+  virtual PetscErrorCode load(const CheckpointReader &, const std::string & /*at*/) {
+    return 0;
+  }
+  // A restart resumes after this step, which the first run has already observed: TS calls the
+  // monitors again at it and they let it pass (-1: not a restart).
+  PetscInt observed_up_to = -1;
 };
 
 // The monitors the options ask for (each reads its own options).
@@ -43,7 +55,8 @@ PetscErrorCode monitors_create(Model &m, std::vector<Monitor *> &out);
 // Registers them with the TS, which owns them from then on (TSMonitorSet with a destroy callback).
 PetscErrorCode monitors_attach(TS ts, const std::vector<Monitor *> &mons);
 
-// Whether this monitor call is the last of the run (TS has its converged reason).
+// Whether this monitor call is the last of the run: it reached -ts_max_time or -ts_max_steps (a run
+// stopped by a signal is not at its end: its checkpoint resumes it).
 bool last_step(TS ts);
 
 } // namespace icepd

@@ -13,7 +13,7 @@ bool last_step(TS ts) {
   TSConvergedReason reason = TS_CONVERGED_ITERATING;
   if (TSGetConvergedReason(ts, &reason))
     return false;
-  return reason != TS_CONVERGED_ITERATING;
+  return reason == TS_CONVERGED_TIME || reason == TS_CONVERGED_ITS;
 }
 
 namespace {
@@ -26,6 +26,20 @@ public:
   PetscErrorCode finish(TS) override {
     return file_.commit();
   }
+  PetscErrorCode save(CheckpointWriter &w, const std::string &at) override {
+    std::string text;
+    PetscFunctionBeginUser;
+    PetscCall(file_.contents(text));
+    w.put((at + "/file").c_str(), text);
+    PetscFunctionReturn(0);
+  }
+  PetscErrorCode load(const CheckpointReader &r, const std::string &at) override {
+    std::string text;
+    PetscFunctionBeginUser;
+    PetscCall(r.get((at + "/file").c_str(), text));
+    file_.resume_with(text);
+    PetscFunctionReturn(0);
+  }
 
 protected:
   bool due(TS ts, PetscInt step) const {
@@ -35,7 +49,8 @@ protected:
   PetscErrorCode open_file(const std::string &dir, FILE **f) {
     PetscFunctionBeginUser;
     PetscCall(file_.open(m_.comm, dir + "/" + name_));
-    *f = file_.fp();
+    *f = file_.resumed() ? nullptr : file_.fp(); // a restart's file already has its header
+
     PetscFunctionReturn(0);
   }
   Model &m_;
@@ -160,6 +175,23 @@ public:
     for (size_t b = 0; b < peak_.size(); ++b)
       std::fprintf(f, "body%zu_peak_N: %.6e\nbody%zu_peak_time_s: %.6e\n", b, peak_[b], b, peak_t_[b]);
   }
+  PetscErrorCode save(CheckpointWriter &w, const std::string &at) override {
+    PetscFunctionBeginUser;
+    PetscCall(CsvMonitor::save(w, at));
+    w.put((at + "/peak").c_str(), peak_);
+    w.put((at + "/peak_time").c_str(), peak_t_);
+    PetscFunctionReturn(0);
+  }
+  PetscErrorCode load(const CheckpointReader &r, const std::string &at) override {
+    PetscFunctionBeginUser;
+    PetscCall(CsvMonitor::load(r, at));
+    PetscCall(r.get((at + "/peak").c_str(), peak_));
+    PetscCall(r.get((at + "/peak_time").c_str(), peak_t_));
+    PetscCheck(peak_.size() == m_.structures.size() && peak_t_.size() == peak_.size(), m_.comm, PETSC_ERR_FILE_UNEXPECTED,
+               "-restart %s: its load monitor has %zu structures, this model %zu", r.path().c_str(), peak_.size(),
+               m_.structures.size());
+    PetscFunctionReturn(0);
+  }
   PetscErrorCode report(MPI_Comm comm) const override {
     PetscFunctionBeginUser;
     for (size_t b = 0; b < peak_.size(); ++b)
@@ -242,9 +274,11 @@ public:
     PetscLogDouble now;
     PetscFunctionBeginUser;
     PetscCall(PetscTime(&now));
-    if (step == 0) {
+    if (start_ == 0) { // the first call: step 0, or the step a restart resumes from
+      first_step_ = step;
+      first_t_ = t;
       start_ = last_ = now;
-      last_step_ = 0;
+      last_step_ = step;
       PetscFunctionReturn(0);
     }
     if (now - last_ < interval_ && !last_step(ts))
@@ -254,13 +288,14 @@ public:
     PetscCall(TSGetMaxTime(ts, &tmax));
     PetscCall(TSGetMaxSteps(ts, &smax));
     const double frac = std::min(1.0, std::max(t / tmax, (double)step / smax));
+    const double frac0 = std::min(1.0, std::max(first_t_ / tmax, (double)first_step_ / smax));
     const double rate = (step - last_step_) / std::max(now - last_, 1e-9);
-    const double left = frac > 0 ? (now - start_) * (1 - frac) / frac : 0;
+    const double left = frac > frac0 ? (now - start_) * (1 - frac) / (frac - frac0) : 0;
     PetscCall(
         PetscPrintf(comm_,
                     "IcePD progress: t = %.5g s (%5.1f%%), step %d, %.1f steps/s, %.3g s of simulated time per wall second, "
                     "about %.0f s left\n",
-                    (double)t, 100 * frac, (int)step, rate, t / std::max(now - start_, 1e-9), left));
+                    (double)t, 100 * frac, (int)step, rate, (t - first_t_) / std::max(now - start_, 1e-9), left));
     last_ = now;
     last_step_ = step;
     PetscFunctionReturn(0);
@@ -270,7 +305,8 @@ private:
   MPI_Comm comm_;
   double interval_;
   PetscLogDouble start_ = 0, last_ = 0;
-  PetscInt last_step_ = 0;
+  PetscInt last_step_ = 0, first_step_ = 0;
+  double first_t_ = 0;
 };
 
 } // namespace
@@ -327,7 +363,10 @@ PetscErrorCode monitors_create(Model &m, std::vector<Monitor *> &out) {
 }
 
 static PetscErrorCode monitor_call(TS ts, PetscInt step, PetscReal t, Vec X, void *ctx) {
-  return static_cast<Monitor *>(ctx)->observe(ts, step, t, X);
+  Monitor *m = static_cast<Monitor *>(ctx);
+  if (step <= m->observed_up_to)
+    return 0; // a restart: the first run observed this step before its checkpoint
+  return m->observe(ts, step, t, X);
 }
 
 static PetscErrorCode monitor_destroy(void **ctx) {

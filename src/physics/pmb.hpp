@@ -18,7 +18,7 @@ double pmb_critical_stretch(double G0, double E, double nu, double delta);
 // (at its owner end; see bonds/family.hpp for who stores what).
 struct BondCSR {
   std::vector<uint32_t> start; // first bond of point i
-  std::vector<uint32_t> count; // intact bonds of point i (broken ones are swapped past the end)
+  std::vector<uint32_t> count; // intact bonds of point i (broken ones are moved past the end, the intact keep their order)
   std::vector<uint32_t> nbr;   // partner's local index (owned or ghost)
   std::vector<uint8_t> cls;    // |xi|^2 / dx^2, an integer on the lattice: indexes PMBKernelParams::inv_xi
   std::vector<float> corr;     // per-bond stiffness factor (surface correction), empty when off

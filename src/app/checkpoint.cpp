@@ -1,0 +1,441 @@
+#include "app/checkpoint.hpp"
+
+#include "base/events.hpp"
+#include "base/option_read.hpp"
+#include "base/signals.hpp"
+#include "integrate/pdverlet.hpp"
+#include "io/h5_util.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <climits>
+#include <cmath>
+#include <csignal>
+#include <cstring>
+#include <map>
+#include <sstream>
+
+namespace icepd {
+
+static const char *const kFormat = "icepd-checkpoint";
+static const long long kFormatVersion = 1;
+
+PetscErrorCode Checkpointer::set_from_options(MPI_Comm comm, const std::string &output_dir) {
+  char buf[PETSC_MAX_PATH_LEN];
+  PetscBool set;
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, NULL, "IcePD checkpoint and restart", NULL);
+  ICEPD_OPT_REAL("-checkpoint_every", "Write a checkpoint every this much simulated time (s; 0: none)", &every, NULL);
+  ICEPD_OPT_REAL("-checkpoint_wall", "Write a checkpoint every this much wall time (s; 0: none)", &wall, NULL);
+  const std::string def = output_dir + "/checkpoint.h5";
+  PetscCall(PetscStrncpy(buf, def.c_str(), sizeof(buf)));
+  note_option("-checkpoint_file");
+  PetscCall(PetscOptionsString("-checkpoint_file",
+                               "The checkpoint (HDF5; written to FILE.partial, then renamed over FILE): by -checkpoint_every, "
+                               "-checkpoint_wall, and on SIGTERM or SIGINT",
+                               NULL, buf, buf, sizeof(buf), &set));
+  PetscCheck(!set || buf[0], comm, PETSC_ERR_USER_INPUT, "-checkpoint_file: missing value (a file path)");
+  file = buf;
+  buf[0] = 0;
+  note_option("-restart");
+  PetscCall(PetscOptionsString("-restart",
+                               "Continue the run of this checkpoint (the same options; only -ts_max_time, -ts_max_steps, "
+                               "-output_dir, -checkpoint_* and -monitor_progress* may change)",
+                               NULL, buf, buf, sizeof(buf), &set));
+  PetscCheck(!set || buf[0], comm, PETSC_ERR_USER_INPUT, "-restart: missing value (a checkpoint file)");
+  restart = set ? buf : "";
+  ICEPD_OPT_INT("-checkpoint_test_stop_step",
+                "For tests: after this step behave as if SIGTERM had arrived (checkpoint, exit status 75) (step; -1: never)",
+                &stop_at_step, NULL);
+  PetscOptionsEnd();
+  ICEPD_CHECK_RANGE(every >= 0, "-checkpoint_every", every, ">= 0 s (0: none)");
+  ICEPD_CHECK_RANGE(wall >= 0, "-checkpoint_wall", wall, ">= 0 s (0: none)");
+  ICEPD_CHECK_RANGE(stop_at_step >= -1, "-checkpoint_test_stop_step", stop_at_step, ">= 1 step, or -1 (never)");
+  PetscFunctionReturn(0);
+}
+
+// Options that steer a run without changing what it computes.
+static bool run_control(const std::string &name) {
+  static const char *const prefix[] = {"restart", "checkpoint_", "ts_max_time", "ts_max_steps", "output_dir", "monitor_progress",
+                                       "allow_unused_options", "log", "options_", "malloc", "on_error", "no_signal_handler",
+                                       "fp_trap", "mpi_", "viewer", "check_pointer", "history", "debugger", "help", "info",
+                                       "memory_view", "petsc", "sf_", "vecscatter", "display", "nox", "saws", "use_gpu",
+                                       "device", "objects_dump", "skip_petscrc", "start_in_debugger", "stop_for_debugger"};
+  for (const char *p : prefix)
+    if (!name.compare(0, std::strlen(p), p))
+      return true;
+  return false;
+}
+
+static std::map<std::string, std::string> parse_options(const std::string &text) {
+  std::map<std::string, std::string> m;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    const size_t sp = line.find(' ');
+    m[line.substr(0, sp)] = sp == std::string::npos ? "" : line.substr(sp + 1);
+  }
+  return m;
+}
+
+std::string model_options_text() {
+  char *all = nullptr;
+  std::map<std::string, std::string> m;
+  if (PetscOptionsGetAll(NULL, &all) || !all)
+    return "";
+  std::istringstream in(all);
+  auto is_name = [](const std::string &t) { return t.size() > 1 && t[0] == '-' && std::isalpha((unsigned char)t[1]); };
+  std::vector<std::string> toks;
+  for (std::string t; in >> t;)
+    toks.push_back(t);
+  PetscFree(all);
+  for (size_t k = 0; k < toks.size(); ++k) {
+    if (!is_name(toks[k]))
+      continue;
+    const std::string name = toks[k].substr(1);
+    std::string value;
+    while (k + 1 < toks.size() && !is_name(toks[k + 1]))
+      value += (value.empty() ? "" : " ") + toks[++k];
+    if (!run_control(name))
+      m[name] = value;
+  }
+  std::string s;
+  for (const auto &kv : m)
+    s += kv.first + " " + kv.second + "\n";
+  return s;
+}
+
+PetscErrorCode Checkpointer::read(MPI_Comm comm) {
+  std::string opts, version;
+  long long ranks;
+  PetscFunctionBeginUser;
+  PetscCall(in_.open(comm, restart, kFormat, kFormatVersion));
+  PetscCall(in_.attr("model_options", &opts));
+  PetscCall(in_.attr("code_version", &version));
+  PetscCall(in_.attr("ranks", &ranks));
+  ranks_before_ = (int)ranks;
+  const auto there = parse_options(opts), here = parse_options(model_options_text());
+  for (const auto &kv : here) { // the first option that differs, either way
+    const auto it = there.find(kv.first);
+    PetscCheck(it != there.end() && it->second == kv.second, comm, PETSC_ERR_USER_INPUT,
+               "-restart %s: the checkpoint is of another model or run: -%s is %s there and %s here (a restart takes the same "
+               "options; only -ts_max_time, -ts_max_steps, -output_dir, -checkpoint_* and -monitor_progress* may change)",
+               restart.c_str(), kv.first.c_str(), it == there.end() ? "not set" : ("'" + it->second + "'").c_str(),
+               ("'" + kv.second + "'").c_str());
+  }
+  for (const auto &kv : there)
+    PetscCheck(here.count(kv.first), comm, PETSC_ERR_USER_INPUT,
+               "-restart %s: the checkpoint is of another model or run: -%s is '%s' there and not set here (a restart takes the "
+               "same options)",
+               restart.c_str(), kv.first.c_str(), kv.second.c_str());
+  long long words;
+  PetscCall(in_.attr("mask_words", &words));
+  pts_.words = (int)words;
+  PetscCall(in_.get("points/key", pts_.key));
+  PetscCall(in_.get("points/uv", pts_.uv, 6));
+  PetscCall(in_.get("points/bmask", pts_.bmask, (size_t)std::max(1, pts_.words)));
+  PetscCall(in_.get("points/brokenvol", pts_.brokenvol));
+  PetscCall(in_.get("points/damage", pts_.damage));
+  const size_t n = pts_.key.size();
+  PetscCheck(pts_.uv.size() == 6 * n && pts_.bmask.size() == (size_t)pts_.words * n && pts_.brokenvol.size() == n &&
+                 pts_.damage.size() == n && std::is_sorted(pts_.key.begin(), pts_.key.end()),
+             comm, PETSC_ERR_FILE_UNEXPECTED, "-restart %s: its point arrays do not match (%zu keys): a damaged checkpoint",
+             restart.c_str(), n);
+  PetscCall(PetscPrintf(comm, "IcePD restart from %s (IcePD %s, %lld rank(s)): %zu points\n", restart.c_str(), version.c_str(),
+                        ranks, n));
+  PetscFunctionReturn(0);
+}
+
+static uint64_t local_keys_sum(const Model &m) {
+  uint64_t h = 1469598103934665603ull;
+  for (const Ijk &p : m.dec.ijk()) {
+    const uint64_t k = lattice_key(p);
+    h = h5::fnv1a(&k, sizeof(k), h);
+  }
+  return h;
+}
+
+PetscErrorCode Checkpointer::restore_model(Model &m) {
+  PetscFunctionBeginUser;
+  PetscCheck(m.bonds.n_global == pts_.key.size(), m.comm, PETSC_ERR_USER_INPUT,
+             "-restart %s: the checkpoint has %zu points, this model %zu: a checkpoint of another model", restart.c_str(),
+             pts_.key.size(), m.bonds.n_global);
+  long long done, it, pairs;
+  PetscCall(in_.attr("pairs_t0", &pairs)); // the bonds at set-up (a restart builds only the intact ones)
+  m.bonds.pairs_global = (size_t)pairs;
+  TimeStep &s = m.step;
+  PetscCall(in_.attr("dt_crit", &s.dt_crit));
+  PetscCall(in_.attr("lanczos_done", &done));
+  PetscCall(in_.attr("lanczos_iterations", &it));
+  s.lz.done = done, s.lz.iterations = (int)it;
+  PetscCall(in_.attr("lanczos_theta", &s.lz.theta));
+  PetscCall(in_.attr("lanczos_residual", &s.lz.residual));
+  PetscCall(in_.attr("lanczos_lambda", &s.lz.lambda));
+  PetscCall(in_.attr("lanczos_zeta_mode", &s.lz.zeta_mode));
+  PetscCall(in_.attr("lanczos_damping", &s.lz.damping));
+  PetscCall(in_.attr("lanczos_dt", &s.lz.dt));
+  EnergyLedger &L = m.ledger;
+  PetscCall(in_.attr("ledger_ke0", &L.ke0));
+  PetscCall(in_.attr("ledger_se0", &L.se0));
+  PetscCall(in_.attr("ledger_ue0", &L.ue0));
+  PetscCall(in_.attr("ledger_W_ext", &L.W_ext));
+  PetscCall(in_.attr("ledger_D", &L.D));
+  PetscCall(in_.attr("ledger_P_prev", &L.P_prev));
+  PetscCall(in_.attr("ledger_Q_prev", &L.Q_prev));
+  PetscCall(in_.attr("ledger_t_prev", &L.t_prev));
+  PetscCall(in_.attr("wall_s", &wall_before));
+  // the repulsion list: taken back where this rank's points are the first run's, else rebuilt
+  PetscMPIInt size, rank;
+  PetscCallMPI(MPI_Comm_size(m.comm, &size));
+  PetscCallMPI(MPI_Comm_rank(m.comm, &rank));
+  int taken = 0;
+  if (m.repulsion.on && size == ranks_before_) {
+    std::string bytes;
+    const std::string name = "rank_" + std::to_string(rank) + "/repulsion";
+    PetscCall(in_.get(name.c_str(), bytes));
+    taken = m.repulsion.import_state(bytes, local_keys_sum(m));
+  }
+  int all = taken;
+  PetscCallMPI(MPI_Allreduce(&taken, &all, 1, MPI_INT, MPI_MIN, m.comm));
+  if (m.repulsion.on)
+    PetscCall(PetscPrintf(m.comm, "IcePD restart: the repulsion list %s\n",
+                          all ? "taken back (the same decomposition: the same forces, bit for bit)"
+                              : "rebuilt at the first step (another decomposition: the same forces to round-off)"));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Checkpointer::restore_monitors(const std::vector<Monitor *> &mons) {
+  long long n, step;
+  PetscFunctionBeginUser;
+  PetscCall(in_.attr("monitors", &n));
+  PetscCall(in_.attr("step", &step));
+  PetscCheck((size_t)n == mons.size(), PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
+             "-restart %s: the checkpoint has %lld monitors, this run %zu: a checkpoint of another run", restart.c_str(), n,
+             mons.size());
+  for (size_t k = 0; k < mons.size(); ++k) {
+    PetscCall(mons[k]->load(in_, "monitor_" + std::to_string(k)));
+    mons[k]->observed_up_to = (PetscInt)step;
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Checkpointer::restore_ts(TS ts, Model &m) {
+  double t, dt;
+  long long step;
+  PetscFunctionBeginUser;
+  PetscCall(in_.attr("time", &t));
+  PetscCall(in_.attr("step", &step));
+  PetscCall(in_.attr("ts_dt", &dt));
+  PetscCall(TSSetTime(ts, t));
+  PetscCall(TSSetStepNumber(ts, (PetscInt)step));
+  PetscCall(TSSetTimeStep(ts, dt));
+  m.step.dt = dt;
+  first_step = (PetscInt)step;
+  next_t_ = every > 0 ? every * (std::floor(t / every * (1 + 1e-12)) + 1) : 0;
+  Vec G;
+  PetscCall(pdverlet_get_rhs(ts, &G));
+  PetscBool verlet;
+  PetscCall(PetscObjectTypeCompare((PetscObject)ts, TSPDVERLET, &verlet));
+  if (verlet && in_.has("points/accel")) {
+    std::vector<double> acc;
+    PetscCall(in_.get("points/accel", acc, 3));
+    Vec X, Gn;
+    PetscCall(TSGetSolution(ts, &X));
+    PetscCall(VecDuplicate(X, &Gn));
+    {
+      const PetscScalar *x;
+      PetscScalar *g;
+      PetscCall(VecGetArrayRead(X, &x));
+      PetscCall(VecGetArray(Gn, &g));
+      for (size_t i = 0; i < m.n_own(); ++i) {
+        const uint64_t k = lattice_key(m.dec.ijk()[i]);
+        const size_t r = (size_t)(std::lower_bound(pts_.key.begin(), pts_.key.end(), k) - pts_.key.begin());
+        for (int a = 0; a < 3; ++a) {
+          g[6 * i + a] = x[6 * i + 3 + a];
+          g[6 * i + 3 + a] = acc[3 * r + a];
+        }
+      }
+      PetscCall(VecRestoreArray(Gn, &g));
+      PetscCall(VecRestoreArrayRead(X, &x));
+    }
+    PetscCall(pdverlet_set_rhs(ts, Gn));
+    PetscCall(VecDestroy(&Gn));
+  }
+  PetscCall(PetscTime(&last_wall_));
+  PetscCall(PetscPrintf(m.comm, "IcePD restart: continuing from step %lld, t = %.9g s, dt = %.6g s\n", step, t, dt));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Checkpointer::poll(TS ts, PetscInt step) {
+  PetscFunctionBeginUser;
+  if (last_wall_ == 0)
+    PetscCall(PetscTime(&last_wall_));
+  if (stop_at_step > 0 && step == stop_at_step)
+    request_stop(SIGTERM);
+  PetscLogDouble now = 0;
+  if (wall > 0)
+    PetscCall(PetscTime(&now));
+  int flags[2] = {stop_signal(), wall > 0 && now - last_wall_ >= wall};
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, flags, 2, MPI_INT, MPI_MAX, PetscObjectComm((PetscObject)ts)));
+  wall_due_ = flags[1];
+  TSConvergedReason reason;
+  PetscCall(TSGetConvergedReason(ts, &reason));
+  if (flags[0] && reason == TS_CONVERGED_ITERATING) { // at the end anyway: just finish
+    stopped_by = flags[0];
+    PetscCall(TSSetConvergedReason(ts, TS_CONVERGED_USER));
+  }
+  PetscFunctionReturn(0);
+}
+
+// The checkpoint monitor: the last one, so a checkpoint holds what every monitor made of its step.
+class CheckpointMonitor : public Monitor {
+public:
+  CheckpointMonitor(Checkpointer &c, Model &m, const std::vector<Monitor *> &mons) : c_(c), m_(m), mons_(mons) {}
+  PetscErrorCode observe(TS ts, PetscInt step, PetscReal t, Vec) override {
+    PetscFunctionBeginUser;
+    if (step == c_.first_step)
+      PetscFunctionReturn(0);
+    TSConvergedReason reason;
+    PetscCall(TSGetConvergedReason(ts, &reason));
+    const bool stop = reason == TS_CONVERGED_USER && c_.stopped_by;
+    const bool timed = c_.every > 0 && t >= c_.next_t_ * (1 - 1e-12) && !last_step(ts);
+    if (!(stop || timed || (c_.wall_due_ && !last_step(ts))))
+      PetscFunctionReturn(0);
+    PetscCall(c_.write(ts, m_, mons_, step, t));
+    if (stop)
+      c_.wrote_at_stop = true;
+    PetscFunctionReturn(0);
+  }
+
+private:
+  Checkpointer &c_;
+  Model &m_;
+  const std::vector<Monitor *> &mons_;
+};
+
+Monitor *Checkpointer::make_monitor(Model &m, const std::vector<Monitor *> &mons) {
+  if (every > 0)
+    next_t_ = every;
+  return new CheckpointMonitor(*this, m, mons);
+}
+
+PetscErrorCode Checkpointer::write(TS ts, Model &m, const std::vector<Monitor *> &mons, PetscInt step, double t) {
+  PetscLogDouble now;
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(g_ev.output, 0, 0, 0, 0));
+  PetscCall(PetscTime(&now));
+  CheckpointWriter w;
+  PetscCall(w.create(m.comm, file));
+  PetscMPIInt size, rank;
+  PetscCallMPI(MPI_Comm_size(m.comm, &size));
+  PetscCallMPI(MPI_Comm_rank(m.comm, &rank));
+  PetscReal dt;
+  PetscCall(TSGetTimeStep(ts, &dt));
+  w.attr("format", std::string(kFormat));
+  w.attr("format_version", kFormatVersion);
+  w.attr("code_version", std::string(ICEPD_VERSION));
+  w.attr("model_options", model_options_text());
+  w.attr("ranks", (long long)size);
+  w.attr("time", t);
+  w.attr("step", (long long)step);
+  w.attr("ts_dt", (double)dt);
+  w.attr("mask_words", (long long)m.bonds.st.words());
+  w.attr("points", (long long)m.bonds.n_global);
+  w.attr("pairs_t0", (long long)m.bonds.pairs_global);
+  w.attr("dx_m", m.lat.dx);
+  w.attr("dt_crit", m.step.dt_crit);
+  w.attr("lanczos_done", (long long)m.step.lz.done);
+  w.attr("lanczos_iterations", (long long)m.step.lz.iterations);
+  w.attr("lanczos_theta", m.step.lz.theta);
+  w.attr("lanczos_residual", m.step.lz.residual);
+  w.attr("lanczos_lambda", m.step.lz.lambda);
+  w.attr("lanczos_zeta_mode", m.step.lz.zeta_mode);
+  w.attr("lanczos_damping", m.step.lz.damping);
+  w.attr("lanczos_dt", m.step.lz.dt);
+  const EnergyLedger &L = m.ledger;
+  w.attr("ledger_ke0", L.ke0);
+  w.attr("ledger_se0", L.se0);
+  w.attr("ledger_ue0", L.ue0);
+  w.attr("ledger_W_ext", L.W_ext);
+  w.attr("ledger_D", L.D);
+  w.attr("ledger_P_prev", L.P_prev);
+  w.attr("ledger_Q_prev", L.Q_prev);
+  w.attr("ledger_t_prev", L.t_prev);
+  w.attr("wall_s", wall_before + (now - wall0));
+  w.attr("monitors", (long long)mons.size());
+  // per point, in lattice-key order
+  const size_t n = m.n_own();
+  const int W = m.bonds.st.words();
+  std::vector<uint64_t> key(n);
+  for (size_t i = 0; i < n; ++i)
+    key[i] = lattice_key(m.dec.ijk()[i]);
+  h5::KeyOrder order;
+  PetscCall(h5::key_order(m.comm, key.data(), n, order));
+  w.put("points/key", order.keys);
+  std::vector<double> all, acc(3 * n);
+  {
+    Vec X;
+    const PetscScalar *x;
+    PetscCall(TSGetSolution(ts, &X));
+    PetscCall(VecGetArrayRead(X, &x));
+    PetscCall(h5::gather_rows(m.comm, order, x, n, 6, all));
+    PetscCall(VecRestoreArrayRead(X, &x));
+    w.put("points/uv", all, 6);
+  }
+  Vec G;
+  PetscCall(pdverlet_get_rhs(ts, &G));
+  int have_g = G != nullptr;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &have_g, 1, MPI_INT, MPI_MIN, m.comm));
+  if (have_g) {
+    const PetscScalar *g;
+    PetscCall(VecGetArrayRead(G, &g));
+    for (size_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a)
+        acc[3 * i + a] = g[6 * i + 3 + a];
+    PetscCall(VecRestoreArrayRead(G, &g));
+    PetscCall(h5::gather_rows(m.comm, order, acc.data(), n, 3, all));
+    w.put("points/accel", all, 3);
+  }
+  {
+    PointSet::Field<PetscInt> mask;
+    PointSet::Field<PetscReal> brk, dmg;
+    PetscCall(m.points.get("bmask", mask));
+    PetscCall(m.points.get("brokenvol", brk));
+    PetscCall(m.points.get("damage", dmg));
+    std::vector<uint32_t> bits;
+    PetscCall(h5::gather_rows(m.comm, order, (const uint32_t *)mask.data(), n, W, bits));
+    w.put("points/bmask", bits, (size_t)std::max(1, W));
+    PetscCall(h5::gather_rows(m.comm, order, brk.data(), n, 1, all));
+    w.put("points/brokenvol", all);
+    PetscCall(h5::gather_rows(m.comm, order, dmg.data(), n, 1, all));
+    w.put("points/damage", all);
+  }
+  { // per rank: the repulsion list, as bytes
+    const std::string mine = m.repulsion.on ? m.repulsion.export_state(local_keys_sum(m)) : std::string();
+    int len = (int)mine.size();
+    std::vector<int> lens(size), displs(size, 0);
+    PetscCallMPI(MPI_Gather(&len, 1, MPI_INT, lens.data(), 1, MPI_INT, 0, m.comm));
+    long total = 0;
+    for (int r = 0; r < size; ++r)
+      displs[r] = (int)total, total += lens[r];
+    PetscCheck(total < INT_MAX, m.comm, PETSC_ERR_SUP, "checkpoint: the repulsion lists are %ld bytes, over the gather's 2^31",
+               total);
+    std::string every_rank(rank == 0 ? (size_t)total : 0, '\0');
+    PetscCallMPI(MPI_Gatherv(mine.data(), len, MPI_CHAR, every_rank.data(), lens.data(), displs.data(), MPI_CHAR, 0, m.comm));
+    if (rank == 0)
+      for (int r = 0; r < size; ++r)
+        w.put(("rank_" + std::to_string(r) + "/repulsion").c_str(), every_rank.substr(displs[r], lens[r]));
+  }
+  for (size_t k = 0; k < mons.size(); ++k)
+    PetscCall(mons[k]->save(w, "monitor_" + std::to_string(k)));
+  PetscCall(w.commit());
+  PetscCall(PetscTime(&last_wall_));
+  if (every > 0)
+    while (next_t_ <= t * (1 + 1e-12))
+      next_t_ += every;
+  PetscCall(PetscLogEventEnd(g_ev.output, 0, 0, 0, 0));
+  PetscCall(PetscPrintf(m.comm, "IcePD checkpoint: step %d, t = %.9g s, %s (%.2f s)\n", (int)step, t, file.c_str(),
+                        last_wall_ - now));
+  PetscFunctionReturn(0);
+}
+
+} // namespace icepd

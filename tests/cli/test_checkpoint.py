@@ -1,0 +1,162 @@
+"""Checkpoint and restart: a stopped run, resumed, writes what the uninterrupted run writes.
+
+cylinder_penetration_smoke with repulsion on, cut to 0.27 s, two snapshots and the crack monitor:
+the cylinder is moving into the sheet and bonds are breaking (2,598 broken at step 5,000, the
+stop; 4,574 by 0.264 s), so the broken-bond state, the repulsion list and every monitor's running
+state all matter.  Checked:
+* same rank count (1 and 2): load.csv, energy.csv, cracks.csv, reactions.csv and the xmf are
+  byte for byte those of the uninterrupted run, the datasets of fields.h5 and snapshots.h5 equal
+  (not "close": every summation order is the first run's, so a difference is a lost state);
+* a 2-rank checkpoint resumed on 1 and on 3 ranks: the load and the energies within 1e-4 of the
+  largest value, the broken-bond count exact.  The repulsion list is then rebuilt in another
+  order, so the sums round differently; the 1-rank and 2-rank runs themselves differ by about
+  7e-2 here (fracture amplifies rounding), so 1e-4 says the restart lost nothing, not that the
+  rank counts agree;
+* a real SIGTERM at an arbitrary moment: exit status 75, the resume command printed, and the
+  resumed run's files identical to the uninterrupted run's; a second signal: killed at once;
+* a periodic checkpoint (-checkpoint_every) resumed: identical files;
+* refusals, each one line naming what does not fit, exit 1, the output folder untouched: a
+  checkpoint of another model (-pd_dx), a truncated file, a corrupted dataset (checksum), an
+  unknown format version.
+"""
+import os, shutil, signal, subprocess, time
+import numpy as np
+from icepd_test import *
+
+try:
+    import h5py
+except ImportError:
+    h5py = None
+
+MPI = ["mpiexec", "--oversubscribe", "--allow-run-as-root", "-n"]
+ARGS = ["-scene", "cylinder_penetration_smoke", "-ts_max_time", "0.27", "-snapshot_times", "0.1,0.26", "-pd_repulsion", "1",
+        "-monitor_progress", "0"]
+TEXT = ["load.csv", "energy.csv", "cracks.csv", "reactions.csv", "snapshots.xmf"]
+
+
+def icepd(n, *args, expect=0):
+    cmd = ([] if n == 1 else MPI + [str(n)]) + [ICEPD] + ARGS + [str(a) for a in args]
+    p = subprocess.run(cmd, text=True, capture_output=True, timeout=300)
+    if expect is not None and p.returncode != expect:
+        print("unexpected exit %d (want %d): %s\n%s\n%s" % (p.returncode, expect, " ".join(cmd), p.stdout[-1500:], p.stderr[-1500:]))
+        sys.exit(1)
+    return p
+
+
+def datasets(path):
+    out = {}
+    with h5py.File(path, "r") as f:
+        f.visititems(lambda k, v: out.__setitem__(k, v[()]) if isinstance(v, h5py.Dataset) else None)
+    return out
+
+
+def identical(what, ref, got):
+    same = [f for f in TEXT if open(os.path.join(ref, f)).read() == open(os.path.join(got, f)).read()]
+    check("%s: %s identical" % (what, ", ".join(TEXT)), len(same) == len(TEXT), "differ: %s" % sorted(set(TEXT) - set(same)))
+    if h5py:
+        for f in ("fields.h5", "snapshots.h5"):
+            a, b = datasets(os.path.join(ref, f)), datasets(os.path.join(got, f))
+            check("%s: %s datasets equal" % (what, f), sorted(a) == sorted(b) and all(np.array_equal(a[k], b[k]) for k in a))
+
+
+def close_to(what, ref, got, tol):
+    worst = 0.0
+    for f, cols in (("load.csv", ["body0_Fz_N"]), ("energy.csv", ["kinetic_J", "strain_J", "external_work_J"])):
+        a, b = read_csv(os.path.join(ref, f)), read_csv(os.path.join(got, f))
+        for c in cols:
+            worst = max(worst, max(abs(x - y) for x, y in zip(a[c], b[c])) / max(abs(x) for x in a[c]))
+    check("%s: load and energies within %g of the largest value" % (what, tol), worst <= tol, "worst %.2e" % worst)
+    nb = lambda d: read_csv(os.path.join(d, "energy.csv"))["broken_bonds"][-1]
+    check("%s: the same broken bonds at the end" % what, nb(ref) == nb(got), "%d vs %d" % (nb(ref), nb(got)))
+
+
+root = outdir("checkpoint")
+d = lambda name: os.path.join(root, name)
+
+# the uninterrupted runs (1 rank with a periodic checkpoint, 2 ranks)
+p = icepd(1, "-output_dir", d("full1"), "-checkpoint_every", "0.1")
+check("periodic checkpoints written at 0.1 and 0.2 s", p.stdout.count("IcePD checkpoint: step") == 2, p.stdout.count("IcePD checkpoint"))
+icepd(2, "-output_dir", d("full2"))
+
+# same rank count: stop after step 5000 (the signal path), resume
+for n in (1, 2):
+    p = icepd(n, "-output_dir", d("stop%d" % n), "-checkpoint_test_stop_step", "5000", expect=75)
+    check("%d rank(s): the stop prints the resume command" % n, "-restart " + d("stop%d" % n) + "/checkpoint.h5" in p.stdout)
+    check("%d rank(s): the stopped run leaves only .partial files and the checkpoint" % n,
+          sorted(os.listdir(d("stop%d" % n))) == sorted(["checkpoint.h5", "cracks.csv.partial", "energy.csv.partial",
+                                                         "load.csv.partial", "reactions.csv.partial", "snapshots.h5.partial"]),
+          sorted(os.listdir(d("stop%d" % n))))
+    if n == 2:
+        for m in (1, 3):
+            shutil.copytree(d("stop2"), d("stop2to%d" % m))
+    icepd(n, "-output_dir", d("stop%d" % n), "-restart", d("stop%d" % n) + "/checkpoint.h5")
+    identical("%d rank(s), stopped at step 5000 and resumed" % n, d("full%d" % n), d("stop%d" % n))
+
+# another rank count
+for m in (1, 3):
+    icepd(m, "-output_dir", d("stop2to%d" % m), "-restart", d("stop2to%d" % m) + "/checkpoint.h5")
+    close_to("2-rank checkpoint resumed on %d rank(s)" % m, d("full2"), d("stop2to%d" % m), 1e-4)
+
+# the periodic checkpoint of the 1-rank run (t = 0.2 s), resumed elsewhere
+icepd(1, "-output_dir", d("periodic"), "-restart", d("full1") + "/checkpoint.h5")
+identical("periodic checkpoint at 0.2 s resumed", d("full1"), d("periodic"))
+
+# a real SIGTERM
+cmd = [ICEPD] + ARGS + ["-output_dir", d("sig")]
+proc = subprocess.Popen(cmd, text=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+for line in proc.stdout:
+    if line.startswith("IcePD time step"):
+        break
+time.sleep(2.0)
+proc.send_signal(signal.SIGTERM)
+out, err = proc.communicate(timeout=120)
+check("SIGTERM: exit status 75", proc.returncode == 75, "rc %d" % proc.returncode)
+check("SIGTERM: the resume command printed", "IcePD stopped by SIGTERM" in out and "-restart" in out)
+icepd(1, "-output_dir", d("sig"), "-restart", d("sig") + "/checkpoint.h5")
+identical("SIGTERM and resumed", d("full1"), d("sig"))
+
+# a second signal while the first waits for the end of a step: it stops at once.  The first one
+# arrives during the set-up of the paper-resolution cylinder (its stable-step estimate takes
+# seconds; a step of the smoke scene is over before a second signal could be sent).
+big = [ICEPD, "-scene", "cylinder_penetration", "-ts_max_steps", "20", "-monitor_progress", "0", "-output_dir", d("sig2")]
+proc = subprocess.Popen(big, text=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+for line in proc.stdout:
+    if line.startswith("IcePD bonds:"):
+        break
+proc.send_signal(signal.SIGTERM)
+time.sleep(0.5)
+proc.send_signal(signal.SIGTERM)
+proc.communicate(timeout=120)
+check("a second SIGTERM during the set-up: killed by it at once", proc.returncode == -signal.SIGTERM, "rc %d" % proc.returncode)
+
+# refusals: one line naming what does not fit, exit 1, nothing touched
+good = d("stop1") + "/checkpoint.h5"
+shutil.copy(good, d("trunc.h5"))
+with open(d("trunc.h5"), "r+b") as f:
+    f.truncate(os.path.getsize(good) // 2)
+cases = [("another model", ["-pd_dx", "0.04"], good, "-pd_dx is '0.05' there and '0.04' here"),
+         ("a truncated file", [], d("trunc.h5"), "not a readable HDF5 file")]
+if h5py:
+    shutil.copy(good, d("corrupt.h5"))
+    with h5py.File(d("corrupt.h5"), "r") as f:
+        off = f["points/uv"].id.get_offset()
+    with open(d("corrupt.h5"), "r+b") as f:
+        f.seek(off + 100)
+        b = f.read(1)
+        f.seek(off + 100)
+        f.write(bytes([b[0] ^ 0xFF]))
+    shutil.copy(good, d("version.h5"))
+    with h5py.File(d("version.h5"), "r+") as f:
+        f.attrs.modify("format_version", 7)
+    cases += [("a corrupted dataset", [], d("corrupt.h5"), "points/uv is missing, unreadable or fails its checksum"),
+              ("an unknown format version", [], d("version.h5"), "format version 7; this IcePD reads version 1 only")]
+os.makedirs(d("untouched"))
+open(d("untouched") + "/load.csv", "w").write("an earlier run's file\n")
+for what, extra, f, msg in cases:
+    p = icepd(1, "-output_dir", d("untouched"), "-restart", f, *extra, expect=1)
+    errs = [l for l in p.stderr.splitlines() if l.startswith("icepd: error:")]
+    check("refused, %s: one line naming it" % what, len(errs) == 1 and msg in errs[0], errs)
+    check("refused, %s: the output folder untouched" % what,
+          os.listdir(d("untouched")) == ["load.csv"] and open(d("untouched") + "/load.csv").read() == "an earlier run's file\n")
+shutil.rmtree(root)
+finish()
