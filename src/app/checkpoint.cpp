@@ -14,6 +14,7 @@
 #include <cstring>
 #include <map>
 #include <sstream>
+#include <unistd.h>
 
 namespace icepd {
 
@@ -51,6 +52,19 @@ PetscErrorCode Checkpointer::set_from_options(MPI_Comm comm, const std::string &
   ICEPD_CHECK_RANGE(every >= 0, "-checkpoint_every", every, ">= 0 s (0: none)");
   ICEPD_CHECK_RANGE(wall >= 0, "-checkpoint_wall", wall, ">= 0 s (0: none)");
   ICEPD_CHECK_RANGE(stop_at_step >= -1, "-checkpoint_test_stop_step", stop_at_step, ">= 1 step, or -1 (never)");
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Checkpointer::check_folder(MPI_Comm comm, const std::string &output_dir) const {
+  PetscFunctionBeginUser;
+  const size_t slash = file.rfind('/');
+  const std::string dir = slash == std::string::npos ? "." : file.substr(0, std::max<size_t>(slash, 1));
+  if (dir == output_dir)
+    PetscFunctionReturn(0);
+  int ok = access(dir.c_str(), W_OK | X_OK) == 0;
+  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
+  PetscCheck(ok, comm, PETSC_ERR_USER_INPUT, "-checkpoint_file %s: its folder %s is not a writable folder", file.c_str(),
+             dir.c_str());
   PetscFunctionReturn(0);
 }
 

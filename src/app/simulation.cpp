@@ -99,7 +99,6 @@ static PetscErrorCode setup_ts(Simulation &s) {
   PetscCall(monitors_create(m, s.monitors));
   s.monitors.push_back(s.ckpt.make_monitor(m, s.monitors)); // the last: it saves what the others made of a step
   PetscCall(monitors_attach(s.ts, s.monitors)); // before TSSetFromOptions, as PETSc's tutorials do
-  PetscCall(check_ts_type(m.comm));
   PetscCall(TSSetFromOptions(s.ts));
   PetscCall(m.step.check(s.ts, m.lat.dx, m.mat.mass_scale, m.bonds.surface_correction == SurfaceCorrection::directional));
   m.structures.set_step(m.step.dt); // the friction cap (structures/contact.hpp)
@@ -193,6 +192,7 @@ PetscErrorCode sim_setup(Simulation &s) {
     PetscCall(PetscLogStagePop());
     PetscFunctionReturn(0);
   }
+  PetscCall(check_ts_type(s.model.comm)); // the TS options IcePD reads before the TS exists (the end time)
   if (s.ckpt.restarting())
     PetscCall(s.ckpt.read(s.model.comm)); // refused here, before anything is written, if it does not fit
   PetscCall(s.model.set_up(s.opt.scene.c_str(), s.ckpt.points()));
@@ -268,6 +268,7 @@ PetscErrorCode sim_run(Simulation &s) {
   if (help)
     PetscFunctionReturn(0); // -help is the manual; it runs nothing and writes nothing
   // Everything the user asked for has been checked; only now is anything written.
+  PetscCall(s.ckpt.check_folder(m.comm, s.opt.output_dir));
   PetscCall(ensure_output_dir(m.comm, s.opt.output_dir));
   std::vector<std::string> earlier = {"energy.csv", "reactions.csv", "load.csv", "probe.csv", "cracks.csv", "summary.txt",
                                       "fields.h5", "snapshots.h5", "snapshots.xmf"};

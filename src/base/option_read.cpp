@@ -57,6 +57,10 @@ PetscErrorCode check_option_value(MPI_Comm comm, const char *name, const char *h
     PetscCheck(ok, comm, PETSC_ERR_USER_INPUT, "%s %s: not a yes/no value; allowed: true, false, 1, 0 (%s)", name, buf, help);
     PetscFunctionReturn(0);
   }
+  PetscCheck(k != OptKind::word || buf[0], comm, PETSC_ERR_USER_INPUT,
+             "%s: missing value; expected one of the names -help lists for it", name);
+  if (k == OptKind::word)
+    PetscFunctionReturn(0); // PETSc's enum reader refuses an unknown name, naming the option
   PetscCheck(buf[0], comm, PETSC_ERR_USER_INPUT, "%s: missing value; expected %s (%s)", name,
              k == OptKind::real_list ? "comma-separated numbers" : "a number", help);
   std::string v = buf;

@@ -12,7 +12,7 @@
 
 namespace icepd {
 
-enum class OptKind { real, integer, real_list, boolean };
+enum class OptKind { real, integer, real_list, boolean, word }; // word: an enum name (must not be empty)
 
 // Error if the option is given with a value that is not of kind k (help: what is expected):
 // numbers must parse whole, be finite and not hexadecimal; whole numbers must fit in PetscInt;
@@ -49,7 +49,7 @@ constexpr int kMaxNumbered = 64;
 // Inside a PetscOptionsBegin block, with `comm` in scope.
 #define ICEPD_OPT_ENUM(name, help, list, v, set)                                                                                 \
   do {                                                                                                                           \
-    ::icepd::note_option(name);                                                                                                  \
+    PetscCall(::icepd::check_option_value(comm, name, help, ::icepd::OptKind::word));                                            \
     PetscCall(PetscOptionsEnum(name, help, NULL, list, (PetscEnum)(v), (PetscEnum *)&(v), set));                                 \
   } while (0)
 #define ICEPD_OPT_REAL(name, help, v, set)                                                                                       \

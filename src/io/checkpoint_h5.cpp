@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
+#include <vector>
 #include <unistd.h>
 
 namespace icepd {
@@ -29,7 +30,12 @@ PetscErrorCode CheckpointWriter::create(MPI_Comm comm, const std::string &path) 
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank == 0) {
     h5::quiet();
-    fid_ = H5Fcreate((path + ".partial").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    // Built in memory (HDF5's core driver), then written as one plain file: a full disk is then
+    // an ordinary failed write, never an HDF5 file that cannot be closed.
+    const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_fapl_core(fapl, 1 << 20, 0);
+    fid_ = H5Fcreate((path + ".partial").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    H5Pclose(fapl);
     ok = fid_ >= 0;
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
@@ -78,20 +84,31 @@ PetscErrorCode CheckpointWriter::commit() {
   PetscCallMPI(MPI_Comm_rank(comm_, &rank));
   if (rank == 0) {
     const std::string tmp = path_ + ".partial";
-    ok = ok_ && H5Fclose(fid_) >= 0;
+    std::vector<char> image;
+    const ssize_t size = ok_ && H5Fflush(fid_, H5F_SCOPE_GLOBAL) >= 0 ? H5Fget_file_image(fid_, NULL, 0) : -1;
+    if (size > 0) {
+      image.resize((size_t)size);
+      if (H5Fget_file_image(fid_, image.data(), image.size()) != size)
+        image.clear();
+    }
+    H5Fclose(fid_); // in memory: closes whatever happened before
     fid_ = -1;
+    ok = !image.empty();
     if (!ok)
-      snprintf(why, sizeof(why), "a write failed");
+      snprintf(why, sizeof(why), "HDF5 could not build it");
     if (ok) { // on disk before the rename, so a crash cannot leave a complete name on a partial file
-      const int fd = ::open(tmp.c_str(), O_RDONLY);
-      ok = fd >= 0 && fsync(fd) == 0;
-      if (fd >= 0)
-        ::close(fd);
+      FILE *f = std::fopen(tmp.c_str(), "wb");
+      ok = f && std::fwrite(image.data(), 1, image.size(), f) == image.size() && std::fflush(f) == 0 && fsync(fileno(f)) == 0;
+      const int e = errno;
+      if (f)
+        ok = std::fclose(f) == 0 && ok;
       if (!ok)
-        snprintf(why, sizeof(why), "cannot flush it to disk (%s)", strerror(errno));
+        snprintf(why, sizeof(why), "a write failed: %s", strerror(e));
     }
     if (ok && std::rename(tmp.c_str(), path_.c_str()) != 0)
       ok = 0, snprintf(why, sizeof(why), "cannot rename it (%s)", strerror(errno));
+    if (!ok)
+      std::remove(tmp.c_str()); // a full disk: give its space back; the previous checkpoint stays
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm_));
   PetscCallMPI(MPI_Bcast(why, sizeof(why), MPI_CHAR, 0, comm_));
@@ -101,8 +118,8 @@ PetscErrorCode CheckpointWriter::commit() {
 }
 
 CheckpointWriter::~CheckpointWriter() {
-  if (fid_ >= 0)
-    H5Fclose(fid_); // never committed: stays NAME.partial
+  if (fid_ >= 0) // never committed (an error on the way): nothing of it reached the disk
+    H5Fclose(fid_);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -18,17 +18,17 @@ const char *const kBondPrecisionNames[] = {"double", "single", "BondPrecision", 
 PetscErrorCode BondSystem::set_from_options(MPI_Comm comm) {
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, NULL, "IcePD bonds: the force kernel and the surface correction", NULL);
-  note_option("-pd_bond_kernel");
+  PetscCall(check_option_value(comm, "-pd_bond_kernel", "", OptKind::word));
   PetscCall(PetscOptionsEnum("-pd_bond_kernel",
                              "Bond-force kernel: sweep (lattice-offset sweep, no partner index; used where every point has "
                              "the same volume and no surface correction) or csr (partner lists, gather/scatter)",
                              NULL, kBondKernelNames, (PetscEnum)kernel, (PetscEnum *)&kernel, NULL));
-  note_option("-pd_bond_precision");
+  PetscCall(check_option_value(comm, "-pd_bond_precision", "", OptKind::word));
   PetscCall(PetscOptionsEnum("-pd_bond_precision",
                              "Arithmetic of the sweep's bond loop: double, or single (relative-displacement form in float, "
                              "forces summed in double; docs/ice_sheets.md, \"Time to solution\", gives its error)",
                              NULL, kBondPrecisionNames, (PetscEnum)precision, (PetscEnum *)&precision, NULL));
-  note_option("-pd_surface_correction");
+  PetscCall(check_option_value(comm, "-pd_surface_correction", "", OptKind::word));
   PetscCall(PetscOptionsEnum("-pd_surface_correction",
                              "Bond stiffness correction near free faces: none (seed) or directional (uniaxial-strain energy "
                              "made classical per point and axis, Madenci and Oterkus 2014)",

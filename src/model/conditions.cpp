@@ -23,7 +23,7 @@ PetscErrorCode Conditions::set_from_options(MPI_Comm comm) {
                               bc.box, &set));
     if (!set)
       break;
-    note_option(tname);
+    PetscCall(check_option_value(comm, tname, "", OptKind::word));
     PetscCall(
         PetscOptionsEnum(tname, "Boundary condition type", NULL, kBCTypeNames, (PetscEnum)bc.type, (PetscEnum *)&bc.type, NULL));
     PetscCall(read_vec3_option(

@@ -45,7 +45,7 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
   PetscOptionsBegin(comm, NULL, "IcePD lattice: spacing, horizon and the ice regions", NULL);
   ICEPD_OPT_REAL("-pd_dx", "Lattice spacing dx (m)", &dx, NULL);
   ICEPD_OPT_REAL("-pd_horizon_factor", "Horizon over spacing m = delta/dx (1)", &m, NULL);
-  note_option("-pd_partial_volume");
+  PetscCall(check_option_value(comm, "-pd_partial_volume", "", OptKind::word));
   PetscCall(PetscOptionsEnum("-pd_partial_volume",
                              "Partner volume near the horizon edge: none (whole cells, seed) or lammps ((delta-|xi|)/dx+1/2)",
                              NULL, kPartialVolumeNames, (PetscEnum)partial_volume, (PetscEnum *)&partial_volume, NULL));
@@ -65,7 +65,7 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
                             "Ice sheet xmin,ymin,zmin,xmax,ymax,zmax (m), added to the ice regions; see -sheet_edges", sheet,
                             &set));
   has_sheet = set;
-  note_option("-sheet_edges");
+  PetscCall(check_option_value(comm, "-sheet_edges", "", OptKind::word));
   PetscCall(PetscOptionsEnum("-sheet_edges",
                              "Edges of -sheet_box: free, or fixed (a band one horizon wide outside the sheet in x and y is ice "
                              "held fixed)",

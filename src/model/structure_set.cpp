@@ -16,7 +16,7 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
   PetscBool has;
   PetscFunctionBeginUser;
   const std::string shape = pre + "shape";
-  note_option(shape.c_str());
+  PetscCall(check_option_value(comm, shape.c_str(), "", OptKind::word));
   PetscCall(PetscOptionsEnum(shape.c_str(), "Structure shape (choose one of the list)", NULL, kShapeTypeNames, (PetscEnum)p.type,
                              (PetscEnum *)&p.type, set));
   if (!*set)

@@ -14,7 +14,7 @@ const char *const kDtLimitNames[] = {"lanczos", "lattice", "silling_askari", "Dt
 PetscErrorCode TimeStep::set_from_options(MPI_Comm comm) {
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, NULL, "IcePD time step (the -ts_* options are PETSc's own)", NULL);
-  note_option("-pd_dt_limit");
+  PetscCall(check_option_value(comm, "-pd_dt_limit", "", OptKind::word));
   PetscCall(PetscOptionsEnum("-pd_dt_limit",
                              "Stable limit the step is checked against: lanczos (the largest eigenvalue of the model's own "
                              "linearised operator at t = 0, bonds with their weights and a contact spring on every point a "

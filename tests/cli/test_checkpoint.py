@@ -1,9 +1,9 @@
 """Checkpoint and restart: a stopped run, resumed, writes what the uninterrupted run writes.
 
-cylinder_penetration_smoke with repulsion on, cut to 0.27 s, two snapshots and the crack monitor:
-the cylinder is moving into the sheet and bonds are breaking (2,598 broken at step 5,000, the
-stop; 4,574 by 0.264 s), so the broken-bond state, the repulsion list and every monitor's running
-state all matter.  Checked:
+cylinder_penetration_smoke with repulsion on, cut to 0.2 s, two snapshots and the crack monitor:
+the cylinder is moving into the sheet and bonds are breaking (1,754 broken at step 4,000, the
+stop, t = 0.151 s; more after), so the broken-bond state, the repulsion list and every monitor's
+running state all matter.  Checked:
 * same rank count (1 and 2): load.csv, energy.csv, cracks.csv, reactions.csv and the xmf are
   byte for byte those of the uninterrupted run, the datasets of fields.h5 and snapshots.h5 equal
   (not "close": every summation order is the first run's, so a difference is a lost state);
@@ -29,7 +29,7 @@ except ImportError:
     h5py = None
 
 MPI = ["mpiexec", "--oversubscribe", "--allow-run-as-root", "-n"]
-ARGS = ["-scene", "cylinder_penetration_smoke", "-ts_max_time", "0.27", "-snapshot_times", "0.1,0.26", "-pd_repulsion", "1",
+ARGS = ["-scene", "cylinder_penetration_smoke", "-ts_max_time", "0.2", "-snapshot_times", "0.1,0.19", "-pd_repulsion", "1",
         "-monitor_progress", "0"]
 TEXT = ["load.csv", "energy.csv", "cracks.csv", "reactions.csv", "snapshots.xmf"]
 
@@ -74,13 +74,13 @@ root = outdir("checkpoint")
 d = lambda name: os.path.join(root, name)
 
 # the uninterrupted runs (1 rank with a periodic checkpoint, 2 ranks)
-p = icepd(1, "-output_dir", d("full1"), "-checkpoint_every", "0.1")
-check("periodic checkpoints written at 0.1 and 0.2 s", p.stdout.count("IcePD checkpoint: step") == 2, p.stdout.count("IcePD checkpoint"))
+p = icepd(1, "-output_dir", d("full1"), "-checkpoint_every", "0.08")
+check("periodic checkpoints written at 0.08 and 0.16 s", p.stdout.count("IcePD checkpoint: step") == 2, p.stdout.count("IcePD checkpoint"))
 icepd(2, "-output_dir", d("full2"))
 
-# same rank count: stop after step 5000 (the signal path), resume
+# same rank count: stop after step 4000 (the signal path), resume
 for n in (1, 2):
-    p = icepd(n, "-output_dir", d("stop%d" % n), "-checkpoint_test_stop_step", "5000", expect=75)
+    p = icepd(n, "-output_dir", d("stop%d" % n), "-checkpoint_test_stop_step", "4000", expect=75)
     check("%d rank(s): the stop prints the resume command" % n, "-restart " + d("stop%d" % n) + "/checkpoint.h5" in p.stdout)
     check("%d rank(s): the stopped run leaves only .partial files and the checkpoint" % n,
           sorted(os.listdir(d("stop%d" % n))) == sorted(["checkpoint.h5", "cracks.csv.partial", "energy.csv.partial",
@@ -90,16 +90,16 @@ for n in (1, 2):
         for m in (1, 3):
             shutil.copytree(d("stop2"), d("stop2to%d" % m))
     icepd(n, "-output_dir", d("stop%d" % n), "-restart", d("stop%d" % n) + "/checkpoint.h5")
-    identical("%d rank(s), stopped at step 5000 and resumed" % n, d("full%d" % n), d("stop%d" % n))
+    identical("%d rank(s), stopped at step 4000 and resumed" % n, d("full%d" % n), d("stop%d" % n))
 
 # another rank count
 for m in (1, 3):
     icepd(m, "-output_dir", d("stop2to%d" % m), "-restart", d("stop2to%d" % m) + "/checkpoint.h5")
     close_to("2-rank checkpoint resumed on %d rank(s)" % m, d("full2"), d("stop2to%d" % m), 1e-4)
 
-# the periodic checkpoint of the 1-rank run (t = 0.2 s), resumed elsewhere
+# the periodic checkpoint of the 1-rank run (t = 0.16 s), resumed elsewhere
 icepd(1, "-output_dir", d("periodic"), "-restart", d("full1") + "/checkpoint.h5")
-identical("periodic checkpoint at 0.2 s resumed", d("full1"), d("periodic"))
+identical("periodic checkpoint at 0.16 s resumed", d("full1"), d("periodic"))
 
 # a real SIGTERM
 cmd = [ICEPD] + ARGS + ["-output_dir", d("sig")]

@@ -4,6 +4,9 @@ one error line naming the file, and no file may get its final name (every one st
 
 * 16 kB with fields.h5 on: fields.h5 is written first at the end and fails.
 * 8 kB with -write_fields 0: the CSV rows themselves fail mid-run (the stream's error flag).
+* A checkpoint on a 1,200 kB tmpfs (the output folder elsewhere): bar_tension's checkpoint is
+  about 790 kB, so the first fits and the second cannot (its .partial beside the first): exit 1,
+  one line naming the checkpoint, the first checkpoint kept whole (its step readable), no .partial.
 """
 import os, subprocess, sys, tempfile
 from icepd_test import *
@@ -26,6 +29,25 @@ for size, extra in (("16k", []), ("8k", ["-write_fields", "0"])):
         check("%s disk: one error line naming the file" % size,
               len(err) == 1 and err[0].startswith("icepd: error:") and (".csv" in err[0] or ".h5" in err[0]), repr(err[:3]))
         check("%s disk: no file with its final name" % size, files and all(f.endswith(".partial") for f in files), str(files))
+    finally:
+        subprocess.run(["umount", mnt])
+if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1200k", "tmpfs", mnt]).returncode == 0:
+    try:
+        ck = os.path.join(mnt, "ck.h5")
+        p = run("-scene", "bar_tension", "-output_dir", outdir("ckfull"), "-monitor_progress", "0", "-checkpoint_every", "5e-4",
+                "-checkpoint_file", ck, expect_ok=False)
+        err = [l for l in p.stderr.splitlines() if l.strip()]
+        check("checkpoint disk full: exit 1", p.returncode == 1, "exit %d" % p.returncode)
+        check("checkpoint disk full: one error line naming the checkpoint",
+              len(err) == 1 and err[0].startswith("icepd: error: checkpoint " + ck), repr(err[:3]))
+        check("checkpoint disk full: only the first checkpoint left", os.listdir(mnt) == ["ck.h5"], str(os.listdir(mnt)))
+        try:
+            import h5py
+            with h5py.File(ck, "r") as f:
+                step = int(f.attrs["step"])
+            check("checkpoint disk full: the first checkpoint is whole", step > 0, "step %d" % step)
+        except ImportError:
+            pass
     finally:
         subprocess.run(["umount", mnt])
 os.rmdir(mnt)
