@@ -54,6 +54,9 @@ double fin_half_thickness_ft(double t) {
 using namespace suboff;
 
 static constexpr double kFar = 0.05; // m: beyond this from a profile only "far" is needed
+// How far from 1 the length of a difference-quotient gradient may be and still be taken as the
+// distance's gradient (Suboff::sdf)
+static constexpr double kGradientTol = 0.25;
 
 template <class F> ProfileCurve::ProfileCurve(F r, double x0, double x1, double reach) : x0_(x0), reach_(reach) {
   // dense samples clustered at the ends, then re-sampled at equal arc length (about 1.5 mm)
@@ -247,11 +250,21 @@ double Suboff::sdf(const Vec3 &p, Vec3 *n) const {
   const double d = body_sdf(q, &nb, &exact);
   if (d < near_ && !exact) {
     const double h = 1e-6;
+    Vec3 g;
     for (int a = 0; a < 3; ++a) {
       Vec3 e = Vec3::Zero();
       e[a] = h;
-      nb[a] = (body_sdf(q + e, &tmp, &e2) - body_sdf(q - e, &tmp, &e2)) / (2 * h);
+      g[a] = (body_sdf(q + e, &tmp, &e2) - body_sdf(q - e, &tmp, &e2)) / (2 * h);
     }
+    // A distance's gradient has length 1.  Where the approximate distance has a kink or a step
+    // within h (where the sail's cap meets its side, where the nearest part changes), the
+    // difference quotient is not a gradient: on the SUBOFF smoke strip one came out 10 long and
+    // threw two points with 18 kN each for one step (+18.4 J of 43 J of work).  There the part's
+    // own unit normal is used instead.
+    if (std::fabs(g.norm() - 1.0) <= kGradientTol)
+      nb = g;
+    else
+      nb = nb.normalized();
   }
   *n = R_.transpose() * nb;
   return d;

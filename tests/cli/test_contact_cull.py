@@ -9,6 +9,12 @@ distances).  It can only skip queries whose answer is "no contact", so:
   "close": a skipped query that would have touched changes the forces and, through fracture, the
   history);
 * the cull must skip most queries (here at least half; it reports the count), or it does nothing.
+The same strip guards the SUBOFF contact normal: where the approximate sail distance has a kink
+or a step, its difference-quotient gradient is not a unit vector (one came out 10 long and threw
+two points with 18 kN each for one step, creating 18.4 J of the run's 117 J of work).  The part's
+own unit normal is used there now; the energy created (the sum of every rise of energy.csv's
+balance) must stay below 3 J: measured 1.5 J at the default step, from the steps the approximate
+distance still has (0.86 J at 0.9 of the limit, where the old normal created 38.9 J).
 """
 import re
 from icepd_test import *
@@ -31,4 +37,7 @@ check("load.csv identical with the cull on and off", out["1"][0] == out["0"][0])
 check("energy.csv identical with the cull on and off", out["1"][1] == out["0"][1])
 check("the structure touched the ice (a load above 1 N)", peak > 1.0, "%.4g N" % peak)
 check("the cull skips at least half of the queries", sk >= q, "%d of %d" % (sk, q + sk))
+bal = [float(r.split(",")[5]) for r in out["1"][1].strip().splitlines()[1:]]  # balance_J
+created = sum(max(b - a, 0.0) for a, b in zip(bal, bal[1:]))
+check("contact creates less than 3 J (the old sail normal: 18.4 J)", created < 3.0, "%.3f J" % created)
 finish()
