@@ -28,23 +28,24 @@ PetscErrorCode Checkpointer::set_from_options(MPI_Comm comm, const std::string &
   PetscOptionsBegin(comm, NULL, "IcePD checkpoint and restart", NULL);
   ICEPD_OPT_REAL("-checkpoint_every", "Write a checkpoint every this much simulated time (s; 0: none)", &every, NULL);
   ICEPD_OPT_REAL("-checkpoint_wall", "Write a checkpoint every this much wall time (s; 0: none)", &wall, NULL);
-  const std::string def = output_dir + "/checkpoint.h5";
-  PetscCall(PetscStrncpy(buf, def.c_str(), sizeof(buf)));
-  note_option("-checkpoint_file");
-  PetscCall(PetscOptionsString("-checkpoint_file",
-                               "The checkpoint (HDF5; written to FILE.partial, then renamed over FILE): by -checkpoint_every, "
-                               "-checkpoint_wall, and on SIGTERM or SIGINT",
-                               NULL, buf, buf, sizeof(buf), &set));
-  PetscCheck(!set || buf[0], comm, PETSC_ERR_USER_INPUT, "-checkpoint_file: missing value (a file path)");
-  file = buf;
-  buf[0] = 0;
-  note_option("-restart");
-  PetscCall(PetscOptionsString("-restart",
-                               "Continue the run of this checkpoint (the same options; only -ts_max_time, -ts_max_steps, "
-                               "-output_dir, -checkpoint_* and -monitor_progress* may change)",
-                               NULL, buf, buf, sizeof(buf), &set));
-  PetscCheck(!set || buf[0], comm, PETSC_ERR_USER_INPUT, "-restart: missing value (a checkpoint file)");
-  restart = set ? buf : "";
+  // a file path: given, or the default; an empty value is refused
+  auto path = [&](const char *name, const char *help, const std::string &def, std::string &out) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    PetscCall(PetscStrncpy(buf, def.c_str(), sizeof(buf)));
+    note_option(name);
+    PetscCall(PetscOptionsString(name, help, NULL, buf, buf, sizeof(buf), &set));
+    PetscCheck(!set || buf[0], comm, PETSC_ERR_USER_INPUT, "%s: missing value (a file path)", name);
+    out = set || !def.empty() ? buf : "";
+    PetscFunctionReturn(0);
+  };
+  PetscCall(path("-checkpoint_file",
+                 "The checkpoint (HDF5; written to FILE.partial, then renamed over FILE): by -checkpoint_every, "
+                 "-checkpoint_wall, and on SIGTERM or SIGINT",
+                 output_dir + "/checkpoint.h5", file));
+  PetscCall(path("-restart",
+                 "Continue the run of this checkpoint (the same options; only -ts_max_time, -ts_max_steps, -output_dir, "
+                 "-checkpoint_* and -monitor_progress* may change)",
+                 "", restart));
   ICEPD_OPT_INT("-checkpoint_test_stop_step",
                 "For tests: after this step behave as if SIGTERM had arrived (checkpoint, exit status 75) (step; -1: never)",
                 &stop_at_step, NULL);

@@ -225,41 +225,31 @@ PetscErrorCode CheckpointReader::get_raw(const char *name, int64_t mtype, size_t
   PetscFunctionReturn(0);
 }
 
-template <class T> static void from_bytes(const std::vector<char> &b, std::vector<T> &v) {
+template <class T>
+PetscErrorCode CheckpointReader::get_as(const char *name, int64_t mtype, size_t ncol, std::vector<T> &v) const {
+  std::vector<char> b;
+  size_t rows;
+  PetscFunctionBeginUser;
+  PetscCall(get_raw(name, mtype, sizeof(T), ncol, b, &rows));
   v.resize(b.size() / sizeof(T));
   if (!b.empty())
     std::memcpy(v.data(), b.data(), b.size());
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode CheckpointReader::get(const char *name, std::vector<double> &v, size_t ncol) const {
-  std::vector<char> b;
-  size_t rows;
-  PetscFunctionBeginUser;
-  PetscCall(get_raw(name, H5T_NATIVE_DOUBLE, sizeof(double), ncol, b, &rows));
-  from_bytes(b, v);
-  PetscFunctionReturn(0);
+  return get_as(name, H5T_NATIVE_DOUBLE, ncol, v);
 }
 PetscErrorCode CheckpointReader::get(const char *name, std::vector<uint64_t> &v) const {
-  std::vector<char> b;
-  size_t rows;
-  PetscFunctionBeginUser;
-  PetscCall(get_raw(name, H5T_NATIVE_UINT64, sizeof(uint64_t), 1, b, &rows));
-  from_bytes(b, v);
-  PetscFunctionReturn(0);
+  return get_as(name, H5T_NATIVE_UINT64, 1, v);
 }
 PetscErrorCode CheckpointReader::get(const char *name, std::vector<uint32_t> &v, size_t ncol) const {
-  std::vector<char> b;
-  size_t rows;
-  PetscFunctionBeginUser;
-  PetscCall(get_raw(name, H5T_NATIVE_UINT32, sizeof(uint32_t), ncol, b, &rows));
-  from_bytes(b, v);
-  PetscFunctionReturn(0);
+  return get_as(name, H5T_NATIVE_UINT32, ncol, v);
 }
 PetscErrorCode CheckpointReader::get(const char *name, std::string &bytes) const {
   std::vector<char> b;
-  size_t rows;
   PetscFunctionBeginUser;
-  PetscCall(get_raw(name, H5T_NATIVE_UCHAR, 1, 1, b, &rows));
+  PetscCall(get_as(name, H5T_NATIVE_UCHAR, 1, b));
   bytes.assign(b.begin(), b.end());
   PetscFunctionReturn(0);
 }

@@ -54,6 +54,7 @@ public:
 
 private:
   PetscErrorCode get_raw(const char *name, int64_t mtype, size_t elem, size_t ncol, std::vector<char> &out, size_t *rows) const;
+  template <class T> PetscErrorCode get_as(const char *name, int64_t mtype, size_t ncol, std::vector<T> &v) const;
   MPI_Comm comm_ = MPI_COMM_NULL;
   int64_t fid_ = -1;
   std::string path_;
