@@ -14,6 +14,13 @@ bar_tension with a probe (boundary regions, probes).
 import random, re
 from icepd_test import *
 
+# an option's kind from its default or its help text, in this order (after enums, flags and lists)
+KIND_RULES = [("default", r"^-?[0-9]+$", "int"),
+              ("default", r"^-?[0-9.]+(e[+-]?[0-9]+)?$", "real"),
+              ("help", r"xmin,ymin,zmin,xmax,ymax,zmax", "list6"),
+              ("help", r"\bx,y,z\b|vx,vy,vz", "list3"),
+              ("help", r"\bx,y\b", "list2"),
+              ("help", r"\((m|s|m/s|N|J|Pa|1|kg/m\^3|m/s\^2|N/m\^3|J/m\^2|dx)\)", "real")]
 # lists of any length (their -help default is empty); a fixed-length list's length is its default's
 VARIABLE_LISTS = ("-monitor_cracks_radii", "-snapshot_times", "-body_0_velocity")
 # two bases, so that every block is read: the smoke cylinder (structure, sheet, cracks, snapshots)
@@ -43,20 +50,8 @@ for b, line in help_lines:
         kind = "bool"
     elif re.fullmatch(r"-?[0-9.e+-]+(,-?[0-9.e+-]+)+", default):
         kind = "list%d" % (default.count(",") + 1)
-    elif re.fullmatch(r"-?[0-9]+", default):
-        kind = "int"
-    elif re.fullmatch(r"-?[0-9.]+(e[+-]?[0-9]+)?", default):
-        kind = "real"
-    elif re.search(r"xmin,ymin,zmin,xmax,ymax,zmax", rest):
-        kind = "list6"
-    elif re.search(r"\bx,y,z\b|vx,vy,vz", rest):
-        kind = "list3"
-    elif re.search(r"\bx,y\b", rest):
-        kind = "list2"
-    elif re.search(r"\((m|s|m/s|N|J|Pa|1|kg/m\^3|m/s\^2|N/m\^3|J/m\^2|dx)\)", rest):
-        kind = "real"
-    else:
-        kind = "text"
+    else:  # the first rule that matches the default ("default") or the help text ("help")
+        kind = next((k for where, pattern, k in KIND_RULES if re.search(pattern, default if where == "default" else rest)), "text")
     opts[name] = kind
     base_of[name] = BASES[b]
 
