@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fcntl.h>
 #include <vector>
 #include <unistd.h>
 
@@ -30,12 +29,7 @@ PetscErrorCode CheckpointWriter::create(MPI_Comm comm, const std::string &path) 
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank == 0) {
     h5::quiet();
-    // Built in memory (HDF5's core driver), then written as one plain file: a full disk is then
-    // an ordinary failed write, never an HDF5 file that cannot be closed.
-    const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-    H5Pset_fapl_core(fapl, 1 << 20, 0);
-    fid_ = H5Fcreate((path + ".partial").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
-    H5Pclose(fapl);
+    fid_ = h5::create_in_memory(path + ".partial"); // written to disk whole at commit (h5_util.hpp)
     ok = fid_ >= 0;
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
@@ -84,27 +78,12 @@ PetscErrorCode CheckpointWriter::commit() {
   PetscCallMPI(MPI_Comm_rank(comm_, &rank));
   if (rank == 0) {
     const std::string tmp = path_ + ".partial";
-    std::vector<char> image;
-    const ssize_t size = ok_ && H5Fflush(fid_, H5F_SCOPE_GLOBAL) >= 0 ? H5Fget_file_image(fid_, NULL, 0) : -1;
-    if (size > 0) {
-      image.resize((size_t)size);
-      if (H5Fget_file_image(fid_, image.data(), image.size()) != size)
-        image.clear();
-    }
-    H5Fclose(fid_); // in memory: closes whatever happened before
+    std::string what = ok_ ? h5::write_image(fid_, tmp) : "a dataset could not be built";
+    if (!ok_)
+      H5Fclose(fid_);
     fid_ = -1;
-    ok = !image.empty();
-    if (!ok)
-      snprintf(why, sizeof(why), "HDF5 could not build it");
-    if (ok) { // on disk before the rename, so a crash cannot leave a complete name on a partial file
-      FILE *f = std::fopen(tmp.c_str(), "wb");
-      ok = f && std::fwrite(image.data(), 1, image.size(), f) == image.size() && std::fflush(f) == 0 && fsync(fileno(f)) == 0;
-      const int e = errno;
-      if (f)
-        ok = std::fclose(f) == 0 && ok;
-      if (!ok)
-        snprintf(why, sizeof(why), "a write failed: %s", strerror(e));
-    }
+    ok = what.empty();
+    snprintf(why, sizeof(why), "%s", what.c_str());
     if (ok && std::rename(tmp.c_str(), path_.c_str()) != 0)
       ok = 0, snprintf(why, sizeof(why), "cannot rename it (%s)", strerror(errno));
     if (!ok)

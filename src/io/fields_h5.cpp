@@ -49,14 +49,17 @@ PetscErrorCode write_fields_h5(const PointData &p, double t, double dx, double d
   if (rank == 0) {
     const std::string tmp = path + ".partial";
     h5::quiet();
-    hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t f = h5::create_in_memory(tmp); // written to disk whole below (h5_util.hpp)
     if (f < 0)
       ok = 0;
     else {
       ok = put(f, "reference_position", X0a, 3) && put(f, "displacement", ua, 3) && put(f, "velocity", va, 3) &&
            put(f, "damage", da, 1) && put(f, "volume", vola, 1) && attr(f, "time", t) && attr(f, "dx", dx) &&
            attr(f, "delta", delta);
-      ok = H5Fclose(f) >= 0 && ok && std::rename(tmp.c_str(), path.c_str()) == 0;
+      if (ok)
+        ok = h5::write_image(f, tmp).empty() && std::rename(tmp.c_str(), path.c_str()) == 0;
+      else
+        H5Fclose(f);
     }
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, p.comm));

@@ -3,6 +3,10 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <unistd.h>
 #include <climits>
 #include <numeric>
 
@@ -20,6 +24,33 @@ uint64_t fnv1a(const void *data, size_t bytes, uint64_t h) {
   for (size_t k = 0; k < bytes; ++k)
     h = (h ^ p[k]) * 1099511628211ull;
   return h;
+}
+
+int64_t create_in_memory(const std::string &name) {
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_fapl_core(fapl, 1 << 20, 0);
+  const hid_t f = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  H5Pclose(fapl);
+  return f;
+}
+
+std::string write_image(int64_t fid, const std::string &path) {
+  std::vector<char> image;
+  const ssize_t size = H5Fflush(fid, H5F_SCOPE_GLOBAL) >= 0 ? H5Fget_file_image(fid, NULL, 0) : -1;
+  if (size > 0) {
+    image.resize((size_t)size);
+    if (H5Fget_file_image(fid, image.data(), image.size()) != size)
+      image.clear();
+  }
+  H5Fclose(fid); // in memory: it closes whatever happened before
+  if (image.empty())
+    return "HDF5 could not build it";
+  FILE *f = std::fopen(path.c_str(), "wb");
+  bool ok = f && std::fwrite(image.data(), 1, image.size(), f) == image.size() && std::fflush(f) == 0 && fsync(fileno(f)) == 0;
+  const int e = errno;
+  if (f)
+    ok = std::fclose(f) == 0 && ok;
+  return ok ? "" : std::string("a write failed: ") + std::strerror(e);
 }
 
 bool put(int64_t loc, const char *name, int64_t file_type, int64_t mem_type, const void *data, unsigned long long rows,

@@ -22,6 +22,14 @@ bool attr(int64_t loc, const char *name, long long value);
 bool attr(int64_t loc, const char *name, const std::string &value);
 uint64_t fnv1a(const void *data, size_t bytes, uint64_t h = 1469598103934665603ull);
 
+// A file written whole: built in memory (HDF5's core driver, nothing on disk yet), then its image
+// written to `path` with fwrite, fflush and fsync.  A full disk is then an ordinary failed write:
+// HDF5 never holds a file it cannot close (through its disk driver, a failed H5Fclose on a full
+// disk crashed HDF5 at MPI_Finalize).  write_image closes fid whatever happens and returns "" or
+// what failed.
+int64_t create_in_memory(const std::string &name);
+std::string write_image(int64_t fid, const std::string &path);
+
 // The order of the points over all ranks by lattice key: rank 0 holds, for the k-th smallest key,
 // the row it has in the rank-order gather.  Collective.
 struct KeyOrder {
