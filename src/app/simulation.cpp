@@ -239,8 +239,8 @@ static PetscErrorCode stopped(Simulation &s) {
   PetscFunctionBeginUser;
   PetscCall(TSGetStepNumber(s.ts, &step));
   PetscCall(TSGetTime(s.ts, &t));
-  if (!s.ckpt.wrote_at_stop)
-    PetscCall(s.ckpt.write(s.ts, s.model, s.monitors, step, t));
+  // the checkpoint monitor wrote it at TS's last monitor call, after the others had seen the step
+  PetscCheck(s.ckpt.wrote_at_stop, s.model.comm, PETSC_ERR_PLIB, "stopped at step %d without its checkpoint", (int)step);
   PetscCallMPI(MPI_Comm_size(s.model.comm, &size));
   std::string cmd;
   for (size_t k = 0; k < s.args.size(); ++k) {

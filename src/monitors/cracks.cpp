@@ -92,22 +92,18 @@ public:
     return file_.commit();
   }
   PetscErrorCode save(CheckpointWriter &w, const std::string &at) override {
-    std::string text;
     PetscFunctionBeginUser;
-    PetscCall(file_.contents(text));
-    w.put((at + "/file").c_str(), text);
+    PetscCall(save_file(file_, w, at));
     w.put((at + "/timeline").c_str(), std::vector<double>{first_radial_t_, max_radial_t_, closed_t_, closed_r_, (double)max_radial_});
     PetscFunctionReturn(0);
   }
   PetscErrorCode load(const CheckpointReader &r, const std::string &at) override {
-    std::string text;
     std::vector<double> v;
     PetscFunctionBeginUser;
-    PetscCall(r.get((at + "/file").c_str(), text));
+    PetscCall(load_file(file_, r, at));
     PetscCall(r.get((at + "/timeline").c_str(), v));
     PetscCheck(v.size() == 5, m_.comm, PETSC_ERR_FILE_UNEXPECTED, "-restart %s: its crack timeline has %zu values, not 5",
                r.path().c_str(), v.size());
-    file_.resume_with(text);
     first_radial_t_ = v[0], max_radial_t_ = v[1], closed_t_ = v[2], closed_r_ = v[3], max_radial_ = (int)v[4];
     PetscFunctionReturn(0);
   }

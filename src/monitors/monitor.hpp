@@ -4,6 +4,7 @@
 //   structures), probe.csv (-probe_N_box), cracks.csv (-monitor_cracks), snapshots.h5 and
 //   snapshots.xmf (-snapshot_times), fields.h5 (-write_fields), progress lines (-monitor_progress).
 #pragma once
+#include "base/files.hpp"
 #include "io/checkpoint_h5.hpp"
 #include "model/model.hpp"
 
@@ -54,6 +55,10 @@ public:
 PetscErrorCode monitors_create(Model &m, std::vector<Monitor *> &out);
 // Registers them with the TS, which owns them from then on (TSMonitorSet with a destroy callback).
 PetscErrorCode monitors_attach(TS ts, const std::vector<Monitor *> &mons);
+
+// A monitor's file in a checkpoint: its text so far under AT/file; a restart writes it back on open.
+PetscErrorCode save_file(PartialFile &f, CheckpointWriter &w, const std::string &at);
+PetscErrorCode load_file(PartialFile &f, const CheckpointReader &r, const std::string &at);
 
 // Whether this monitor call is the last of the run: it reached -ts_max_time or -ts_max_steps (a run
 // stopped by a signal is not at its end: its checkpoint resumes it).

@@ -9,6 +9,22 @@
 
 namespace icepd {
 
+PetscErrorCode save_file(PartialFile &f, CheckpointWriter &w, const std::string &at) {
+  std::string text;
+  PetscFunctionBeginUser;
+  PetscCall(f.contents(text));
+  w.put((at + "/file").c_str(), text);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode load_file(PartialFile &f, const CheckpointReader &r, const std::string &at) {
+  std::string text;
+  PetscFunctionBeginUser;
+  PetscCall(r.get((at + "/file").c_str(), text));
+  f.resume_with(text);
+  PetscFunctionReturn(0);
+}
+
 bool last_step(TS ts) {
   TSConvergedReason reason = TS_CONVERGED_ITERATING;
   if (TSGetConvergedReason(ts, &reason))
@@ -27,18 +43,10 @@ public:
     return file_.commit();
   }
   PetscErrorCode save(CheckpointWriter &w, const std::string &at) override {
-    std::string text;
-    PetscFunctionBeginUser;
-    PetscCall(file_.contents(text));
-    w.put((at + "/file").c_str(), text);
-    PetscFunctionReturn(0);
+    return save_file(file_, w, at);
   }
   PetscErrorCode load(const CheckpointReader &r, const std::string &at) override {
-    std::string text;
-    PetscFunctionBeginUser;
-    PetscCall(r.get((at + "/file").c_str(), text));
-    file_.resume_with(text);
-    PetscFunctionReturn(0);
+    return load_file(file_, r, at);
   }
 
 protected:
