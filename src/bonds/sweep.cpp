@@ -44,13 +44,21 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
   if (n_local) bounds(ijk, n_local, lo, hi);
   int64_t ext[3];
   for (int a = 0; a < 3; ++a) ext[a] = (int64_t)hi[a] - lo[a] + 1, sw.lo[a] = lo[a];
-  // the longest axis slowest: a bond's two ends stay close in memory
+  // Axis order.  The sweep skips the out-of-grid partners along the two slower axes, so only the
+  // fastest axis's wrap-around is swept masked (|d| / n of its lanes).  A thin grid (shortest
+  // extent at most 2 reach + 1: a sheet a few layers thick, where most offsets leave the grid
+  // through its faces) puts that axis slowest and the longest fastest; any other keeps the longest
+  // slowest, so a bond's two ends stay close in memory (measured on the dx = 0.02 beam: the
+  // shortest-slowest order there ran at 0.67 to 0.73 of the speed).
   int order[3] = {0, 1, 2};
   std::sort(order, order + 3, [&](int a, int b) { return ext[a] > ext[b] || (ext[a] == ext[b] && a < b); });
+  sw.thin = n_local && ext[order[2]] <= 2 * st.reach + 1;
+  if (sw.thin) std::swap(order[0], order[2]);
   for (int a = 0; a < 3; ++a) sw.perm[a] = order[a], sw.n[a] = std::max<int64_t>(ext[order[a]], 0);
   sw.cells = sw.n[0] * sw.n[1] * sw.n[2];
   sw.offset.clear();
   sw.shift.clear();
+  sw.lo0.clear(), sw.hi0.clear(), sw.lo1.clear(), sw.hi1.clear();
   sw.cbvv.clear();
   sw.inv_xi.clear();
   sw.fidx.assign(st.offsets.size(), -1);
@@ -62,6 +70,9 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
     sw.offset.push_back(d);
     const int64_t s = ((int64_t)d[sw.perm[0]] * sw.n[1] + d[sw.perm[1]]) * sw.n[2] + d[sw.perm[2]];
     sw.shift.push_back(s);
+    const int64_t d0 = d[sw.perm[0]], d1 = d[sw.perm[1]];
+    sw.lo0.push_back(std::max<int64_t>(0, -d0)), sw.hi0.push_back(std::max<int64_t>(0, sw.n[0] - std::max<int64_t>(0, d0)));
+    sw.lo1.push_back(std::max<int64_t>(0, -d1)), sw.hi1.push_back(std::max<int64_t>(0, sw.n[1] - std::max<int64_t>(0, d1)));
     maxs = std::max<int64_t>(maxs, s < 0 ? -s : s);
     const int d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     sw.cbvv.push_back(p.cb[d2] * vol * vol);
@@ -225,17 +236,36 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
       for (int a = 0; a < 3; ++a) sw.X[a][c] = y4[4 * i + a];
   }
   for (int a = 0; a < 3; ++a) std::fill(sw.F[a].begin(), sw.F[a].end(), 0.0);
-  // tiles of a few slabs of the slowest axis: a tile and its partners (reach slabs either side) stay in cache
+  // Tiles, so a tile and its partners (a reach of slabs and rows either side) stay in cache, each
+  // swept per offset as one contiguous run of cells whose partner lies inside the grid:
+  // - thick grid (longest axis slowest): runs of about 8192 cells (at least a slab) clipped to the
+  //   slowest axis's range (measured best of 512 to 100000 on the dx = 0.02 beam; clipping the
+  //   middle axis too, one run per slab, ran at 0.6 to 0.85 of the speed there);
+  // - thin grid (shortest axis slowest): a few rows of one slab, about 2048 cells, clipped along
+  //   both slower axes (measured with kernel_bench on 208 x 104 x 5 and 308 x 166 x 2, a sheet
+  //   rank's part: 1024 to 4096 cells best, tiles over 2 or all slabs 0.6 to 0.9 of it).
+  // ICEPD_SWEEP_TILE (cells) overrides the size, for tuning.
   const int64_t slab = sw.n[1] * sw.n[2];
   static const int64_t tile_env = getenv("ICEPD_SWEEP_TILE") ? atoll(getenv("ICEPD_SWEEP_TILE")) : 0;
-  const int64_t tile = tile_env > 0 ? tile_env : std::max<int64_t>(slab, 8192); // measured best of 512..100000 on the dx = 0.02 beam
   std::vector<std::pair<int64_t, int>> hits; // (cell, forward offset) of bonds past s0
-  for (int64_t c0 = sw.pad; c0 < sw.pad + sw.cells; c0 += tile) {
-    const int64_t c1 = std::min(c0 + tile, sw.pad + sw.cells);
-    for (size_t k = 0; k < sw.offset.size(); ++k)
-      if (sw.active_count[k] && (sw.single ? sweep_offset_single(sw, k, c0, c1) : sweep_offset(sw, k, c0, c1))) // rare: name them
-        for (int64_t c = c0; c < c1; ++c)
-          if (sw.flag[c]) hits.push_back({c, (int)k});
+  auto run = [&](size_t k, int64_t c0, int64_t c1) { // cells [c0, c1) of the unpadded grid
+    c0 += sw.pad, c1 += sw.pad;
+    if (c0 < c1 && (sw.single ? sweep_offset_single(sw, k, c0, c1) : sweep_offset(sw, k, c0, c1))) // rare: name them
+      for (int64_t c = c0; c < c1; ++c)
+        if (sw.flag[c]) hits.push_back({c, (int)k});
+  };
+  if (!sw.thin) {
+    const int64_t tile = tile_env > 0 ? tile_env : std::max<int64_t>(slab, 8192);
+    for (int64_t u0 = 0; u0 < sw.cells; u0 += tile)
+      for (size_t k = 0; k < sw.offset.size(); ++k)
+        if (sw.active_count[k]) run(k, std::max(u0, sw.lo0[k] * slab), std::min(std::min(u0 + tile, sw.cells), sw.hi0[k] * slab));
+  } else {
+    const int64_t R = std::max<int64_t>(1, (tile_env > 0 ? tile_env : 2048) / std::max<int64_t>(1, sw.n[2]));
+    for (int64_t q0 = 0; q0 < sw.n[0]; ++q0)
+      for (int64_t b0 = 0; b0 < sw.n[1]; b0 += R)
+        for (size_t k = 0; k < sw.offset.size(); ++k)
+          if (sw.active_count[k] && q0 >= sw.lo0[k] && q0 < sw.hi0[k])
+            run(k, q0 * slab + std::max(b0, sw.lo1[k]) * sw.n[2], q0 * slab + std::min(b0 + R, sw.hi1[k]) * sw.n[2]);
   }
   for (size_t i = 0; i < n_own; ++i) {
     const int64_t c = sw.at(sw.cell_of[i]);

@@ -7,7 +7,8 @@
 // "an intact bond to compute here"; vacant cells, cut families, broken bonds and pairs of two ghosts
 // are zeros of that mask.  Pair forces go to a buffer, then onto both ends (two passes, so a shift
 // shorter than the vector width carries no dependency).  The grid is swept in tiles so both ends
-// stay in cache.  The arithmetic is pmb_bond_forces's, in the same double precision: forces agree
+// stay in cache, and each offset only over the cells whose partner lies inside the grid along the
+// two slower axes (a five-layer sheet's offset dz = 4 is swept over one layer, not all five).  The arithmetic is pmb_bond_forces's, in the same double precision: forces agree
 // with it to round-off, and the bonds past s0 are the same (one stretch per bond decides both).
 //
 // BondCSR stays the record of which bonds are intact (energy, monitors, commit); the sweep is a
@@ -25,8 +26,10 @@ namespace icepd {
 
 struct LatticeSweep {
   // grid over the bounding box of the local points' lattice indices; axes permuted so the
-  // longest varies slowest (perm[0]) and the shortest fastest
+  // longest varies slowest (perm[0]) and the shortest fastest, or on a thin grid the shortest
+  // slowest and the longest fastest (lattice_sweep_build says why)
   int perm[3] = {0, 1, 2};
+  bool thin = false;
   int32_t lo[3] = {0, 0, 0};
   int64_t n[3] = {0, 0, 0};
   int64_t cells = 0, pad = 0;         // grid cells; padding on both sides (the largest shift)
@@ -34,6 +37,8 @@ struct LatticeSweep {
   std::vector<int32_t> point_of;      // per cell (padding included), -1 vacant
   std::vector<Ijk> offset;            // the forward offsets (half stencil)
   std::vector<int64_t> shift;         // their grid shifts
+  std::vector<int64_t> lo0, hi0, lo1, hi1; // per forward offset: the source cells' range [lo, hi) along the slowest
+                                           // and the middle grid axis whose partner is inside the grid
   std::vector<double> cbvv, inv_xi;   // per forward offset: c V_i V_j (partial-volume weight included), 1/|xi|
   std::vector<uint8_t> active;        // offset.size() x (cells + 2 pad): 1 = an intact bond from this cell
   std::vector<size_t> active_count;   // per forward offset: how many (an offset no bond uses is skipped: a

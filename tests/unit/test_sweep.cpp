@@ -37,16 +37,18 @@ static void compare(const char *when, size_t n_own, const std::vector<Ijk> &ijk,
   check_true(what, same && !over_csr.empty());
 }
 
-int main() {
+// One damaged lattice nx x 9 x nz: owned ix < 8, ghosts 8 <= ix < 8 + reach (the halo a rank
+// holds), 10 % of cells vacant.  nz = 7 (at most 2 reach + 1) is a thin grid, swept shortest axis
+// slowest; nz = 10 a thick one, longest axis slowest.
+static void check_lattice(int nz, bool thin) {
   const double dx = 0.02, m = 3.0;
   const Stencil st = Stencil::make(m);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(0, 1);
-  // owned: ix < 8; ghosts: 8 <= ix < 8 + reach (the halo a rank holds); 10 % of cells vacant
   std::vector<Ijk> own, ghost;
   for (int x = 0; x < 8 + st.reach; ++x)
     for (int y = 0; y < 9; ++y)
-      for (int z = 0; z < 7; ++z) {
+      for (int z = 0; z < nz; ++z) {
         if (U(rng) < 0.1) continue;
         (x < 8 ? own : ghost).push_back({x, y, z});
       }
@@ -75,6 +77,7 @@ int main() {
   LatticeSweep sw;
   lattice_sweep_build(sw, st, n_own, n, ijk, g, p, vol[0]);
   check_true("the sweep holds every intact bond of the CSR rows", sw.bonds == g.intact());
+  check_true(thin ? "a 7-layer grid at reach 3 is swept as thin" : "a 10-layer grid at reach 3 is swept as thick", sw.thin == thin);
   std::printf("      %zu owned points, %zu ghosts, %zu intact bonds, grid %lld cells\n", n_own, n - n_own, g.intact(), (long long)sw.cells);
   std::vector<double> y4(4 * n);
   std::normal_distribution<double> N(0, 1);
@@ -123,5 +126,10 @@ int main() {
     std::printf("      single precision: %zu of %zu bonds past s0 named differently\n", D.size(), A.size());
     check_below("single precision: bonds named differently lie within 1e-5 of s0", worst, 1e-5, "float's resolution of the stretch");
   }
+}
+
+int main() {
+  check_lattice(7, true);
+  check_lattice(10, false);
   return finish("test_sweep");
 }
