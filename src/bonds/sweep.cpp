@@ -38,8 +38,8 @@ std::string lattice_sweep_unsuitable(size_t n_local, const std::vector<Ijk> &ijk
 }
 
 void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size_t n_local, const std::vector<Ijk> &ijk,
-                         const BondCSR &g, const PMBKernelParams &p, double vol, bool single, double dx,
-                         const double *origin) {
+                         const BondCSR &g, const PMBKernelParams &p, double vol, bool single,
+                         const LatticeFrame *frame) {
   int32_t lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
   if (n_local) bounds(ijk, n_local, lo, hi);
   int64_t ext[3];
@@ -78,7 +78,12 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
     sw.cbvv.push_back(p.cb[d2] * vol * vol);
     sw.inv_xi.push_back(p.inv_xi[d2]);
   }
-  sw.pad = maxs + 64;
+  // Every partner the sweep reads lies within margin cells of the grid's ends: the clipped axes
+  // keep it inside, an unclipped one (the fastest; on a thick grid the middle one too) reaches
+  // past an end by at most reach of its lines.  (A pad of the largest shift, as before, was 1.6
+  // times the cells of a five-layer rank's part, all zeroed every step.)
+  const int64_t margin = sw.thin ? st.reach : (int64_t)st.reach * (sw.n[2] + 1);
+  sw.pad = std::min(maxs, margin) + 64;
   const int64_t tot = sw.cells + 2 * sw.pad;
   sw.point_of.assign(tot, -1);
   sw.cell_of.resize(n_local);
@@ -123,36 +128,45 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
     }
   sw.s0 = p.s0;
   sw.single = single;
-  sw.dx = dx;
+  const LatticeFrame f = frame ? *frame : LatticeFrame{};
+  sw.dx = f.dx;
   for (int a = 0; a < 3; ++a) {
     sw.Xref[a].clear();
     sw.U[a].clear();
+    sw.Ff[a].clear();
     sw.tmpf[a].clear();
     sw.xif[a].clear();
   }
   sw.xilen.clear();
   if (single) {
-    const double o[3] = {origin ? origin[0] : 0.0, origin ? origin[1] : 0.0, origin ? origin[2] : 0.0};
     for (int a = 0; a < 3; ++a) {
       sw.Xref[a].resize(tot);
-      for (int64_t c = 0; c < tot; ++c) sw.Xref[a][c] = o[a] + (sw.lo[a] + sw.X[a][c] + 0.5) * dx; // X holds lattice coordinates here
       sw.U[a].assign(tot, 0.0f);
       sw.tmpf[a].assign(tot, 0.0f);
+      sw.Ff[a].assign(tot, 0.0f);
+      std::vector<double>().swap(sw.F[a]); // the double sums are not used
+      std::vector<double>().swap(sw.tmp[a]);
+    }
+    for (int64_t c = 0; c < tot; ++c) { // X holds lattice coordinates here
+      double x[3];
+      f.position({(int32_t)(sw.lo[0] + sw.X[0][c]), (int32_t)(sw.lo[1] + sw.X[1][c]), (int32_t)(sw.lo[2] + sw.X[2][c])}, x);
+      for (int a = 0; a < 3; ++a) sw.Xref[a][c] = x[a];
     }
     for (const Ijk &d : sw.offset) {
-      double r2 = 0;
-      for (int a = 0; a < 3; ++a) sw.xif[a].push_back((float)(d[a] * dx)), r2 += (double)d[a] * d[a];
-      sw.xilen.push_back((float)(std::sqrt(r2) * dx));
+      double v[3], r2 = 0;
+      f.vector(d, v);
+      for (int a = 0; a < 3; ++a) sw.xif[a].push_back((float)v[a]), r2 += (double)d[a] * d[a];
+      sw.xilen.push_back((float)(std::sqrt(r2) * f.dx));
     }
   }
 }
 
 // The pair forces t of one offset onto both ends, in two passes (a shift shorter than a vector
 // would make one loop's lanes collide): F[c] += t[c], F[c + s] -= t[c].
-template <class T>
-static void add_to_both_ends(LatticeSweep &sw, const T *__restrict tx, const T *__restrict ty, const T *__restrict tz, int64_t s,
+template <class T, class A>
+static void add_to_both_ends(std::vector<A> *F, const T *__restrict tx, const T *__restrict ty, const T *__restrict tz, int64_t s,
                              int64_t c0, int64_t c1) {
-  double *__restrict fx = sw.F[0].data(), *__restrict fy = sw.F[1].data(), *__restrict fz = sw.F[2].data();
+  A *__restrict fx = F[0].data(), *__restrict fy = F[1].data(), *__restrict fz = F[2].data();
 #pragma omp simd
   for (int64_t c = c0; c < c1; ++c) {
     fx[c] += tx[c];
@@ -191,11 +205,11 @@ static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1) {
     ty[c] = t * dy;
     tz[c] = t * dz;
   }
-  add_to_both_ends(sw, tx, ty, tz, s, c0, c1);
+  add_to_both_ends(sw.F, tx, ty, tz, s, c0, c1);
   return nover;
 }
 
-// Single precision, relative-displacement form (see sweep.hpp); the pair forces are added in double.
+// Single precision, relative-displacement form (see sweep.hpp), the pair forces summed in float.
 static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1) {
   const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
   const uint8_t *__restrict act = sw.active.data() + k * (size_t)tot;
@@ -221,7 +235,7 @@ static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c
     ty[c] = t * ey;
     tz[c] = t * ez;
   }
-  add_to_both_ends(sw, tx, ty, tz, s, c0, c1);
+  add_to_both_ends(sw.Ff, tx, ty, tz, s, c0, c1);
   return nover;
 }
 
@@ -235,7 +249,10 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
     else
       for (int a = 0; a < 3; ++a) sw.X[a][c] = y4[4 * i + a];
   }
-  for (int a = 0; a < 3; ++a) std::fill(sw.F[a].begin(), sw.F[a].end(), 0.0);
+  if (sw.single)
+    for (int a = 0; a < 3; ++a) std::fill(sw.Ff[a].begin(), sw.Ff[a].end(), 0.0f);
+  else
+    for (int a = 0; a < 3; ++a) std::fill(sw.F[a].begin(), sw.F[a].end(), 0.0);
   // Tiles, so a tile and its partners (a reach of slabs and rows either side) stay in cache, each
   // swept per offset as one contiguous run of cells whose partner lies inside the grid:
   // - thick grid (longest axis slowest): runs of about 8192 cells (at least a slab) clipped to the
@@ -269,7 +286,10 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
   }
   for (size_t i = 0; i < n_own; ++i) {
     const int64_t c = sw.at(sw.cell_of[i]);
-    for (int a = 0; a < 3; ++a) f4[4 * i + a] += sw.F[a][c];
+    if (sw.single)
+      for (int a = 0; a < 3; ++a) f4[4 * i + a] += sw.Ff[a][c];
+    else
+      for (int a = 0; a < 3; ++a) f4[4 * i + a] += sw.F[a][c];
   }
   if (hits.empty()) return;
   // as pmb_bond_forces names them: (owned end that stores the pair, its slot), sorted

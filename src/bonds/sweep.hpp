@@ -48,12 +48,14 @@ struct LatticeSweep {
   double s0 = 0;
   size_t bonds = 0;                   // active bytes set
   // single precision (-pd_bond_precision single): the relative-displacement form in float,
-  // eta = u_j - u_i, s = (2 xi.eta + eta.eta) / (|xi| (|xi + eta| + |xi|)) (no cancellation), pair
-  // forces accumulated in double
+  // eta = u_j - u_i, s = (2 xi.eta + eta.eta) / (|xi| (|xi + eta| + |xi|)) (no cancellation), the
+  // pair forces summed in float too (1.3 to 1.5 times the speed of double sums on the cylinder
+  // sheet; no error beyond the double sums' measured: docs/ice_sheets.md, "Time to solution")
   bool single = false;
   double dx = 0;
   std::vector<double> Xref[3];        // reference positions per cell (m)
   std::vector<float> U[3], tmpf[3];   // displacements, pair forces of one offset
+  std::vector<float> Ff[3];           // forces (summed in float)
   std::vector<float> xif[3], xilen;   // per forward offset: xi (m), |xi| (m)
   int64_t at(int64_t c) const { return c + pad; }
   int64_t cell(const Ijk &q) const;
@@ -67,10 +69,10 @@ std::string lattice_sweep_unsuitable(size_t n_local, const std::vector<Ijk> &ijk
                                      double max_fill);
 
 // Build from the intact bonds of g (owned points [0, n_own), partners local).  vol: uniform.
-// single: the float kernel; dx and origin place the reference positions (m).
+// single: the float kernel; frame places the reference positions and the bond vectors (m).
 void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size_t n_local, const std::vector<Ijk> &ijk,
-                         const BondCSR &g, const PMBKernelParams &p, double vol, bool single = false, double dx = 0,
-                         const double *origin = nullptr);
+                         const BondCSR &g, const PMBKernelParams &p, double vol, bool single = false,
+                         const LatticeFrame *frame = nullptr);
 
 // Forces of every intact pair: f4 (4 per local point) += the pair forces on owned points (ghost
 // ends are discarded, as in pmb_bond_forces).  y4: deformed positions of local points (4 per point).

@@ -25,8 +25,8 @@ PetscErrorCode BondSystem::set_from_options(MPI_Comm comm) {
                              NULL, kBondKernelNames, (PetscEnum)kernel, (PetscEnum *)&kernel, NULL));
   PetscCall(check_option_value(comm, "-pd_bond_precision", "", OptKind::word));
   PetscCall(PetscOptionsEnum("-pd_bond_precision",
-                             "Arithmetic of the sweep's bond loop: double, or single (relative-displacement form in float, "
-                             "forces summed in double; docs/ice_sheets.md, \"Time to solution\", gives its error)",
+                             "Arithmetic of the sweep's bond loop: double, or single (relative-displacement form and force sums in float, "
+                             "the time integration in double; docs/ice_sheets.md, \"Time to solution\", gives its error)",
                              NULL, kBondPrecisionNames, (PetscEnum)precision, (PetscEnum *)&precision, NULL));
   PetscCall(check_option_value(comm, "-pd_surface_correction", "", OptKind::word));
   PetscCall(PetscOptionsEnum("-pd_surface_correction",
@@ -156,6 +156,7 @@ PetscErrorCode BondSystem::report(MPI_Comm comm, const FamilyStats &fs, const De
 
 PetscErrorCode BondSystem::choose_kernel(MPI_Comm comm, const Decomposition &dec, const std::vector<double> &vol,
                                          const IceLattice &lat) {
+  const LatticeFrame frame = lat.frame();
   PetscFunctionBeginUser;
   const std::string why =
       kernel == BondKernel::csr
@@ -166,7 +167,7 @@ PetscErrorCode BondSystem::choose_kernel(MPI_Comm comm, const Decomposition &dec
   use_sweep = all;
   if (use_sweep)
     lattice_sweep_build(sweep_, st, dec.n_own(), dec.n_local(), dec.ijk(), g_, kp, vol.empty() ? 0.0 : vol[0],
-                        precision == BondPrecision::single, lat.dx, lat.origin);
+                        precision == BondPrecision::single, &frame);
   long cells = (long)sweep_.cells;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &cells, 1, MPI_LONG, MPI_SUM, comm));
   if (use_sweep)
