@@ -16,9 +16,11 @@ int main(int argc, char **argv) {
   const int nx = argc > 1 ? atoi(argv[1]) : 216, ny = argc > 2 ? atoi(argv[2]) : 18, nz = argc > 3 ? atoi(argv[3]) : 20;
   const double m = argc > 4 ? atof(argv[4]) : 4.0;
   const int reps = argc > 5 ? atoi(argv[5]) : 50;
-  const double dx = 0.02, origin[3] = {0, 0, 0};
+  const double dx = 0.02;
   std::vector<Ijk> pts;
-  lattice_points_in_box({{0, 0, 0}, {nx * dx, ny * dx, nz * dx}}, dx, origin, pts);
+  LatticeFrame frame;
+  frame.dx = dx;
+  lattice_points_in_box({{0, 0, 0}, {nx * dx, ny * dx, nz * dx}}, frame, pts);
   order_lattice_points(pts);
   const size_t n = pts.size();
   Stencil st = Stencil::make(m);
@@ -67,8 +69,7 @@ int main(int argc, char **argv) {
                 reps, 1e3 * bs, pairs / bs / 1e6, 1e9 * bs / pairs, best / bs, (long long)sw.cells, n, err / scale);
     { // single precision, same bonds
       LatticeSweep sf;
-      const double org[3] = {0, 0, 0};
-      lattice_sweep_build(sf, st, n, n, pts, g, p, dx * dx * dx, true, dx, org);
+      lattice_sweep_build(sf, st, n, n, pts, g, p, dx * dx * dx, true, &frame);
       const double bf = time_kernel([&] { lattice_sweep_forces(sf, n, g, y4.data(), f4.data(), &over); });
       double e2 = 0;
       for (size_t i = 0; i < 4 * n; ++i) e2 = std::max(e2, std::fabs(f4[i] - fref[i]));

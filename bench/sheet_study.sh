@@ -25,6 +25,13 @@ for c in "$@"; do
     cyl050_norep) run $c -scene cylinder_penetration_dx050 -pd_repulsion 0 ;;
     cyl050_S4)    run $c -scene cylinder_penetration_dx050 -pd_mass_scale 4 ;;
     cyl050_cal)   run $c -scene cylinder_penetration_dx050 -pd_s0 $S0_CAL ;;
+    # the lattice turned under the fixed plate (issue 13): do the cracks turn with the grid?
+    cyl050_turn0)  run $c -scene cylinder_penetration_dx050 ;;
+    cyl050_turn22) run $c -scene cylinder_penetration_dx050 -pd_lattice_angle 22.5 ;;
+    cyl050_turn30) run $c -scene cylinder_penetration_dx050 -pd_lattice_angle 30 ;;
+    cyl050_turn45) run $c -scene cylinder_penetration_dx050 -pd_lattice_angle 45 ;;
+    cyl033_turn0)  run $c -scene cylinder_penetration_dx033 ;;
+    cyl033_turn22) run $c -scene cylinder_penetration_dx033 -pd_lattice_angle 22.5 ;;
     cyl033_t1)    run $c -scene cylinder_penetration_dx033 ;;
     cyl033_cal)   run $c -scene cylinder_penetration_dx033 -pd_s0 $S0_CAL ;;
     cyl025_t1)    run $c -scene cylinder_penetration_dx025 ;;

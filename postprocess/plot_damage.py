@@ -28,6 +28,13 @@ def top_view(X0, dmg, dx, b=1):
     order = np.argsort(dmg)  # larger damage written last wins
     grid[j[order], i[order]] = dmg[order]
     ext = [X0[:, 0].min() - dx / 2, X0[:, 0].max() + dx / 2, X0[:, b].min() - dx / 2, X0[:, b].max() + dx / 2]
+    u = (X0[:, 0] - X0[:, 0].min()) / dx
+    if np.abs(u - np.rint(u)).max() > 1e-3:  # a turned lattice (-pd_lattice_angle): binned into world cells of dx,
+        hole = np.isnan(grid)                # some cells get two points and some none: fill those from their neighbours
+        pad = np.pad(grid, 1, constant_values=np.nan)
+        near = np.stack([pad[:-2, 1:-1], pad[2:, 1:-1], pad[1:-1, :-2], pad[1:-1, 2:]])
+        fill = np.where(np.isnan(near).all(axis=0), np.nan, np.nanmax(np.where(np.isnan(near), -1, near), axis=0))
+        grid[hole] = fill[hole]
     return grid, ext
 
 

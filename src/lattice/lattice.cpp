@@ -1,6 +1,7 @@
 #include "lattice/lattice.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <stdexcept>
 
@@ -30,7 +31,26 @@ int Stencil::lookup(const Ijk &d) const {
   return index[((size_t)(d[2] + reach) * w + (d[1] + reach)) * w + (d[0] + reach)];
 }
 
-void lattice_points_in_box(const Box &b, double dx, const double origin[3], std::vector<Ijk> &out) {
+void lattice_points_in_box(const Box &b, const LatticeFrame &f, std::vector<Ijk> &out) {
+  const double dx = f.dx, *origin = f.origin;
+  if (f.turned()) { // every index whose centre can lie in the box, kept by the one box rule
+    double r[2];      // the box's corners in lattice coordinates bound the indices
+    int lo[2] = {INT32_MAX, INT32_MAX}, hi[2] = {INT32_MIN, INT32_MIN};
+    for (int k = 0; k < 4; ++k) {
+      const double x = (k & 1 ? b.hi[0] : b.lo[0]) - origin[0], y = (k & 2 ? b.hi[1] : b.lo[1]) - origin[1];
+      r[0] = (f.c * x + f.s * y) / dx - 0.5, r[1] = (-f.s * x + f.c * y) / dx - 0.5;
+      for (int a = 0; a < 2; ++a) lo[a] = std::min(lo[a], (int)std::floor(r[a]) - 1), hi[a] = std::max(hi[a], (int)std::ceil(r[a]) + 2);
+    }
+    const int klo = (int)std::ceil((b.lo[2] - origin[2]) / dx - 0.5 - kGeomTol), khi = (int)std::ceil((b.hi[2] - origin[2]) / dx - 0.5 - kGeomTol);
+    double x[3];
+    for (int k = klo; k < khi; ++k)
+      for (int j = lo[1]; j < hi[1]; ++j)
+        for (int i = lo[0]; i < hi[0]; ++i) {
+          f.position({i, j, k}, x);
+          if (box_contains(b, x, dx)) out.push_back({i, j, k});
+        }
+    return;
+  }
   int lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
     // centre (i + 1/2) dx + origin in [lo, hi)

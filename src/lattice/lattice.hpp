@@ -1,6 +1,7 @@
 // Simple cubic lattice of spacing dx shared by every ice region, and the bond stencil.
-// Every material point sits at a cell centre origin + (ijk + 1/2) dx, so a bond's
-// reference vector is dx times an integer offset and |xi|^2/dx^2 is an integer.
+// Every material point sits at a cell centre origin + R (ijk + 1/2) dx, R a turn about z (the
+// identity unless -pd_lattice_angle), so a bond's reference vector is dx times a turned integer
+// offset and |xi|^2/dx^2 is an integer.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -32,6 +33,26 @@ inline bool box_contains(const Box &b, const double p[3], double dx) {
   return true;
 }
 
+// Where the lattice sits: x = origin + R (ijk + 1/2) dx, R the turn by angle a about z
+// (c = cos a, s = sin a).  The regions, structures and boundaries stay in world coordinates, so
+// turning the lattice turns the grid under a fixed plate.
+struct LatticeFrame {
+  double dx = 1, origin[3] = {0, 0, 0};
+  double c = 1, s = 0;
+  bool turned() const { return s != 0 || c != 1; }
+  void position(const Ijk &q, double x[3]) const {
+    const double a = (q[0] + 0.5) * dx, b = (q[1] + 0.5) * dx;
+    x[0] = origin[0] + c * a - s * b;
+    x[1] = origin[1] + s * a + c * b;
+    x[2] = origin[2] + (q[2] + 0.5) * dx;
+  }
+  void vector(const Ijk &d, double v[3]) const { // dx R d: a bond's reference vector
+    v[0] = dx * (c * d[0] - s * d[1]);
+    v[1] = dx * (s * d[0] + c * d[1]);
+    v[2] = dx * d[2];
+  }
+};
+
 // Offsets d != 0 with |d| <= m (m = delta/dx), in a fixed order, and a lookup
 // from an offset to its position in that order.
 struct Stencil {
@@ -46,7 +67,7 @@ struct Stencil {
 };
 
 // Lattice cells whose centre lies in [lo, hi) (within kGeomTol dx).  Appends to out.
-void lattice_points_in_box(const Box &b, double dx, const double origin[3], std::vector<Ijk> &out);
+void lattice_points_in_box(const Box &b, const LatticeFrame &f, std::vector<Ijk> &out);
 
 // Sort and deduplicate (regions may overlap), ordering points for locality: the
 // longest axis of the bounding box varies slowest, so a bond's two ends are close in memory.

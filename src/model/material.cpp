@@ -51,6 +51,10 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
                              NULL, kPartialVolumeNames, (PetscEnum)partial_volume, (PetscEnum *)&partial_volume, NULL));
   PetscCall(read_vec3_option(PetscOptionsObject, comm, "-pd_lattice_origin", "Lattice origin: points at origin + (i+1/2) dx (m)",
                              origin, &set));
+  ICEPD_OPT_REAL("-pd_lattice_angle",
+                 "Lattice turned about z by this angle under the ice regions, structures and boundaries, which stay put "
+                 "(degrees, 0 <= a < 90): cracks that turn with it follow the grid",
+                 &angle_deg, NULL);
   for (int r = 0; r < kMaxNumbered; ++r) {
     char name[64];
     Box b;
@@ -75,6 +79,7 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
   PetscOptionsEnd();
   ICEPD_CHECK_RANGE(dx > 0, "-pd_dx", dx, "> 0 m");
   ICEPD_CHECK_RANGE(m >= 1 && m <= 15, "-pd_horizon_factor", m, "1 <= m <= 15");
+  ICEPD_CHECK_RANGE(angle_deg >= 0 && angle_deg < 90, "-pd_lattice_angle", angle_deg, "0 <= a < 90 degrees (the lattice repeats every 90)");
   if (has_sheet) {
     Box b = sheet;
     if (sheet_edges == SheetEdges::fixed)
@@ -110,7 +115,7 @@ PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts) const 
   for (size_t r = 0; r < regions.size(); ++r) {
     const Box &b = regions[r];
     const size_t before = pts.size();
-    lattice_points_in_box(b, dx, origin, pts);
+    lattice_points_in_box(b, frame(), pts);
     for (int a = 0; a < 3; ++a) {
       const double L = b.hi[a] - b.lo[a], n = std::round(L / dx);
       if (std::fabs(n * dx - L) > 1e-6 * dx)
@@ -122,6 +127,14 @@ PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts) const 
   }
   order_lattice_points(pts);
   PetscFunctionReturn(0);
+}
+
+LatticeFrame IceLattice::frame() const {
+  LatticeFrame f;
+  f.dx = dx;
+  for (int a = 0; a < 3; ++a) f.origin[a] = origin[a];
+  if (angle_deg != 0) f.c = std::cos(angle_deg * M_PI / 180), f.s = std::sin(angle_deg * M_PI / 180);
+  return f;
 }
 
 std::vector<Box> IceLattice::clamped_bands() const {

@@ -29,6 +29,8 @@ extern const char *const kSheetEdgesNames[];
 struct IceLattice {
   double dx = 0.02, m = 4.0; // spacing (m), horizon over spacing (1)
   double origin[3] = {0, 0, 0};
+  double angle_deg = 0; // the lattice turned about z under the world-fixed regions (degrees)
+  LatticeFrame frame() const;
   PartialVolume partial_volume = PartialVolume::none;
   std::vector<Box> regions; // the ice: their union
   // A sheet (-sheet_box) with free or clamped edges: clamped, the ice extends one horizon beyond

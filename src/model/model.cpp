@@ -109,12 +109,12 @@ PetscErrorCode Model::make_points(const char *scene) {
   // material points: the lattice of the ice regions, less the structures' initial volume
   std::vector<Ijk> pts;
   PetscCall(lat.generate(comm, pts));
-  PetscCall(structures.seat(comm, pts, lat.dx, lat.origin));
-  PetscCall(structures.clear_initial_volume(comm, pts, lat.dx, lat.origin));
+  PetscCall(structures.seat(comm, pts, lat.frame()));
+  PetscCall(structures.clear_initial_volume(comm, pts, lat.frame()));
   PetscCall(PetscPrintf(
       comm, "IcePD scene %s: E = %g Pa, rho = %g kg/m^3, nu = %g, s0 = %.5g%s, dx = %g m, delta = %g m, c = %.5g N/m^6\n", scene,
       mat.E, mat.rho, mat.nu, bonds.s0, mat.G0_set ? " (from -pd_G0, Eq. 7)" : "", lat.dx, bonds.delta, bonds.c));
-  PetscCall(points.create(comm, pts, lat.dx, lat.origin, bonds.st.words()));
+  PetscCall(points.create(comm, pts, lat.frame(), bonds.st.words()));
   pts.clear();
   pts.shrink_to_fit();
   PetscCall(dec.distribute(points, bonds.st));

@@ -5,7 +5,8 @@
 
 namespace icepd {
 
-PetscErrorCode PointSet::create(MPI_Comm comm, const std::vector<Ijk> &pts, double dx, const double origin[3], int mask_words) {
+PetscErrorCode PointSet::create(MPI_Comm comm, const std::vector<Ijk> &pts, const LatticeFrame &frame, int mask_words) {
+  const double dx = frame.dx;
   PetscMPIInt rank;
   PetscFunctionBeginUser;
   comm_ = comm;
@@ -34,10 +35,9 @@ PetscErrorCode PointSet::create(MPI_Comm comm, const std::vector<Ijk> &pts, doub
     PetscCall(get("ijk", ijk));
     PetscCall(get("bmask", mask));
     for (PetscInt i = 0; i < n; ++i) {
-      for (int a = 0; a < 3; ++a) {
+      frame.position(pts[i], &X0[3 * i]);
+      for (int a = 0; a < 3; ++a)
         ijk[3 * i + a] = pts[i][a];
-        X0[3 * i + a] = origin[a] + (pts[i][a] + 0.5) * dx;
-      }
       for (int a = 0; a < 6; ++a)
         uv[6 * i + a] = 0;
       vol[i] = dx * dx * dx;

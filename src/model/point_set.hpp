@@ -64,7 +64,7 @@ public:
 
   // Registers the fields and puts the points (given on rank 0, lattice indices) on rank 0:
   // reference positions at cell centres origin + (ijk + 1/2) dx, volume dx^3, at rest, intact.
-  PetscErrorCode create(MPI_Comm comm, const std::vector<Ijk> &pts, double dx, const double origin[3], int mask_words);
+  PetscErrorCode create(MPI_Comm comm, const std::vector<Ijk> &pts, const LatticeFrame &frame, int mask_words);
   PetscErrorCode destroy();
   // Re-order this rank's points along the lattice (longest axis slowest), moving every field.
   PetscErrorCode reorder();

@@ -203,7 +203,8 @@ void StructureSet::build(double dx) {
   cp.zeta = contact_damping;
 }
 
-PetscErrorCode StructureSet::seat(MPI_Comm comm, const std::vector<Ijk> &pts, double dx, const double origin[3]) {
+PetscErrorCode StructureSet::seat(MPI_Comm comm, const std::vector<Ijk> &pts, const LatticeFrame &frame) {
+  const double dx = frame.dx;
   PetscFunctionBeginUser;
   bool any = false;
   for (BodySpec &bs : specs) {
@@ -220,7 +221,9 @@ PetscErrorCode StructureSet::seat(MPI_Comm comm, const std::vector<Ijk> &pts, do
       double g = HUGE_VAL;
       Vec3 n;
       for (const Ijk &q : pts) {
-        const Vec3 x(origin[0] + (q[0] + 0.5) * dx, origin[1] + (q[1] + 0.5) * dx, origin[2] + (q[2] + 0.5) * dx);
+        double p[3];
+        frame.position(q, p);
+        const Vec3 x(p[0], p[1], p[2]);
         g = std::min(g, S.sdf(x - h * e, &n));
       }
       return g - cp.radius;
@@ -256,7 +259,8 @@ PetscErrorCode StructureSet::seat(MPI_Comm comm, const std::vector<Ijk> &pts, do
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk> &pts, double dx, const double origin[3]) const {
+PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk> &pts, const LatticeFrame &frame) const {
+  const double dx = frame.dx;
   PetscFunctionBeginUser;
   if (bodies.empty())
     PetscFunctionReturn(0);
@@ -264,8 +268,9 @@ PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk
   std::vector<size_t> pressed(bodies.size(), 0);
   pts.erase(std::remove_if(pts.begin(), pts.end(),
                            [&](const Ijk &q) {
-                             const Vec3 x(origin[0] + (q[0] + 0.5) * dx, origin[1] + (q[1] + 0.5) * dx,
-                                          origin[2] + (q[2] + 0.5) * dx);
+                             double p[3];
+                             frame.position(q, p);
+                             const Vec3 x(p[0], p[1], p[2]);
                              Vec3 n;
                              bool inside = false;
                              for (size_t b = 0; b < bodies.size(); ++b) {

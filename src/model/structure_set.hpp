@@ -49,10 +49,10 @@ public:
   // Every structure with -body_N_seat is moved along its direction until its nearest ice point
   // is exactly at the contact radius: touching, no slack and no preload, at any dx (pts: every
   // lattice point of the ice; the same list on every rank).  Rebuilds the shapes.
-  PetscErrorCode seat(MPI_Comm comm, const std::vector<Ijk> &pts, double dx, const double origin[3]);
+  PetscErrorCode seat(MPI_Comm comm, const std::vector<Ijk> &pts, const LatticeFrame &frame);
   // A structure's initial volume holds no ice: removes the lattice points inside one (prints how
   // many) and says how many start within the contact radius (they start pressed).
-  PetscErrorCode clear_initial_volume(MPI_Comm comm, std::vector<Ijk> &pts, double dx, const double origin[3]) const;
+  PetscErrorCode clear_initial_volume(MPI_Comm comm, std::vector<Ijk> &pts, const LatticeFrame &frame) const;
   // One penalty stiffness for every point, contact_factor times the stiffest point's bond
   // stiffness (kmax, N/m); the friction cap needs the step (set_step).
   void set_stiffness(double kmax);

@@ -97,12 +97,13 @@ static void check_lattice(int nz, bool thin) {
 
   // Single precision (-pd_bond_precision single): the relative-displacement form in float.  Forces to
   // 1e-5 of the largest (float's 6e-8 on each bond's stretch, which has no cancellation in this form,
-  // summed over up to 122 bonds in double); bonds past s0 as the double kernel names them, except
+  // summed over up to 122 bonds in float: 2.6e-7 to 3.8e-7 of the largest measured); bonds past s0 as the double kernel names them, except
   // those whose stretch is within 1e-5 of s0 (float cannot tell them apart).
   {
     LatticeSweep sf;
-    const double org[3] = {0, 0, 0};
-    lattice_sweep_build(sf, st, n_own, n, ijk, g, p, vol[0], true, dx, org);
+    LatticeFrame frame;
+    frame.dx = dx;
+    lattice_sweep_build(sf, st, n_own, n, ijk, g, p, vol[0], true, &frame);
     std::vector<double> fa(4 * n, 0.0), fb(4 * n, 0.0);
     std::vector<BondRef> oa, ob;
     pmb_bond_forces(n_own, g, p, y4.data(), fa.data(), &oa);
@@ -110,7 +111,7 @@ static void check_lattice(int nz, bool thin) {
     double err = 0, scale = 0;
     for (size_t i = 0; i < n_own; ++i)
       for (int a = 0; a < 3; ++a) err = std::max(err, std::fabs(fa[4 * i + a] - fb[4 * i + a])), scale = std::max(scale, std::fabs(fa[4 * i + a]));
-    check_below("single precision: forces against the double CSR kernel", err / scale, 1e-5, "float stretch, double sums");
+    check_below("single precision: forces against the double CSR kernel", err / scale, 1e-5, "float stretch and float sums over up to 122 bonds");
     auto key = [](const BondRef &r) { return ((uint64_t)r.i << 32) | r.b; };
     std::vector<uint64_t> A, B, D;
     for (const BondRef &r : oa) A.push_back(key(r));
@@ -128,8 +129,79 @@ static void check_lattice(int nz, bool thin) {
   }
 }
 
+// A turned lattice (-pd_lattice_angle): the points of a world-fixed box are exactly the indices
+// whose turned centre the box rule takes (brute force over a wider index range), about volume /
+// dx^3 of them; and the single-precision sweep, which builds its reference positions and bond
+// vectors from the frame, gives the CSR kernel's forces on positions made from the same frame.
+static void check_turned(double angle_deg) {
+  LatticeFrame f;
+  f.dx = 0.05;
+  f.origin[0] = 0.013, f.origin[1] = -0.02;
+  f.c = std::cos(angle_deg * M_PI / 180), f.s = std::sin(angle_deg * M_PI / 180);
+  const Box b{{0.1, 0.2, 0.0}, {1.3, 0.9, 0.2}};
+  std::vector<Ijk> pts;
+  lattice_points_in_box(b, f, pts);
+  size_t inside = 0;
+  double x[3];
+  for (int k = -10; k < 20; ++k)
+    for (int j = -60; j < 60; ++j)
+      for (int i = -60; i < 60; ++i) {
+        f.position({i, j, k}, x);
+        inside += box_contains(b, x, f.dx);
+      }
+  bool all_in = true;
+  for (const Ijk &q : pts) f.position(q, x), all_in = all_in && box_contains(b, x, f.dx);
+  char what[160];
+  std::snprintf(what, sizeof(what), "lattice turned %g degrees: the box holds exactly the %zu indices whose centres it contains", angle_deg,
+                pts.size());
+  check_true(what, all_in && pts.size() == inside);
+  const double cells = (1.2 * 0.7 * 0.2) / (f.dx * f.dx * f.dx);
+  std::snprintf(what, sizeof(what), "lattice turned %g degrees: points against volume / dx^3 = %.0f", angle_deg, cells);
+  check_close(what, (double)pts.size(), cells, 0.08, "a perimeter's worth of cells cut either way (2 (1.2 + 0.7) / 0.05 = 76 of 1344 columns)");
+
+  const double m = 3.0;
+  const Stencil st = Stencil::make(m);
+  order_lattice_points(pts);
+  const size_t n = pts.size();
+  std::vector<double> vol(n, f.dx * f.dx * f.dx), fam(n), brk(n);
+  std::vector<uint32_t> mask(n * st.words(), 0u);
+  BondCSR g;
+  build_bond_family(st, n, pts, vol.data(), mask.data(), g, fam.data(), brk.data());
+  std::vector<double> xi(st.max_d2 + 1), ixi(st.max_d2 + 1);
+  for (int k = 1; k <= st.max_d2; ++k) ixi[k] = 1 / (xi[k] = f.dx * std::sqrt((double)k));
+  std::vector<double> cb = partial_volume_weights(st.max_d2, m, false);
+  for (double &c : cb) c *= 1e12;
+  PMBKernelParams p;
+  p.cb = cb.data();
+  p.xi = xi.data();
+  p.inv_xi = ixi.data();
+  p.s0 = 1.0;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> N(0, 1);
+  std::vector<double> y4(4 * n);
+  for (size_t i = 0; i < n; ++i) {
+    f.position(pts[i], &y4[4 * i]);
+    for (int a = 0; a < 3; ++a) y4[4 * i + a] += 1e-4 * f.dx * N(rng);
+    y4[4 * i + 3] = vol[i];
+  }
+  std::vector<double> fa(4 * n, 0.0), fb(4 * n, 0.0);
+  std::vector<BondRef> oa, ob;
+  pmb_bond_forces(n, g, p, y4.data(), fa.data(), &oa);
+  LatticeSweep sf;
+  lattice_sweep_build(sf, st, n, n, pts, g, p, vol[0], true, &f);
+  lattice_sweep_forces(sf, n, g, y4.data(), fb.data(), &ob);
+  double err = 0, scale = 0;
+  for (size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) err = std::max(err, std::fabs(fa[4 * i + a] - fb[4 * i + a])), scale = std::max(scale, std::fabs(fa[4 * i + a]));
+  std::snprintf(what, sizeof(what), "lattice turned %g degrees: single-precision sweep against the double CSR kernel", angle_deg);
+  check_below(what, err / scale, 1e-5, "float stretch and float sums, as on the unturned lattice above");
+}
+
 int main() {
   check_lattice(7, true);
   check_lattice(10, false);
+  check_turned(0);
+  check_turned(22.5);
+  check_turned(30);
   return finish("test_sweep");
 }

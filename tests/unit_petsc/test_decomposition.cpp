@@ -35,10 +35,10 @@ static PetscErrorCode run() {
         if (!(i >= 5 && i <= 7 && j >= 2 && j <= 4))
           all.push_back({i, j, k}); // a hole through the block
   order_lattice_points(all);
-  const double origin[3] = {0, 0, 0};
+  const LatticeFrame frame; // dx = 1, at the origin, not turned
   PointSet pts;
   Decomposition dec;
-  PetscCall(pts.create(PETSC_COMM_WORLD, all, 1.0, origin, st.words()));
+  PetscCall(pts.create(PETSC_COMM_WORLD, all, frame, st.words()));
   PetscCall(dec.distribute(pts, st));
   PetscCall(dec.build_halo(pts, st));
 
