@@ -5,12 +5,15 @@ The peak is the largest force, averaged over 1 ms (a load cell's view), before t
 (before the load first falls below 25 % of its running maximum); pieces landing on the supports
 afterwards, and single-sample impacts, make spikes that are not the beam's strength.
 
-    python3 postprocess/plot_fpb.py OUT.png LABEL=RUN_DIR [LABEL=RUN_DIR ...]   (the last = splits)
+    python3 postprocess/plot_fpb.py [--title TEXT] [--zoom T_S,F_KN] OUT.png LABEL=RUN_DIR [LABEL=RUN_DIR ...]
+
+--zoom adds a second panel, the first T_S seconds and F_KN kilonewtons (runs whose peaks differ
+tenfold are both readable).
 
 Writes OUT.png and OUT.md (the table: peak force and time per run, wall time, relative error
 against the experiment, and the seed's Table 2 values for the same dx where there is one).
 """
-import csv, os, sys
+import csv, os, sys, textwrap
 
 import matplotlib
 
@@ -37,12 +40,23 @@ def summary(d):
 
 
 def main():
-    if len(sys.argv) < 3:
+    args, title, zoom = sys.argv[1:], None, None
+    while args[:1] in (["--title"], ["--zoom"]) and len(args) > 1:
+        if args[0] == "--title":
+            title = args[1]
+        else:
+            zoom = [float(v) for v in args[1].split(",")]
+        args = args[2:]
+    if len(args) < 2 or (zoom is not None and len(zoom) != 2):
         sys.exit(__doc__)
-    out = sys.argv[1]
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    out = args[0]
+    if zoom:
+        fig, (ax, az) = plt.subplots(1, 2, figsize=(12, 4.8))
+    else:
+        fig, ax = plt.subplots(figsize=(8, 4.5))
+        az = None
     rows = []
-    for arg in sys.argv[2:]:
+    for arg in args[1:]:
         label, d = arg.rsplit("=", 1)
         L = read(os.path.join(d, "load.csv"))
         S = summary(d)
@@ -65,6 +79,8 @@ def main():
                 break
         k = max(range(end), key=lambda i: F[i])
         ax.plot(t, [f / 1e3 for f in raw], lw=0.9, label=label)
+        if az:
+            az.plot(t, [f / 1e3 for f in raw], lw=0.9)
         e = read(os.path.join(d, "energy.csv"))
         t_first = next((a for a, b in zip(e["time_s"], e["broken_bonds"]) if b > 0), None)
         F_first = raw[max(i for i in range(len(t)) if t[i] <= t_first)] if t_first is not None else float("nan")
@@ -73,10 +89,18 @@ def main():
         rows.append((label, dx, float(S["s0"]), float(S["mass_scale"]), F[k], t[k], F_first, t_first or float("nan"),
                      float(S["wall_s"]), seed))
     ax.plot([EXP_T], [EXP_F / 1e3], "k*", ms=12, label="experiment peak (6.286 kN, 0.413 s)")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("force on the lower supports (kN)")
+    if title:
+        fig.suptitle(textwrap.fill(title, 120 if az else 90), fontsize=9)
+    for a in (ax, az) if az else (ax,):
+        a.set_xlabel("time (s)")
+        a.set_ylabel("force on the lower supports (kN)")
+        a.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
+    if az:
+        az.plot([EXP_T], [EXP_F / 1e3], "k*", ms=12)
+        az.set_xlim(0, zoom[0])
+        az.set_ylim(0, zoom[1])
+        az.set_title("the first %g s, up to %g kN" % (zoom[0], zoom[1]), fontsize=9)
     fig.tight_layout()
     fig.savefig(out + ".partial.png", dpi=110)
     os.replace(out + ".partial.png", out)
