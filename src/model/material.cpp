@@ -52,8 +52,8 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
   PetscCall(read_vec3_option(PetscOptionsObject, comm, "-pd_lattice_origin", "Lattice origin: points at origin + (i+1/2) dx (m)",
                              origin, &set));
   ICEPD_OPT_REAL("-pd_lattice_angle",
-                 "Lattice turned about z by this angle under the ice regions, structures and boundaries, which stay put "
-                 "(degrees, 0 <= a < 90): cracks that turn with it follow the grid",
+                 "Lattice turned about z by this angle under the ice regions, structures and boundaries, which stay put: "
+                 "cracks that turn with it follow the grid; 0 <= a < 90 (degrees)",
                  &angle_deg, NULL);
   for (int r = 0; r < kMaxNumbered; ++r) {
     char name[64];

@@ -20,7 +20,7 @@ KIND_RULES = [("default", r"^-?[0-9]+$", "int"),
               ("help", r"xmin,ymin,zmin,xmax,ymax,zmax", "list6"),
               ("help", r"\bx,y,z\b|vx,vy,vz", "list3"),
               ("help", r"\bx,y\b", "list2"),
-              ("help", r"\((m|s|m/s|N|J|Pa|1|kg/m\^3|m/s\^2|N/m\^3|J/m\^2|dx)\)", "real")]
+              ("help", r"\((m|s|m/s|N|J|Pa|1|kg/m\^3|m/s\^2|N/m\^3|J/m\^2|dx|degrees)\)", "real")]
 # lists of any length (their -help default is empty); a fixed-length list's length is its default's
 VARIABLE_LISTS = ("-monitor_cracks_radii", "-snapshot_times", "-body_0_velocity")
 # two bases, so that every block is read: the smoke cylinder (structure, sheet, cracks, snapshots)
