@@ -361,13 +361,18 @@ PetscErrorCode Model::kinetic_energy(const double *x, double *ke, PetscInt *imax
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode Model::strain_energy(const double *x, double *se) {
+PetscErrorCode Model::strain_energy(const double *x, double *se, PetscInt step) {
   PetscFunctionBeginUser;
+  if (step >= 0 && step == se_step_) { // y4 still holds this state: nothing moves between the post-step and the monitors
+    *se = se_;
+    PetscFunctionReturn(0);
+  }
   PetscCall(PetscLogEventBegin(g_ev.energy, 0, 0, 0, 0));
   PetscCall(pack_positions(x));
   double w = bonds.strain_energy(n_own(), y4.data());
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &w, 1, MPI_DOUBLE, MPI_SUM, comm));
   *se = w;
+  se_step_ = step, se_ = w;
   PetscCall(PetscLogEventEnd(g_ev.energy, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
@@ -457,7 +462,7 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
   }
   if (ledger.created_guard > 0 && stepno % ledger.check_every == 0) {
     double se, ue;
-    PetscCall(strain_energy(x, &se));
+    PetscCall(strain_energy(x, &se, stepno));
     PetscCall(spring_energy(&ue));
     const double bal = ledger.balance(ke, se, ue);
     PetscCheck(!ledger.creates(bal, floor_J), comm, PETSC_ERR_NOT_CONVERGED,

@@ -64,7 +64,10 @@ struct Model {
   // Sums over ranks; imax, v2max: this rank's fastest point and its squared speed (NaN if any
   // state is not finite).
   PetscErrorCode kinetic_energy(const double *x, double *ke, PetscInt *imax, double *v2max) const;
-  PetscErrorCode strain_energy(const double *x, double *se); // packs y4
+  // Packs y4.  Given the step number of the state x (>= 0), the sum is kept and a second call
+  // for the same step (the created-energy guard, then the energy monitor, at the same state)
+  // returns it without another bond sweep.
+  PetscErrorCode strain_energy(const double *x, double *se, PetscInt step = -1);
   // External power P (W) and the power Q that contact damping and friction dissipate (W), summed
   // over ranks in one reduction; both from the last evaluation.
   PetscErrorCode external_power(const double *x, double t, double *P, double *Q = nullptr) const;
@@ -86,6 +89,8 @@ private:
   PetscErrorCode estimate_step();
   double reference_speed(); // the speed guard's reference (m/s)
   double v_ref_ = 0;
+  PetscInt se_step_ = -1; // the step whose strain energy se_ is (-1: none)
+  double se_ = 0;
 };
 
 } // namespace icepd

@@ -89,7 +89,7 @@ public:
       PetscFunctionReturn(0);
     PetscCall(VecGetArrayRead(X, &x));
     PetscCall(m_.kinetic_energy(x, &ke, NULL, NULL));
-    PetscCall(m_.strain_energy(x, &se));
+    PetscCall(m_.strain_energy(x, &se, step));
     PetscCall(VecRestoreArrayRead(X, &x));
     double smax = m_.bonds.max_stretch(m_.n_own(), m_.y4.data()); // y4 packed by strain_energy
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &smax, 1, MPI_DOUBLE, MPI_MAX, m_.comm));
