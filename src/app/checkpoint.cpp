@@ -207,14 +207,14 @@ PetscErrorCode Checkpointer::restore_model(Model &m) {
     std::string bytes;
     const std::string name = "rank_" + std::to_string(rank) + "/repulsion";
     PetscCall(in_.get(name.c_str(), bytes));
-    taken = m.repulsion.import_state(bytes, local_keys_sum(m));
+    taken = m.repulsion.import_state(bytes, m.n_own(), local_keys_sum(m));
   }
   int all = taken;
   PetscCallMPI(MPI_Allreduce(&taken, &all, 1, MPI_INT, MPI_MIN, m.comm));
   if (m.repulsion.on)
     PetscCall(PetscPrintf(m.comm, "IcePD restart: the repulsion list %s\n",
                           all ? "taken back (the same decomposition: the same forces, bit for bit)"
-                              : "rebuilt at the first step (another decomposition: the same forces to round-off)"));
+                              : "rebuilt at the first step (another decomposition, or a checkpoint of an older version: the same forces to round-off)"));
   PetscFunctionReturn(0);
 }
 

@@ -44,7 +44,9 @@ static PetscErrorCode post_step(TS ts) {
   if (!verlet)
     PetscCall(TSComputeRHSFunction(ts, t, X, s->G_scratch));
   PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(PetscLogEventBegin(g_ev.post_step, 0, 0, 0, 0));
   PetscCall(s->model.post_step(t, step, x));
+  PetscCall(PetscLogEventEnd(g_ev.post_step, 0, 0, 0, 0));
   PetscCall(VecRestoreArrayRead(X, &x));
   PetscCall(s->ckpt.poll(ts, step));
   PetscFunctionReturn(0);

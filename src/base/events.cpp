@@ -23,6 +23,9 @@ PetscErrorCode register_log_events() {
   PetscCall(PetscLogEventRegister("PDRepulsion", cid, &g_ev.repulsion));
   PetscCall(PetscLogEventRegister("PDRepulsionList", cid, &g_ev.repulsion_list));
   PetscCall(PetscLogEventRegister("PDStepEstimate", cid, &g_ev.step_estimate));
+  PetscCall(PetscLogEventRegister("PDAccel", cid, &g_ev.accel));
+  PetscCall(PetscLogEventRegister("PDPostStep", cid, &g_ev.post_step));
+  PetscCall(PetscLogEventRegister("PDMonitor", cid, &g_ev.monitor));
   PetscFunctionReturn(0);
 }
 

@@ -5,7 +5,7 @@
 namespace icepd {
 struct Events {
   PetscLogStage setup, bonds, solve;
-  PetscLogEvent force, pack, commit, energy, output, build, contact, halo, partition, repulsion, repulsion_list, step_estimate;
+  PetscLogEvent force, pack, commit, energy, output, build, contact, halo, partition, repulsion, repulsion_list, step_estimate, accel, post_step, monitor;
 };
 extern Events g_ev;
 PetscErrorCode register_log_events(); // once, after PetscInitialize

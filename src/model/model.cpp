@@ -319,6 +319,7 @@ PetscErrorCode Model::rhs(double t, const double *x, double *gv) {
     PetscCall(
         repulsion.forces(n, dec.n_local(), y4.data(), dec.ijk().data(), bonds.st, (const uint32_t *)mask.data(), f4.data()));
   }
+  PetscCall(PetscLogEventBegin(g_ev.accel, 0, 0, 0, 0));
   const std::vector<double> &bf = conditions.body_force;
   const std::vector<uint8_t> &fixed = conditions.constrained;
   for (size_t i = 0; i < n; ++i) {
@@ -331,6 +332,7 @@ PetscErrorCode Model::rhs(double t, const double *x, double *gv) {
   for (size_t k = 0; k < conditions.cons_pts.size(); ++k)
     for (int a = 0; a < 3; ++a)
       conditions.reaction[3 * k + a] = f4[4 * conditions.cons_pts[k] + a];
+  PetscCall(PetscLogEventEnd(g_ev.accel, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 

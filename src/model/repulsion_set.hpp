@@ -20,8 +20,8 @@ public:
   // Per pair a multiple of a nearest-neighbour bond's stiffness c V_i V_j / dx (vmax: the largest
   // volume); contact distance dx.
   void set_up(double c, double vmax, double dx);
-  // Adds the repulsion of points closer than dx to f4 (owned ends); rebuilds the candidate list
-  // when a point has moved half the skin (a cache of the positions: same forces either way).
+  // Adds the repulsion of points closer than dx to f4 (owned ends); searches a point's candidates
+  // again when it has moved half the skin (a cache of the positions: same forces either way).
   PetscErrorCode forces(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
                         double *f4);
   void add_broken(uint32_t i, uint32_t j, size_t n_own) {
@@ -34,13 +34,12 @@ public:
   // fitted; if not, the list is rebuilt at the first step, the same forces to round-off).
   // local_keys: a checksum of the local points' lattice indices (owned, then ghosts).
   std::string export_state(uint64_t local_keys) const;
-  bool import_state(const std::string &bytes, uint64_t local_keys);
+  bool import_state(const std::string &bytes, size_t n_own, uint64_t local_keys);
 
   RepulsionParams rp;
   double energy = 0; // the springs' energy in the last evaluation, this rank's share (J)
 
 private:
-  SpatialHash grid_;
   RepulsionList list_;
 };
 

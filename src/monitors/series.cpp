@@ -1,6 +1,7 @@
 // Time series: energy.csv, reactions.csv, load.csv, probe.csv, and progress on the terminal.
 #include "monitors/monitor.hpp"
 
+#include "base/events.hpp"
 #include "base/files.hpp"
 #include "base/option_read.hpp"
 
@@ -374,7 +375,11 @@ static PetscErrorCode monitor_call(TS ts, PetscInt step, PetscReal t, Vec X, voi
   Monitor *m = static_cast<Monitor *>(ctx);
   if (step <= m->observed_up_to)
     return 0; // a restart: the first run observed this step before its checkpoint
-  return m->observe(ts, step, t, X);
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(g_ev.monitor, 0, 0, 0, 0));
+  PetscCall(m->observe(ts, step, t, X));
+  PetscCall(PetscLogEventEnd(g_ev.monitor, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
 }
 
 static PetscErrorCode monitor_destroy(void **ctx) {

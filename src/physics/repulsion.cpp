@@ -1,5 +1,6 @@
 #include "physics/repulsion.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace icepd {
@@ -9,119 +10,196 @@ static inline uint64_t cell_id(int64_t ix, int64_t iy, int64_t iz) {
   const uint64_t m = (1u << 21) - 1;
   return (((uint64_t)ix & m) << 42) | (((uint64_t)iy & m) << 21) | ((uint64_t)iz & m);
 }
+static inline uint64_t cell_of(const double *p, double inv_h) {
+  return cell_id((int64_t)std::floor(p[0] * inv_h), (int64_t)std::floor(p[1] * inv_h), (int64_t)std::floor(p[2] * inv_h));
+}
 // Fibonacci hashing: the top `bits` bits of id times 2^64 / golden ratio (every bit of id reaches them)
 static inline uint64_t bucket_of(uint64_t id, int bits) {
   return (id * 0x9E3779B97F4A7C15ull) >> (64 - bits);
 }
 
-bool RepulsionList::stale(size_t n_local, const double *y4) const {
-  if (y_build.size() != 3 * n_local)
-    return true;
-  // A pair not listed was at least d + skin apart at the build; it can be closer than d only
-  // once its two ends have moved skin together, so the two largest moves decide.
-  double m1 = 0, m2 = 0; // the largest and second largest squared moves
-  for (size_t p = 0; p < n_local; ++p) {
-    const double ex = y4[4 * p] - y_build[3 * p], ey = y4[4 * p + 1] - y_build[3 * p + 1],
-                 ez = y4[4 * p + 2] - y_build[3 * p + 2];
-    const double e2 = ex * ex + ey * ey + ez * ez;
-    if (e2 > m2) {
-      if (e2 > m1)
-        m2 = m1, m1 = e2;
-      else
-        m2 = e2;
-    }
-  }
-  return std::sqrt(m1) + std::sqrt(m2) > skin;
+static void hash_insert(SpatialHash &g, int32_t p, uint64_t cell) {
+  const uint64_t b = bucket_of(cell, g.bits);
+  g.cell[p] = cell;
+  g.prev[p] = -1;
+  g.next[p] = g.head[b];
+  if (g.head[b] >= 0)
+    g.prev[g.head[b]] = p;
+  g.head[b] = p;
+}
+
+static void hash_remove(SpatialHash &g, int32_t p) {
+  if (g.prev[p] >= 0)
+    g.next[g.prev[p]] = g.next[p];
+  else
+    g.head[bucket_of(g.cell[p], g.bits)] = g.next[p];
+  if (g.next[p] >= 0)
+    g.prev[g.next[p]] = g.prev[p];
+}
+
+size_t RepulsionList::pairs() const {
+  size_t n = 0;
+  for (uint32_t i : active)
+    n += rows[i].size();
+  return n;
+}
+
+void RepulsionList::add(uint32_t i, uint32_t j) {
+  std::vector<uint32_t> &r = rows[i];
+  if (std::find(r.begin(), r.end(), j) != r.end())
+    return;
+  r.push_back(j);
+  if (!listed[i])
+    listed[i] = 1, active.push_back(i);
 }
 
 void RepulsionList::add_broken(uint32_t a, uint32_t b, size_t n_own) {
-  i.push_back(a);
-  j.push_back(b);
-  if (b < n_own) {
-    i.push_back(b);
-    j.push_back(a);
-  }
+  if (rows.size() != n_own)
+    return;
+  add(a, b);
+  if (b < n_own)
+    add(b, a);
+}
+
+// Whether no intact bond joins owned i and local j: j is outside i's stencil, or its bit is set in i's mask.
+static inline bool unbonded(const Ijk *ijk, const Stencil &st, const uint32_t *mask, int W, size_t i, size_t j) {
+  const Ijk o = {ijk[j][0] - ijk[i][0], ijk[j][1] - ijk[i][1], ijk[j][2] - ijk[i][2]};
+  const int k = st.lookup(o); // -1 outside the horizon
+  return k < 0 || ((mask[(size_t)W * i + k / 32] >> (k % 32)) & 1u);
+}
+
+// Calls visit(q) for every local q != p whose reference position is closer than `cut` to p's.
+template <class F> static void near_references(const RepulsionList &L, size_t p, double cut, F visit) {
+  const SpatialHash &g = L.grid;
+  const double *yp = &L.y_build[3 * p], inv_h = 1.0 / cut, c2 = cut * cut;
+  const int64_t cx = (int64_t)std::floor(yp[0] * inv_h), cy = (int64_t)std::floor(yp[1] * inv_h),
+                cz = (int64_t)std::floor(yp[2] * inv_h);
+  for (int64_t a = -1; a <= 1; ++a)
+    for (int64_t b = -1; b <= 1; ++b)
+      for (int64_t c = -1; c <= 1; ++c) {
+        // a bucket can hold several cells: take only this cell's points, so that a bucket two
+        // of the 27 cells share is not counted twice
+        const uint64_t id = cell_id(cx + a, cy + b, cz + c);
+        for (int32_t q = g.head[bucket_of(id, g.bits)]; q >= 0; q = g.next[q]) {
+          if (g.cell[q] != id || (size_t)q == p)
+            continue;
+          const double *yq = &L.y_build[3 * q];
+          const double ex = yp[0] - yq[0], ey = yp[1] - yq[1], ez = yp[2] - yq[2];
+          if (ex * ex + ey * ey + ez * ez < c2) // far points drop out here
+            visit((size_t)q);
+        }
+      }
+}
+
+void repulsion_hash_references(RepulsionList &list, const RepulsionParams &rp) {
+  SpatialHash &g = list.grid;
+  const size_t n_local = list.y_build.size() / 3;
+  size_t T = 2;
+  g.bits = 1;
+  while (T < 2 * n_local)
+    T <<= 1, ++g.bits;
+  const double inv_h = 1.0 / (rp.d + list.skin);
+  g.head.assign(T, -1);
+  g.next.resize(n_local);
+  g.prev.resize(n_local);
+  g.cell.resize(n_local);
+  for (size_t j = 0; j < n_local; ++j)
+    hash_insert(g, (int32_t)j, cell_of(&list.y_build[3 * j], inv_h));
 }
 
 void repulsion_build(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
-                     const RepulsionParams &rp, SpatialHash &grid, RepulsionList &list) {
-  size_t T = 2;
-  int bits = 1;
-  while (T < 2 * n_local)
-    T <<= 1, ++bits;
-  const double cut = rp.d + list.skin, inv_h = 1.0 / cut, c2 = cut * cut;
-  grid.head.assign(T, -1);
-  grid.next.resize(n_local);
-  grid.cell.resize(n_local);
+                     const RepulsionParams &rp, RepulsionList &list) {
+  const double cut = rp.d + list.skin;
   list.y_build.resize(3 * n_local);
-  for (size_t j = 0; j < n_local; ++j) {
-    const double *p = y4 + 4 * j;
+  for (size_t j = 0; j < n_local; ++j)
     for (int a = 0; a < 3; ++a)
-      list.y_build[3 * j + a] = p[a];
-    grid.cell[j] =
-        cell_id((int64_t)std::floor(p[0] * inv_h), (int64_t)std::floor(p[1] * inv_h), (int64_t)std::floor(p[2] * inv_h));
-    const uint64_t key = bucket_of(grid.cell[j], bits);
-    grid.next[j] = grid.head[key];
-    grid.head[key] = (int32_t)j;
-  }
-  list.i.clear();
-  list.j.clear();
+      list.y_build[3 * j + a] = y4[4 * j + a];
+  repulsion_hash_references(list, rp);
+  list.rows.assign(n_own, {});
+  list.listed.assign(n_own, 0);
+  list.active.clear();
   const int W = st.words();
-  for (size_t i = 0; i < n_own; ++i) {
-    const double *p = y4 + 4 * i;
-    const int64_t cx = (int64_t)std::floor(p[0] * inv_h), cy = (int64_t)std::floor(p[1] * inv_h),
-                  cz = (int64_t)std::floor(p[2] * inv_h);
-    for (int64_t a = -1; a <= 1; ++a)
-      for (int64_t b = -1; b <= 1; ++b)
-        for (int64_t c = -1; c <= 1; ++c) {
-          // a bucket can hold several cells: take only this cell's points, so that a bucket two
-          // of the 27 cells share is not counted twice
-          const uint64_t id = cell_id(cx + a, cy + b, cz + c);
-          for (int32_t j = grid.head[bucket_of(id, bits)]; j >= 0; j = grid.next[j]) {
-            if (grid.cell[j] != id || (size_t)j == i)
-              continue;
-            const double *q = y4 + 4 * j;
-            const double ex = p[0] - q[0], ey = p[1] - q[1], ez = p[2] - q[2];
-            if (ex * ex + ey * ey + ez * ez >= c2)
-              continue; // far points drop out here
-            const Ijk o = {ijk[j][0] - ijk[i][0], ijk[j][1] - ijk[i][1], ijk[j][2] - ijk[i][2]};
-            const int k = st.lookup(o); // -1 outside the horizon
-            if (k >= 0 && !((mask[(size_t)W * i + k / 32] >> (k % 32)) & 1u))
-              continue; // an intact bond
-            list.i.push_back((uint32_t)i);
-            list.j.push_back((uint32_t)j);
-          }
-        }
-  }
+  for (size_t i = 0; i < n_own; ++i)
+    near_references(list, i, cut, [&](size_t j) {
+      if (unbonded(ijk, st, mask, W, i, j))
+        list.add((uint32_t)i, (uint32_t)j);
+    });
   ++list.builds;
+}
+
+size_t repulsion_refresh(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
+                         const RepulsionParams &rp, RepulsionList &list) {
+  if (list.y_build.size() != 3 * n_local || list.rows.size() != n_own) {
+    repulsion_build(n_own, n_local, y4, ijk, st, mask, rp, list);
+    return n_local;
+  }
+  const double half2 = 0.25 * list.skin * list.skin;
+  list.moved.clear();
+  for (size_t p = 0; p < n_local; ++p) {
+    const double ex = y4[4 * p] - list.y_build[3 * p], ey = y4[4 * p + 1] - list.y_build[3 * p + 1],
+                 ez = y4[4 * p + 2] - list.y_build[3 * p + 2];
+    if (!(ex * ex + ey * ey + ez * ez <= half2)) // also a NaN: the guard stops the run after the step
+      list.moved.push_back((uint32_t)p);
+  }
+  if (list.moved.empty())
+    return 0;
+  if (4 * list.moved.size() > n_local) { // most of the sheet moves: one build is cheaper
+    repulsion_build(n_own, n_local, y4, ijk, st, mask, rp, list);
+    return n_local;
+  }
+  // First every moved point to its new reference, then each searched against all references: a
+  // pair of two moved points is found from both ends, and add() keeps one entry per direction.
+  const double cut = rp.d + list.skin, inv_h = 1.0 / cut;
+  for (uint32_t p : list.moved) {
+    for (int a = 0; a < 3; ++a)
+      list.y_build[3 * p + a] = y4[4 * p + a];
+    const uint64_t c = cell_of(&list.y_build[3 * p], inv_h);
+    if (c != list.grid.cell[p]) {
+      hash_remove(list.grid, (int32_t)p);
+      hash_insert(list.grid, (int32_t)p, c);
+    }
+  }
+  const int W = st.words();
+  for (uint32_t p : list.moved) {
+    if (p < n_own)
+      list.rows[p].clear(); // its candidates are found again below, from its new reference
+    near_references(list, p, cut, [&](size_t q) {
+      if (p < n_own && unbonded(ijk, st, mask, W, p, q))
+        list.add(p, (uint32_t)q);
+      if (q < n_own && unbonded(ijk, st, mask, W, q, p))
+        list.add((uint32_t)q, p);
+    });
+  }
+  list.searches += list.moved.size();
+  return list.moved.size();
 }
 
 size_t repulsion_list_forces(const RepulsionList &list, const double *y4, const RepulsionParams &rp, double *f4, double *energy) {
   const double d2 = rp.d * rp.d;
   size_t pairs = 0;
   double u = 0;
-  for (size_t q = 0; q < list.i.size(); ++q) {
-    const uint32_t i = list.i[q], j = list.j[q];
-    const double ex = y4[4 * i] - y4[4 * j], ey = y4[4 * i + 1] - y4[4 * j + 1], ez = y4[4 * i + 2] - y4[4 * j + 2];
-    const double r2 = ex * ex + ey * ey + ez * ez;
-    if (r2 >= d2 || r2 == 0)
-      continue;
-    const double r = std::sqrt(r2), s = rp.k * (rp.d - r) / r;
-    u += 0.25 * rp.k * (rp.d - r) * (rp.d - r); // a pair is listed from both ends: half its 1/2 k e^2 each
-    f4[4 * i] += s * ex;
-    f4[4 * i + 1] += s * ey;
-    f4[4 * i + 2] += s * ez;
-    ++pairs;
-  }
+  for (uint32_t i : list.active)
+    for (uint32_t j : list.rows[i]) {
+      const double ex = y4[4 * i] - y4[4 * j], ey = y4[4 * i + 1] - y4[4 * j + 1], ez = y4[4 * i + 2] - y4[4 * j + 2];
+      const double r2 = ex * ex + ey * ey + ez * ez;
+      if (r2 >= d2 || r2 == 0)
+        continue;
+      const double r = std::sqrt(r2), s = rp.k * (rp.d - r) / r;
+      u += 0.25 * rp.k * (rp.d - r) * (rp.d - r); // a pair is listed from both ends: half its 1/2 k e^2 each
+      f4[4 * i] += s * ex;
+      f4[4 * i + 1] += s * ey;
+      f4[4 * i + 2] += s * ez;
+      ++pairs;
+    }
   if (energy)
     *energy = u;
   return pairs;
 }
 
 size_t repulsion_forces(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
-                        const RepulsionParams &rp, SpatialHash &grid, double *f4) {
+                        const RepulsionParams &rp, double *f4) {
   RepulsionList list;
-  repulsion_build(n_own, n_local, y4, ijk, st, mask, rp, grid, list);
+  repulsion_build(n_own, n_local, y4, ijk, st, mask, rp, list);
   return repulsion_list_forces(list, y4, rp, f4);
 }
 

@@ -3,11 +3,15 @@
 // LAMMPS peri's "short-range forces" do the same for every pair).  A point stands for a cell of
 // size dx: two points closer than d = dx push apart with k (d - |y_j - y_i|) along their line.
 //
-// Candidates are kept in a Verlet list with a skin: every unbonded pair closer than d + skin when
-// the list was built, plus every bond broken since (RepulsionList::add_broken).  No pair outside it
-// can come within d before some point has moved skin / 2, and then the list is rebuilt (a spatial
-// hash over the deformed positions).  In an intact lattice every pair closer than a horizon is
-// bonded, so the list is empty until bonds break or pieces meet.  Plain arrays, no PETSc.
+// Candidates are kept in a Verlet list with a skin, refreshed point by point: each local point has
+// a reference position (where it was when it was last searched), and the list holds every pair
+// that no intact bond joins and whose reference positions are closer than d + skin, plus every bond
+// broken since.  While no point is more than skin / 2 from its reference, no pair outside the list
+// is closer than d.  A point that moves further is searched again alone, against the others'
+// reference positions (a spatial hash of them, kept up to date point by point), so that a few
+// flying fragments do not rebuild the list of every point.  In an intact lattice every pair closer
+// than a horizon is bonded, so the list is empty until bonds break or pieces meet.  Plain arrays, no
+// PETSc.
 #pragma once
 #include "lattice/lattice.hpp"
 
@@ -22,29 +26,49 @@ struct RepulsionParams {
   double d = 0; // contact distance (m)
 };
 
-struct SpatialHash {               // scratch, reused between builds
-  std::vector<int32_t> head, next; // first point of each bucket, next point in the same bucket
-  std::vector<uint64_t> cell;      // each point's cell
+struct SpatialHash {                     // the local points' reference positions, cells of size d + skin
+  std::vector<int32_t> head, next, prev; // first point of each bucket; next and previous in the same bucket
+  std::vector<uint64_t> cell;            // each point's cell
+  int bits = 0;                          // 2^bits buckets
 };
 
 struct RepulsionList {
-  std::vector<uint32_t> i, j;  // directed candidate pairs: i owned, j local (owned or ghost)
-  std::vector<double> y_build; // local positions (3 per point) when the list was built
-  double skin = 0;             // (m)
-  size_t builds = 0;           // how many times it was built
-  // Whether the two local points that moved most since the build moved more than skin together
-  // (or there was no build).
-  bool stale(size_t n_local, const double *y4) const;
+  // rows[i], i owned: the local points j (owned or ghost) that are candidates to repel i, in the
+  // order they were added (the order i's forces are summed in)
+  std::vector<std::vector<uint32_t>> rows;
+  std::vector<uint32_t> active;  // the owned points whose row has ever held a candidate, in order
+  std::vector<uint8_t> listed;   // whether an owned point is in `active`
+  std::vector<double> y_build;   // each local point's reference position (3 per point)
+  SpatialHash grid;
+  double skin = 0;               // (m)
+  size_t builds = 0;             // whole-list builds
+  size_t searches = 0;           // points searched again alone
+  std::vector<uint32_t> moved;   // scratch of refresh
+  size_t pairs() const;          // directed candidate pairs
   // A bond between owned i and local j broke: the pair becomes a candidate (both directions when
-  // j is owned too).
+  // j is owned too).  Before the first build it does nothing: the build will find the pair.
   void add_broken(uint32_t i, uint32_t j, size_t n_own);
+  // Adds j to i's row unless it is there.
+  void add(uint32_t i, uint32_t j);
 };
 
-// Build the list: for owned points [0, n_own), every local j (owned or ghost, positions y4, 4 per
-// point) closer than rp.d + list.skin whose bond with i is not intact: j outside i's stencil, or
-// inside it with its broken bit set in i's mask (mask: st.words() per point).
+// Build the whole list: every local point's reference position becomes its position y4 (4 per
+// point), and for each owned point i in [0, n_own) its row is every local j (owned or ghost) closer
+// than rp.d + list.skin whose bond with i is not intact: j outside i's stencil, or inside it with
+// its broken bit set in i's mask (mask: st.words() per owned point).
 void repulsion_build(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
-                     const RepulsionParams &rp, SpatialHash &grid, RepulsionList &list);
+                     const RepulsionParams &rp, RepulsionList &list);
+
+// The spatial hash of list.y_build (cells of size rp.d + list.skin), built anew.
+void repulsion_hash_references(RepulsionList &list, const RepulsionParams &rp);
+
+// Keep the list valid at positions y4: builds it if it has not been built for these n_local
+// points; otherwise searches again every point more than skin / 2 from its reference position (its
+// reference becomes where it is; its own row, if it is owned, is rebuilt, and it joins the rows of
+// the owned points it is now near), or rebuilds the whole list if more than a quarter moved.
+// Returns the number of points searched again (n_local after a build).
+size_t repulsion_refresh(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
+                         const RepulsionParams &rp, RepulsionList &list);
 
 // Adds to f4 (4 per point) the repulsion of the listed pairs closer than rp.d, on their owned end i.
 // *energy (if given): the springs' energy 1/2 k (d - r)^2, each listed direction counting half (a
@@ -54,6 +78,6 @@ size_t repulsion_list_forces(const RepulsionList &list, const double *y4, const 
 
 // One-shot form (no skin, built and used at once): the same forces as a list of skin 0.
 size_t repulsion_forces(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
-                        const RepulsionParams &rp, SpatialHash &grid, double *f4);
+                        const RepulsionParams &rp, double *f4);
 
 } // namespace icepd

@@ -45,8 +45,7 @@ int main() {
   RepulsionParams rp;
   rp.k = 1e6;
   rp.d = d;
-  SpatialHash grid;
-  const size_t pairs = repulsion_forces(n, n, y4.data(), ijk.data(), st, mask.data(), rp, grid, f4.data());
+  const size_t pairs = repulsion_forces(n, n, y4.data(), ijk.data(), st, mask.data(), rp, f4.data());
   const size_t want_pairs = brute_force(y4, rp, ref);
   check_true("every repelling pair found once (count equals the brute-force count)", pairs == want_pairs);
   std::printf("      %zu repelling (i, j) pairs\n", pairs);
@@ -61,34 +60,78 @@ int main() {
   check_below("total force (equal and opposite pairs), relative", std::fabs(sum[0]) + std::fabs(sum[1]) + std::fabs(sum[2]),
               1e-10 * scale, "rounding only");
 
-  // The Verlet list with a skin: built once, then every point moved at random by less than half the
-  // skin (and some pairs now closer than d that were not at the build): its forces must still be
-  // the brute-force ones, and stale() must say so only once a point has moved more than skin / 2.
-  RepulsionList list;
-  list.skin = 0.5 * d;
-  repulsion_build(n, n, y4.data(), ijk.data(), st, mask.data(), rp, grid, list);
-  check_true("a fresh list is not stale", !list.stale(n, y4.data()));
-  std::uniform_real_distribution<double> W(-1, 1);
-  for (size_t i = 0; i < n; ++i) {
-    double v[3], r = 0;
-    do {
-      r = 0;
-      for (int a = 0; a < 3; ++a) v[a] = W(rng), r += v[a] * v[a];
-    } while (r > 1 || r == 0);
-    for (int a = 0; a < 3; ++a) y4[4 * i + a] += 0.499 * list.skin * v[a];
+  // The Verlet list with a skin, refreshed point by point: built once, then 40 rounds of a random
+  // walk in which every point moves by less than skin / 2 a round and a few points (the flying
+  // fragments) jump by up to 3 skins.  The last 600 points are ghosts (no row, but repelled from
+  // owned points' rows).  After every refresh its forces on the owned points must be the brute-force
+  // ones, and only the points more than skin / 2 from their reference are searched again.
+  {
+    const size_t n_own = n - 600;
+    RepulsionList list;
+    list.skin = 0.5 * d;
+    check_true("the first refresh builds the whole list",
+               repulsion_refresh(n_own, n, y4.data(), ijk.data(), st, mask.data(), rp, list) == n && list.builds == 1);
+    check_true("a fresh list: nothing to search again",
+               repulsion_refresh(n_own, n, y4.data(), ijk.data(), st, mask.data(), rp, list) == 0);
+    std::uniform_real_distribution<double> W(-1, 1);
+    std::uniform_int_distribution<size_t> pick(0, n - 1);
+    std::vector<double> start(y4);
+    double worst = 0;
+    size_t min_pairs = SIZE_MAX, searched = 0, bad_count = 0;
+    bool moved_only = true;
+    for (int round = 0; round < 40; ++round) {
+      for (size_t i = 0; i < n; ++i) {
+        double v[3], r = 0;
+        do {
+          r = 0;
+          for (int a = 0; a < 3; ++a) v[a] = W(rng), r += v[a] * v[a];
+        } while (r > 1 || r == 0);
+        for (int a = 0; a < 3; ++a) y4[4 * i + a] += 0.1 * list.skin * v[a];
+      }
+      for (int k = 0; k < 20; ++k) {
+        const size_t p = pick(rng);
+        for (int a = 0; a < 3; ++a) y4[4 * p + a] += 3.0 * list.skin * W(rng);
+      }
+      size_t expect = 0; // the points further than skin / 2 from their reference
+      for (size_t p = 0; p < n; ++p) {
+        double e2 = 0;
+        for (int a = 0; a < 3; ++a) e2 += std::pow(y4[4 * p + a] - list.y_build[3 * p + a], 2);
+        expect += e2 > 0.25 * list.skin * list.skin;
+      }
+      const size_t builds = list.builds;
+      const size_t got = repulsion_refresh(n_own, n, y4.data(), ijk.data(), st, mask.data(), rp, list);
+      moved_only = moved_only && (list.builds > builds ? got == n : got == expect);
+      searched += got;
+      std::vector<double> f_list(4 * n, 0.0), want(3 * n, 0.0);
+      const size_t lp = repulsion_list_forces(list, y4.data(), rp, f_list.data());
+      std::vector<double> own4(y4);
+      size_t bp = 0; // brute force on the owned points only
+      {
+        std::vector<double> all(3 * n, 0.0);
+        const size_t total = brute_force(y4, rp, all);
+        (void)total;
+        for (size_t i = 0; i < n_own; ++i)
+          for (size_t j = 0; j < n; ++j) {
+            if (i == j) continue;
+            double r2 = 0;
+            for (int a = 0; a < 3; ++a) r2 += std::pow(y4[4 * i + a] - y4[4 * j + a], 2);
+            bp += r2 < d * d;
+          }
+        for (size_t i = 0; i < n_own; ++i)
+          for (int a = 0; a < 3; ++a) want[3 * i + a] = all[3 * i + a];
+      }
+      bad_count += lp != bp;
+      min_pairs = std::min(min_pairs, lp);
+      for (size_t i = 0; i < n_own; ++i)
+        for (int a = 0; a < 3; ++a) worst = std::max(worst, std::fabs(f_list[4 * i + a] - want[3 * i + a]) / scale);
+    }
+    check_true("40 refreshes: every repelling pair found each time (count equals brute force)", bad_count == 0);
+    check_below("40 refreshes: list forces against brute force, relative", worst, 1e-12, "the same sums in another order");
+    check_true("only the points more than skin / 2 from their reference were searched again", moved_only);
+    std::printf("      %zu points searched again in 40 rounds, %zu whole builds, at least %zu repelling pairs a round\n",
+                searched, list.builds, min_pairs);
+    check_true("partial: fewer points searched than 40 whole builds would", searched < 40 * n / 4);
   }
-  check_true("moved by less than skin / 2: not stale", !list.stale(n, y4.data()));
-  std::vector<double> f_list(4 * n, 0.0), want(3 * n, 0.0);
-  const size_t lp = repulsion_list_forces(list, y4.data(), rp, f_list.data());
-  const size_t bp = brute_force(y4, rp, want);
-  check_true("list after moving: every repelling pair found (count equals brute force)", lp == bp);
-  std::printf("      %zu repelling pairs after the move, %zu candidates in the list\n", lp, list.i.size());
-  double e2 = 0;
-  for (size_t i = 0; i < n; ++i)
-    for (int a = 0; a < 3; ++a) e2 = std::max(e2, std::fabs(f_list[4 * i + a] - want[3 * i + a]));
-  check_below("list forces after moving against brute force, relative", e2 / scale, 1e-12, "the same sums in another order");
-  y4[0] = list.y_build[0] + 0.6 * list.skin;
-  check_true("one point moved by more than skin / 2: stale", list.stale(n, y4.data()));
 
   // Bonded pairs: two points of one lattice, bonded, never repel; once the bond is marked broken
   // and added to the list they do.
@@ -98,10 +141,12 @@ int main() {
     std::vector<uint32_t> mk(2 * st.words(), 0u);
     RepulsionList L2;
     L2.skin = 0.5 * d;
-    repulsion_build(2, 2, p4.data(), q.data(), st, mk.data(), rp, grid, L2);
-    check_true("an intact bond: no candidate", L2.i.empty());
+    repulsion_build(2, 2, p4.data(), q.data(), st, mk.data(), rp, L2);
+    check_true("an intact bond: no candidate", L2.pairs() == 0);
     L2.add_broken(0, 1, 2);
-    check_true("after the bond breaks: both directions listed", L2.i.size() == 2);
+    check_true("after the bond breaks: both directions listed", L2.pairs() == 2);
+    L2.add_broken(0, 1, 2);
+    check_true("listed once however often it is added", L2.pairs() == 2);
     repulsion_list_forces(L2, p4.data(), rp, f.data());
     check_close("broken pair repels with k (d - r)", -f[0], rp.k * 0.5 * d, 1e-12, "one spring");
   }
