@@ -43,7 +43,7 @@ function(icepd_layer name)
 endfunction()
 
 # kernels
-icepd_layer(lattice SOURCES lattice/lattice.cpp)
+icepd_layer(lattice SOURCES lattice/lattice.cpp lattice/partition.cpp)
 icepd_layer(physics SOURCES physics/pmb.cpp physics/repulsion.cpp physics/stability.cpp DEPENDS lattice LINK Eigen3::Eigen)
 icepd_layer(bonds SOURCES bonds/family.cpp bonds/sweep.cpp DEPENDS physics lattice)
 icepd_layer(structures SOURCES structures/shape.cpp structures/suboff.cpp structures/contact.cpp LINK Eigen3::Eigen)

@@ -1,5 +1,5 @@
 # Unit tests: kernels and formulas, no PETSc.
-foreach(t test_formulas test_kernels test_structures test_suboff test_cracks test_repulsion test_stability test_sweep)
+foreach(t test_formulas test_kernels test_structures test_suboff test_cracks test_repulsion test_stability test_sweep test_partition)
   add_executable(${t} unit/${t}.cpp)
   target_link_libraries(${t} PRIVATE icepd_kernels)
   add_test(NAME unit.${t} COMMAND ${t})

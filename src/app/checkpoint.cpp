@@ -44,7 +44,7 @@ PetscErrorCode Checkpointer::set_from_options(MPI_Comm comm, const std::string &
                  output_dir + "/checkpoint.h5", file));
   PetscCall(path("-restart",
                  "Continue the run of this checkpoint (the same options; only -ts_max_time, -ts_max_steps, -output_dir, "
-                 "-checkpoint_* and -monitor_progress* may change)",
+                 "-checkpoint_*, -monitor_progress* and -pd_partition may change)",
                  "", restart));
   ICEPD_OPT_INT("-checkpoint_test_stop_step",
                 "For tests: after this step behave as if SIGTERM had arrived (checkpoint, exit status 75) (step; -1: never)",
@@ -72,6 +72,7 @@ PetscErrorCode Checkpointer::check_folder(MPI_Comm comm, const std::string &outp
 // Options that steer a run without changing what it computes.
 static bool run_control(const std::string &name) {
   static const char *const prefix[] = {"restart", "checkpoint_", "ts_max_time", "ts_max_steps", "output_dir", "monitor_progress",
+                                       "pd_partition", // like the rank count: which rank holds a point, the same model
                                        "allow_unused_options", "log", "options_", "malloc", "on_error", "no_signal_handler",
                                        "fp_trap", "mpi_", "viewer", "check_pointer", "history", "debugger", "help", "info",
                                        "memory_view", "petsc", "sf_", "vecscatter", "display", "nox", "saws", "use_gpu",
@@ -133,7 +134,7 @@ PetscErrorCode Checkpointer::read(MPI_Comm comm) {
     const auto it = there.find(kv.first);
     PetscCheck(it != there.end() && it->second == kv.second, comm, PETSC_ERR_USER_INPUT,
                "-restart %s: the checkpoint is of another model or run: -%s is %s there and %s here (a restart takes the same "
-               "options; only -ts_max_time, -ts_max_steps, -output_dir, -checkpoint_* and -monitor_progress* may change)",
+               "options; only -ts_max_time, -ts_max_steps, -output_dir, -checkpoint_*, -monitor_progress* and -pd_partition may change)",
                restart.c_str(), kv.first.c_str(), it == there.end() ? "not set" : ("'" + it->second + "'").c_str(),
                ("'" + kv.second + "'").c_str());
   }

@@ -109,6 +109,11 @@ static PetscErrorCode setup_ts(Simulation &s) {
     PetscCall(mon->prepare(s.ts));
   if (s.ckpt.restarting())
     PetscCall(s.ckpt.restore_monitors(s.monitors));
+  {
+    PetscInt step0;
+    PetscCall(TSGetStepNumber(s.ts, &step0)); // a restart's step, if set by now; else the first energy is swept apart
+    m.schedule_energy(step0 + 1);
+  }
   PetscFunctionReturn(0);
 }
 

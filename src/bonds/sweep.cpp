@@ -97,6 +97,9 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
     sw.tmp[a].assign(tot, 0.0);
   }
   sw.flag.assign(tot, 0);
+  sw.own.assign(tot, 0);
+  for (size_t i = 0; i < n_own; ++i)
+    sw.own[sw.at(sw.cell_of[i])] = 1;
   // vacant cells sit at their lattice position, so no masked lane divides by zero
   for (int64_t c = 0; c < tot; ++c) {
     int64_t r = c - sw.pad;
@@ -183,16 +186,19 @@ static void add_to_both_ends(std::vector<A> *F, const T *__restrict tx, const T 
 
 // One forward offset over cells [c0, c1) of the padded grid: pair forces into tmp, then onto both
 // ends in two passes (measured: 2.3 times faster than one loop updating both ends, which a shift
-// shorter than a vector would also forbid).  Returns how many active pairs reached s0.
-static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1) {
+// shorter than a vector would also forbid).  Returns how many active pairs reached s0.  E: also
+// add the pairs' strain energy to *e (Eq. 3: 1/2 c s^2 |xi| V_i V_j, half for a pair with a ghost).
+template <bool E> static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
   const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
   const uint8_t *__restrict act = sw.active.data() + k * (size_t)tot;
+  const uint8_t *__restrict own = sw.own.data();
   const double *__restrict x = sw.X[0].data(), *__restrict y = sw.X[1].data(), *__restrict z = sw.X[2].data();
   double *__restrict tx = sw.tmp[0].data(), *__restrict ty = sw.tmp[1].data(), *__restrict tz = sw.tmp[2].data();
   uint8_t *__restrict flag = sw.flag.data();
   const double ix = sw.inv_xi[k], cb = sw.cbvv[k], s0 = sw.s0;
   int nover = 0;
-#pragma omp simd reduction(+ : nover)
+  double w = 0, sm = -1e300;
+#pragma omp simd reduction(+ : nover, w) reduction(max : sm)
   for (int64_t c = c0; c < c1; ++c) {
     const double dx = x[c + s] - x[c], dy = y[c + s] - y[c], dz = z[c + s] - z[c];
     const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -204,22 +210,33 @@ static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1) {
     tx[c] = t * dx;
     ty[c] = t * dy;
     tz[c] = t * dz;
+    if constexpr (E) {
+      w += (on && intact) ? (double)(own[c] + own[c + s]) * st * st : 0.0;
+      sm = std::max(sm, (on && intact) ? st : -1e300);
+    }
+  }
+  if constexpr (E) {
+    *e += 0.25 * cb / ix * w; // 1/2 c V^2 |xi| s^2 times (own_i + own_j) / 2
+    *smax = std::max(*smax, sm);
   }
   add_to_both_ends(sw.F, tx, ty, tz, s, c0, c1);
   return nover;
 }
 
-// Single precision, relative-displacement form (see sweep.hpp), the pair forces summed in float.
-static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1) {
+// Single precision, relative-displacement form (see sweep.hpp), the pair forces summed in float;
+// E: the energy as sweep_offset's, the stretches in float, their sum in double.
+template <bool E> static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
   const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
   const uint8_t *__restrict act = sw.active.data() + k * (size_t)tot;
+  const uint8_t *__restrict own = sw.own.data();
   const float *__restrict ux = sw.U[0].data(), *__restrict uy = sw.U[1].data(), *__restrict uz = sw.U[2].data();
   float *__restrict tx = sw.tmpf[0].data(), *__restrict ty = sw.tmpf[1].data(), *__restrict tz = sw.tmpf[2].data();
   uint8_t *__restrict flag = sw.flag.data();
   const float xx = sw.xif[0][k], xy = sw.xif[1][k], xz = sw.xif[2][k], L = sw.xilen[k], iL = 1.0f / L;
   const float cb = (float)(sw.cbvv[k]), s0 = (float)sw.s0;
   int nover = 0;
-#pragma omp simd reduction(+ : nover)
+  double w = 0, sm = -1e300;
+#pragma omp simd reduction(+ : nover, w) reduction(max : sm)
   for (int64_t c = c0; c < c1; ++c) {
     const float hx = ux[c + s] - ux[c], hy = uy[c + s] - uy[c], hz = uz[c + s] - uz[c]; // eta
     const float ex = xx + hx, ey = xy + hy, ez = xz + hz;                                 // xi + eta
@@ -234,13 +251,21 @@ static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c
     tx[c] = t * ex;
     ty[c] = t * ey;
     tz[c] = t * ez;
+    if constexpr (E) {
+      w += (on && intact) ? (double)(own[c] + own[c + s]) * (double)st * (double)st : 0.0;
+      sm = std::max(sm, (on && intact) ? (double)st : -1e300);
+    }
+  }
+  if constexpr (E) {
+    *e += 0.25 * sw.cbvv[k] * (double)L * w;
+    *smax = std::max(*smax, sm);
   }
   add_to_both_ends(sw.Ff, tx, ty, tz, s, c0, c1);
   return nover;
 }
 
 void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, const double *y4, double *f4,
-                          std::vector<BondRef> *over) {
+                          std::vector<BondRef> *over, double *energy, double *smax) {
   const size_t n_local = sw.cell_of.size();
   for (size_t i = 0; i < n_local; ++i) {
     const int64_t c = sw.at(sw.cell_of[i]);
@@ -265,9 +290,15 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
   const int64_t slab = sw.n[1] * sw.n[2];
   static const int64_t tile_env = getenv("ICEPD_SWEEP_TILE") ? atoll(getenv("ICEPD_SWEEP_TILE")) : 0;
   std::vector<std::pair<int64_t, int>> hits; // (cell, forward offset) of bonds past s0
+  double w = 0, sm = -1e300;
+  auto sweep = [&](size_t k, int64_t c0, int64_t c1) {
+    if (energy)
+      return sw.single ? sweep_offset_single<true>(sw, k, c0, c1, &w, &sm) : sweep_offset<true>(sw, k, c0, c1, &w, &sm);
+    return sw.single ? sweep_offset_single<false>(sw, k, c0, c1, &w, &sm) : sweep_offset<false>(sw, k, c0, c1, &w, &sm);
+  };
   auto run = [&](size_t k, int64_t c0, int64_t c1) { // cells [c0, c1) of the unpadded grid
     c0 += sw.pad, c1 += sw.pad;
-    if (c0 < c1 && (sw.single ? sweep_offset_single(sw, k, c0, c1) : sweep_offset(sw, k, c0, c1))) // rare: name them
+    if (c0 < c1 && sweep(k, c0, c1)) // rare: name them
       for (int64_t c = c0; c < c1; ++c)
         if (sw.flag[c]) hits.push_back({c, (int)k});
   };
@@ -291,6 +322,8 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
     else
       for (int a = 0; a < 3; ++a) f4[4 * i + a] += sw.F[a][c];
   }
+  if (energy) *energy = w;
+  if (smax) *smax = sm;
   if (hits.empty()) return;
   // as pmb_bond_forces names them: (owned end that stores the pair, its slot), sorted
   const size_t before = over->size();

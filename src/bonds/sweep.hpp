@@ -45,6 +45,7 @@ struct LatticeSweep {
                                       // two-layer sheet uses 46 of the 128 at m = 4)
   std::vector<double> X[3], F[3], tmp[3]; // positions, forces, pair forces of one offset (SoA, padded)
   std::vector<uint8_t> flag;               // per cell: the pair of this offset reached s0
+  std::vector<uint8_t> own;                // per cell: 1 = an owned point (a pair with a ghost counts half its energy)
   double s0 = 0;
   size_t bonds = 0;                   // active bytes set
   // single precision (-pd_bond_precision single): the relative-displacement form in float,
@@ -77,9 +78,12 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
 // Forces of every intact pair: f4 (4 per local point) += the pair forces on owned points (ghost
 // ends are discarded, as in pmb_bond_forces).  y4: deformed positions of local points (4 per point).
 // Bonds whose stretch reached s0 carry no force and are appended to *over as (owned storing end,
-// its CSR slot), sorted, exactly as pmb_bond_forces names them.
+// its CSR slot), sorted, exactly as pmb_bond_forces names them.  With energy: *energy = the strain
+// energy of the pairs that carry a force (Eq. 3, pmb_strain_energy's sum: a pair with a ghost
+// counts half), from the same stretches, summed in double, and *smax their largest stretch
+// (-1e300 if none).
 void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, const double *y4, double *f4,
-                          std::vector<BondRef> *over);
+                          std::vector<BondRef> *over, double *energy = nullptr, double *smax = nullptr);
 
 // The post-step committed the bond (i, j) (local indices): it carries no force from now on.
 void lattice_sweep_clear(LatticeSweep &sw, const std::vector<Ijk> &ijk, uint32_t i, uint32_t j);

@@ -124,7 +124,8 @@ PetscErrorCode BondSystem::report(MPI_Comm comm, const FamilyStats &fs, const De
     unsigned long cut = 0;
     for (int r = 0; r < size; ++r)
       cut += all[4 * r + 2];
-    PetscCall(PetscPrintf(comm, "IcePD partition (METIS, %d ranks): %lu bonds cross ranks\n", size, cut / 2));
+    PetscCall(PetscPrintf(comm, "IcePD partition (%s, %d ranks): %lu bonds cross ranks\n",
+                          dec.partitioner == Partitioner::rcb ? "coordinate bisection" : "METIS", size, cut / 2));
     for (int r = 0; r < size; ++r)
       PetscCall(PetscPrintf(comm, "  rank %d: %lu points, %lu bonds stored, %lu ghosts\n", r, all[4 * r], all[4 * r + 1],
                             all[4 * r + 3]));
@@ -179,12 +180,17 @@ PetscErrorCode BondSystem::choose_kernel(MPI_Comm comm, const Decomposition &dec
   PetscFunctionReturn(0);
 }
 
-void BondSystem::forces(size_t n_own, const double *y4, double *f4) {
+void BondSystem::forces(size_t n_own, const double *y4, double *f4, double *energy, double *smax) {
   over_.clear();
   if (use_sweep)
-    lattice_sweep_forces(sweep_, n_own, g_, y4, f4, &over_);
-  else
+    lattice_sweep_forces(sweep_, n_own, g_, y4, f4, &over_, energy, smax);
+  else {
     pmb_bond_forces(n_own, g_, kp, y4, f4, &over_);
+    if (energy) // its bonds past s0 carry no energy in the sum either
+      *energy = pmb_strain_energy(n_own, g_, kp, y4);
+    if (smax) // the largest stretch below s0: what max_stretch gives once those past it are committed
+      *smax = pmb_max_stretch(n_own, g_, kp, y4, kp.s0);
+  }
 }
 
 PetscErrorCode BondSystem::commit(const PointSet &pts, const Decomposition &dec, const std::vector<double> &vol,

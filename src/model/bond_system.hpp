@@ -40,8 +40,10 @@ public:
   PetscErrorCode choose_kernel(MPI_Comm comm, const Decomposition &dec, const std::vector<double> &vol, const IceLattice &lat);
 
   // Bond forces of the positions y4 into f4 (Eqs. 2, 4, 6); the bonds that reached s0 are kept
-  // (over()), not committed: a right-hand side has no other effect.
-  void forces(size_t n_own, const double *y4, double *f4);
+  // (over()), not committed: a right-hand side has no other effect.  With energy: also this
+  // rank's share of the strain energy of the bonds that carry a force and their largest stretch
+  // (what strain_energy and max_stretch give once the others are committed), from the same sweep.
+  void forces(size_t n_own, const double *y4, double *f4, double *energy = nullptr, double *smax = nullptr);
   const std::vector<BondRef> &over() const {
     return over_;
   }

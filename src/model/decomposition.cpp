@@ -1,7 +1,9 @@
 #include "model/decomposition.hpp"
 
 #include "base/events.hpp"
+#include "base/option_read.hpp"
 #include "bonds/family.hpp"
+#include "lattice/partition.hpp"
 
 #include <metis.h>
 
@@ -10,6 +12,19 @@
 #include <unordered_map>
 
 namespace icepd {
+
+static const char *const kPartitionerNames[] = {"metis", "rcb", "Partitioner", "PART_", nullptr};
+
+PetscErrorCode Decomposition::set_from_options(MPI_Comm comm) {
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, NULL, "IcePD decomposition over MPI ranks", NULL);
+  ICEPD_OPT_ENUM("-pd_partition",
+                 "How the points are shared among ranks: metis (the bond graph, few bonds cut, ragged cuts) or rcb (recursive "
+                 "coordinate bisection of the lattice indices: plane cuts, equal points; a box-shaped sheet gives each rank a box)",
+                 kPartitionerNames, partitioner, NULL);
+  PetscOptionsEnd();
+  PetscFunctionReturn(0);
+}
 
 PetscErrorCode Decomposition::distribute(PointSet &ps, const Stencil &st) {
   PetscMPIInt size, rank;
@@ -23,7 +38,16 @@ PetscErrorCode Decomposition::distribute(PointSet &ps, const Stencil &st) {
   if (size == 1)
     PetscFunctionReturn(0);
   PetscCall(PetscLogEventBegin(g_ev.partition, 0, 0, 0, 0));
-  if (rank == 0) {
+  if (rank == 0 && partitioner == Partitioner::rcb) {
+    std::vector<Ijk> pts;
+    PetscCall(ps.lattice_indices(pts));
+    std::vector<int> part;
+    rcb_partition(pts, size, part);
+    PointSet::Field<PetscInt> target;
+    PetscCall(ps.get(DMSwarmField_rank, target));
+    for (PetscInt i = 0; i < n; ++i)
+      target[i] = (PetscInt)part[i];
+  } else if (rank == 0) {
     // the bond graph, symmetric, from the same cell-list build the solver uses
     std::vector<Ijk> pts;
     PetscCall(ps.lattice_indices(pts));

@@ -12,12 +12,19 @@
 
 namespace icepd {
 
+enum class Partitioner { metis, rcb };
+
 class Decomposition {
 public:
+  // -pd_partition metis | rcb
+  Partitioner partitioner = Partitioner::metis;
+  PetscErrorCode set_from_options(MPI_Comm comm);
   // Rank 0 holds every point on entry.  Partitions the points by METIS (vertex weight = family
-  // size, so each rank gets equal bond work; edges = bonds, so few bonds cross ranks), migrates
-  // them, and orders each rank's points for locality again.  METIS's index is 32 bits: a bond
-  // graph with 2^31 or more directed edges is refused with the count.
+  // size, so each rank gets equal bond work; edges = bonds, so few bonds cross ranks) or by
+  // recursive coordinate bisection of the lattice indices (lattice/partition.hpp: plane cuts,
+  // equal points, no bond graph), migrates them, and orders each rank's points for locality
+  // again.  METIS's index is 32 bits: a bond graph with 2^31 or more directed edges is refused
+  // with the count.
   PetscErrorCode distribute(PointSet &pts, const Stencil &st);
   // Finds the ghosts (remote points within the horizon of an owned point), lists every local
   // point's lattice index (ijk()), and builds the halo: roots = owned points, leaves = ghosts.

@@ -19,7 +19,10 @@ PetscErrorCode Model::set_from_options() {
   PetscCall(repulsion.set_from_options(comm));
   PetscCall(step.set_from_options(comm));
   PetscCall(ledger.set_from_options(comm));
+  PetscCall(dec.set_from_options(comm));
   conditions.add_fixed(lat.clamped_bands());
+  if (ledger.created_guard > 0)
+    want_energy_every(ledger.check_every);
   PetscFunctionReturn(0);
 }
 
@@ -305,7 +308,8 @@ PetscErrorCode Model::rhs(double t, const double *x, double *gv) {
   PetscCall(pack_positions(x));
   std::fill(f4.begin(), f4.end(), 0.0);
   PetscCall(PetscLogEventBegin(g_ev.force, 0, 0, 0, 0));
-  bonds.forces(n, y4.data(), f4.data());
+  rhs_energy_ok_ = energy_step_ >= 0; // an evaluation at the state of the step the schedule foresaw (or a later stage's)
+  bonds.forces(n, y4.data(), f4.data(), rhs_energy_ok_ ? &rhs_energy_ : nullptr, rhs_energy_ok_ ? &rhs_smax_ : nullptr);
   PetscCall(PetscLogEventEnd(g_ev.force, 0, 0, 0, 0));
   PetscCall(PetscLogFlops(30.0 * (double)bonds.csr().nbr.size()));
   if (!structures.empty()) {
@@ -369,6 +373,7 @@ PetscErrorCode Model::strain_energy(const double *x, double *se, PetscInt step) 
     *se = se_;
     PetscFunctionReturn(0);
   }
+
   PetscCall(PetscLogEventBegin(g_ev.energy, 0, 0, 0, 0));
   PetscCall(pack_positions(x));
   double w = bonds.strain_energy(n_own(), y4.data());
@@ -376,6 +381,20 @@ PetscErrorCode Model::strain_energy(const double *x, double *se, PetscInt step) 
   *se = w;
   se_step_ = step, se_ = w;
   PetscCall(PetscLogEventEnd(g_ev.energy, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Model::max_stretch(const double *x, double *smax, PetscInt step) {
+  PetscFunctionBeginUser;
+  if (step >= 0 && step == smax_step_) {
+    *smax = smax_;
+    PetscFunctionReturn(0);
+  }
+  PetscCall(pack_positions(x));
+  double s = bonds.max_stretch(n_own(), y4.data());
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &s, 1, MPI_DOUBLE, MPI_MAX, comm));
+  *smax = s;
+  smax_step_ = step, smax_ = s;
   PetscFunctionReturn(0);
 }
 
@@ -414,8 +433,22 @@ double Model::reference_speed() {
   return v_ref_ = c;
 }
 
+void Model::schedule_energy(PetscInt next_step) {
+  energy_step_ = -1;
+  for (PetscInt k : energy_every_)
+    if (k > 0 && next_step % k == 0)
+      energy_step_ = next_step;
+}
+
 PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
   PetscFunctionBeginUser;
+  if (stepno == energy_step_ && rhs_energy_ok_) { // the last evaluation, at this state, summed the strain energy
+    double w = rhs_energy_, sm = rhs_smax_;
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &w, 1, MPI_DOUBLE, MPI_SUM, comm));
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &sm, 1, MPI_DOUBLE, MPI_MAX, comm));
+    se_step_ = stepno, se_ = w, smax_step_ = stepno, smax_ = sm;
+  }
+  schedule_energy(stepno + 1);
   PetscCall(bonds.commit(points, dec, vol, &repulsion));
   double P, Q, ke, v2max;
   PetscInt imax;

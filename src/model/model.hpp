@@ -66,8 +66,19 @@ struct Model {
   PetscErrorCode kinetic_energy(const double *x, double *ke, PetscInt *imax, double *v2max) const;
   // Packs y4.  Given the step number of the state x (>= 0), the sum is kept and a second call
   // for the same step (the created-energy guard, then the energy monitor, at the same state)
-  // returns it without another bond sweep.
+  // returns it without another bond sweep; for a step the schedule foresaw (below), the
+  // post-step keeps what the right-hand side summed in its bond sweep at that state.
   PetscErrorCode strain_energy(const double *x, double *se, PetscInt step = -1);
+  // The schedule of strain energies: every k steps (the guard's and each monitor's k).  The
+  // post-step of step n asks the right-hand side for the energy when step n + 1 is due, and the
+  // last evaluation before a post-step is always at its state (velocity Verlet's one evaluation,
+  // or the post-step's own for other methods), so the energy is summed in the force sweep.
+  // The largest stretch of the intact bonds over all ranks, kept per step as strain_energy is.
+  PetscErrorCode max_stretch(const double *x, double *smax, PetscInt step = -1);
+  void want_energy_every(PetscInt k) {
+    energy_every_.push_back(k);
+  }
+  void schedule_energy(PetscInt next_step);
   // External power P (W) and the power Q that contact damping and friction dissipate (W), summed
   // over ranks in one reduction; both from the last evaluation.
   PetscErrorCode external_power(const double *x, double t, double *P, double *Q = nullptr) const;
@@ -91,6 +102,12 @@ private:
   double v_ref_ = 0;
   PetscInt se_step_ = -1; // the step whose strain energy se_ is (-1: none)
   double se_ = 0;
+  std::vector<PetscInt> energy_every_;
+  PetscInt energy_step_ = -1; // the step the right-hand side sums the energy for (-1: none)
+  bool rhs_energy_ok_ = false; // the last evaluation summed it; this rank's share:
+  double rhs_energy_ = 0, rhs_smax_ = 0;
+  PetscInt smax_step_ = -1;
+  double smax_ = 0;
 };
 
 } // namespace icepd

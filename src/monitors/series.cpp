@@ -71,7 +71,9 @@ protected:
 // energy.csv: kinetic, strain, external work, balance, broken bonds, damage, stretch.
 class EnergyMonitor : public CsvMonitor {
 public:
-  EnergyMonitor(Model &m, PetscInt every) : CsvMonitor(m, every, "energy.csv") {}
+  EnergyMonitor(Model &m, PetscInt every) : CsvMonitor(m, every, "energy.csv") {
+    m.want_energy_every(every); // its rows' strain energy summed in the step's own bond sweep
+  }
   PetscErrorCode open(const std::string &dir) override {
     FILE *f = nullptr;
     PetscFunctionBeginUser;
@@ -91,9 +93,9 @@ public:
     PetscCall(VecGetArrayRead(X, &x));
     PetscCall(m_.kinetic_energy(x, &ke, NULL, NULL));
     PetscCall(m_.strain_energy(x, &se, step));
+    double smax;
+    PetscCall(m_.max_stretch(x, &smax, step));
     PetscCall(VecRestoreArrayRead(X, &x));
-    double smax = m_.bonds.max_stretch(m_.n_own(), m_.y4.data()); // y4 packed by strain_energy
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &smax, 1, MPI_DOUBLE, MPI_MAX, m_.comm));
     PetscCall(m_.bonds.totals(m_.comm, &broken, &dmax));
     double ue;
     PetscCall(m_.spring_energy(&ue));

@@ -106,14 +106,14 @@ double pmb_strain_energy(size_t n, const BondCSR &g, const PMBKernelParams &p, c
   return w;
 }
 
-double pmb_max_stretch(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4) {
+double pmb_max_stretch(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4, double below) {
   double smax = -1e300;
   for (size_t i = 0; i < n; ++i)
     for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b) {
       const uint32_t j = g.nbr[b];
       const double dx = y4[4 * j] - y4[4 * i], dy = y4[4 * j + 1] - y4[4 * i + 1], dz = y4[4 * j + 2] - y4[4 * i + 2];
       const double s = std::sqrt(dx * dx + dy * dy + dz * dz) * p.inv_xi[g.cls[b]] - 1.0;
-      if (s > smax) smax = s;
+      if (s > smax && s < below) smax = s;
     }
   return smax;
 }

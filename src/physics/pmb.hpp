@@ -1,6 +1,7 @@
 // PMB bond-based peridynamics: constants (seed Eqs. 5, 7) and the bond kernels (Eqs. 1-4, 6).
 // Plain functions on plain arrays: no PETSc in here.
 #pragma once
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -53,8 +54,8 @@ void pmb_bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, const
 // pair with a ghost (partner index >= n) counts half, its other half is on the ghost's rank.
 double pmb_strain_energy(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4);
 
-// Largest stretch over intact bonds (for monitors and tests).
-double pmb_max_stretch(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4);
+// Largest stretch over intact bonds (for monitors and tests), of those below `below` if given (-1e300 if none).
+double pmb_max_stretch(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4, double below = HUGE_VAL);
 
 // Silling-Askari (2005) stiffness sum per point: sum_j V_j c / |xi_j| over the whole
 // family (both directions, so ghost and owned partners are all counted).

@@ -35,6 +35,21 @@ static void compare(const char *when, size_t n_own, const std::vector<Ijk> &ijk,
   for (size_t k = 0; same && k < over_sw.size(); ++k) same = over_sw[k].i == over_csr[k].i && over_sw[k].b == over_csr[k].b;
   std::snprintf(what, sizeof(what), "%s: the same %zu bonds past s0, in the same order", when, over_csr.size());
   check_true(what, same && !over_csr.empty());
+  // The sweep with the energy (the steps whose strain energy a monitor or the guard wants): the
+  // same forces bit for bit, and Eq. 3's energy and the largest stretch as the CSR sums give them
+  // over the bonds below s0 (a pair with a ghost counting half).
+  std::vector<double> fc(4 * n, 0.0);
+  std::vector<BondRef> over_e;
+  double e = 0, sm = 0;
+  lattice_sweep_forces(sw, n_own, g, y4.data(), fc.data(), &over_e, &e, &sm);
+  std::snprintf(what, sizeof(what), "%s: with the energy, the same forces bit for bit", when);
+  check_true(what, fc == fb && over_e.size() == over_sw.size());
+  std::snprintf(what, sizeof(what), "%s: the sweep's strain energy against the CSR sum", when);
+  const double want = pmb_strain_energy(n_own, g, p, y4.data());
+  check_below(what, std::fabs(e - want) / want, 1e-12, "the same terms summed in another order");
+  std::snprintf(what, sizeof(what), "%s: the sweep's largest stretch below s0 against the CSR's", when);
+  const double want_s = pmb_max_stretch(n_own, g, p, y4.data(), p.s0);
+  check_below(what, std::fabs(sm - want_s) / want_s, 1e-12, "one stretch, computed alike");
 }
 
 // One damaged lattice nx x 9 x nz: owned ix < 8, ghosts 8 <= ix < 8 + reach (the halo a rank
@@ -112,6 +127,18 @@ static void check_lattice(int nz, bool thin) {
     for (size_t i = 0; i < n_own; ++i)
       for (int a = 0; a < 3; ++a) err = std::max(err, std::fabs(fa[4 * i + a] - fb[4 * i + a])), scale = std::max(scale, std::fabs(fa[4 * i + a]));
     check_below("single precision: forces against the double CSR kernel", err / scale, 1e-5, "float stretch and float sums over up to 122 bonds");
+    {
+      std::vector<double> fc(4 * n, 0.0);
+      std::vector<BondRef> oc;
+      double e = 0, sm = 0;
+      lattice_sweep_forces(sf, n_own, g, y4.data(), fc.data(), &oc, &e, &sm);
+      check_true("single precision, with the energy: the same forces bit for bit", fc == fb);
+      // float's 6e-8 on each stretch, the sum in double; pairs within 1e-5 of s0 may count or not
+      check_below("single precision: the strain energy against the double CSR sum", std::fabs(e / pmb_strain_energy(n_own, g, p, y4.data()) - 1),
+                  1e-6, "float stretches summed in double: 4e-9 to 5e-9 measured, no bond here named past s0 differently");
+      check_below("single precision: the largest stretch against the double CSR's", std::fabs(sm / pmb_max_stretch(n_own, g, p, y4.data(), p.s0) - 1),
+                  1e-5, "float's resolution of the stretch");
+    }
     auto key = [](const BondRef &r) { return ((uint64_t)r.i << 32) | r.b; };
     std::vector<uint64_t> A, B, D;
     for (const BondRef &r : oa) A.push_back(key(r));

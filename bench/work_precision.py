@@ -1,0 +1,215 @@
+#!/usr/bin/python3
+"""Speed against error: one scene run at several fractions of the stable limit, in double and in
+single precision, each against a reference run of the same discrete model at a far smaller step
+in double precision (the solver error), with its cost.  One figure, error against wall time,
+log-log, one curve per knob, the Pareto front circled and the noise floor drawn.
+
+    python3 bench/work_precision.py --scene four_point_bending_calibrated_dx040
+        [--fractions 0.9,0.75,0.6,0.45,0.3] [--precisions double,single] [--ref 0.1]
+        [--experiment-peak 6.286] [--out output/work_precision] [--figure docs/figures/wp_SCENE.png]
+        [--reuse] [-- extra icepd options]
+
+Two runs at a time (this machine has 2 cores), one rank each.  What is measured per run:
+- a scene with structures (load.csv): the L1 difference of |F(t)| from the reference over the
+  reference's loading phase (up to the time its load falls below a quarter of its peak), relative
+  to the reference's impulse there; the peak and its relative difference; the load when the
+  first bond breaks; with --experiment-peak, the model error of the peak as well (against the
+  experiment, not the reference: no step can remove it).
+- a scene with probes and no structures (probe.csv): the L2 difference of the probes'
+  displacement histories from the reference's, relative to the reference's L2 norm; and the
+  largest |energy balance| over the run relative to the largest kinetic + strain energy.
+The noise floor: the default-step run (0.6) again with s0 x (1 + 1e-4), in double: a difference
+from the reference below it says nothing about the knob.  Wall times are one rank's on a shared
+2-core machine (two runs at a time); the load average is printed at the start and the end:
+compare times within one run of this script.
+"""
+import argparse, csv, os, subprocess, sys, time
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "postprocess"))
+from compare_loads import load, fall_time  # noqa: E402
+
+ICEPD = os.environ.get("ICEPD", os.path.join(ROOT, "build", "bin", "icepd"))
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def summary(d):
+    s = {}
+    for line in open(os.path.join(d, "summary.txt")):
+        k, _, v = line.partition(":")
+        s[k.strip()] = v.strip()
+    return s
+
+
+def first_break(d):
+    """Time of the first energy.csv row with a broken bond (None if none broke)."""
+    p = os.path.join(d, "energy.csv")
+    if not os.path.exists(p):
+        return None
+    for r in rows(p):
+        if float(r["broken_bonds"]) > 0:
+            return float(r["time_s"])
+    return None
+
+
+def probes(d):
+    r = rows(os.path.join(d, "probe.csv"))
+    keys = [k for k in r[0] if k.endswith("_m") and "_u" in k]
+    return np.array([float(x["time_s"]) for x in r]), np.array([[float(x[k]) for k in keys] for x in r])
+
+
+def energy_error(d):
+    r = rows(os.path.join(d, "energy.csv"))
+    bal = np.array([abs(float(x["balance_J"])) for x in r])
+    tot = np.array([float(x["kinetic_J"]) + float(x["strain_J"]) for x in r])
+    return bal.max() / max(tot.max(), 1e-300)
+
+
+def run_all(jobs, reuse):
+    """jobs: (dir, options) pairs; two at a time, one rank each."""
+    todo = [(d, o) for d, o in jobs if not (reuse and os.path.exists(os.path.join(d, "summary.txt")))]
+    for k in range(0, len(todo), 2):
+        procs = []
+        for d, opts in todo[k:k + 2]:
+            cmd = [ICEPD] + opts + ["-output_dir", d, "-monitor_progress", "0"]
+            procs.append((d, subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)))
+        for d, p in procs:
+            text = p.communicate()[0]
+            if p.returncode:
+                sys.exit("run %s failed:\n%s" % (d, text[-2000:]))
+
+
+def main():
+    argv = sys.argv[1:]
+    extra = argv[argv.index("--") + 1:] if "--" in argv else []
+    argv = argv[:argv.index("--")] if "--" in argv else argv
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--scene", required=True)
+    ap.add_argument("--fractions", default="0.9,0.75,0.6,0.45,0.3")
+    ap.add_argument("--precisions", default="double,single")
+    ap.add_argument("--ref", type=float, default=0.1, help="the reference's fraction of the limit (double precision)")
+    ap.add_argument("--experiment-peak", type=float, default=None, help="kN: the experiment's peak, for the model error")
+    ap.add_argument("--out", default=os.path.join(ROOT, "output", "work_precision"))
+    ap.add_argument("--figure", default=None)
+    ap.add_argument("--reuse", action="store_true", help="keep the runs whose summary.txt exists in --out")
+    a = ap.parse_args(argv)
+    fr = sorted((float(x) for x in a.fractions.split(",")), reverse=True)
+    precs = a.precisions.split(",")
+    for p in precs:
+        if p not in ("double", "single"):
+            sys.exit("--precisions %s: allowed double, single" % p)
+    out = os.path.join(a.out, a.scene)
+    base = ["-scene", a.scene] + extra
+    ref = os.path.join(out, "ref_%.3f" % a.ref)
+    dirs = {(p, f): os.path.join(out, "%s_%.3f" % (p, f)) for p in precs for f in fr}
+    noise = os.path.join(out, "noise_s0_1e-4")
+    # the reference first, the expensive (small) steps next, so that pairs finish together
+    jobs = [(ref, base + ["-pd_dt_safety", str(a.ref), "-pd_bond_precision", "double"])]
+    jobs += [(dirs[(p, f)], base + ["-pd_dt_safety", str(f), "-pd_bond_precision", p])
+             for f in sorted(fr) for p in precs]
+    load0 = os.getloadavg()
+    t0 = time.time()
+    run_all(jobs, a.reuse)
+    s0 = float(summary(ref)["s0"])
+    run_all([(noise, base + ["-pd_dt_safety", "0.6", "-pd_bond_precision", "double", "-pd_s0", "%.12g" % (s0 * (1 + 1e-4))])],
+            a.reuse)
+    has_load = os.path.exists(os.path.join(ref, "load.csv")) and len(rows(os.path.join(ref, "load.csv"))) > 1
+    print("%s: speed against error; reference %g of the limit in double; load average %.2f %.2f %.2f at the start, "
+          "%.2f at the end; %.0f s" % (a.scene, a.ref, load0[0], load0[1], load0[2], os.getloadavg()[0], time.time() - t0))
+
+    if has_load:
+        tR, FR, _ = load(ref, 0)
+        tf = fall_time(tR, FR)
+        m = tR <= tf
+        IR = np.trapz(FR[m], tR[m])
+        pR = FR.max()
+
+        def errors(d):
+            t, F, s = load(d, 0)
+            l1 = np.trapz(np.abs(np.interp(tR[m], t, F) - FR[m]), tR[m]) / IR
+            tb = first_break(d)
+            fb = float(np.interp(tb, t, F)) if tb is not None else None
+            return dict(e1=l1, e2=abs(F.max() - pR) / pR, peak=F.max(), tpeak=t[int(np.argmax(F))], fb=fb, s=s)
+        names = ("L1 error of the load history", "error of the peak load")
+        head = "| run | dt (s) | steps | wall (s) | pair-bond updates/s | L1 load error | peak (kN) | at (s) | peak error | load at the first broken bond (kN) |" + (
+            " peak against the experiment |" if a.experiment_peak else "")
+    else:
+        tR, UR = probes(ref)
+        nR = np.sqrt(np.trapz((UR ** 2).sum(axis=1), tR))
+
+        def errors(d):
+            t, U = probes(d)
+            Ui = np.array([np.interp(tR, t, U[:, k]) for k in range(U.shape[1])]).T
+            return dict(e1=np.sqrt(np.trapz(((Ui - UR) ** 2).sum(axis=1), tR)) / nR, e2=energy_error(d), s=summary(d))
+        names = ("L2 error of the probe histories", "largest |energy balance| / energy")
+        head = "| run | dt (s) | steps | wall (s) | pair-bond updates/s | L2 probe error | energy balance error |"
+
+    res = {k: errors(d) for k, d in dirs.items()}
+    res_ref, res_noise = errors(ref), errors(noise)
+
+    def line(label, r, is_ref=False):
+        s = r["s"]
+        cells = [label, "%.3e" % float(s["dt_s"]), s["steps"], "%.1f" % float(s["wall_s"]), "%.3g" % float(s["pair_bond_updates_per_s"])]
+        if has_load:
+            cells += ["ref" if is_ref else "%.2e" % r["e1"], "%.3f" % (r["peak"] / 1e3), "%.4f" % r["tpeak"],
+                      "ref" if is_ref else "%.2e" % r["e2"], "-" if r["fb"] is None else "%.3f" % (r["fb"] / 1e3)]
+            if a.experiment_peak:
+                cells.append("%+.1f %%" % (100 * (r["peak"] / 1e3 / a.experiment_peak - 1)))
+        else:
+            cells += ["ref" if is_ref else "%.2e" % r["e1"], "%.2e" % r["e2"]]
+        return "| " + " | ".join(cells) + " |"
+
+    print("\n" + head)
+    print("|" + "---|" * (head.count("|") - 1))
+    print(line("reference: %g of the limit, double" % a.ref, res_ref, True))
+    for p in precs:
+        for f in fr:
+            print(line("%g, %s" % (f, p), res[(p, f)]))
+    print(line("noise: 0.6, double, s0 x (1 + 1e-4)", res_noise))
+    floor1 = res_noise["e1"]
+    print("\nnoise floor (%s): %.2e" % (names[0], floor1))
+    for p in precs:
+        for key, name in (("e1", names[0]), ("e2", names[1])):
+            w = np.array([float(res[(p, f)]["s"]["wall_s"]) for f in fr])
+            e = np.array([res[(p, f)][key] for f in fr])
+            front = [fr[i] for i in range(len(fr)) if not any(w[j] <= w[i] and e[j] < e[i] for j in range(len(fr)) if j != i)]
+            print("Pareto front, %s, %s: fractions %s" % (p, name, ", ".join("%g" % f for f in front)))
+
+    if a.figure:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, axs = plt.subplots(1, 2, figsize=(10, 4.2))
+        allw = [(float(res[k]["s"]["wall_s"]), k) for k in res]
+        for ax, key, name in ((axs[0], "e1", names[0]), (axs[1], "e2", names[1])):
+            W = np.array([w for w, _ in allw])
+            E = np.array([max(res[k][key], 1e-9) for _, k in allw])
+            front = [i for i in range(len(W)) if not any(W[j] <= W[i] and E[j] < E[i] for j in range(len(W)) if j != i)]
+            for p, mk in zip(precs, "os"):
+                w = np.array([float(res[(p, f)]["s"]["wall_s"]) for f in fr])
+                e = np.array([max(res[(p, f)][key], 1e-9) for f in fr])
+                ax.loglog(w, e, mk + "-", label="%s precision" % p)
+                for f, x, y in zip(fr, w, e):
+                    ax.annotate("%g" % f, (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
+            ax.loglog(W[front], E[front], "o", mfc="none", ms=14, mec="k", label="Pareto front (both curves)")
+            fl = max(res_noise[key], 1e-9)
+            ax.axhline(fl, color="gray", ls="--", lw=1)
+            ax.text(0.98, fl, "noise floor: s0 x (1 + 1e-4) ", transform=ax.get_yaxis_transform(), ha="right", va="bottom",
+                    fontsize=7, color="gray")
+            ax.set_xlabel("wall time, one rank (s)")
+            ax.set_ylabel("%s\nagainst %g of the limit, double" % (name, a.ref))
+            ax.legend(fontsize=7, loc="best")
+        fig.suptitle("%s: fraction of the Lanczos limit (labels), solver error only" % a.scene, fontsize=10)
+        fig.tight_layout()
+        os.makedirs(os.path.dirname(os.path.abspath(a.figure)), exist_ok=True)
+        fig.savefig(a.figure, dpi=120)
+        print("\nfigure: %s" % a.figure)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,60 @@
+"""Hard case: a rigid sphere fired through an ice plate at 10, 50 and 200 m/s (issue 12).
+
+A 0.6 x 0.6 x 0.1 m plate with fixed edges, dx = 0.025 m (2,304 points), Table 1 ice, repulsion
+on; a sphere of radius 0.1 m starts 1 dx below the plate's centre and moves up at a constant speed
+until it is 0.1 m above the plate.  At every speed the run must end bounded, or be stopped by a
+guard with a message that names the step and what tripped; never a wrong answer printed quietly.
+Checked at the end of a bounded run:
+* every point kept, every position finite;
+* no point passed through the sphere: none is inside it by more than dx / 2 (the penalty's own
+  overlap is far smaller), and none ended below the sphere's centre within r / 2 of its axis
+  (where only a point that went through its upper half could be);
+* no energy created: the created-energy guard is on (the default), and the balance at the end is
+  at most 1e-3 of the sphere's work (the balance only falls, by what broken bonds take);
+* the plate is holed: the bonds across the sphere's path are broken (damage 1 somewhere).
+The load's peak and the balance are printed (the load of an impact grows with the speed).
+"""
+import h5py, numpy as np
+from icepd_test import *
+
+R, DX, H = 0.1, 0.025, 0.1
+Z0 = -R - DX  # the sphere's centre at t = 0: its top 1 dx below the plate
+TRAVEL = H + 2 * R + DX  # until its bottom is 0.1 m above the plate's top... about
+for v in (10.0, 50.0, 200.0):
+    d = outdir("impact-%g" % v)
+    t_end = TRAVEL / v
+    p = run("-sheet_box", "0,0,0,0.6,0.6,%g" % H, "-sheet_edges", "fixed", "-pd_dx", DX, "-pd_repulsion", "1",
+            "-body_0_shape", "sphere", "-body_0_center", "0.3,0.3,%g" % Z0, "-body_0_radius", R, "-body_0_velocity",
+            "0,0,%g" % v, "-ts_max_time", "%.6g" % t_end, "-monitor_energy_every", "5", "-monitor_progress", "0",
+            "-output_dir", d, expect_ok=False)
+    if p.returncode != 0:
+        msg = (p.stdout + p.stderr)
+        check("%g m/s: stopped by a guard that names the step" % v, "guard tripped at step" in msg,
+              msg.strip().splitlines()[-1][:200] if msg.strip() else "no message")
+        continue
+    with h5py.File(d + "/fields.h5") as f:
+        X0 = f["reference_position"][...]
+        x = X0 + f["displacement"][...]
+        dmg = f["damage"][...]
+    check("%g m/s: every point kept" % v, len(x) == 24 * 24 * 4, "%d points" % len(x))
+    check("%g m/s: every position finite" % v, bool(np.isfinite(x).all()))
+    c = np.array([0.3, 0.3, Z0 + v * t_end])
+    r = np.linalg.norm(x - c, axis=1)
+    depth = R - r.min()
+    check("%g m/s: no point inside the sphere by more than dx/2" % v, depth < 0.5 * DX,
+          "deepest %.4f m inside (dx/2 = %.4f m)" % (depth, 0.5 * DX))
+    axis = np.hypot(x[:, 0] - c[0], x[:, 1] - c[1])
+    through = int(((x[:, 2] < c[2]) & (axis < 0.5 * R)).sum())
+    check("%g m/s: no point passed through the sphere" % v, through == 0,
+          "%d points below its centre within r/2 of its axis" % through)
+    E = read_csv(d + "/energy.csv")
+    L = read_csv(d + "/load.csv")
+    W = E["external_work_J"][-1]
+    bal = E["balance_J"][-1]
+    check("%g m/s: no energy created (balance at the end <= 1e-3 of the work)" % v, bal <= 1e-3 * abs(W),
+          "balance %.4g J of %.4g J of work" % (bal, W))
+    check("%g m/s: the plate is holed (a point with damage 1)" % v, dmg.max() > 0.999, "max damage %.3f" % dmg.max())
+    F = np.array(L["body0_Fz_N"])
+    print("      %g m/s: peak load %.4g kN, work %.4g J, balance %.4g J, kinetic at the end %.4g J, %d broken bonds" % (
+        v, np.abs(F).max() / 1e3, W, bal, E["kinetic_J"][-1], E["broken_bonds"][-1]))
+finish()
