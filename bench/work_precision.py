@@ -6,7 +6,7 @@ log-log, one curve per knob, the Pareto front circled and the noise floor drawn.
 
     python3 bench/work_precision.py --scene four_point_bending_calibrated_dx040
         [--fractions 0.9,0.75,0.6,0.45,0.3] [--precisions double,single] [--ref 0.1]
-        [--experiment-peak 6.286] [--out output/work_precision] [--figure docs/figures/wp_SCENE.png]
+        [--experiment-peak 6.286] [--bodies 0,1] [--out output/work_precision] [--figure docs/figures/wp_SCENE.png]
         [--reuse] [-- extra icepd options]
 
 Two runs at a time (this machine has 2 cores), one rank each.  What is measured per run:
@@ -28,7 +28,7 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "postprocess"))
-from compare_loads import load, fall_time  # noqa: E402
+from compare_loads import fall_time  # noqa: E402
 
 ICEPD = os.environ.get("ICEPD", os.path.join(ROOT, "build", "bin", "icepd"))
 
@@ -44,6 +44,17 @@ def summary(d):
         k, _, v = line.partition(":")
         s[k.strip()] = v.strip()
     return s
+
+
+BODIES = [0]
+
+
+def load(d, _body=0):
+    """Times and |F| of the sum of the --bodies' loads (the beam: its two loading supports), and summary.txt."""
+    r = rows(os.path.join(d, "load.csv"))
+    t = np.array([float(x["time_s"]) for x in r])
+    F = np.array([[sum(float(x["body%d_F%s_N" % (b, a)]) for b in BODIES) for a in "xyz"] for x in r])
+    return t, np.linalg.norm(F, axis=1), summary(d)
 
 
 def first_break(d):
@@ -94,10 +105,12 @@ def main():
     ap.add_argument("--precisions", default="double,single")
     ap.add_argument("--ref", type=float, default=0.1, help="the reference's fraction of the limit (double precision)")
     ap.add_argument("--experiment-peak", type=float, default=None, help="kN: the experiment's peak, for the model error")
+    ap.add_argument("--bodies", default="0", help="the structures whose loads are summed (the beam: 0,1, its loading supports)")
     ap.add_argument("--out", default=os.path.join(ROOT, "output", "work_precision"))
     ap.add_argument("--figure", default=None)
     ap.add_argument("--reuse", action="store_true", help="keep the runs whose summary.txt exists in --out")
     a = ap.parse_args(argv)
+    BODIES[:] = [int(b) for b in a.bodies.split(",")]
     fr = sorted((float(x) for x in a.fractions.split(",")), reverse=True)
     precs = a.precisions.split(",")
     for p in precs:

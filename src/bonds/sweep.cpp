@@ -318,9 +318,9 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
   for (size_t i = 0; i < n_own; ++i) {
     const int64_t c = sw.at(sw.cell_of[i]);
     if (sw.single)
-      for (int a = 0; a < 3; ++a) f4[4 * i + a] += sw.Ff[a][c];
+      for (int a = 0; a < 3; ++a) f4[4 * i + a] = sw.Ff[a][c];
     else
-      for (int a = 0; a < 3; ++a) f4[4 * i + a] += sw.F[a][c];
+      for (int a = 0; a < 3; ++a) f4[4 * i + a] = sw.F[a][c];
   }
   if (energy) *energy = w;
   if (smax) *smax = sm;

@@ -75,8 +75,9 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
                          const BondCSR &g, const PMBKernelParams &p, double vol, bool single = false,
                          const LatticeFrame *frame = nullptr);
 
-// Forces of every intact pair: f4 (4 per local point) += the pair forces on owned points (ghost
-// ends are discarded, as in pmb_bond_forces).  y4: deformed positions of local points (4 per point).
+// Forces of every intact pair: f4 (4 per local point) = the pair forces on owned points, x, y, z
+// (written, not added: no zeroing is needed; ghost entries are not touched, their ends are
+// discarded as in pmb_bond_forces).  y4: deformed positions of local points (4 per point).
 // Bonds whose stretch reached s0 carry no force and are appended to *over as (owned storing end,
 // its CSR slot), sorted, exactly as pmb_bond_forces names them.  With energy: *energy = the strain
 // energy of the pairs that carry a force (Eq. 3, pmb_strain_energy's sum: a pair with a ghost

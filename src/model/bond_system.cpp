@@ -64,6 +64,7 @@ PetscErrorCode BondSystem::build(const PointSet &pts, const Decomposition &dec, 
   const MPI_Comm comm = pts.comm();
   const size_t n_own = dec.n_own(), n_loc = dec.n_local();
   PetscFunctionBeginUser;
+  n_local_ = n_loc;
   PetscCheck(4.0 * (double)n_loc < (double)INT_MAX, PETSC_COMM_SELF, PETSC_ERR_SUP,
              "%zu local points on one rank; the bond kernels index 4 reals a point in 32 bits (fewer than %d): use more ranks",
              n_loc, INT_MAX / 4);
@@ -185,6 +186,7 @@ void BondSystem::forces(size_t n_own, const double *y4, double *f4, double *ener
   if (use_sweep)
     lattice_sweep_forces(sweep_, n_own, g_, y4, f4, &over_, energy, smax);
   else {
+    std::fill(f4, f4 + 4 * n_local_, 0.0); // the CSR kernel adds, reactions on ghost ends included
     pmb_bond_forces(n_own, g_, kp, y4, f4, &over_);
     if (energy) // its bonds past s0 carry no energy in the sum either
       *energy = pmb_strain_energy(n_own, g_, kp, y4);

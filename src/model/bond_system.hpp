@@ -39,7 +39,8 @@ public:
   // The sweep where every rank's bonds allow it, else the CSR kernel; one kernel on every rank.
   PetscErrorCode choose_kernel(MPI_Comm comm, const Decomposition &dec, const std::vector<double> &vol, const IceLattice &lat);
 
-  // Bond forces of the positions y4 into f4 (Eqs. 2, 4, 6); the bonds that reached s0 are kept
+  // Bond forces of the positions y4 into f4, owned points' x, y, z written (Eqs. 2, 4, 6; ghost
+  // entries are scratch); the bonds that reached s0 are kept
   // (over()), not committed: a right-hand side has no other effect.  With energy: also this
   // rank's share of the strain energy of the bonds that carry a force and their largest stretch
   // (what strain_energy and max_stretch give once the others are committed), from the same sweep.
@@ -83,6 +84,7 @@ private:
   BondCSR g_;
   LatticeSweep sweep_;
   std::vector<BondRef> over_; // scratch of the last evaluation
+  size_t n_local_ = 0;        // owned points and ghosts
   size_t broken_halves_ = 0;  // this rank's count: 2 per owned-owned pair, 1 per pair with a ghost
   double max_damage_ = 0;     // this rank's
 };

@@ -146,6 +146,9 @@ PetscErrorCode Model::make_work_arrays(double *vmax_out) {
   inv_mass.resize(n);
   for (size_t i = 0; i < n; ++i)
     inv_mass[i] = 1.0 / (mass[i] = mat.rho_inertia() * vol[i]);
+  accel_scale.resize(n);
+  for (size_t i = 0; i < n; ++i) // the conditions are applied by now (make_points)
+    accel_scale[i] = conditions.constrained[i] ? 0.0 : inv_mass[i];
   double vtot = 0, vmax = 0;
   for (size_t i = 0; i < n; ++i)
     vtot += vol[i], vmax = std::max(vmax, vol[i]);
@@ -306,8 +309,7 @@ PetscErrorCode Model::rhs(double t, const double *x, double *gv) {
   PetscFunctionBeginUser;
   const size_t n = n_own();
   PetscCall(pack_positions(x));
-  std::fill(f4.begin(), f4.end(), 0.0);
-  PetscCall(PetscLogEventBegin(g_ev.force, 0, 0, 0, 0));
+  PetscCall(PetscLogEventBegin(g_ev.force, 0, 0, 0, 0)); // writes f4 of the owned points: no zeroing
   rhs_energy_ok_ = energy_step_ >= 0; // an evaluation at the state of the step the schedule foresaw (or a later stage's)
   bonds.forces(n, y4.data(), f4.data(), rhs_energy_ok_ ? &rhs_energy_ : nullptr, rhs_energy_ok_ ? &rhs_smax_ : nullptr);
   PetscCall(PetscLogEventEnd(g_ev.force, 0, 0, 0, 0));
@@ -324,15 +326,18 @@ PetscErrorCode Model::rhs(double t, const double *x, double *gv) {
         repulsion.forces(n, dec.n_local(), y4.data(), dec.ijk().data(), bonds.st, (const uint32_t *)mask.data(), f4.data()));
   }
   PetscCall(PetscLogEventBegin(g_ev.accel, 0, 0, 0, 0));
+  // a = f / m, zero on constrained points (accel_scale: 1 / m, or 0 there); no branch a point
   const std::vector<double> &bf = conditions.body_force;
-  const std::vector<uint8_t> &fixed = conditions.constrained;
-  for (size_t i = 0; i < n; ++i) {
-    const double inv_m = inv_mass[i];
+  const double *__restrict f = f4.data(), *__restrict s = accel_scale.data();
+  for (size_t i = 0; i < n; ++i)
     for (int a = 0; a < 3; ++a) {
       gv[6 * i + a] = x[6 * i + 3 + a];
-      gv[6 * i + 3 + a] = fixed[i] ? 0.0 : (f4[4 * i + a] + (bf.empty() ? 0.0 : bf[3 * i + a])) * inv_m;
+      gv[6 * i + 3 + a] = f[4 * i + a] * s[i];
     }
-  }
+  if (!bf.empty())
+    for (size_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a)
+        gv[6 * i + 3 + a] += bf[3 * i + a] * s[i];
   for (size_t k = 0; k < conditions.cons_pts.size(); ++k)
     for (int a = 0; a < 3; ++a)
       conditions.reaction[3 * k + a] = f4[4 * conditions.cons_pts[k] + a];
@@ -342,22 +347,35 @@ PetscErrorCode Model::rhs(double t, const double *x, double *gv) {
 
 PetscErrorCode Model::kinetic_energy(const double *x, double *ke, PetscInt *imax, double *v2max) const {
   PetscFunctionBeginUser;
-  const double rho = mat.rho_inertia();
-  double k = 0, vm = -1;
-  PetscInt im = -1;
-  for (size_t i = 0; i < n_own(); ++i) {
+  const size_t n = n_own();
+  const double *__restrict m = mass.data();
+  double k = 0, vm = 0, u = 0;
+  // one pass a step, no branch: a NaN or an infinity anywhere makes k or u not finite
+  for (size_t i = 0; i < n; ++i) {
     const double v2 = x[6 * i + 3] * x[6 * i + 3] + x[6 * i + 4] * x[6 * i + 4] + x[6 * i + 5] * x[6 * i + 5];
-    k += 0.5 * rho * vol[i] * v2;
-    if (!(v2 <= vm)) { // also catches NaN
-      vm = v2;
-      im = (PetscInt)i;
-    }
-    for (int a = 0; a < 3; ++a)
-      if (!std::isfinite(x[6 * i + a])) {
-        vm = NAN;
-        im = (PetscInt)i;
-      }
+    k += 0.5 * m[i] * v2;
+    vm = std::max(vm, v2);
+    u += x[6 * i] + x[6 * i + 1] + x[6 * i + 2];
   }
+  const bool finite = std::isfinite(k) && std::isfinite(u);
+  PetscInt im = -1;
+  if (imax || !finite) { // which point: the fastest, or the first whose state is not finite (a second pass)
+    double best = -1;
+    for (size_t i = 0; i < n; ++i) {
+      const double v2 = x[6 * i + 3] * x[6 * i + 3] + x[6 * i + 4] * x[6 * i + 4] + x[6 * i + 5] * x[6 * i + 5];
+      bool bad = !std::isfinite(v2);
+      for (int a = 0; a < 3; ++a)
+        bad = bad || !std::isfinite(x[6 * i + a]);
+      if (bad) {
+        im = (PetscInt)i;
+        break;
+      }
+      if (v2 > best)
+        best = v2, im = (PetscInt)i;
+    }
+  }
+  if (!finite)
+    vm = NAN;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &k, 1, MPI_DOUBLE, MPI_SUM, comm));
   *ke = k;
   if (imax)
@@ -451,10 +469,10 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
   schedule_energy(stepno + 1);
   PetscCall(bonds.commit(points, dec, vol, &repulsion));
   double P, Q, ke, v2max;
-  PetscInt imax;
+  PetscInt imax = -1;
   PetscCall(external_power(x, t, &P, &Q));
   ledger.add_power(t, P, Q);
-  PetscCall(kinetic_energy(x, &ke, &imax, &v2max));
+  PetscCall(kinetic_energy(x, &ke, nullptr, &v2max)); // the point itself only if a guard trips
 
   // The guard's floor: 1e-3 of the strain energy the whole body would hold in a uniform
   // dilatation at s0, 9/2 k s0^2 V (start-up energy the budget does not count, such as penalty
@@ -472,6 +490,8 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
   const double c_p = reference_speed();
   const bool too_fast = ledger.speed_guard > 0 && fast.v != HUGE_VAL && fast.v > std::pow(ledger.speed_guard * c_p, 2);
   if (!std::isfinite(ke) || fast.v == HUGE_VAL || ledger.trips(ke, floor_J) || too_fast) {
+    double ke2, v2;
+    PetscCall(kinetic_energy(x, &ke2, &imax, &v2));
     double p[3] = {0, 0, 0};
     PetscMPIInt rank;
     PetscCallMPI(MPI_Comm_rank(comm, &rank));

@@ -46,6 +46,7 @@ struct Model {
   std::vector<double> vol;      // volume (m^3), owned then ghosts: the one copy the kernels read
   std::vector<double> y4, f4;   // (x, y, z, w) and (fx, fy, fz, -): w = V_i
   std::vector<double> inv_mass; // 1 / (S rho V) (1/kg), owned
+  std::vector<double> accel_scale; // inv_mass, 0 on constrained points (their acceleration is zero)
   std::vector<double> mass;     // S rho V (kg), owned
   double total_volume = 0;      // m^3
 

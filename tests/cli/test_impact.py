@@ -2,7 +2,7 @@
 
 A 0.6 x 0.6 x 0.1 m plate with fixed edges, dx = 0.025 m (2,304 points), Table 1 ice, repulsion
 on; a sphere of radius 0.1 m starts 1 dx below the plate's centre and moves up at a constant speed
-until it is 0.1 m above the plate.  At every speed the run must end bounded, or be stopped by a
+until its bottom reaches the plate's top.  At every speed the run must end bounded, or be stopped by a
 guard with a message that names the step and what tripped; never a wrong answer printed quietly.
 Checked at the end of a bounded run:
 * every point kept, every position finite;
@@ -19,7 +19,7 @@ from icepd_test import *
 
 R, DX, H = 0.1, 0.025, 0.1
 Z0 = -R - DX  # the sphere's centre at t = 0: its top 1 dx below the plate
-TRAVEL = H + 2 * R + DX  # until its bottom is 0.1 m above the plate's top... about
+TRAVEL = H + 2 * R + DX  # until its bottom reaches the plate's top
 for v in (10.0, 50.0, 200.0):
     d = outdir("impact-%g" % v)
     t_end = TRAVEL / v
