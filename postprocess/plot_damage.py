@@ -53,9 +53,12 @@ def main():
         data = [(float(f[k].attrs["time"]), f[k]["damage"][...]) for k in snaps]
         deformed = [f[k]["position"][...] for k in snaps]
     n = len(data)
-    cols = 1 if side else min(n, 3)
+    aspect = (np.ptp(X0[:, 0]) + dx) / max(np.ptp(X0[:, 1]) + dx, dx)  # a long sheet (SUBOFF's, 4:1): wide panels
+    wide = not side and not zoom and aspect >= 2.5
+    cols = 1 if side else (min(n, 2) if wide else min(n, 3))
     rows = math.ceil(n / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(9, 1.6 * rows + 0.8) if side else (4.2 * cols, 4.0 * rows), squeeze=False)
+    size = (9, 1.6 * rows + 0.8) if side else ((7.0 * cols, (7.0 / aspect + 1.0) * rows) if wide else (4.2 * cols, 4.0 * rows))
+    fig, axes = plt.subplots(rows, cols, figsize=size, squeeze=False)
     cx, cy = 0.5 * (X0[:, 0].min() + X0[:, 0].max()), 0.5 * (X0[:, 1].min() + X0[:, 1].max())
     for k, (t, dmg) in enumerate(data):
         ax = axes[k // cols][k % cols]

@@ -112,6 +112,7 @@ PetscErrorCode Model::make_points(const char *scene) {
   // material points: the lattice of the ice regions, less the structures' initial volume
   std::vector<Ijk> pts;
   PetscCall(lat.generate(comm, pts));
+  PetscCall(warn_one_layer(pts));
   PetscCall(structures.seat(comm, pts, lat.frame()));
   PetscCall(structures.clear_initial_volume(comm, pts, lat.frame()));
   PetscCall(PetscPrintf(
@@ -123,6 +124,30 @@ PetscErrorCode Model::make_points(const char *scene) {
   PetscCall(dec.distribute(points, bonds.st));
   PetscCall(conditions.apply(points, lat.dx, mat.rho));
   PetscCall(dec.build_halo(points, bonds.st));
+  PetscFunctionReturn(0);
+}
+
+// Ice one lattice layer thick along an axis has no bending stiffness in bond-based PD: every bond
+// lies in its plane, so nothing resists a deflection across it.  A warning, not a refusal: in-plane
+// loading of such a membrane is a valid use.  pts: every point (each rank generates them all).
+PetscErrorCode Model::warn_one_layer(const std::vector<Ijk> &pts) const {
+  PetscFunctionBeginUser;
+  if (pts.empty())
+    PetscFunctionReturn(0);
+  int32_t lo[3], hi[3];
+  for (int a = 0; a < 3; ++a)
+    lo[a] = hi[a] = pts[0][a];
+  for (const Ijk &p : pts)
+    for (int a = 0; a < 3; ++a)
+      lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+  static const char axis[3] = {'x', 'y', 'z'};
+  for (int a = 0; a < 3; ++a)
+    if (lo[a] == hi[a] && pts.size() > 1)
+      PetscCall(PetscPrintf(comm,
+                            "IcePD warning: the ice is one lattice layer thick along %c (-pd_dx %g m): bond-based PD gives it no "
+                            "bending stiffness across that axis (every bond lies in its plane); for bending, at least 2 layers: "
+                            "-pd_dx at most half the thickness\n",
+                            axis[a], lat.dx));
   PetscFunctionReturn(0);
 }
 

@@ -26,7 +26,7 @@ public:
                         double *f4);
   void add_broken(uint32_t i, uint32_t j, size_t n_own) {
     if (on)
-      list_.add_broken(i, j, n_own);
+      list_.add_broken(i, j, n_own, rp.d + list_.skin);
   }
   PetscErrorCode report(MPI_Comm comm, long steps) const;
   // The candidate list as bytes, for a checkpoint: it is a cache, but its order is the order the

@@ -53,8 +53,14 @@ void RepulsionList::add(uint32_t i, uint32_t j) {
     listed[i] = 1, active.push_back(i);
 }
 
-void RepulsionList::add_broken(uint32_t a, uint32_t b, size_t n_own) {
+void RepulsionList::add_broken(uint32_t a, uint32_t b, size_t n_own, double cut) {
   if (rows.size() != n_own)
+    return;
+  // the list's rule: a pair whose reference positions are d + skin apart or more need not be
+  // listed (neither end can bring it within d before one is searched again); a crack's broken
+  // bonds are mostly a horizon long
+  const double *p = &y_build[3 * a], *q = &y_build[3 * b];
+  if ((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]) >= cut * cut)
     return;
   add(a, b);
   if (b < n_own)

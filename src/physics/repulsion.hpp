@@ -5,11 +5,11 @@
 //
 // Candidates are kept in a Verlet list with a skin, refreshed point by point: each local point has
 // a reference position (where it was when it was last searched), and the list holds every pair
-// that no intact bond joins and whose reference positions are closer than d + skin, plus every bond
-// broken since.  While no point is more than skin / 2 from its reference, no pair outside the list
+// that no intact bond joins and whose reference positions are closer than d + skin.  While no point is more than skin / 2 from its reference, no pair outside the list
 // is closer than d.  A point that moves further is searched again alone, against the others'
 // reference positions (a spatial hash of them, kept up to date point by point), so that a few
-// flying fragments do not rebuild the list of every point.  In an intact lattice every pair closer
+// flying fragments do not rebuild the list of every point.  A bond that breaks is listed only if
+// its ends' reference positions are closer than d + skin (most of a crack's are a horizon long).  In an intact lattice every pair closer
 // than a horizon is bonded, so the list is empty until bonds break or pieces meet.  Plain arrays, no
 // PETSc.
 #pragma once
@@ -46,8 +46,9 @@ struct RepulsionList {
   std::vector<uint32_t> moved;   // scratch of refresh
   size_t pairs() const;          // directed candidate pairs
   // A bond between owned i and local j broke: the pair becomes a candidate (both directions when
-  // j is owned too).  Before the first build it does nothing: the build will find the pair.
-  void add_broken(uint32_t i, uint32_t j, size_t n_own);
+  // j is owned too) if their reference positions are closer than cut = d + skin.  Before the
+  // first build it does nothing: the build will find the pair.
+  void add_broken(uint32_t i, uint32_t j, size_t n_own, double cut);
   // Adds j to i's row unless it is there.
   void add(uint32_t i, uint32_t j);
 };

@@ -143,10 +143,16 @@ int main() {
     L2.skin = 0.5 * d;
     repulsion_build(2, 2, p4.data(), q.data(), st, mk.data(), rp, L2);
     check_true("an intact bond: no candidate", L2.pairs() == 0);
-    L2.add_broken(0, 1, 2);
+    L2.add_broken(0, 1, 2, rp.d + L2.skin);
     check_true("after the bond breaks: both directions listed", L2.pairs() == 2);
-    L2.add_broken(0, 1, 2);
+    L2.add_broken(0, 1, 2, rp.d + L2.skin);
     check_true("listed once however often it is added", L2.pairs() == 2);
+    std::vector<double> far4 = {0, 0, 0, 1, 3 * d, 0, 0, 1};
+    RepulsionList L3;
+    L3.skin = 0.5 * d;
+    repulsion_build(2, 2, far4.data(), q.data(), st, mk.data(), rp, L3);
+    L3.add_broken(0, 1, 2, rp.d + L3.skin);
+    check_true("a broken bond 3 d long is not listed (its ends must move a skin first, and are then searched)", L3.pairs() == 0);
     repulsion_list_forces(L2, p4.data(), rp, f.data());
     check_close("broken pair repels with k (d - r)", -f[0], rp.k * 0.5 * d, 1e-12, "one spring");
   }

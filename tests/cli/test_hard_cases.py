@@ -1,0 +1,95 @@
+"""Hard cases (issue 12): a rigid sphere fired through an ice plate at 10, 50 and 200 m/s; the same
+plate with a penalty 40 times stiffer; a sphere that starts overlapping the ice; a one-layer sheet.
+
+The impacts:
+
+A 0.6 x 0.6 x 0.1 m plate with fixed edges, dx = 0.025 m (2,304 points), Table 1 ice, repulsion
+on; a sphere of radius 0.1 m starts 1 dx below the plate's centre and moves up at a constant speed
+until its bottom reaches the plate's top.  At every speed the run must end bounded, or be stopped by a
+guard with a message that names the step and what tripped; never a wrong answer printed quietly.
+Checked at the end of a bounded run:
+* every point kept, every position finite;
+* no point passed through the sphere: none is inside it by more than dx / 2 (the penalty's own
+  overlap is far smaller), and none ended below the sphere's centre within r / 2 of its axis
+  (where only a point that went through its upper half could be);
+* no energy created: the created-energy guard is on (the default), and the balance at the end is
+  at most 1e-3 of the sphere's work (the balance only falls, by what broken bonds take);
+* the plate is holed: the bonds across the sphere's path are broken (damage 1 somewhere).
+The load's peak and the balance are printed (the load of an impact grows with the speed).
+
+A penalty 40 times the default (-contact_stiffness_factor 10): the stable step is computed with
+it, so the 10 m/s impact must stay bounded with the same checks, at a smaller step.
+A sphere placed 2 dx into the plate at t = 0 (the points inside it are removed, those within the
+contact radius start pressed): the overlap is named in a warning, and the run
+(pushing up at 1 m/s for 0.02 s) stays bounded: every point finite, no energy created.
+A sheet one lattice layer thick (dx = its thickness, the paper's SUBOFF spacing in its sheet)
+cannot bend in bond-based PD: the run says so in a warning that names -pd_dx and the remedy; at
+two layers there is no such warning.
+"""
+import h5py, numpy as np
+from icepd_test import *
+
+R, DX, H = 0.1, 0.025, 0.1
+Z0 = -R - DX  # the sphere's centre at t = 0: its top 1 dx below the plate
+TRAVEL = H + 2 * R + DX  # until its bottom reaches the plate's top
+PLATE = ["-sheet_box", "0,0,0,0.6,0.6,%g" % H, "-sheet_edges", "fixed", "-pd_dx", DX, "-pd_repulsion", "1",
+         "-body_0_shape", "sphere", "-body_0_radius", R, "-monitor_energy_every", "5", "-monitor_progress", "0"]
+for v, extra in ((10.0, []), (50.0, []), (200.0, []), (10.0, ["-contact_stiffness_factor", "10"])):
+    lab = "%g m/s%s" % (v, ", penalty x 40" if extra else "")
+    d = outdir("impact-%g" % v)
+    t_end = TRAVEL / v
+    p = run(*PLATE, "-body_0_center", "0.3,0.3,%g" % Z0, "-body_0_velocity", "0,0,%g" % v, "-ts_max_time", "%.6g" % t_end,
+            "-output_dir", d, *extra, expect_ok=False)
+    if p.returncode != 0:
+        msg = (p.stdout + p.stderr)
+        check("%s: stopped by a guard that names the step" % lab, "guard tripped at step" in msg,
+              msg.strip().splitlines()[-1][:200] if msg.strip() else "no message")
+        continue
+    with h5py.File(d + "/fields.h5") as f:
+        X0 = f["reference_position"][...]
+        x = X0 + f["displacement"][...]
+        dmg = f["damage"][...]
+    check("%s: every point kept" % lab, len(x) == 24 * 24 * 4, "%d points" % len(x))
+    check("%s: every position finite" % lab, bool(np.isfinite(x).all()))
+    c = np.array([0.3, 0.3, Z0 + v * t_end])
+    r = np.linalg.norm(x - c, axis=1)
+    depth = R - r.min()
+    check("%s: no point inside the sphere by more than dx/2" % lab, depth < 0.5 * DX,
+          "deepest %.4f m inside (dx/2 = %.4f m)" % (depth, 0.5 * DX))
+    axis = np.hypot(x[:, 0] - c[0], x[:, 1] - c[1])
+    through = int(((x[:, 2] < c[2]) & (axis < 0.5 * R)).sum())
+    check("%s: no point passed through the sphere" % lab, through == 0,
+          "%d points below its centre within r/2 of its axis" % through)
+    E = read_csv(d + "/energy.csv")
+    L = read_csv(d + "/load.csv")
+    W = E["external_work_J"][-1]
+    bal = E["balance_J"][-1]
+    check("%s: no energy created (balance at the end <= 1e-3 of the work)" % lab, bal <= 1e-3 * abs(W),
+          "balance %.4g J of %.4g J of work" % (bal, W))
+    check("%s: the plate is holed (a point with damage 1)" % lab, dmg.max() > 0.999, "max damage %.3f" % dmg.max())
+    F = np.array(L["body0_Fz_N"])
+    print("      %s: peak load %.4g kN, work %.4g J, balance %.4g J, kinetic at the end %.4g J, %d broken bonds" % (
+        lab, np.abs(F).max() / 1e3, W, bal, E["kinetic_J"][-1], E["broken_bonds"][-1]))
+
+# a structure that starts inside the ice
+d = outdir("overlap")
+p = run(*PLATE, "-body_0_center", "0.3,0.3,%g" % (-R + 2 * DX), "-body_0_velocity", "0,0,1", "-ts_max_time", "0.02",
+        "-output_dir", d)
+check("overlap at t = 0: named in a warning", "warning: structure 0 starts overlapping the ice" in p.stdout,
+      str([l[:100] for l in p.stdout.splitlines() if "warning" in l.lower()][:1]))
+with h5py.File(d + "/fields.h5") as f:
+    x = f["reference_position"][...] + f["displacement"][...]
+E = read_csv(d + "/energy.csv")
+check("overlap at t = 0: every position finite", bool(np.isfinite(x).all()))
+check("overlap at t = 0: no energy created (balance <= 1e-3 of the work)", E["balance_J"][-1] <= 1e-3 * abs(E["external_work_J"][-1]),
+      "balance %.4g J of %.4g J" % (E["balance_J"][-1], E["external_work_J"][-1]))
+
+# one layer through the thickness
+for dx, warn in ((0.02, True), (0.01, False)):
+    d = outdir("layer")
+    p = run("-sheet_box", "0,0,0,0.3,0.3,0.02", "-sheet_edges", "fixed", "-pd_dx", dx, "-ts_max_steps", "2",
+            "-monitor_progress", "0", "-output_dir", d)
+    said = "one lattice layer thick along z" in p.stdout and "-pd_dx" in p.stdout
+    check("a 0.02 m sheet at dx = %g m (%s): %s" % (dx, "one layer" if warn else "two layers",
+                                                    "the warning names -pd_dx" if warn else "no warning"), said == warn)
+finish()
