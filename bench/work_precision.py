@@ -17,9 +17,11 @@ Two runs at a time (this machine has 2 cores), one rank each.  What is measured 
   experiment, not the reference: no step can remove it).
 - a scene with probes and no structures (probe.csv): the L2 difference of the probes'
   displacement histories from the reference's, relative to the reference's L2 norm; and the
-  largest |energy balance| over the run relative to the largest kinetic + strain energy.
-The noise floor: the default-step run (0.6) again with s0 x (1 + 1e-4), in double: a difference
-from the reference below it says nothing about the knob.  Wall times are one rank's on a shared
+  run's own largest |energy balance| relative to its largest kinetic + strain energy (zero for an
+  exact integrator: no reference needed).
+The noise floor: the default-step run (0.6, double) against itself with s0 x (1 + 1e-4): a
+difference from the reference below it says nothing about the knob (an elastic scene has none:
+its bonds are far from s0).  Wall times are one rank's on a shared
 2-core machine (two runs at a time); the load average is printed at the start and the end:
 compare times within one run of this script.
 """
@@ -135,35 +137,46 @@ def main():
     print("%s: speed against error; reference %g of the limit in double; load average %.2f %.2f %.2f at the start, "
           "%.2f at the end; %.0f s" % (a.scene, a.ref, load0[0], load0[1], load0[2], os.getloadavg()[0], time.time() - t0))
 
-    if has_load:
-        tR, FR, _ = load(ref, 0)
-        tf = fall_time(tR, FR)
-        m = tR <= tf
-        IR = np.trapz(FR[m], tR[m])
-        pR = FR.max()
+    def against(base):
+        """The error measures of a run against the run in base."""
+        if has_load:
+            tR, FR, _ = load(base, 0)
+            tf = fall_time(tR, FR)
+            m = tR <= tf
+            IR = np.trapz(FR[m], tR[m])
+            pR = FR.max()
 
-        def errors(d):
-            t, F, s = load(d, 0)
-            l1 = np.trapz(np.abs(np.interp(tR[m], t, F) - FR[m]), tR[m]) / IR
-            tb = first_break(d)
-            fb = float(np.interp(tb, t, F)) if tb is not None else None
-            return dict(e1=l1, e2=abs(F.max() - pR) / pR, peak=F.max(), tpeak=t[int(np.argmax(F))], fb=fb, s=s)
+            def errors(d):
+                t, F, s = load(d, 0)
+                l1 = np.trapz(np.abs(np.interp(tR[m], t, F) - FR[m]), tR[m]) / IR
+                tb = first_break(d)
+                fb = float(np.interp(tb, t, F)) if tb is not None else None
+                return dict(e1=l1, e2=abs(F.max() - pR) / pR, peak=F.max(), tpeak=t[int(np.argmax(F))], fb=fb, s=s)
+        else:
+            tR, UR = probes(base)
+            nR = np.sqrt(np.trapz((UR ** 2).sum(axis=1), tR))
+
+            def errors(d):
+                t, U = probes(d)
+                Ui = np.array([np.interp(tR, t, U[:, k]) for k in range(U.shape[1])]).T
+                return dict(e1=np.sqrt(np.trapz(((Ui - UR) ** 2).sum(axis=1), tR)) / nR, e2=energy_error(d), s=summary(d))  # e2: the run's own balance
+        return errors
+
+    if has_load:
         names = ("L1 error of the load history", "error of the peak load")
         head = "| run | dt (s) | steps | wall (s) | pair-bond updates/s | L1 load error | peak (kN) | at (s) | peak error | load at the first broken bond (kN) |" + (
             " peak against the experiment |" if a.experiment_peak else "")
     else:
-        tR, UR = probes(ref)
-        nR = np.sqrt(np.trapz((UR ** 2).sum(axis=1), tR))
-
-        def errors(d):
-            t, U = probes(d)
-            Ui = np.array([np.interp(tR, t, U[:, k]) for k in range(U.shape[1])]).T
-            return dict(e1=np.sqrt(np.trapz(((Ui - UR) ** 2).sum(axis=1), tR)) / nR, e2=energy_error(d), s=summary(d))
         names = ("L2 error of the probe histories", "largest |energy balance| / energy")
         head = "| run | dt (s) | steps | wall (s) | pair-bond updates/s | L2 probe error | energy balance error |"
-
+    errors = against(ref)
     res = {k: errors(d) for k, d in dirs.items()}
     res_ref, res_noise = errors(ref), errors(noise)
+    # the noise floor: the perturbed run against the same step unperturbed (not against the reference)
+    base06 = dirs.get(("double", 0.6))
+    floor = against(base06)(noise) if base06 else None
+    if floor and not has_load:
+        floor["e2"] = 0.0  # a run's own balance: no floor to draw
 
     def line(label, r, is_ref=False):
         s = r["s"]
@@ -184,8 +197,9 @@ def main():
         for f in fr:
             print(line("%g, %s" % (f, p), res[(p, f)]))
     print(line("noise: 0.6, double, s0 x (1 + 1e-4)", res_noise))
-    floor1 = res_noise["e1"]
-    print("\nnoise floor (%s): %.2e" % (names[0], floor1))
+    if floor:
+        print("\nnoise floor: the 0.6 double run against itself with s0 x (1 + 1e-4): %s %.2e%s" % (
+            names[0], floor["e1"], (", %s %.2e" % (names[1], floor["e2"])) if has_load else ""))
     for p in precs:
         for key, name in (("e1", names[0]), ("e2", names[1])):
             w = np.array([float(res[(p, f)]["s"]["wall_s"]) for f in fr])
@@ -210,12 +224,13 @@ def main():
                 for f, x, y in zip(fr, w, e):
                     ax.annotate("%g" % f, (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
             ax.loglog(W[front], E[front], "o", mfc="none", ms=14, mec="k", label="Pareto front (both curves)")
-            fl = max(res_noise[key], 1e-9)
-            ax.axhline(fl, color="gray", ls="--", lw=1)
-            ax.text(0.98, fl, "noise floor: s0 x (1 + 1e-4) ", transform=ax.get_yaxis_transform(), ha="right", va="bottom",
-                    fontsize=7, color="gray")
+            if floor and floor[key] > 0:
+                fl = floor[key]
+                ax.axhline(fl, color="gray", ls="--", lw=1)
+                ax.text(0.98, fl, "noise floor: 0.6 against itself with s0 x (1 + 1e-4) ", transform=ax.get_yaxis_transform(),
+                        ha="right", va="bottom", fontsize=7, color="gray")
             ax.set_xlabel("wall time, one rank (s)")
-            ax.set_ylabel("%s\nagainst %g of the limit, double" % (name, a.ref))
+            ax.set_ylabel(name if (key == "e2" and not has_load) else "%s\nagainst %g of the limit, double" % (name, a.ref))
             ax.legend(fontsize=7, loc="best")
         fig.suptitle("%s: fraction of the Lanczos limit (labels), solver error only" % a.scene, fontsize=10)
         fig.tight_layout()

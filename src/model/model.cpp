@@ -536,9 +536,13 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
     SETERRQ(comm, PETSC_ERR_NOT_CONVERGED,
             "divergence guard tripped at step %d, t = %.6g s: kinetic energy %.4g J %s (limit %g x (initial energy + "
             "|external work|) = %.4g J); fastest point at (%.4g, %.4g, %.4g) m. The time step %.4g s vs stable limit "
-            "%.4g s: reduce -ts_dt to at most the stable limit",
+            "%.4g s: reduce -ts_dt to at most the stable limit%s",
             (int)stepno, (double)t, ke, std::isfinite(ke) && fast.v != HUGE_VAL ? "is too large" : "is not finite", ledger.guard,
-            ledger.guard * ledger.budget(), p[0], p[1], p[2], step.dt, step.dt_crit);
+            ledger.guard * ledger.budget(), p[0], p[1], p[2], step.dt, step.dt_crit,
+            structures.pressed_at_start
+                ? "; or, since points started pressed into a structure (the set-up's warning), move it by at least dx/2 from "
+                  "the ice: their penalty springs' energy is not in the budget"
+                : "");
   }
   if (ledger.created_guard > 0 && stepno % ledger.check_every == 0) {
     double se, ue;

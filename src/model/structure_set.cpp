@@ -259,7 +259,7 @@ PetscErrorCode StructureSet::seat(MPI_Comm comm, const std::vector<Ijk> &pts, co
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk> &pts, const LatticeFrame &frame) const {
+PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk> &pts, const LatticeFrame &frame) {
   const double dx = frame.dx;
   PetscFunctionBeginUser;
   if (bodies.empty())
@@ -285,6 +285,9 @@ PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk
             pts.end());
   if (pts.size() < before)
     PetscCall(PetscPrintf(comm, "IcePD: %zu points inside the structures at t = 0 removed\n", before - pts.size()));
+  pressed_at_start = 0;
+  for (size_t b = 0; b < bodies.size(); ++b)
+    pressed_at_start += pressed[b];
   for (size_t b = 0; b < bodies.size(); ++b)
     if (pressed[b])
       PetscCall(PetscPrintf(comm,

@@ -51,8 +51,9 @@ public:
   // lattice point of the ice; the same list on every rank).  Rebuilds the shapes.
   PetscErrorCode seat(MPI_Comm comm, const std::vector<Ijk> &pts, const LatticeFrame &frame);
   // A structure's initial volume holds no ice: removes the lattice points inside one (prints how
-  // many) and says how many start within the contact radius (they start pressed).
-  PetscErrorCode clear_initial_volume(MPI_Comm comm, std::vector<Ijk> &pts, const LatticeFrame &frame) const;
+  // many) and says how many start within the contact radius (they start pressed: pressed_at_start).
+  PetscErrorCode clear_initial_volume(MPI_Comm comm, std::vector<Ijk> &pts, const LatticeFrame &frame);
+  size_t pressed_at_start = 0; // points within the contact radius of a structure at t = 0 (all ranks)
   // One penalty stiffness for every point, contact_factor times the stiffest point's bond
   // stiffness (kmax, N/m); the friction cap needs the step (set_step).
   void set_stiffness(double kmax);

@@ -18,6 +18,10 @@ block_vibration: 1,000 free points with a smooth initial velocity field, 10,000 
   in 1.000 to 1.008 times it) with -pd_allow_unstable_dt, the guard stops the run: non-zero exit,
   one error line naming the step, and no energy.csv passed off as a result (only
   energy.csv.partial).  So the prediction is within 5 % of the real limit, from below.
+* A long run, 100,000 steps at the default step (0.6 of the Lanczos limit): the energy stays within
+  1e-2 of its initial value (measured 8.5e-3; the O((omega dt)^2) scaling from 2.9e-3 at 0.8 of
+  Silling-Askari, 0.38 of this limit, predicts 7.2e-3) and does not drift (the last tenth's mean
+  within 1e-3 of the first's; measured 2.6e-5).
 * The speed guard names the point: with -pd_speed_guard 1e-6 (a limit of 2.6 mm/s, below the
   block's 0.1 m/s initial velocity) the run stops at its first step with one error line "speed
   guard tripped at step 1" giving the point's position and speed.
@@ -56,6 +60,14 @@ check("Lanczos limit between 1.0 and 1.1 x the lattice bound", 1.0 <= dt_lz / dt
 check("bounded at 0.95 of the Lanczos limit for 10,000 steps (energy within 5 %)", devS < 0.05 and rowsS >= 10000 // 20,
       "%.3e" % devS)
 dt_lat = dt_lz
+
+# A long run: 100,000 steps at the default step (0.6 of the Lanczos limit).  Verlet's energy error
+# stays bounded (it oscillates about a shadow energy, O((omega dt)^2)): within 1e-2 of the initial
+# energy, and the last tenth's mean within 1e-3 of the first tenth's.
+devL, driftL, rowsL, _ = energy_error(0.6, "lanczos", 100000)
+print("100,000 steps at 0.6 of the Lanczos limit: max |E - E0| / E0 = %.3e, drift %.3e over %d rows" % (devL, driftL, rowsL))
+check("long run: energy within 1e-2 for 100,000 steps", devL < 1e-2 and rowsL >= 100000 // 20, "%.3e" % devL)
+check("long run: no drift (first vs last tenth) below 1e-3", driftL < 1e-3, "%.3e" % driftL)
 
 d = outdir("unstable")
 p = run("-scene", "block_vibration", "-output_dir", d, "-monitor_progress", "0", "-ts_dt", "%.6e" % (1.05 * dt_lat),
