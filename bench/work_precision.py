@@ -51,7 +51,7 @@ def summary(d):
 BODIES = [0]
 
 
-def load(d, _body=0):
+def load(d):
     """Times and |F| of the sum of the --bodies' loads (the beam: its two loading supports), and summary.txt."""
     r = rows(os.path.join(d, "load.csv"))
     t = np.array([float(x["time_s"]) for x in r])
@@ -140,14 +140,14 @@ def main():
     def against(base):
         """The error measures of a run against the run in base."""
         if has_load:
-            tR, FR, _ = load(base, 0)
+            tR, FR, _ = load(base)
             tf = fall_time(tR, FR)
             m = tR <= tf
             IR = np.trapz(FR[m], tR[m])
             pR = FR.max()
 
             def errors(d):
-                t, F, s = load(d, 0)
+                t, F, s = load(d)
                 l1 = np.trapz(np.abs(np.interp(tR[m], t, F) - FR[m]), tR[m]) / IR
                 tb = first_break(d)
                 fb = float(np.interp(tb, t, F)) if tb is not None else None
