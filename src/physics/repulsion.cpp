@@ -53,6 +53,13 @@ void RepulsionList::add(uint32_t i, uint32_t j) {
     listed[i] = 1, active.push_back(i);
 }
 
+void RepulsionList::remove(uint32_t i, uint32_t j) {
+  std::vector<uint32_t> &r = rows[i];
+  const auto it = std::find(r.begin(), r.end(), j);
+  if (it != r.end())
+    r.erase(it); // keeps the others' order
+}
+
 void RepulsionList::add_broken(uint32_t a, uint32_t b, size_t n_own, double cut) {
   if (rows.size() != n_own)
     return;
@@ -153,9 +160,17 @@ size_t repulsion_refresh(size_t n_own, size_t n_local, const double *y4, const I
     repulsion_build(n_own, n_local, y4, ijk, st, mask, rp, list);
     return n_local;
   }
-  // First every moved point to its new reference, then each searched against all references: a
+  // First each moved point leaves the rows of the owned points near its old reference (every row
+  // that holds it: a listed pair's references are closer than d + skin), so that a row never keeps
+  // a candidate that has gone (the list stays what a build at the references would give).  Then
+  // every moved point goes to its new reference, and each is searched against all references: a
   // pair of two moved points is found from both ends, and add() keeps one entry per direction.
   const double cut = rp.d + list.skin, inv_h = 1.0 / cut;
+  for (uint32_t p : list.moved)
+    near_references(list, p, cut, [&](size_t q) {
+      if (q < n_own)
+        list.remove((uint32_t)q, p);
+    });
   for (uint32_t p : list.moved) {
     for (int a = 0; a < 3; ++a)
       list.y_build[3 * p + a] = y4[4 * p + a];

@@ -49,8 +49,9 @@ struct RepulsionList {
   // j is owned too) if their reference positions are closer than cut = d + skin.  Before the
   // first build it does nothing: the build will find the pair.
   void add_broken(uint32_t i, uint32_t j, size_t n_own, double cut);
-  // Adds j to i's row unless it is there.
+  // Adds j to i's row unless it is there; removes it if it is.
   void add(uint32_t i, uint32_t j);
+  void remove(uint32_t i, uint32_t j);
 };
 
 // Build the whole list: every local point's reference position becomes its position y4 (4 per
@@ -65,8 +66,9 @@ void repulsion_hash_references(RepulsionList &list, const RepulsionParams &rp);
 
 // Keep the list valid at positions y4: builds it if it has not been built for these n_local
 // points; otherwise searches again every point more than skin / 2 from its reference position (its
-// reference becomes where it is; its own row, if it is owned, is rebuilt, and it joins the rows of
-// the owned points it is now near), or rebuilds the whole list if more than a quarter moved.
+// reference becomes where it is; its own row, if it is owned, is rebuilt, it leaves the rows of the
+// owned points near its old reference and joins those of the owned points near its new one: the
+// list stays the one a build at the reference positions gives), or rebuilds the whole list if more than a quarter moved.
 // Returns the number of points searched again (n_local after a build).
 size_t repulsion_refresh(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
                          const RepulsionParams &rp, RepulsionList &list);

@@ -5,6 +5,7 @@
 #include "check.hpp"
 #include "physics/repulsion.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -77,7 +78,8 @@ int main() {
     std::uniform_int_distribution<size_t> pick(0, n - 1);
     std::vector<double> start(y4);
     double worst = 0;
-    size_t min_pairs = SIZE_MAX, searched = 0, bad_count = 0;
+    size_t min_pairs = SIZE_MAX, max_pairs = 0, searched = 0, bad_count = 0;
+    bool same_as_build = true;
     bool moved_only = true;
     for (int round = 0; round < 40; ++round) {
       for (size_t i = 0; i < n; ++i) {
@@ -121,6 +123,21 @@ int main() {
           for (int a = 0; a < 3; ++a) want[3 * i + a] = all[3 * i + a];
       }
       bad_count += lp != bp;
+      { // the list holds what a build at the reference positions gives: nothing stale, nothing missing
+        std::vector<double> ref4(4 * n, 0.0);
+        for (size_t p = 0; p < n; ++p)
+          for (int a = 0; a < 3; ++a) ref4[4 * p + a] = list.y_build[3 * p + a];
+        RepulsionList fresh;
+        fresh.skin = list.skin;
+        repulsion_build(n_own, n, ref4.data(), ijk.data(), st, mask.data(), rp, fresh);
+        for (size_t i = 0; i < n_own; ++i) {
+          std::vector<uint32_t> a(list.rows[i]), b(fresh.rows[i]);
+          std::sort(a.begin(), a.end());
+          std::sort(b.begin(), b.end());
+          same_as_build = same_as_build && a == b;
+        }
+        max_pairs = std::max(max_pairs, list.pairs());
+      }
       min_pairs = std::min(min_pairs, lp);
       for (size_t i = 0; i < n_own; ++i)
         for (int a = 0; a < 3; ++a) worst = std::max(worst, std::fabs(f_list[4 * i + a] - want[3 * i + a]) / scale);
@@ -128,8 +145,11 @@ int main() {
     check_true("40 refreshes: every repelling pair found each time (count equals brute force)", bad_count == 0);
     check_below("40 refreshes: list forces against brute force, relative", worst, 1e-12, "the same sums in another order");
     check_true("only the points more than skin / 2 from their reference were searched again", moved_only);
-    std::printf("      %zu points searched again in 40 rounds, %zu whole builds, at least %zu repelling pairs a round\n",
-                searched, list.builds, min_pairs);
+    check_true("after every refresh the rows are those a build at the references gives (no stale candidate)",
+               same_as_build);
+    std::printf("      %zu points searched again in 40 rounds, %zu whole builds, at least %zu repelling pairs a round, "
+                "at most %zu candidates\n",
+                searched, list.builds, min_pairs, max_pairs);
     check_true("partial: fewer points searched than 40 whole builds would", searched < 40 * n / 4);
   }
 
