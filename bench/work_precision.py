@@ -19,7 +19,7 @@ Two runs at a time (this machine has 2 cores), one rank each.  What is measured 
   displacement histories from the reference's, relative to the reference's L2 norm; and the
   run's own largest |energy balance| relative to its largest kinetic + strain energy (zero for an
   exact integrator: no reference needed).
-The noise floor: the default-step run (0.6, double) against itself with s0 x (1 + 1e-4): a
+The noise floor: the default-step run (0.6, in the first of --precisions) against itself with s0 x (1 + 1e-4): a
 difference from the reference below it says nothing about the knob (an elastic scene has none:
 its bonds are far from s0).  Wall times are one rank's on a shared
 2-core machine (two runs at a time); the load average is printed at the start and the end:
@@ -84,17 +84,38 @@ def energy_error(d):
 
 
 def run_all(jobs, reuse):
-    """jobs: (dir, options) pairs; two at a time, one rank each."""
+    """jobs: (dir, options) pairs, run two at a time (a pool: the next starts when either finishes), one rank each."""
     todo = [(d, o) for d, o in jobs if not (reuse and os.path.exists(os.path.join(d, "summary.txt")))]
-    for k in range(0, len(todo), 2):
-        procs = []
-        for d, opts in todo[k:k + 2]:
-            cmd = [ICEPD] + opts + ["-output_dir", d, "-monitor_progress", "0"]
-            procs.append((d, subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)))
-        for d, p in procs:
-            text = p.communicate()[0]
-            if p.returncode:
-                sys.exit("run %s failed:\n%s" % (d, text[-2000:]))
+    running = []
+
+    def finish(entry):
+        d, p = entry
+        text = p.communicate()[0]
+        if p.returncode:
+            sys.exit("run %s failed:\n%s" % (d, text[-2000:]))
+
+    for d, opts in todo:
+        while len(running) >= 2:
+            for e in running:
+                if e[1].poll() is not None:
+                    running.remove(e)
+                    finish(e)
+                    break
+            else:
+                time.sleep(1)
+        cmd = [ICEPD] + opts + ["-output_dir", d, "-monitor_progress", "0"]
+        running.append((d, subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)))
+    for e in running:
+        finish(e)
+
+
+def broken(d):
+    """Times and broken-bond counts of energy.csv (None if it has none)."""
+    p = os.path.join(d, "energy.csv")
+    if not os.path.exists(p):
+        return None
+    r = rows(p)
+    return np.array([float(x["time_s"]) for x in r]), np.array([float(x["broken_bonds"]) for x in r])
 
 
 def main():
@@ -123,16 +144,20 @@ def main():
     ref = os.path.join(out, "ref_%.3f" % a.ref)
     dirs = {(p, f): os.path.join(out, "%s_%.3f" % (p, f)) for p in precs for f in fr}
     noise = os.path.join(out, "noise_s0_1e-4")
-    # the reference first, the expensive (small) steps next, so that pairs finish together
+    # the noise floor's run: 0.6 of the limit in the first listed precision, s0 x (1 + 1e-4); s0 from
+    # a one-step run of the scene as given (the extra options may set it)
+    npr = precs[0]
+    probe_dir = os.path.join(out, "s0_probe")
+    run_all([(probe_dir, base + ["-ts_max_steps", "1"])], a.reuse)
+    s0 = float(summary(probe_dir)["s0"])
+    # the reference first, the expensive (small) steps next, so that the pool ends together
     jobs = [(ref, base + ["-pd_dt_safety", str(a.ref), "-pd_bond_precision", "double"])]
     jobs += [(dirs[(p, f)], base + ["-pd_dt_safety", str(f), "-pd_bond_precision", p])
              for f in sorted(fr) for p in precs]
+    jobs.insert(2, (noise, base + ["-pd_dt_safety", "0.6", "-pd_bond_precision", npr, "-pd_s0", "%.12g" % (s0 * (1 + 1e-4))]))
     load0 = os.getloadavg()
     t0 = time.time()
     run_all(jobs, a.reuse)
-    s0 = float(summary(ref)["s0"])
-    run_all([(noise, base + ["-pd_dt_safety", "0.6", "-pd_bond_precision", "double", "-pd_s0", "%.12g" % (s0 * (1 + 1e-4))])],
-            a.reuse)
     has_load = os.path.exists(os.path.join(ref, "load.csv")) and len(rows(os.path.join(ref, "load.csv"))) > 1
     print("%s: speed against error; reference %g of the limit in double; load average %.2f %.2f %.2f at the start, "
           "%.2f at the end; %.0f s" % (a.scene, a.ref, load0[0], load0[1], load0[2], os.getloadavg()[0], time.time() - t0))
@@ -146,12 +171,19 @@ def main():
             IR = np.trapz(FR[m], tR[m])
             pR = FR.max()
 
+            bR = broken(base)
+
             def errors(d):
                 t, F, s = load(d)
                 l1 = np.trapz(np.abs(np.interp(tR[m], t, F) - FR[m]), tR[m]) / IR
                 tb = first_break(d)
                 fb = float(np.interp(tb, t, F)) if tb is not None else None
-                return dict(e1=l1, e2=abs(F.max() - pR) / pR, peak=F.max(), tpeak=t[int(np.argmax(F))], fb=fb, s=s)
+                eb = None  # the L1 difference of the broken-bond count over time, relative to the reference's integral
+                b = broken(d)
+                if bR is not None and b is not None and np.trapz(bR[1], bR[0]) > 0:
+                    eb = np.trapz(np.abs(np.interp(bR[0], b[0], b[1]) - bR[1]), bR[0]) / np.trapz(bR[1], bR[0])
+                return dict(e1=l1, e2=abs(F.max() - pR) / pR, peak=F.max(), tpeak=t[int(np.argmax(F))], fb=fb, eb=eb,
+                            nb=float(s["broken_bonds"]), s=s)
         else:
             tR, UR = probes(base)
             nR = np.sqrt(np.trapz((UR ** 2).sum(axis=1), tR))
@@ -164,7 +196,7 @@ def main():
 
     if has_load:
         names = ("L1 error of the load history", "error of the peak load")
-        head = "| run | dt (s) | steps | wall (s) | pair-bond updates/s | L1 load error | peak (kN) | at (s) | peak error | load at the first broken bond (kN) |" + (
+        head = "| run | dt (s) | steps | wall (s) | pair-bond updates/s | L1 load error | peak (kN) | at (s) | peak error | load at the first broken bond (kN) | broken bonds at the end | L1 error of broken bonds over time |" + (
             " peak against the experiment |" if a.experiment_peak else "")
     else:
         names = ("L2 error of the probe histories", "largest |energy balance| / energy")
@@ -173,7 +205,7 @@ def main():
     res = {k: errors(d) for k, d in dirs.items()}
     res_ref, res_noise = errors(ref), errors(noise)
     # the noise floor: the perturbed run against the same step unperturbed (not against the reference)
-    base06 = dirs.get(("double", 0.6))
+    base06 = dirs.get((npr, 0.6))
     floor = against(base06)(noise) if base06 else None
     if floor and not has_load:
         floor["e2"] = 0.0  # a run's own balance: no floor to draw
@@ -183,7 +215,8 @@ def main():
         cells = [label, "%.3e" % float(s["dt_s"]), s["steps"], "%.1f" % float(s["wall_s"]), "%.3g" % float(s["pair_bond_updates_per_s"])]
         if has_load:
             cells += ["ref" if is_ref else "%.2e" % r["e1"], "%.3f" % (r["peak"] / 1e3), "%.4f" % r["tpeak"],
-                      "ref" if is_ref else "%.2e" % r["e2"], "-" if r["fb"] is None else "%.3f" % (r["fb"] / 1e3)]
+                      "ref" if is_ref else "%.2e" % r["e2"], "-" if r["fb"] is None else "%.3f" % (r["fb"] / 1e3), "%.0f" % r["nb"],
+                      "ref" if is_ref else ("-" if r["eb"] is None else "%.2e" % r["eb"])]
             if a.experiment_peak:
                 cells.append("%+.1f %%" % (100 * (r["peak"] / 1e3 / a.experiment_peak - 1)))
         else:
@@ -196,12 +229,16 @@ def main():
     for p in precs:
         for f in fr:
             print(line("%g, %s" % (f, p), res[(p, f)]))
-    print(line("noise: 0.6, double, s0 x (1 + 1e-4)", res_noise))
+    print(line("noise: 0.6, %s, s0 x (1 + 1e-4)" % npr, res_noise))
     if floor:
-        print("\nnoise floor: the 0.6 double run against itself with s0 x (1 + 1e-4): %s %.2e%s" % (
-            names[0], floor["e1"], (", %s %.2e" % (names[1], floor["e2"])) if has_load else ""))
+        print("\nnoise floor: the 0.6 %s run against itself with s0 x (1 + 1e-4): %s %.2e%s" % (
+            npr, names[0], floor["e1"], (", %s %.2e" % (names[1], floor["e2"])) if has_load else "") +
+            (", broken bonds over time %.2e" % floor["eb"] if has_load and floor.get("eb") is not None else ""))
+    panels = [("e1", names[0]), ("e2", names[1])]
+    if has_load and all(r["eb"] is not None for r in res.values()):
+        panels.append(("eb", "L1 error of the broken bonds over time"))
     for p in precs:
-        for key, name in (("e1", names[0]), ("e2", names[1])):
+        for key, name in panels:
             w = np.array([float(res[(p, f)]["s"]["wall_s"]) for f in fr])
             e = np.array([res[(p, f)][key] for f in fr])
             front = [fr[i] for i in range(len(fr)) if not any(w[j] <= w[i] and e[j] < e[i] for j in range(len(fr)) if j != i)]
@@ -211,9 +248,9 @@ def main():
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-        fig, axs = plt.subplots(1, 2, figsize=(10, 4.2))
+        fig, axs = plt.subplots(1, len(panels), figsize=(5 * len(panels), 4.2))
         allw = [(float(res[k]["s"]["wall_s"]), k) for k in res]
-        for ax, key, name in ((axs[0], "e1", names[0]), (axs[1], "e2", names[1])):
+        for ax, (key, name) in zip(axs, panels):
             W = np.array([w for w, _ in allw])
             E = np.array([max(res[k][key], 1e-9) for _, k in allw])
             front = [i for i in range(len(W)) if not any(W[j] <= W[i] and E[j] < E[i] for j in range(len(W)) if j != i)]
@@ -224,7 +261,7 @@ def main():
                 for f, x, y in zip(fr, w, e):
                     ax.annotate("%g" % f, (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
             ax.loglog(W[front], E[front], "o", mfc="none", ms=14, mec="k", label="Pareto front (both curves)")
-            if floor and floor[key] > 0:
+            if floor and floor.get(key) and floor[key] > 0:
                 fl = floor[key]
                 ax.axhline(fl, color="gray", ls="--", lw=1)
                 ax.text(0.98, fl, "noise floor: 0.6 against itself with s0 x (1 + 1e-4) ", transform=ax.get_yaxis_transform(),
