@@ -38,8 +38,14 @@ PetscErrorCode Conditions::set_from_options(MPI_Comm comm) {
   ICEPD_OPT_REAL("-ic_sine_amplitude", "Initial velocity A sin(pi s) over the ice bounding box (m/s)", &ic_sine_amplitude, NULL);
   ICEPD_OPT_INT("-ic_sine_component", "Velocity component of the sine field (0,1,2 = x,y,z)", &ic_sine_component, NULL);
   ICEPD_OPT_INT("-ic_sine_axis", "Axis along which the sine field varies (0,1,2 = x,y,z)", &ic_sine_axis, NULL);
+  ICEPD_OPT_REAL("-sheet_foundation",
+                 "Water under the ice: a Winkler foundation of this stiffness per unit area of the ice's bottom face, rho_w g "
+                 "(N/m^3; sea water 1.005e4; 0 = none, the seed's set-up)",
+                 &foundation, NULL);
 
   PetscOptionsEnd();
+  ICEPD_CHECK_RANGE(foundation >= 0 && foundation <= 1e6, "-sheet_foundation", foundation,
+                    "0 <= k <= 1e6 N/m^3 (water is 1e4; a stiffer bed is not water)");
   ICEPD_CHECK_RANGE(ic_sine_component >= 0 && ic_sine_component <= 2, "-ic_sine_component", ic_sine_component, "0, 1 or 2");
   ICEPD_CHECK_RANGE(ic_sine_axis >= 0 && ic_sine_axis <= 2, "-ic_sine_axis", ic_sine_axis, "0, 1 or 2");
   PetscFunctionReturn(0);
@@ -123,6 +129,28 @@ PetscErrorCode Conditions::apply(const PointSet &pts, double dx, double rho) {
                "-sheet_edges fixed: the clamped band %d holds no material point (a sheet thinner than the lattice?)",
                (int)k - n_user_);
   }
+  found_pts.clear();
+  found_k.clear();
+  if (foundation > 0) { // the lowest lattice layer of all the ice, less the constrained points
+    PointSet::Field<PetscReal> X0, vol;
+    PetscCall(pts.get("X0", X0));
+    PetscCall(pts.get("vol", vol));
+    double zmin = 1e300;
+    for (size_t i = 0; i < n; ++i)
+      zmin = std::min(zmin, (double)X0[3 * i + 2]);
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &zmin, 1, MPI_DOUBLE, MPI_MIN, comm));
+    for (size_t i = 0; i < n; ++i)
+      if (!constrained[i] && X0[3 * i + 2] < zmin + 0.5 * dx) {
+        found_pts.push_back((uint32_t)i);
+        found_k.push_back(foundation * vol[i] / dx); // rho_w g times the bottom face dx^2 (vol / dx)
+      }
+    unsigned long nf = found_pts.size();
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &nf, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+    PetscCall(PetscPrintf(comm,
+                          "IcePD foundation: water under the ice, %g N/m^3 on the bottom face: a spring on each of the %lu points "
+                          "of the lowest layer (z < %g m)\n",
+                          foundation, nf, zmin + 0.5 * dx));
+  }
   cons_pts.clear();
   cons_bc.clear();
   for (size_t i = 0; i < n; ++i)
@@ -143,6 +171,8 @@ double Conditions::power(const double *x) const {
     for (size_t i = 0; i < constrained.size(); ++i)
       for (int a = 0; a < 3; ++a)
         p += body_force[3 * i + a] * x[6 * i + 3 + a];
+  for (size_t k = 0; k < found_pts.size(); ++k) // the foundation's springs: -k u_z v_z (the water's work)
+    p -= found_k[k] * x[6 * found_pts[k] + 2] * x[6 * found_pts[k] + 5];
   return p;
 }
 

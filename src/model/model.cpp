@@ -363,6 +363,7 @@ PetscErrorCode Model::rhs(double t, const double *x, double *gv) {
     for (size_t i = 0; i < n; ++i)
       for (int a = 0; a < 3; ++a)
         gv[6 * i + 3 + a] += bf[3 * i + a] * s[i];
+  conditions.foundation_accel(x, s, gv);
   for (size_t k = 0; k < conditions.cons_pts.size(); ++k)
     for (int a = 0; a < 3; ++a)
       conditions.reaction[3 * k + a] = f4[4 * conditions.cons_pts[k] + a];

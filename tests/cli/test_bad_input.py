@@ -31,6 +31,7 @@ CASES = [
     ("negative created-energy guard", ["-pd_energy_created_guard", "-1"], ["-pd_energy_created_guard -1", ">= 0"], None),
     ("zero check interval", ["-pd_energy_check_every", "0"], ["-pd_energy_check_every 0", ">= 1"], None),
     ("negative speed guard", ["-pd_speed_guard", "-2"], ["-pd_speed_guard -2", ">= 0"], None),
+    ("negative foundation", ["-sheet_foundation", "-1"], ["-sheet_foundation -1", "0 <= k <= 1e6 N/m^3"], None),
     ("repulsion skin out of range", ["-pd_repulsion_skin", "5"], ["-pd_repulsion_skin 5", "0 <= skin <= 2"], None),
     ("unknown bond kernel", ["-pd_bond_kernel", "fast"], ["fast", "-pd_bond_kernel", "sweep csr"], None),
     ("single precision without the sweep", ["-pd_bond_kernel", "csr", "-pd_bond_precision", "single"],
