@@ -8,6 +8,7 @@ cd "$(dirname "$0")/.."
 ICEPD=${ICEPD:-build/bin/icepd}
 OUT=output/fpb_study
 RAMP="0,0,0,0,0.04,0,0,0.003" # rest to 3 mm/s over 0.04 s, about one period of the first bending mode
+HALF="0,0,0,0,0.04,0,0,0.0015" # half the rate, the same ramp time
 mkdir -p $OUT
 # Calibration: failure is stretch-controlled, so the peak force scales with s0; the s0 that hits
 # the experiment's 6.286 kN is s0 = 1.5e-4 x 6286 / (peak at s0 = 1.5e-4), checked by a run with it.
@@ -38,6 +39,13 @@ cases=${*:-"d040_s150 d040_cal d040_cal_S1 d040_cal_R025 d040_cal_R100 d040_tabl
 S0_CAL_040=$( [ -f $OUT/s0_cal_dx040.txt ] && awk "{print \$NF}" $OUT/s0_cal_dx040.txt || true)
 for c in $cases; do
   case $c in
+    # is the calibrated peak quasi-static? the preset (mass scale 4, contact damping 0.5), then
+    # without contact damping, at real inertia, and at half the loading rate (1.5 mm/s, the same
+    # 0.04 s ramp); postprocess/fpb_primary.py reads them
+    q040_base)     run $c -scene four_point_bending_calibrated_dx040 -monitor_energy_every 10 ;;
+    q040_z0)       run $c -scene four_point_bending_calibrated_dx040 -monitor_energy_every 10 -contact_damping 0 ;;
+    q040_S1)       run $c -scene four_point_bending_calibrated_dx040 -monitor_energy_every 10 -pd_mass_scale 1 ;;
+    q040_half)     run $c -scene four_point_bending_calibrated_dx040 -monitor_energy_every 10 -body_0_velocity $HALF -body_1_velocity $HALF -ts_max_time 0.9 ;;
     d040_table1)   run $c -scene four_point_bending_dx040 -pd_mass_scale 100 -ts_max_time 6 ;;
     d040_s150)     run $c -scene four_point_bending_dx040 -pd_s0 1.5e-4 -pd_mass_scale 4 -ts_max_time 0.6 ;;
     d040_cal)      S0_CAL_040=$(calibrated d040_s150); echo "calibrated s0 at dx = 0.04: $S0_CAL_040" | tee $OUT/s0_cal_dx040.txt
