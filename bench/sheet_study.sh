@@ -30,6 +30,10 @@ for c in "$@"; do
     cyl050_turn22) run $c -scene cylinder_penetration_dx050 -pd_lattice_angle 22.5 ;;
     cyl050_turn30) run $c -scene cylinder_penetration_dx050 -pd_lattice_angle 30 ;;
     cyl050_turn45) run $c -scene cylinder_penetration_dx050 -pd_lattice_angle 45 ;;
+    # water under the sheet (issue 13): a Winkler foundation rho_w g (sea water), edges clamped or free (a floating sheet)
+    cyl050_found)  run $c -scene cylinder_penetration_dx050 -sheet_foundation 1.005e4 ;;
+    cyl050_float)  run $c -scene cylinder_penetration_dx050 -sheet_edges free -sheet_foundation 1.005e4 ;;
+    cyl033_float)  run $c -scene cylinder_penetration_dx033 -sheet_edges free -sheet_foundation 1.005e4 ;;
     cyl033_turn0)  run $c -scene cylinder_penetration_dx033 ;;
     cyl033_turn22) run $c -scene cylinder_penetration_dx033 -pd_lattice_angle 22.5 ;;
     cyl033_t1)    run $c -scene cylinder_penetration_dx033 ;;
