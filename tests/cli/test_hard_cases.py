@@ -9,9 +9,12 @@ until its bottom reaches the plate's top.  At every speed the run must end bound
 guard with a message that names the step and what tripped; never a wrong answer printed quietly.
 Checked at the end of a bounded run:
 * every point kept, every position finite;
-* no point passed through the sphere: none is inside it by more than dx / 2 (the penalty's own
-  overlap is far smaller), and none ended in the tube the sphere swept, below its centre and
-  within r / 2 of its axis (where only a point that went through it could be);
+* no point passed through the sphere: at 40 snapshot times through the run (the sphere moves 8 mm
+  between two of them at every speed, so a point going through it, 0.2 m across, would be inside
+  it in about 24) and at the end, none is inside it by more than dx / 2 (the penalty's own
+  overlap is far smaller).  An end-state check alone cannot tell: loose rim debris can fall into
+  the tube the sphere swept after it has passed (measured: 3 such points at 10 m/s with the
+  stiff penalty, the rim's bottom layer, all of them outside the sphere's footprint at t = 0);
 * no energy created: the created-energy guard is on (the default), and the balance at the end is
   at most 1e-3 of the sphere's work (the balance only falls, by what broken bonds take);
 * the plate is holed: the bonds across the sphere's path are broken (damage 1 somewhere).
@@ -40,8 +43,9 @@ for v, extra in ((10.0, []), (50.0, []), (200.0, []), (10.0, ["-contact_stiffnes
     lab = "%g m/s%s" % (v, ", penalty x 40" if extra else "")
     d = outdir("impact-%g" % v)
     t_end = TRAVEL / v
+    snaps = ",".join("%.6g" % (t_end * k / 41) for k in range(1, 41))
     p = run(*PLATE, "-body_0_center", "0.3,0.3,%g" % Z0, "-body_0_velocity", "0,0,%g" % v, "-ts_max_time", "%.6g" % t_end,
-            "-output_dir", d, *extra, expect_ok=False)
+            "-snapshot_times", snaps, "-output_dir", d, *extra, expect_ok=False)
     if p.returncode != 0:
         msg = (p.stdout + p.stderr)
         check("%s: stopped by a guard that names the step" % lab, "guard tripped at step" in msg,
@@ -55,16 +59,22 @@ for v, extra in ((10.0, []), (50.0, []), (200.0, []), (10.0, ["-contact_stiffnes
     check("%s: every point kept" % lab, len(x) == made, "%d of %d points" % (len(x), made))
     check("%s: every position finite" % lab, bool(np.isfinite(x).all()))
     c = np.array([0.3, 0.3, Z0 + v * t_end])
-    r = np.linalg.norm(x - c, axis=1)
-    depth = R - r.min()
-    check("%s: no point inside the sphere by more than dx/2" % lab, depth < 0.5 * DX,
+    depth = R - np.linalg.norm(x - c, axis=1).min()
+    check("%s: no point inside the sphere by more than dx/2 at the end" % lab, depth < 0.5 * DX,
           "deepest %.4f m inside (dx/2 = %.4f m)" % (depth, 0.5 * DX))
-    axis = np.hypot(x[:, 0] - c[0], x[:, 1] - c[1])
-    # in the tube the sphere swept, below its centre: where only a point that went through it can be
-    # (debris flung below where the sphere started, z < Z0 - R, never met it on its way)
-    through = int(((x[:, 2] < c[2]) & (x[:, 2] > Z0 - R) & (axis < 0.5 * R)).sum())
-    check("%s: no point passed through the sphere" % lab, through == 0,
-          "%d points in the swept tube below its centre, within r/2 of its axis" % through)
+    worst, when, n_snap = -1e300, 0.0, 0
+    with h5py.File(d + "/snapshots.h5") as f:
+        for k in f:
+            if not k.startswith("snap_"):
+                continue
+            ts = float(f[k].attrs["time"])
+            cs = np.array([0.3, 0.3, Z0 + v * ts])
+            dk = R - np.linalg.norm(f[k]["position"][...] - cs, axis=1).min()
+            n_snap += 1
+            if dk > worst:
+                worst, when = dk, ts
+    check("%s: no point passed through the sphere (never deeper than dx/2 in %d snapshots)" % (lab, n_snap),
+          n_snap == 40 and worst < 0.5 * DX, "deepest %.4f m inside, at t = %.4g s" % (worst, when))
     E = read_csv(d + "/energy.csv")
     L = read_csv(d + "/load.csv")
     W = E["external_work_J"][-1]
