@@ -49,8 +49,9 @@ struct RepulsionList {
   // j is owned too) if their reference positions are closer than cut = d + skin.  Before the
   // first build it does nothing: the build will find the pair.
   void add_broken(uint32_t i, uint32_t j, size_t n_own, double cut);
-  // Adds j to i's row unless it is there; removes it if it is.
+  // Adds j to i's row unless it is there.
   void add(uint32_t i, uint32_t j);
+  // Removes j from i's row if it is there (the others keep their order).
   void remove(uint32_t i, uint32_t j);
 };
 
@@ -68,7 +69,8 @@ void repulsion_hash_references(RepulsionList &list, const RepulsionParams &rp);
 // points; otherwise searches again every point more than skin / 2 from its reference position (its
 // reference becomes where it is; its own row, if it is owned, is rebuilt, it leaves the rows of the
 // owned points near its old reference and joins those of the owned points near its new one: the
-// list stays the one a build at the reference positions gives), or rebuilds the whole list if more than a quarter moved.
+// list stays the one a build at the reference positions gives), or rebuilds the whole list if more
+// than a quarter moved.
 // Returns the number of points searched again (n_local after a build).
 size_t repulsion_refresh(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
                          const RepulsionParams &rp, RepulsionList &list);
