@@ -61,13 +61,10 @@ def load(d):
 
 def first_break(d):
     """Time of the first energy.csv row with a broken bond (None if none broke)."""
-    p = os.path.join(d, "energy.csv")
-    if not os.path.exists(p):
+    b = broken(d)
+    if b is None or not (b[1] > 0).any():
         return None
-    for r in rows(p):
-        if float(r["broken_bonds"]) > 0:
-            return float(r["time_s"])
-    return None
+    return float(b[0][np.argmax(b[1] > 0)])
 
 
 def probes(d):
