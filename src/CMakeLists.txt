@@ -6,7 +6,7 @@
 #     lattice      lattice indices, boxes, the bond stencil
 #     physics      PMB bond forces and energy, repulsion springs, the stable step  (lattice)
 #     bonds        bond families, commit of broken bonds, the lattice-offset sweep (physics)
-#     structures   analytic shapes, SUBOFF, penalty contact
+#     structures   analytic shapes, SUBOFF, triangle meshes (CGAL's AABB tree), penalty contact
 #     metrics      crack counting on rings
 #   PETSc plumbing:
 #     base         errors, profiling events, option reading, whole-file output     (lattice)
@@ -46,7 +46,8 @@ endfunction()
 icepd_layer(lattice SOURCES lattice/lattice.cpp lattice/partition.cpp)
 icepd_layer(physics SOURCES physics/pmb.cpp physics/repulsion.cpp physics/stability.cpp DEPENDS lattice LINK Eigen3::Eigen)
 icepd_layer(bonds SOURCES bonds/family.cpp bonds/sweep.cpp DEPENDS physics lattice)
-icepd_layer(structures SOURCES structures/shape.cpp structures/suboff.cpp structures/contact.cpp LINK Eigen3::Eigen)
+icepd_layer(structures SOURCES structures/shape.cpp structures/suboff.cpp structures/contact.cpp structures/trimesh.cpp
+                        structures/mesh_shape.cpp LINK Eigen3::Eigen CGAL::CGAL)
 icepd_layer(metrics SOURCES metrics/crack_rings.cpp)
 foreach(k lattice physics bonds structures metrics)
   target_compile_options(icepd_${k} PRIVATE ${ICEPD_KERNEL_FLAGS})
@@ -73,7 +74,8 @@ execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} rev-parse --short HEAD OUTPUT
 if(ICEPD_GIT)
   set(ICEPD_GIT_SUFFIX "-${ICEPD_GIT}")
 endif()
-target_compile_definitions(icepd_app PRIVATE ICEPD_OPTIONS_DIR="${ICEPD_OPTIONS_DIR}"
+target_compile_definitions(icepd_base PRIVATE ICEPD_OPTIONS_DIR="${ICEPD_OPTIONS_DIR}")
+target_compile_definitions(icepd_app PRIVATE
                                              ICEPD_VERSION="${PROJECT_VERSION}${ICEPD_GIT_SUFFIX}")
 
 add_executable(icepd main.cpp)
@@ -83,3 +85,7 @@ set_target_properties(icepd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_D
 add_executable(kernel_bench ${CMAKE_SOURCE_DIR}/bench/kernel_bench.cpp)
 target_link_libraries(kernel_bench PRIVATE icepd_kernels)
 set_target_properties(kernel_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(icepd_stl tools/icepd_stl.cpp) # meshes for the tests and example scenes; checks a user's mesh
+target_link_libraries(icepd_stl PRIVATE icepd_structures)
+set_target_properties(icepd_stl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

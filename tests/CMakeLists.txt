@@ -1,5 +1,5 @@
 # Unit tests: kernels and formulas, no PETSc.
-foreach(t test_formulas test_kernels test_structures test_suboff test_cracks test_repulsion test_stability test_sweep test_partition)
+foreach(t test_formulas test_kernels test_structures test_suboff test_mesh test_cracks test_repulsion test_stability test_sweep test_partition)
   add_executable(${t} unit/${t}.cpp)
   target_link_libraries(${t} PRIVATE icepd_kernels)
   add_test(NAME unit.${t} COMMAND ${t})
@@ -7,13 +7,13 @@ foreach(t test_formulas test_kernels test_structures test_suboff test_cracks tes
 endforeach()
 
 # Command-line tests: run the icepd executable and check its output files.
-set(cli_env "ICEPD=$<TARGET_FILE:icepd>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/cli;ICEPD_OPTIONS_DIR=${CMAKE_SOURCE_DIR}/options;OMPI_MCA_rmaps_base_oversubscribe=1")
-foreach(t wave ts_types energy failure bad_input eval_count repulsion options monitors write_failure energy_springs contact_cull checkpoint option_fuzz hard_cases foundation)
+set(cli_env "ICEPD=$<TARGET_FILE:icepd>;ICEPD_STL=$<TARGET_FILE:icepd_stl>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/cli;ICEPD_OPTIONS_DIR=${CMAKE_SOURCE_DIR}/options;OMPI_MCA_rmaps_base_oversubscribe=1")
+foreach(t wave ts_types energy failure bad_input eval_count repulsion options monitors write_failure energy_springs contact_cull checkpoint option_fuzz hard_cases foundation mesh_body)
   add_test(NAME cli.${t} COMMAND ${ICEPD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_${t}.py)
   set_tests_properties(cli.${t} PROPERTIES ENVIRONMENT "${cli_env}" LABELS "cli" TIMEOUT 120 SKIP_RETURN_CODE 77)
 endforeach()
 
-set_tests_properties(cli.checkpoint cli.option_fuzz cli.hard_cases PROPERTIES TIMEOUT 300) # a dozen runs each; about 60, 80 and 60 s alone
+set_tests_properties(cli.checkpoint cli.option_fuzz cli.hard_cases cli.mesh_body PROPERTIES TIMEOUT 300) # a dozen runs each; about 60, 80 and 60 s alone
 
 # Four-point bending, elastic check against beam theory, without and with the surface correction
 foreach(mode none directional)

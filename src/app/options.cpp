@@ -12,11 +12,6 @@
 
 namespace icepd {
 
-std::string options_dir() {
-  const char *env = std::getenv("ICEPD_OPTIONS_DIR");
-  return env && *env ? env : ICEPD_OPTIONS_DIR;
-}
-
 std::vector<std::string> available_scenes() {
   std::vector<std::string> names;
   if (DIR *d = opendir(options_dir().c_str())) {

@@ -3,6 +3,8 @@
 // merged under the command line (the command line wins).  Every other option belongs to the
 // component that reads it (model/, monitors/).
 #pragma once
+#include "base/files.hpp"
+
 #include <petscsys.h>
 
 #include <string>
@@ -25,7 +27,6 @@ PetscErrorCode load_scene_preset(MPI_Comm comm, int argc, char **argv, std::stri
 std::string options_file_problem(const std::string &path);
 
 // Names of the scene presets found in the options folder.
-std::vector<std::string> available_scenes();
-std::string options_dir();
+std::vector<std::string> available_scenes(); // options_dir() is in base/files.hpp
 
 } // namespace icepd

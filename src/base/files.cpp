@@ -1,12 +1,29 @@
 #include "base/files.hpp"
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <sys/stat.h>
 #include <unistd.h>
 
 namespace icepd {
+
+std::string options_dir() {
+  const char *env = std::getenv("ICEPD_OPTIONS_DIR");
+  return env && *env ? env : ICEPD_OPTIONS_DIR;
+}
+
+std::string find_data_file(const std::string &given) {
+  struct stat st;
+  if (given.empty()) return "";
+  if (stat(given.c_str(), &st) == 0 && S_ISREG(st.st_mode)) return given;
+  if (given[0] != '/') {
+    const std::string p = options_dir() + "/" + given;
+    if (stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode)) return p;
+  }
+  return "";
+}
 
 PetscErrorCode ensure_output_dir(MPI_Comm comm, const std::string &dir) {
   int rank, ok = 1;

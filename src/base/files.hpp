@@ -10,6 +10,13 @@
 
 namespace icepd {
 
+// Where -scene NAME finds options/NAME.opts: $ICEPD_OPTIONS_DIR, else the source tree's options/.
+std::string options_dir();
+// A data file an option names (a structure's mesh): as given if it exists (absolute, or relative to
+// the working folder), else relative to options_dir(), so a preset can name the files beside it;
+// "" if neither exists.
+std::string find_data_file(const std::string &given);
+
 // Create the folder (and parents) and check it is writable; nothing is left in it.
 PetscErrorCode ensure_output_dir(MPI_Comm comm, const std::string &dir);
 

@@ -1,6 +1,8 @@
 #include "model/structure_set.hpp"
 
+#include "base/files.hpp"
 #include "base/option_read.hpp"
+#include "structures/mesh_shape.hpp"
 #include "structures/suboff.hpp"
 
 #include <algorithm>
@@ -8,9 +10,27 @@
 
 namespace icepd {
 
-const char *const kShapeTypeNames[] = {"cylinder", "sphere", "box", "halfspace", "suboff", "ShapeType", "SHAPE_", nullptr};
+const char *const kShapeTypeNames[] = {"cylinder", "sphere", "box", "halfspace", "suboff", "mesh", "ShapeType", "SHAPE_", nullptr};
 
-// One analytic part of a structure; prefix is "-body_N_" or "-body_N_part_K_".  *set: it exists.
+// A body frame from an axis and an up direction (SUBOFF, meshes): both non-zero, not parallel.
+static PetscErrorCode check_frame(MPI_Comm comm, const PartSpec &p, const std::string &ax, const std::string &up) {
+  PetscFunctionBeginUser;
+  const Vec3 a(p.axis[0], p.axis[1], p.axis[2]), u(p.up[0], p.up[1], p.up[2]);
+  PetscCheck(a.norm() > 0 && a.cross(u).norm() > 1e-6 * a.norm() * u.norm(), comm, PETSC_ERR_USER_INPUT,
+             "%s, %s: the axis must be non-zero and the up direction not parallel to it", ax.c_str(), up.c_str());
+  PetscFunctionReturn(0);
+}
+
+// The rotation whose rows are the body axes x, y, z in world coordinates (x along axis, z towards up).
+static Eigen::Matrix3d body_axes(const PartSpec &p) {
+  const Vec3 ex = Vec3(p.axis[0], p.axis[1], p.axis[2]).normalized(), u(p.up[0], p.up[1], p.up[2]);
+  const Vec3 ez = (u - u.dot(ex) * ex).normalized(), ey = ez.cross(ex);
+  Eigen::Matrix3d R;
+  R.row(0) = ex, R.row(1) = ey, R.row(2) = ez;
+  return R;
+}
+
+// One part of a structure; prefix is "-body_N_" or "-body_N_part_K_".  *set: it exists.
 static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, const std::string &pre, PartSpec &p,
                                 PetscBool *set) {
   PetscBool has;
@@ -62,15 +82,54 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
     PetscCall(
         read_vec3_option(PetscOptionsObject, comm, ax.c_str(), "SUBOFF: hull axis from bow to stern x,y,z (1)", p.axis, &has));
     PetscCall(read_vec3_option(PetscOptionsObject, comm, up.c_str(), "SUBOFF: direction of the sail x,y,z (1)", p.up, &has));
-    {
-      const double *a = p.axis, *u = p.up;
-      const double cx = a[1] * u[2] - a[2] * u[1], cy = a[2] * u[0] - a[0] * u[2], cz = a[0] * u[1] - a[1] * u[0];
-      const double na = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]),
-                   nu = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-      PetscCheck(na > 0 && std::sqrt(cx * cx + cy * cy + cz * cz) > 1e-6 * na * nu, comm, PETSC_ERR_USER_INPUT,
-                 "%s, %s: the axis must be non-zero and the sail direction not parallel to it", ax.c_str(), up.c_str());
-    }
+    PetscCall(check_frame(comm, p, ax, up));
     break;
+  case ShapeType::mesh: {
+    const std::string fl = pre + "file", sc = pre + "scale";
+    char path[PETSC_MAX_PATH_LEN] = "";
+    note_option(fl.c_str());
+    PetscCall(PetscOptionsString(fl.c_str(), "Mesh: a closed triangle mesh, .stl (binary or ASCII) or .obj (a path, or a file "
+                                 "beside the scene presets)", NULL, path, path, sizeof(path), &has));
+    PetscCall(need(fl, "a .stl or .obj file"));
+    PetscCall(check_option_value(comm, sc.c_str(), "metres per file unit (1)", OptKind::real));
+    PetscCall(PetscOptionsReal(sc.c_str(), "Mesh: metres per unit of the file (0.001 for millimetres) (m)", NULL, p.scale, &p.scale,
+                               NULL));
+    PetscCheck(p.scale > 0 && p.scale <= 1e6, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: 0 < scale <= 1e6 m a unit",
+               sc.c_str(), fmt_num(p.scale).c_str());
+    PetscCall(read_vec3_option(PetscOptionsObject, comm, c.c_str(), "Mesh: where the file's origin goes x,y,z (m)", p.center, &has));
+    p.axis[0] = 1, p.axis[1] = 0, p.axis[2] = 0;
+    PetscCall(read_vec3_option(PetscOptionsObject, comm, ax.c_str(), "Mesh: the direction of the file's x axis x,y,z (1)", p.axis,
+                               &has));
+    PetscCall(read_vec3_option(PetscOptionsObject, comm, up.c_str(),
+                               "Mesh: the direction of the file's z axis x,y,z (1; made normal to the x axis)", p.up, &has));
+    PetscCall(check_frame(comm, p, ax, up));
+    p.file = path;
+    const std::string found = find_data_file(p.file);
+    PetscCheck(!found.empty(), comm, PETSC_ERR_USER_INPUT, "%s %s: no such file (here or in %s)", fl.c_str(), path,
+               options_dir().c_str());
+    TriMesh m;
+    std::string err = read_mesh(found, m);
+    PetscCheck(err.empty(), comm, PETSC_ERR_USER_INPUT, "%s %s: %s", fl.c_str(), found.c_str(), err.c_str());
+    auto shells = std::make_shared<std::vector<TriMesh>>();
+    err = check_closed_solid(m, shells.get());
+    PetscCheck(err.empty(), comm, PETSC_ERR_USER_INPUT, "%s %s: %s", fl.c_str(), found.c_str(), err.c_str());
+    for (TriMesh &s : *shells)
+      for (Vec3 &v : s.v)
+        v *= p.scale;
+    {
+      size_t nt = 0;
+      double vol = 0;
+      Vec3 lo = Vec3::Constant(HUGE_VAL), hi = -lo, l, h;
+      for (const TriMesh &s : *shells)
+        nt += s.f.size(), vol += s.volume(), s.bounds(l, h), lo = lo.cwiseMin(l), hi = hi.cwiseMax(h);
+      PetscCall(PetscPrintf(comm,
+                            "IcePD %s %s: %zu triangles in %zu closed shell(s), %.6g m^3 (the shells' sum), %.4g x %.4g x %.4g m\n",
+                            fl.c_str(), found.c_str(), nt, shells->size(), vol, hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]));
+    }
+    p.shells = shells;
+    p.file = found;
+    break;
+  }
   case ShapeType::halfspace:
     PetscCall(read_vec3_option(PetscOptionsObject, comm, c.c_str(), "A point on the plane x,y,z (m)", p.center, &has));
     PetscCall(need(c, "a point on the plane, x,y,z in m"));
@@ -184,6 +243,16 @@ void StructureSet::build(double dx) {
       case ShapeType::halfspace:
         B.shape->add(std::make_unique<HalfSpace>(c, Vec3(p.normal[0], p.normal[1], p.normal[2])));
         break;
+      case ShapeType::mesh: { // each closed shell one part: world = centre + R^T v
+        const Eigen::Matrix3d Rt = body_axes(p).transpose();
+        for (const TriMesh &sh : *p.shells) {
+          TriMesh w = sh;
+          for (Vec3 &v : w.v)
+            v = c + Rt * v;
+          B.shape->add(std::make_unique<MeshShape>(w));
+        }
+        break;
+      }
       case ShapeType::suboff:
         B.shape->add(std::make_unique<Suboff>(c, Vec3(p.axis[0], p.axis[1], p.axis[2]), Vec3(p.up[0], p.up[1], p.up[2]),
                                               0.5 * dx)); // the contact radius

@@ -6,19 +6,27 @@
 
 #include <petscsys.h>
 
+#include "structures/trimesh.hpp"
+
 #include <array>
+#include <memory>
+#include <string>
 #include <vector>
 
 namespace icepd {
 
-enum class ShapeType { cylinder, sphere, box, halfspace, suboff };
+enum class ShapeType { cylinder, sphere, box, halfspace, suboff, mesh };
 extern const char *const kShapeTypeNames[];
 
-struct PartSpec { // one analytic piece of a structure, in its frame at t = 0 (m)
+struct PartSpec { // one piece of a structure, in its frame at t = 0 (m)
   ShapeType type = ShapeType::cylinder;
   double center[3] = {0, 0, 0}, axis[3] = {0, 1, 0}, normal[3] = {0, 0, 1}, up[3] = {0, 0, 1};
   double radius = 0, length = 0;
   Box box{};
+  // mesh: the file, and its closed shells as read and checked, scaled to metres, in the file's frame
+  std::string file;
+  double scale = 1;
+  std::shared_ptr<const std::vector<TriMesh>> shells;
 };
 
 struct BodySpec {

@@ -282,4 +282,155 @@ void Suboff::bounds(Vec3 &lo, Vec3 &hi) const {
   }
 }
 
+// Rings of vertex ids, each of the same length and closed, joined in order by two triangles a
+// quad; a triangle with a repeated id (a ring collapsed to a tip, a ridge or a midline) is left
+// out.  The shell is turned outward by its volume's sign.
+static void loft(TriMesh &m, const std::vector<std::vector<int>> &rings) {
+  const size_t first = m.f.size();
+  for (size_t r = 0; r + 1 < rings.size(); ++r) {
+    const auto &A = rings[r], &B = rings[r + 1];
+    const size_t L = A.size();
+    for (size_t l = 0; l < L; ++l) {
+      const size_t k = (l + 1) % L;
+      const std::array<int, 3> t1{A[l], A[k], B[k]}, t2{A[l], B[k], B[l]};
+      for (const auto &t : {t1, t2})
+        if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) m.f.push_back(t);
+    }
+  }
+  double vol = 0;
+  for (size_t t = first; t < m.f.size(); ++t) vol += m.v[m.f[t][0]].dot(m.v[m.f[t][1]].cross(m.v[m.f[t][2]]));
+  if (vol < 0)
+    for (size_t t = first; t < m.f.size(); ++t) std::swap(m.f[t][1], m.f[t][2]);
+}
+
+static int add_vertex(TriMesh &m, const Vec3 &p) {
+  m.v.push_back(p);
+  return (int)m.v.size() - 1;
+}
+
+// x stations on [x0, x1], n pieces, at nearly equal steps of arc length plus 0.2 m a radian the
+// curve r(x) turns: a chord's sagitta grows with its length times its turn, so the blunt tips,
+// where the profile turns through a right angle in millimetres, get their share of stations.
+template <class F> static std::vector<double> arc_stations(F r, double x0, double x1, int n) {
+  const int dense = 20000;
+  const double turn_length = 0.2; // m a radian
+  std::vector<double> X(dense + 1), S(dense + 1, 0.0);
+  double prev_angle = 0;
+  for (int k = 0; k <= dense; ++k) {
+    X[k] = x0 + 0.5 * (x1 - x0) * (1 - std::cos(M_PI * k / dense));
+    if (!k) continue;
+    const double dx = X[k] - X[k - 1], dr = r(X[k]) - r(X[k - 1]), angle = std::atan2(dr, dx);
+    S[k] = S[k - 1] + std::hypot(dx, dr) + (k > 1 ? turn_length * std::fabs(angle - prev_angle) : 0.0);
+    prev_angle = angle;
+  }
+  std::vector<double> out;
+  size_t j = 0;
+  for (int k = 0; k <= n; ++k) {
+    const double s = S[dense] * k / n;
+    while (j + 1 < (size_t)dense && S[j + 1] < s) ++j;
+    const double w = S[j + 1] > S[j] ? (s - S[j]) / (S[j + 1] - S[j]) : 0;
+    out.push_back(X[j] + w * (X[j + 1] - X[j]));
+  }
+  out.front() = x0, out.back() = x1;
+  // an interior station where the curve is within 1e-3 of its largest value of zero would make
+  // slivers against the tip: left out
+  double rmax = 0;
+  for (double x : out) rmax = std::max(rmax, r(x));
+  std::vector<double> kept{out.front()};
+  for (size_t k = 1; k + 1 < out.size(); ++k)
+    if (r(out[k]) > 1e-3 * rmax) kept.push_back(out[k]);
+  kept.push_back(out.back());
+  return kept;
+}
+
+std::vector<TriMesh> suboff_shells(int around, int stations) {
+  std::vector<TriMesh> out;
+  { // hull: rings of radius r(x), tips at the bow and the stern
+    TriMesh m;
+    auto r = [](double x) { return kFt * hull_radius_ft(x / kFt); };
+    const std::vector<double> xs = arc_stations(r, 0.0, kHullEnd * kFt, stations);
+    std::vector<std::vector<int>> rings;
+    for (size_t i = 0; i < xs.size(); ++i) {
+      std::vector<int> ring(around);
+      if (i == 0 || i + 1 == xs.size()) {
+        const int tip = add_vertex(m, Vec3(xs[i], 0, 0));
+        std::fill(ring.begin(), ring.end(), tip);
+      } else
+        for (int k = 0; k < around; ++k) {
+          const double a = 2 * M_PI * k / around;
+          ring[k] = add_vertex(m, Vec3(xs[i], r(xs[i]) * std::cos(a), r(xs[i]) * std::sin(a)));
+        }
+      rings.push_back(ring);
+    }
+    loft(m, rings);
+    out.push_back(std::move(m));
+  }
+  { // sail: at each x the section from the foot zb up the sides to zs, and the cap; ridges at the ends
+    TriMesh m;
+    const double zs = kSailSide * kFt, zb = 0.5 * kFt;
+    const int K = std::max(4, around / 16), J = std::max(8, around / 4); // side and cap pieces
+    auto a = [](double x) { return kFt * sail_half_thickness_ft(x / kFt); };
+    // sail_sdf's cap stands lower than the report's section towards the nose and tail (see there):
+    // a cap vertex moves down to its zero, so the mesh is the analytic body's to the chord error
+    const Suboff body(Vec3::Zero(), Vec3(1, 0, 0), Vec3(0, 0, 1));
+    auto on_cap = [&](Vec3 p) {
+      Vec3 nn;
+      double lo = zs, hi = p[2];
+      if (!(body.sail_sdf(Vec3(p[0], p[1], lo), &nn) < 0 && body.sail_sdf(p, &nn) >= 0)) return p;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (body.sail_sdf(Vec3(p[0], p[1], mid), &nn) < 0 ? lo : hi) = mid;
+      }
+      p[2] = 0.5 * (lo + hi);
+      return p;
+    };
+    const std::vector<double> xs = arc_stations(a, kSailX0 * kFt, kSailX1 * kFt, std::max(16, stations / 2));
+    std::vector<std::vector<int>> rings;
+    for (size_t i = 0; i < xs.size(); ++i) {
+      const double x = xs[i], h = (i == 0 || i + 1 == xs.size()) ? 0.0 : a(x);
+      std::vector<int> ring, ridge(K + 1);
+      if (h == 0)
+        for (int k = 0; k <= K; ++k) ridge[k] = add_vertex(m, Vec3(x, 0, zb + (zs - zb) * k / K));
+      for (int k = 0; k <= K; ++k) // up the side y = -a
+        ring.push_back(h == 0 ? ridge[k] : add_vertex(m, Vec3(x, -h, zb + (zs - zb) * k / K)));
+      for (int j = 1; j < J; ++j) { // over the cap: the report's half-ellipse, then down onto the analytic cap
+        const double t = M_PI * (1 - (double)j / J);
+        ring.push_back(h == 0 ? ridge[K] : add_vertex(m, on_cap(Vec3(x, h * std::cos(t), zs + 0.5 * h * std::sin(t)))));
+      }
+      for (int k = K; k >= 0; --k) // down the side y = +a
+        ring.push_back(h == 0 ? ridge[k] : add_vertex(m, Vec3(x, h, zb + (zs - zb) * k / K)));
+      rings.push_back(ring);
+    }
+    loft(m, rings);
+    out.push_back(std::move(m));
+  }
+  for (int f = 0; f < 4; ++f) { // fins: as fin_sdf, span s from 0.1 ft (inside the hull) to Rmax
+    TriMesh m;
+    const Vec3 es = f == 0 ? Vec3(0, 0, 1) : f == 1 ? Vec3(0, 0, -1) : f == 2 ? Vec3(0, 1, 0) : Vec3(0, -1, 0);
+    const Vec3 ew = f < 2 ? Vec3(0, 1, 0) : Vec3(0, 0, 1);
+    const int nc = std::max(16, around / 4); // chordwise pieces, cosine-spaced
+    std::vector<std::vector<int>> rings;
+    for (double s : {0.1, kRmax}) {
+      const double c = fin_chord_ft(s), xle = kFinTE - c;
+      auto at = [&](double t, double side) {
+        return Vec3(kFt * ((xle + c * t) * Vec3(1, 0, 0) + s * es + side * c * fin_half_thickness_ft(t) * ew));
+      };
+      std::vector<int> loop, mid;
+      std::vector<int> midpts(nc + 1);
+      for (int k = 0; k <= nc; ++k) midpts[k] = add_vertex(m, at(0.5 * (1 - std::cos(M_PI * k / nc)), 0));
+      // the section closes at both edges (the thickness law is 0 at t = 0 and, to 1e-16, at t = 1): one vertex each
+      for (int k = 0; k <= nc; ++k) // upper surface, leading edge to trailing edge
+        loop.push_back(k == 0 || k == nc ? midpts[k] : add_vertex(m, at(0.5 * (1 - std::cos(M_PI * k / nc)), 1))),
+            mid.push_back(midpts[k]);
+      for (int k = nc - 1; k >= 1; --k) // lower surface back to the leading edge
+        loop.push_back(add_vertex(m, at(0.5 * (1 - std::cos(M_PI * k / nc)), -1))), mid.push_back(midpts[k]);
+      if (s == 0.1) rings.push_back(mid), rings.push_back(loop);
+      else rings.push_back(loop), rings.push_back(mid);
+    }
+    loft(m, rings);
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
 } // namespace icepd

@@ -5,6 +5,7 @@
 // here (so each line can be read against the report) and converted at the edges.
 #pragma once
 #include "structures/shape.hpp"
+#include "structures/trimesh.hpp"
 
 #include <vector>
 
@@ -60,5 +61,12 @@ private:
   Eigen::Matrix3d R_; // rows: body axes x, y, z in world coordinates
   ProfileCurve hull_, sail_; // hull meridian r(x) and sail planform y(x), in m
 };
+
+// The same body as closed triangle shells in its frame (bow tip at the origin, x to the stern,
+// z through the sail; m): the hull (a surface of revolution, `around` points a ring, `stations`
+// rings), the sail (its sections: the sides from the foot inside the hull, the half-ellipse cap)
+// and the four fins (their NACA sections lofted root to tip, exact in span).  For a mesh body
+// against the analytic one (the report's planform is cut at the same places as in sdf).
+std::vector<TriMesh> suboff_shells(int around, int stations);
 
 } // namespace icepd
