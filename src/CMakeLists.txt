@@ -89,3 +89,7 @@ set_target_properties(kernel_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_B
 add_executable(icepd_stl tools/icepd_stl.cpp) # meshes for the tests and example scenes; checks a user's mesh
 target_link_libraries(icepd_stl PRIVATE icepd_structures)
 set_target_properties(icepd_stl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_executable(mesh_bench ${CMAKE_SOURCE_DIR}/bench/mesh_bench.cpp) # distance queries: analytic SUBOFF against its mesh
+target_link_libraries(mesh_bench PRIVATE icepd_structures)
+target_compile_options(mesh_bench PRIVATE -O3)
+set_target_properties(mesh_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

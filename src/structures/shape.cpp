@@ -80,8 +80,12 @@ void Cylinder::bounds(Vec3 &lo, Vec3 &hi) const {
 double Union::sdf(const Vec3 &p, Vec3 *n) const {
   double best = std::numeric_limits<double>::infinity();
   Vec3 nb(0, 0, 1), nk;
-  for (const auto &s : parts_) {
-    const double d = s->sdf(p, &nk);
+  for (size_t k = 0; k < parts_.size(); ++k) {
+    if (k) {
+      const Vec3 gap = (lo_[k] - p).cwiseMax(p - hi_[k]).cwiseMax(0.0);
+      if (gap.squaredNorm() >= best * best && best > 0) continue;
+    }
+    const double d = parts_[k]->sdf(p, &nk);
     if (d < best) {
       best = d;
       nb = nk;

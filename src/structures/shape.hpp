@@ -63,15 +63,24 @@ private:
   double r_, hl_;
 };
 
-class Union : public Shape { // the closest member decides (exact outside, and inside any member)
+// The closest member decides (exact outside, and inside any member).  A member whose bounding box
+// is at least as far as the best distance so far cannot be closer (its distance is at least the
+// box's) and is not asked: the same answer, and a mesh of many shells costs the near ones only.
+class Union : public Shape {
 public:
-  void add(std::unique_ptr<Shape> s) { parts_.push_back(std::move(s)); }
+  void add(std::unique_ptr<Shape> s) {
+    Vec3 lo, hi;
+    s->bounds(lo, hi);
+    lo_.push_back(lo), hi_.push_back(hi);
+    parts_.push_back(std::move(s));
+  }
   double sdf(const Vec3 &p, Vec3 *n) const override;
   void bounds(Vec3 &lo, Vec3 &hi) const override;
   bool empty() const { return parts_.empty(); }
 
 private:
   std::vector<std::unique_ptr<Shape>> parts_;
+  std::vector<Vec3> lo_, hi_;
 };
 
 // Prescribed motion: a piecewise-linear velocity history v(t) (m/s), constant past its ends;
