@@ -3,9 +3,9 @@
 # points up or sideways does not compile.  Bottom to top:
 #
 #   kernels (plain C++ on plain arrays, no PETSc; unit-tested):
-#     lattice      lattice indices, boxes, the bond stencil
+#     lattice      lattice indices, ice regions (boxes, cylinders, prisms), the bond stencil
 #     physics      PMB bond forces and energy, repulsion springs, the stable step  (lattice)
-#     bonds        bond families, commit of broken bonds, the lattice-offset sweep (physics)
+#     bonds        bond families, pre-cracks, commit of broken bonds, the lattice-offset sweep (physics)
 #     structures   analytic shapes, SUBOFF, triangle meshes (CGAL's AABB tree), penalty contact
 #     metrics      crack counting on rings
 #   PETSc plumbing:
@@ -43,9 +43,9 @@ function(icepd_layer name)
 endfunction()
 
 # kernels
-icepd_layer(lattice SOURCES lattice/lattice.cpp lattice/partition.cpp)
+icepd_layer(lattice SOURCES lattice/lattice.cpp lattice/partition.cpp lattice/region.cpp)
 icepd_layer(physics SOURCES physics/pmb.cpp physics/repulsion.cpp physics/stability.cpp DEPENDS lattice LINK Eigen3::Eigen)
-icepd_layer(bonds SOURCES bonds/family.cpp bonds/sweep.cpp DEPENDS physics lattice)
+icepd_layer(bonds SOURCES bonds/family.cpp bonds/sweep.cpp bonds/precrack.cpp DEPENDS physics lattice)
 icepd_layer(structures SOURCES structures/shape.cpp structures/suboff.cpp structures/contact.cpp structures/trimesh.cpp
                         structures/mesh_shape.cpp LINK Eigen3::Eigen CGAL::CGAL)
 icepd_layer(metrics SOURCES metrics/crack_rings.cpp)

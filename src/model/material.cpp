@@ -10,6 +10,74 @@ namespace icepd {
 
 const char *const kPartialVolumeNames[] = {"none", "lammps", "PartialVolume", "PV_", nullptr};
 const char *const kSheetEdgesNames[] = {"free", "fixed", "SheetEdges", "SE_", nullptr};
+const char *const kRegionShapeNames[] = {"box", "cylinder", "prism", "RegionShape", "RS_", nullptr};
+
+// One ice region or notch, options pre + shape, box, center, radius, polygon, z (what: "Ice region"
+// or "Notch"); *set: it is given (a shape or a box).
+static PetscErrorCode read_region(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, const std::string &pre, const char *what,
+                                  Region &g, PetscBool *set) {
+  PetscBool has_shape, has;
+  PetscFunctionBeginUser;
+  const std::string sh = pre + "shape", bx = pre + "box", c = pre + "center", r = pre + "radius", pg = pre + "polygon",
+                    z = pre + "z";
+  PetscCall(check_option_value(comm, sh.c_str(), "", OptKind::word));
+  PetscCall(PetscOptionsEnum(sh.c_str(), (std::string(what) + ": box (default), cylinder (axis along z) or prism (a polygon "
+                                                              "extruded along z)").c_str(),
+                             NULL, kRegionShapeNames, (PetscEnum)g.shape, (PetscEnum *)&g.shape, &has_shape));
+  const std::string boxhelp = std::string(what) + ": lattice points in xmin,ymin,zmin,xmax,ymax,zmax (m)";
+  PetscCall(read_box_option(PetscOptionsObject, comm, bx.c_str(), boxhelp.c_str(), g.box, &has));
+  *set = (PetscBool)(has_shape || has);
+  if (!*set)
+    PetscFunctionReturn(0);
+  if (g.shape == RegionShape::box) {
+    PetscCheck(has, comm, PETSC_ERR_USER_INPUT, "%s box needs %s xmin,ymin,zmin,xmax,ymax,zmax (m)", sh.c_str(), bx.c_str());
+    PetscFunctionReturn(0);
+  }
+  PetscCheck(!has, comm, PETSC_ERR_USER_INPUT, "%s %s: %s is for boxes; give %s z0,z1 and the %s", sh.c_str(),
+             kRegionShapeNames[(int)g.shape], bx.c_str(), z.c_str(), g.shape == RegionShape::cylinder ? "centre and radius" : "polygon");
+  PetscReal zz[2] = {0, 0};
+  PetscInt nz = 2;
+  PetscCall(check_option_value(comm, z.c_str(), "z0,z1 (m)", OptKind::real_list, 2));
+  PetscCall(PetscOptionsRealArray(z.c_str(), (std::string(what) + ": through the thickness z0 <= z < z1 (m)").c_str(), NULL, zz,
+                                  &nz, &has));
+  PetscCheck(has, comm, PETSC_ERR_USER_INPUT, "%s %s needs %s z0,z1 (m)", sh.c_str(), kRegionShapeNames[(int)g.shape], z.c_str());
+  PetscCheck(zz[0] < zz[1], comm, PETSC_ERR_USER_INPUT, "%s %g,%g: z0 must be below z1", z.c_str(), (double)zz[0], (double)zz[1]);
+  g.z0 = zz[0], g.z1 = zz[1];
+  if (g.shape == RegionShape::cylinder) {
+    PetscReal cc[2] = {0, 0};
+    PetscInt nc = 2;
+    PetscCall(check_option_value(comm, c.c_str(), "x,y (m)", OptKind::real_list, 2));
+    PetscCall(PetscOptionsRealArray(c.c_str(), (std::string(what) + ": cylinder axis through x,y (m)").c_str(), NULL, cc, &nc, &has));
+    PetscCheck(has, comm, PETSC_ERR_USER_INPUT, "%s cylinder needs %s x,y (m)", sh.c_str(), c.c_str());
+    PetscCall(check_option_value(comm, r.c_str(), "radius (m)", OptKind::real));
+    PetscCall(PetscOptionsReal(r.c_str(), (std::string(what) + ": cylinder radius (m)").c_str(), NULL, g.r, &g.r, &has));
+    PetscCheck(has, comm, PETSC_ERR_USER_INPUT, "%s cylinder needs %s (m)", sh.c_str(), r.c_str());
+    PetscCheck(g.r > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: > 0 m", r.c_str(), fmt_num(g.r).c_str());
+    g.cx = cc[0], g.cy = cc[1];
+  } else {
+    PetscReal v[2 * 256];
+    PetscInt nv = 2 * 256;
+    PetscCall(check_option_value(comm, pg.c_str(), "x0,y0,x1,y1,... (m)", OptKind::real_list, -1, 2 * 256));
+    PetscCall(PetscOptionsRealArray(pg.c_str(), (std::string(what) + ": prism outline x0,y0,x1,y1,... in the xy-plane (m)").c_str(),
+                                    NULL, v, &nv, &has));
+    PetscCheck(has, comm, PETSC_ERR_USER_INPUT, "%s prism needs %s x0,y0,x1,y1,... (m)", sh.c_str(), pg.c_str());
+    PetscCheck(nv >= 6 && nv % 2 == 0, comm, PETSC_ERR_USER_INPUT,
+               "%s: %d numbers; allowed: pairs x,y of at least 3 corners (an even count >= 6)", pg.c_str(), (int)nv);
+    g.poly.assign(v, v + nv);
+    double area = 0;
+    for (PetscInt i = 0; i < nv / 2; ++i) {
+      const PetscInt j = (i + 1) % (nv / 2);
+      area += v[2 * i] * v[2 * j + 1] - v[2 * j] * v[2 * i + 1];
+    }
+    int other = -1;
+    const int e = polygon_self_crossing(g.poly, &other);
+    PetscCheck(e < 0, comm, PETSC_ERR_USER_INPUT, "%s: edge %d (from corner %d) crosses edge %d; allowed: a simple polygon",
+               pg.c_str(), e + 1, e + 1, other + 1);
+    PetscCheck(std::fabs(area) > 0, comm, PETSC_ERR_USER_INPUT, "%s: the polygon encloses no area", pg.c_str());
+  }
+  g.finish();
+  PetscFunctionReturn(0);
+}
 
 PetscErrorCode Material::set_from_options(MPI_Comm comm) {
   PetscBool s0set, set;
@@ -55,15 +123,51 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
                  "Lattice turned about z by this angle under the ice regions, structures and boundaries, which stay put: "
                  "cracks that turn with it follow the grid; 0 <= a < 90 (degrees)",
                  &angle_deg, NULL);
-  for (int r = 0; r < kMaxNumbered; ++r) {
-    char name[64];
-    Box b;
-    PetscCall(PetscSNPrintf(name, sizeof(name), "-region_%d_box", r));
-    PetscCall(read_box_option(PetscOptionsObject, comm, name, "Ice region: lattice points in xmin,ymin,zmin,xmax,ymax,zmax (m)",
-                              b, &set));
-    if (!set)
+  for (int kind = 0; kind < 2; ++kind) // -region_N_*: the ice is their union; -notch_N_*: cut out of it
+    for (int r = 0; r < kMaxNumbered; ++r) {
+      char pre[64];
+      Region g;
+      PetscCall(PetscSNPrintf(pre, sizeof(pre), kind ? "-notch_%d_" : "-region_%d_", r));
+      PetscCall(read_region(PetscOptionsObject, comm, pre, kind ? "Notch (ice removed)" : "Ice region", g, &set));
+      if (!set)
+        break;
+      (kind ? notches : regions).push_back(g);
+    }
+  for (int r = 0; r < kMaxNumbered; ++r) { // pre-cracks
+    char seg[64], pl[64], bx[64];
+    PetscCall(PetscSNPrintf(seg, sizeof(seg), "-precrack_%d_segment", r));
+    PetscCall(PetscSNPrintf(pl, sizeof(pl), "-precrack_%d_plane", r));
+    PetscCall(PetscSNPrintf(bx, sizeof(bx), "-precrack_%d_box", r));
+    PetscReal v[12];
+    PetscInt nv = 12;
+    PetscBool has_seg, has_pl, has_box;
+    PetscCall(check_option_value(comm, seg, "4 corners x,y,z (m)", OptKind::real_list, 12));
+    PetscCall(PetscOptionsRealArray(seg, "Pre-crack: a planar convex quadrilateral, corners x0,y0,z0,...,x3,y3,z3 in order; the bonds "
+                                    "that cross it start broken (m)", NULL, v, &nv, &has_seg));
+    Cut k;
+    if (has_seg) {
+      const std::string why = make_quad_cut(v, k);
+      PetscCheck(why.empty(), comm, PETSC_ERR_USER_INPUT, "%s: %s; allowed: 4 corners of a planar convex quadrilateral, in order",
+                 seg, why.c_str());
+    }
+    nv = 6;
+    PetscCall(check_option_value(comm, pl, "px,py,pz,nx,ny,nz (m, 1)", OptKind::real_list, 6));
+    PetscCall(PetscOptionsRealArray(pl, "Pre-crack: the plane through px,py,pz with normal nx,ny,nz, within -precrack_N_box (m, 1)",
+                                    NULL, v, &nv, &has_pl));
+    Box b{};
+    PetscCall(read_box_option(PetscOptionsObject, comm, bx, "Pre-crack: the box that clips -precrack_N_plane (m)", b, &has_box));
+    if (!has_seg && !has_pl) {
+      PetscCheck(!has_box, comm, PETSC_ERR_USER_INPUT, "%s needs %s px,py,pz,nx,ny,nz", bx, pl);
       break;
-    regions.push_back(b);
+    }
+    PetscCheck(!(has_seg && has_pl), comm, PETSC_ERR_USER_INPUT, "%s and %s both given: a pre-crack is one or the other", seg, pl);
+    if (has_pl) {
+      PetscCheck(has_box, comm, PETSC_ERR_USER_INPUT, "%s needs %s xmin,ymin,zmin,xmax,ymax,zmax (m), the part of the plane that cuts",
+                 pl, bx);
+      const std::string why = make_plane_cut(v, v + 3, b, k);
+      PetscCheck(why.empty(), comm, PETSC_ERR_USER_INPUT, "%s: %s", pl, why.c_str());
+    }
+    cuts.push_back(k);
   }
   PetscCall(read_box_option(PetscOptionsObject, comm, "-sheet_box",
                             "Ice sheet xmin,ymin,zmin,xmax,ymax,zmax (m), added to the ice regions; see -sheet_edges", sheet,
@@ -85,19 +189,22 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
     if (sheet_edges == SheetEdges::fixed)
       for (int a = 0; a < 2; ++a)
         b.lo[a] -= delta(), b.hi[a] += delta();
-    regions.push_back(b);
+    Region g;
+    g.box = b;
+    regions.push_back(g);
   }
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts) const {
+PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts) {
   PetscFunctionBeginUser;
   PetscCheck(!regions.empty(), comm, PETSC_ERR_USER_INPUT,
              "no ice: give at least -region_0_box xmin,ymin,zmin,xmax,ymax,zmax (m) or -sheet_box, or a -scene");
   // Before allocating anything: the points the regions hold and the memory they need, against
   // the machine's (a dx that needs terabytes is refused, not allocated until the kernel kills it).
   double n_est = 0;
-  for (const Box &b : regions) {
+  for (const Region &g : regions) {
+    const Box &b = g.box;
     double cells = 1;
     for (int a = 0; a < 3; ++a)
       cells *= std::max(0.0, std::ceil((b.hi[a] - b.lo[a]) / dx) + 1);
@@ -113,10 +220,10 @@ PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts) const 
       dx, n_est, bytes / 1e9, bytes / std::max(n_est, 1.0), m, phys / 1e9);
   pts.clear();
   for (size_t r = 0; r < regions.size(); ++r) {
-    const Box &b = regions[r];
+    const Box &b = regions[r].box;
     const size_t before = pts.size();
-    lattice_points_in_box(b, frame(), pts);
-    for (int a = 0; a < 3; ++a) {
+    lattice_points_in_region(regions[r], frame(), pts);
+    for (int a = 0; a < 3 && regions[r].shape == RegionShape::box; ++a) {
       const double L = b.hi[a] - b.lo[a], n = std::round(L / dx);
       if (std::fabs(n * dx - L) > 1e-6 * dx)
         PetscCall(PetscPrintf(comm, "IcePD note: -region_%d_box extent %g m in %c is not a multiple of -pd_dx %g m\n", (int)r, L,
@@ -126,6 +233,23 @@ PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts) const 
                dx);
   }
   order_lattice_points(pts);
+  notched = 0;
+  if (!notches.empty()) {
+    const LatticeFrame f = frame();
+    const size_t before = pts.size();
+    pts.erase(std::remove_if(pts.begin(), pts.end(),
+                             [&](const Ijk &q) {
+                               double x[3];
+                               f.position(q, x);
+                               for (const Region &g : notches)
+                                 if (g.contains(x, dx)) return true;
+                               return false;
+                             }),
+              pts.end());
+    notched = before - pts.size();
+    PetscCall(PetscPrintf(comm, "IcePD: the notches removed %zu points\n", notched));
+    PetscCheck(!pts.empty(), comm, PETSC_ERR_USER_INPUT, "-notch_0_...: the notches remove every point of the ice");
+  }
   PetscFunctionReturn(0);
 }
 
@@ -149,9 +273,10 @@ std::vector<Box> IceLattice::clamped_bands() const {
 }
 
 Box IceLattice::bounds() const {
-  Box b = regions.empty() ? Box{{0, 0, 0}, {0, 0, 0}} : regions[0];
-  for (const Box &r : regions)
+  Box b = regions.empty() ? Box{{0, 0, 0}, {0, 0, 0}} : regions[0].box;
+  for (const Region &g : regions)
     for (int a = 0; a < 3; ++a) {
+      const Box &r = g.box;
       b.lo[a] = std::min(b.lo[a], r.lo[a]);
       b.hi[a] = std::max(b.hi[a], r.hi[a]);
     }

@@ -2,6 +2,8 @@
 // (spacing, horizon, lattice origin, the ice regions).  Each reads its own options.
 #pragma once
 #include "lattice/lattice.hpp"
+#include "bonds/precrack.hpp"
+#include "lattice/region.hpp"
 
 #include <petscsys.h>
 
@@ -32,7 +34,9 @@ struct IceLattice {
   double angle_deg = 0; // the lattice turned about z under the world-fixed regions (degrees)
   LatticeFrame frame() const;
   PartialVolume partial_volume = PartialVolume::none;
-  std::vector<Box> regions; // the ice: their union
+  std::vector<Region> regions; // the ice: their union, less the notches
+  std::vector<Region> notches;
+  std::vector<Cut> cuts; // pre-cracks: the bonds that cross one start broken (-precrack_N_*)
   // A sheet (-sheet_box) with free or clamped edges: clamped, the ice extends one horizon beyond
   // the sheet in x and y and that band is held fixed (the usual PD boundary layer), so every sheet
   // point keeps its whole family and the free span is the sheet's.
@@ -45,8 +49,10 @@ struct IceLattice {
   }
   PetscErrorCode set_from_options(MPI_Comm comm);
   // The lattice points of the ice regions, sorted for locality (every rank computes the same list).
-  PetscErrorCode generate(MPI_Comm comm, std::vector<Ijk> &pts) const;
+  PetscErrorCode generate(MPI_Comm comm, std::vector<Ijk> &pts);
   Box bounds() const; // of the regions (m)
+  // every lattice point of the ice is in a region and in no notch (points: every lattice point)
+  size_t notched = 0; // points the notches removed (set by generate)
 };
 
 } // namespace icepd

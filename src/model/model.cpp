@@ -34,13 +34,44 @@ PetscErrorCode Model::set_up(const char *scene, const PointRestart *restart) {
     PetscCall(restore_points(*restart, false));
   PetscCall(make_work_arrays(&vmax));
   PetscCall(PetscLogStagePush(g_ev.bonds));
+  if (!restart) // a restart's masks hold its pre-cracks already
+    PetscCall(cut_precracks(false));
   PetscCall(bonds.build(points, dec, vol, y4.data()));
   PetscCall(bonds.choose_kernel(comm, dec, vol, lat));
   PetscCall(PetscLogStagePop());
   if (restart)
     PetscCall(restore_points(*restart, true));
+  else
+    PetscCall(cut_precracks(true));
 
   PetscCall(set_springs_and_step(vmax, !restart));
+  PetscFunctionReturn(0);
+}
+
+// Pre-cracks (-precrack_N_*): before the families are built, the bits of the bonds that cross a
+// cut; after, the damage those bonds give their ends (Eq. 8) and the broken-bond count.
+PetscErrorCode Model::cut_precracks(bool after_build) {
+  PetscFunctionBeginUser;
+  if (lat.cuts.empty())
+    PetscFunctionReturn(0);
+  const size_t n = n_own();
+  if (!after_build) {
+    PointSet::Field<PetscInt> mask;
+    PetscCall(points.get("bmask", mask));
+    unsigned long bits = cut_bonds(n, dec.n_local(), dec.ijk().data(), bonds.st, lat.frame(), lat.cuts, (uint32_t *)mask.data());
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &bits, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+    PetscCall(PetscPrintf(comm, "IcePD pre-cracks: %zu cut(s), %lu bonds start broken\n", lat.cuts.size(), bits / 2));
+    PetscFunctionReturn(0);
+  }
+  {
+    PointSet::Field<PetscReal> fam, brk, dmg;
+    PetscCall(points.get("famvol", fam));
+    PetscCall(points.get("brokenvol", brk));
+    PetscCall(points.get("damage", dmg));
+    for (size_t i = 0; i < n; ++i)
+      dmg[i] = fam[i] > 0 ? brk[i] / fam[i] : 0.0; // Eq. 8
+  }
+  PetscCall(bonds.restore_totals(points, n));
   PetscFunctionReturn(0);
 }
 

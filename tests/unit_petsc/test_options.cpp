@@ -67,7 +67,7 @@ static PetscErrorCode run(const std::string &dir) {
     IceLattice lat;
     PetscCall(lat.set_from_options(PETSC_COMM_WORLD));
     check_true("no -scene: nothing merged, the scene is 'custom'", scene == "custom");
-    const Box b = lat.regions.at(0);
+    const Box b = lat.regions.at(0).box;
     check_close("-sheet_edges fixed: the ice reaches one horizon (0.3 m) below x = 0", b.lo[0], -0.3, 1e-15,
                 "3 x 0.1 in floating point");
     check_close("... and beyond y = 1 m", b.hi[1], 1.3, 1e-15, "1 + 3 x 0.1 in floating point");
