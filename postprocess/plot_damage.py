@@ -64,7 +64,7 @@ def main():
         ax = axes[k // cols][k % cols]
         grid, ext = top_view(X0, dmg, dx, 2 if side else 1)
         im = ax.imshow(grid, origin="lower", extent=ext, vmin=0, vmax=1, cmap="inferno_r", interpolation="nearest")
-        ax.set_title("t = %.3f s" % t)
+        ax.set_title("t = %.3g s" % t)
         ax.set_xlabel("x (m)")
         ax.set_ylabel("z (m)" if side else "y (m)")
         ax.set_aspect("equal")
@@ -89,7 +89,7 @@ def main():
         ax.set_xlim(lo[0] - dx, hi[0] + dx)
         ax.set_ylim(lo[2] - dx, hi[2] + dx)
         ax.set_aspect("equal")
-        ax.set_title("t = %.3f s: deformed positions (x, z), true scale" % t)
+        ax.set_title("t = %.3g s: deformed positions (x, z), true scale" % t)
         ax.set_ylabel("z (m)")
     axes[-1][0].set_xlabel("x (m)")
     fig.colorbar(sc, ax=axes.ravel().tolist(), shrink=0.8, label="damage")

@@ -55,7 +55,7 @@ static PetscErrorCode read_region(PetscOptionItems *PetscOptionsObject, MPI_Comm
     PetscCheck(g.r > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: > 0 m", r.c_str(), fmt_num(g.r).c_str());
     g.cx = cc[0], g.cy = cc[1];
   } else {
-    PetscReal v[2 * 256];
+    PetscReal v[2 * 256] = {0};
     PetscInt nv = 2 * 256;
     PetscCall(check_option_value(comm, pg.c_str(), "x0,y0,x1,y1,... (m)", OptKind::real_list, -1, 2 * 256));
     PetscCall(PetscOptionsRealArray(pg.c_str(), (std::string(what) + ": prism outline x0,y0,x1,y1,... in the xy-plane (m)").c_str(),
@@ -138,7 +138,7 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
     PetscCall(PetscSNPrintf(seg, sizeof(seg), "-precrack_%d_segment", r));
     PetscCall(PetscSNPrintf(pl, sizeof(pl), "-precrack_%d_plane", r));
     PetscCall(PetscSNPrintf(bx, sizeof(bx), "-precrack_%d_box", r));
-    PetscReal v[12];
+    PetscReal v[12] = {0};
     PetscInt nv = 12;
     PetscBool has_seg, has_pl, has_box;
     PetscCall(check_option_value(comm, seg, "4 corners x,y,z (m)", OptKind::real_list, 12));

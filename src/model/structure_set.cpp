@@ -102,11 +102,11 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
                                &has));
     PetscCall(read_vec3_option(PetscOptionsObject, comm, up.c_str(),
                                "Mesh: the direction of the file's z axis x,y,z (1; made normal to the x axis)", p.up, &has));
-    PetscCall(check_frame(comm, p, ax, up));
     p.file = path;
     const std::string found = find_data_file(p.file);
     PetscCheck(!found.empty(), comm, PETSC_ERR_USER_INPUT, "%s %s: no such file (here or in %s)", fl.c_str(), path,
                options_dir().c_str());
+    PetscCall(check_frame(comm, p, ax, up));
     TriMesh m;
     std::string err = read_mesh(found, m);
     PetscCheck(err.empty(), comm, PETSC_ERR_USER_INPUT, "%s %s: %s", fl.c_str(), found.c_str(), err.c_str());

@@ -5,6 +5,7 @@
    coordinate is a binary fraction (the STL's float32 holds it exactly), so only round-off differs.
 2. Bad meshes are refused with one line naming -body_0_file and the fault, exit status 1, nothing
    written: a hole, a flipped triangle, inside out, a missing file.
+   A cone (apex and rim) pressed in and withdrawn: the energy balance closes to 1e-3 of the work.
 3. The SUBOFF body as icepd_stl writes it (59,366 triangles; its chord error, measured in
    unit.test_mesh, is 1.5e-4 m) against the analytic body on the SUBOFF smoke scene (2 ranks).
    The scene fractures, and fracture amplifies any difference, so the yardstick is the analytic
@@ -38,6 +39,22 @@ diff = max(abs(x - y) for x, y in zip(fa, fm))
 check("the cube pressed the ice", peak > 1.0, "peak %.4g N" % peak)
 check("cube mesh against box: the same load history", len(fa) == len(fm) and diff <= 1e-9 * peak,
       "largest difference %.3g N, %.2e of the peak %.4g N (tol 1e-9: round-off of two exact distances)" % (diff, diff / peak, peak))
+
+# 1b. sharp features: a cone (apex and base rim) pressed apex first into the block, elastic.  Outside
+# a mesh the normal is the distance's own gradient, so the penalty force derives from a potential
+# even at the apex and the rim and the energy balance closes to the time-integration error (a
+# jumping face normal would make or take energy at each edge a point slides round)
+cone = tmp + "/cone.stl"
+subprocess.run([STL, "cone", cone, "0,0,0", "0.0625", "0.1", "24"], check=True, capture_output=True)
+dc = outdir("cone")
+base = [a for a in common if a not in ("-body_0_velocity", "0,0,-0.5", "-ts_max_time", "0.04")]
+run(*base, "-monitor_energy_every", "1", "-body_0_shape", "mesh", "-body_0_file", cone, "-body_0_center", "0.1234,0.1311,0.22",
+    "-body_0_up", "0,0,-1", "-body_0_velocity", "0,0,0,-2,0.04,0,0,2", "-ts_max_time", "0.05", "-output_dir", dc)
+E = read_csv(dc + "/energy.csv")
+work = max(abs(w) for w in E["external_work_J"])
+bal = max(abs(b) for b in E["balance_J"])
+check("cone mesh pressed and withdrawn: the energy balance closes", work > 0 and bal <= 1e-3 * work,
+      "largest |balance| %.3g J, %.2e of the largest work %.3g J (tol 1e-3: velocity Verlet's error)" % (bal, bal / max(work, 1e-300), work))
 
 # 2. bad meshes
 def ascii_stl(path, tris):
