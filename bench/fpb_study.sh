@@ -46,6 +46,11 @@ for c in $cases; do
     q040_z0)       run $c -scene four_point_bending_calibrated_dx040 -monitor_energy_every 10 -contact_damping 0 ;;
     q040_S1)       run $c -scene four_point_bending_calibrated_dx040 -monitor_energy_every 10 -pd_mass_scale 1 ;;
     q040_half)     run $c -scene four_point_bending_calibrated_dx040 -monitor_energy_every 10 -body_0_velocity $HALF -body_1_velocity $HALF -ts_max_time 0.9 ;;
+    # the first broken bond at dx = 0.02 m (the preset's s0, to just past it): the first-break calibration there
+    q020_base)     run $c -scene four_point_bending_calibrated -monitor_energy_every 10 -ts_max_time 0.34 ;;
+    # the first-break calibrated presets (s0 = 6.286 kN / first-break load x the s0 that gave it), to their end
+    fb040)         run $c -scene four_point_bending_calibrated_dx040 -monitor_energy_every 10 ;;
+    fb020)         run $c -scene four_point_bending_calibrated -monitor_energy_every 10 ;;
     d040_table1)   run $c -scene four_point_bending_dx040 -pd_mass_scale 100 -ts_max_time 6 ;;
     d040_s150)     run $c -scene four_point_bending_dx040 -pd_s0 1.5e-4 -pd_mass_scale 4 -ts_max_time 0.6 ;;
     d040_cal)      S0_CAL_040=$(calibrated d040_s150); echo "calibrated s0 at dx = 0.04: $S0_CAL_040" | tee $OUT/s0_cal_dx040.txt
