@@ -19,10 +19,38 @@ CrackRings make_crack_rings(double cx, double cy, const std::vector<double> &rad
   return R;
 }
 
+CrackRings make_crack_squares(double cx, double cy, const std::vector<double> &halves, double dx) {
+  CrackRings R;
+  R.cx = cx, R.cy = cy, R.square = true, R.radii = halves, R.width = dx;
+  for (double h : halves) {
+    R.first.push_back(R.total_bins);
+    R.nbins.push_back(std::max(8, (int)std::floor(8 * h / dx)));
+    R.total_bins += R.nbins.back();
+  }
+  return R;
+}
+
+// Position along a square of half-width h, counter-clockwise from its corner (h, -h), in [0, 8 h)
+static double perimeter_position(double x, double y, double h) {
+  if (std::fabs(x) >= std::fabs(y)) return x > 0 ? y + h : 4 * h + (h - y);
+  return y > 0 ? 2 * h + (h - x) : 6 * h + (x + h);
+}
+
 void assign_ring_bins(const CrackRings &R, size_t n, const double *X0, std::vector<int> &bin_of) {
   bin_of.assign(n, -1);
   for (size_t i = 0; i < n; ++i) {
-    const double x = X0[3 * i] - R.cx, y = X0[3 * i + 1] - R.cy, rho = std::hypot(x, y);
+    const double x = X0[3 * i] - R.cx, y = X0[3 * i + 1] - R.cy;
+    if (R.square) {
+      const double cheb = std::max(std::fabs(x), std::fabs(y));
+      for (size_t k = 0; k < R.radii.size(); ++k)
+        if (std::fabs(cheb - R.radii[k]) < 0.5 * R.width) {
+          const double s = std::clamp(perimeter_position(x, y, R.radii[k]), 0.0, 8 * R.radii[k]);
+          bin_of[i] = R.first[k] + std::min(R.nbins[k] - 1, (int)(s / (8 * R.radii[k]) * R.nbins[k]));
+          break;
+        }
+      continue;
+    }
+    const double rho = std::hypot(x, y);
     for (size_t k = 0; k < R.radii.size(); ++k)
       if (std::fabs(rho - R.radii[k]) < 0.5 * R.width) {
         const double a = std::atan2(y, x) + M_PI; // [0, 2 pi]

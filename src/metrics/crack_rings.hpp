@@ -12,6 +12,7 @@ namespace icepd {
 
 struct CrackRings {
   double cx = 0, cy = 0;          // centre in the sheet's plane (m)
+  bool square = false;            // squares: the "radii" are half-widths, the loops run along a clamped square's edges
   std::vector<double> radii;      // ring radii (m)
   double width = 0;               // a point belongs to ring k when | |x - c| - r_k | < width / 2 (m)
   std::vector<int> nbins, first;  // bins per ring (arc of about one spacing) and offset of ring k's first bin
@@ -21,6 +22,10 @@ struct CrackRings {
 // Bins of one lattice spacing dx along each ring; the width is dx, so each bin holds one or two
 // columns of points.
 CrackRings make_crack_rings(double cx, double cy, const std::vector<double> &radii, double dx);
+// The same along squares of half-width h_k centred on (cx, cy), sides along x and y: a point
+// belongs to square k when | max(|x - cx|, |y - cy|) - h_k | < dx / 2, binned along the perimeter
+// (8 h_k long).  A crack along a clamped edge runs along such a loop, where no ring can see it.
+CrackRings make_crack_squares(double cx, double cy, const std::vector<double> &halves, double dx);
 
 // For each of n points (reference positions X0, 3 per point): its global bin index, or -1.
 void assign_ring_bins(const CrackRings &R, size_t n, const double *X0, std::vector<int> &bin_of);

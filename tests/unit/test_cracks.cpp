@@ -55,5 +55,27 @@ int main() {
   check_true("eight radial cracks cross the ring r = 0.3 m", count_crossings(bins.data(), R.nbins[0], 0.3, &cov) == 8);
   check_true("eight radial cracks cross the ring r = 0.5 m",
              count_crossings(bins.data() + R.first[1], R.nbins[1], 0.3, &cov) == 8);
+
+  // squares along a clamped sheet's edges: a 1.2 x 1.2 m sheet of 60 x 60 columns, the square of
+  // half-width 0.59 m one column inside its edge; a crack along the whole side y = +0.59 and one
+  // radial crack (the line x = 0.01 from the centre out through y < 0) reach it
+  CrackRings S = make_crack_squares(0, 0, {0.59}, dx);
+  check_true("square: bins of about one spacing along its 8 h perimeter", S.nbins[0] == (int)std::floor(8 * 0.59 / dx));
+  std::vector<int> sq_of;
+  assign_ring_bins(S, X0.size() / 3, X0.data(), sq_of);
+  std::vector<double> sb(S.total_bins, -1.0);
+  int on_loop = 0;
+  for (size_t i = 0; i < sq_of.size(); ++i) {
+    if (sq_of[i] < 0) continue;
+    ++on_loop;
+    const double x = X0[3 * i], y = X0[3 * i + 1];
+    const double d = (y > 0.58 || (std::fabs(x - 0.01) < 1e-9 && y < 0)) ? 1.0 : 0.0;
+    sb[sq_of[i]] = std::max(sb[sq_of[i]], d);
+  }
+  check_true("square: the loop holds the ring of columns one inside the edge (4 x 59 = 236 points)", on_loop == 236);
+  const int n_sq = count_crossings(sb.data(), S.nbins[0], 0.3, &cov);
+  check_true("square: the edge crack and the radial crack are two crossings", n_sq == 2);
+  check_close("  the cracked fraction: one side of four, plus the radial crack's bin", cov, 60.0 / 236, 0.05,
+              "59 columns of one side and the corner it shares, about a quarter; bins hold one or two columns");
   return finish("test_cracks");
 }
