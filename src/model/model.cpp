@@ -341,6 +341,7 @@ PetscErrorCode Model::estimate_step() {
 
 PetscErrorCode Model::destroy() {
   PetscFunctionBeginUser;
+  PetscCall(repulsion.destroy());
   PetscCall(dec.destroy());
   PetscCall(points.destroy());
   PetscFunctionReturn(0);
@@ -379,7 +380,7 @@ PetscErrorCode Model::rhs(double t, const double *x, double *gv) {
     PointSet::Field<PetscInt> mask;
     PetscCall(points.get("bmask", mask));
     PetscCall(
-        repulsion.forces(n, dec.n_local(), y4.data(), dec.ijk().data(), bonds.st, (const uint32_t *)mask.data(), f4.data()));
+        repulsion.forces(comm, n, dec.n_local(), y4.data(), dec.ijk().data(), bonds.st, (const uint32_t *)mask.data(), f4.data()));
   }
   PetscCall(PetscLogEventBegin(g_ev.accel, 0, 0, 0, 0));
   // a = f / m, zero on constrained points (accel_scale: 1 / m, or 0 there); no branch a point

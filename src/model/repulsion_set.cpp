@@ -3,6 +3,8 @@
 #include "base/events.hpp"
 #include "base/option_read.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 namespace icepd {
@@ -19,9 +21,14 @@ PetscErrorCode RepulsionSet::set_from_options(MPI_Comm comm) {
   ICEPD_OPT_REAL("-pd_repulsion_skin",
                  "Skin of the repulsion's candidate list in units of dx: a point's candidates are searched again when it has moved half of it (1)", &skin,
                  NULL);
+  ICEPD_OPT_REAL("-pd_repulsion_far_skin",
+                 "On several ranks: other ranks' points within d + skin + this of an owned point repel it; chosen again "
+                 "when a point has moved half of it (dx)",
+                 &far_skin, NULL);
   PetscOptionsEnd();
   ICEPD_CHECK_RANGE(stiffness > 0, "-pd_repulsion_stiffness", stiffness, "> 0");
   ICEPD_CHECK_RANGE(skin >= 0 && skin <= 2, "-pd_repulsion_skin", skin, "0 <= skin <= 2 (dx)");
+  ICEPD_CHECK_RANGE(far_skin > 0 && far_skin <= 100, "-pd_repulsion_far_skin", far_skin, "0 < far skin <= 100 (dx)");
   PetscFunctionReturn(0);
 }
 
@@ -31,16 +38,147 @@ void RepulsionSet::set_up(double c, double vmax, double dx) {
   list_.skin = skin * dx;
 }
 
-PetscErrorCode RepulsionSet::forces(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st,
-                                    const uint32_t *mask, double *f4) {
+PetscErrorCode RepulsionSet::destroy() {
+  PetscFunctionBeginUser;
+  PetscCall(PetscSFDestroy(&far_sf_));
+  PetscFunctionReturn(0);
+}
+
+// The far ghosts, chosen anew on every rank at once.  Each rank's box of its owned points, grown
+// by cut = d + skin + far skin (and half a skin), goes to all; a rank sends each other rank the
+// lattice key, local index and position of its owned points inside that rank's box; the receiver
+// keeps those that are not among its local points already (the bond halo's ghosts are) and that lie
+// within cut of one of its owned points (their list references are within half a skin of where
+// they are).  Until the next choice every point stays within far skin / 2 of where it was, so a
+// pair not chosen stays further apart than d + skin.
+PetscErrorCode RepulsionSet::exchange_far(MPI_Comm comm, size_t n_own, size_t n_local, const double *y4, const Ijk *ijk) {
+  PetscMPIInt size, rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (local_keys_.empty())
+    for (size_t i = 0; i < n_local; ++i)
+      local_keys_.insert(lattice_key(ijk[i]));
+  const double cut = rp.d + list_.skin + far_skin * rp.d, grow = cut + 0.5 * list_.skin;
+  double box[6] = {HUGE_VAL, HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (size_t i = 0; i < n_own; ++i)
+    for (int a = 0; a < 3; ++a)
+      box[a] = std::min(box[a], y4[4 * i + a] - grow), box[3 + a] = std::max(box[3 + a], y4[4 * i + a] + grow);
+  std::vector<double> boxes(6 * (size_t)size);
+  PetscCallMPI(MPI_Allgather(box, 6, MPI_DOUBLE, boxes.data(), 6, MPI_DOUBLE, comm));
+  constexpr int R = 5; // a record: key, index, x, y, z (the doubles' bits)
+  std::vector<std::vector<uint64_t>> out(size);
+  for (size_t i = 0; i < n_own; ++i) {
+    const double *y = &y4[4 * i];
+    for (PetscMPIInt q = 0; q < size; ++q) {
+      const double *b = &boxes[6 * (size_t)q];
+      if (q != rank && y[0] >= b[0] && y[0] <= b[3] && y[1] >= b[1] && y[1] <= b[4] && y[2] >= b[2] && y[2] <= b[5]) {
+        uint64_t rec[R] = {lattice_key(ijk[i]), (uint64_t)i, 0, 0, 0};
+        std::memcpy(&rec[2], y, 3 * sizeof(double));
+        out[q].insert(out[q].end(), rec, rec + R);
+      }
+    }
+  }
+  std::vector<int> sc(size), rc(size), sd(size), rd(size);
+  for (PetscMPIInt q = 0; q < size; ++q)
+    sc[q] = (int)out[q].size();
+  PetscCallMPI(MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, comm));
+  std::vector<uint64_t> send, recv;
+  for (PetscMPIInt q = 0; q < size; ++q)
+    sd[q] = (int)send.size(), send.insert(send.end(), out[q].begin(), out[q].end());
+  int total = 0;
+  for (PetscMPIInt q = 0; q < size; ++q)
+    rd[q] = total, total += rc[q];
+  recv.resize(total);
+  PetscCallMPI(MPI_Alltoallv(send.data(), sc.data(), sd.data(), MPI_UINT64_T, recv.data(), rc.data(), rd.data(), MPI_UINT64_T,
+                             comm));
+  std::vector<PetscSFNode> leaves; // three a far ghost: its x, y, z from the owner's y4
+  std::vector<PetscInt> ilocal;
+  n_far_ = 0;
+  for (PetscMPIInt q = 0; q < size; ++q)
+    for (int k = rd[q]; k < rd[q] + rc[q]; k += R) {
+      double y[3];
+      std::memcpy(y, &recv[k + 2], sizeof(y));
+      if (local_keys_.count(recv[k]) || !repulsion_near_owned(list_, n_own, y, grow))
+        continue;
+      for (int a = 0; a < 3; ++a) {
+        leaves.push_back({(PetscInt)q, (PetscInt)(4 * recv[k + 1] + a)});
+        ilocal.push_back((PetscInt)(4 * n_far_ + a));
+      }
+      ++n_far_;
+    }
+  far_y4_.assign(4 * n_far_, 0.0);
+  unsigned long all = n_far_; // with none anywhere the steps skip the broadcast
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &all, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+  far_total_ = all;
+  PetscCall(PetscSFDestroy(&far_sf_));
+  PetscCall(PetscSFCreate(comm, &far_sf_));
+  PetscCall(PetscSFSetGraph(far_sf_, (PetscInt)(4 * n_own), (PetscInt)leaves.size(), ilocal.data(), PETSC_COPY_VALUES,
+                            leaves.data(), PETSC_COPY_VALUES));
+  PetscCall(PetscSFSetUp(far_sf_));
+  y_exch_.resize(3 * n_own);
+  for (size_t i = 0; i < n_own; ++i)
+    for (int a = 0; a < 3; ++a)
+      y_exch_[3 * i + a] = y4[4 * i + a];
+  replace_far_ = true; // once their positions have arrived
+  ++exchanges_;
+  chosen_ = true;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode RepulsionSet::forces(MPI_Comm comm, size_t n_own, size_t n_local, const double *y4, const Ijk *ijk,
+                                    const Stencil &st, const uint32_t *mask, double *f4) {
+  PetscMPIInt size;
   PetscFunctionBeginUser;
   if (!on)
     PetscFunctionReturn(0);
   PetscCall(PetscLogEventBegin(g_ev.repulsion, 0, 0, 0, 0));
   PetscCall(PetscLogEventBegin(g_ev.repulsion_list, 0, 0, 0, 0));
-  repulsion_refresh(n_own, n_local, y4, ijk, st, mask, rp, list_);
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  if (size > 1) {
+    if (!chosen_) // the local list first: the choice asks it which candidates are near owned points
+      repulsion_refresh(n_own, n_local, y4, ijk, st, mask, rp, list_);
+    // Whether to choose again: checked every few evaluations, not every one (a reduction costs
+    // more than the check).  At a check, D = the largest move since the last choice and M = the
+    // largest since the last check (over all ranks); the next check comes after as many
+    // evaluations as points moving twice as fast as then take to reach half the far skin.
+    const double half = 0.5 * far_skin * rp.d;
+    bool again = !chosen_;
+    if (chosen_ && --countdown_ <= 0) {
+      double dm[2] = {0, 0};
+      for (size_t i = 0; i < n_own; ++i) {
+        double e2 = 0, c2 = 0;
+        for (int a = 0; a < 3; ++a)
+          e2 += std::pow(y4[4 * i + a] - y_exch_[3 * i + a], 2), c2 += std::pow(y4[4 * i + a] - y_check_[3 * i + a], 2);
+        dm[0] = std::max(dm[0], e2), dm[1] = std::max(dm[1], c2);
+      }
+      PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, dm, 2, MPI_DOUBLE, MPI_MAX, comm));
+      const double D = std::sqrt(dm[0]), v = std::sqrt(dm[1]) / std::max(1, since_check_);
+      late_ += D > half; // a point got past half the far skin between two checks: a pair may have been missed
+      again = D > 0.75 * half;
+      countdown_ = v > 0 ? (int)std::clamp(std::floor((half - D) / (2 * v)), 1.0, 20.0) : 20;
+      since_check_ = 0;
+      for (size_t i = 0; i < n_own; ++i)
+        for (int a = 0; a < 3; ++a)
+          y_check_[3 * i + a] = y4[4 * i + a];
+    }
+    ++since_check_;
+    if (again) {
+      PetscCall(exchange_far(comm, n_own, n_local, y4, ijk));
+      y_check_ = y_exch_;
+      countdown_ = 1, since_check_ = 0;
+    }
+    if (far_total_) {
+      PetscCall(PetscSFBcastBegin(far_sf_, MPI_DOUBLE, y4, far_y4_.data(), MPI_REPLACE));
+      PetscCall(PetscSFBcastEnd(far_sf_, MPI_DOUBLE, y4, far_y4_.data(), MPI_REPLACE));
+    }
+    if (replace_far_)
+      repulsion_replace_far(n_own, n_local, rp, list_, n_far_, far_y4_.data());
+    replace_far_ = false;
+  }
+  repulsion_refresh(n_own, n_local, y4, ijk, st, mask, rp, list_, n_far_, far_y4_.data());
   PetscCall(PetscLogEventEnd(g_ev.repulsion_list, 0, 0, 0, 0));
-  repulsion_list_forces(list_, y4, rp, f4, &energy);
+  repulsion_list_forces(list_, y4, rp, f4, &energy, n_local, far_y4_.data());
   PetscCall(PetscLogEventEnd(g_ev.repulsion, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
@@ -111,10 +249,17 @@ PetscErrorCode RepulsionSet::report(MPI_Comm comm, long steps) const {
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &nb, 1, MPI_UNSIGNED_LONG, MPI_MAX, comm));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &np, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ns, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+  unsigned long nf = n_far_;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &nf, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+  if (late_)
+    PetscCall(PetscPrintf(comm,
+                          "IcePD repulsion warning: %zu times a point had moved more than half the far skin when the far ghosts "
+                          "were checked: pairs across ranks may have been missed; a larger -pd_repulsion_far_skin avoids it\n",
+                          late_));
   PetscCall(PetscPrintf(comm,
                         "IcePD repulsion: candidate list built whole %lu times in %ld steps, %lu points searched again alone "
-                        "(skin %g dx), %lu candidate pairs at the end\n",
-                        nb, steps, ns, skin, np));
+                        "(skin %g dx), %lu candidate pairs at the end; far ghosts chosen %zu times (far skin %g dx), %lu at the end\n",
+                        nb, steps, ns, skin, np, exchanges_, far_skin, nf));
   PetscFunctionReturn(0);
 }
 

@@ -75,7 +75,10 @@ void RepulsionList::add_broken(uint32_t a, uint32_t b, size_t n_own, double cut)
 }
 
 // Whether no intact bond joins owned i and local j: j is outside i's stencil, or its bit is set in i's mask.
-static inline bool unbonded(const Ijk *ijk, const Stencil &st, const uint32_t *mask, int W, size_t i, size_t j) {
+// A far ghost (j >= n_local: another rank's point that no bond of this rank's reaches) never is bonded.
+static inline bool unbonded(const Ijk *ijk, const Stencil &st, const uint32_t *mask, int W, size_t i, size_t j, size_t n_local) {
+  if (j >= n_local)
+    return true;
   const Ijk o = {ijk[j][0] - ijk[i][0], ijk[j][1] - ijk[i][1], ijk[j][2] - ijk[i][2]};
   const int k = st.lookup(o); // -1 outside the horizon
   return k < 0 || ((mask[(size_t)W * i + k / 32] >> (k % 32)) & 1u);
@@ -112,6 +115,7 @@ void repulsion_hash_references(RepulsionList &list, const RepulsionParams &rp) {
   while (T < 2 * n_local)
     T <<= 1, ++g.bits;
   const double inv_h = 1.0 / (rp.d + list.skin);
+  list.cell_size = rp.d + list.skin;
   g.head.assign(T, -1);
   g.next.resize(n_local);
   g.prev.resize(n_local);
@@ -121,12 +125,13 @@ void repulsion_hash_references(RepulsionList &list, const RepulsionParams &rp) {
 }
 
 void repulsion_build(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
-                     const RepulsionParams &rp, RepulsionList &list) {
+                     const RepulsionParams &rp, RepulsionList &list, size_t n_far, const double *yf) {
   const double cut = rp.d + list.skin;
-  list.y_build.resize(3 * n_local);
-  for (size_t j = 0; j < n_local; ++j)
+  const size_t N = n_local + n_far;
+  list.y_build.resize(3 * N);
+  for (size_t j = 0; j < N; ++j)
     for (int a = 0; a < 3; ++a)
-      list.y_build[3 * j + a] = y4[4 * j + a];
+      list.y_build[3 * j + a] = j < n_local ? y4[4 * j + a] : yf[4 * (j - n_local) + a];
   repulsion_hash_references(list, rp);
   list.rows.assign(n_own, {});
   list.listed.assign(n_own, 0);
@@ -134,17 +139,19 @@ void repulsion_build(size_t n_own, size_t n_local, const double *y4, const Ijk *
   const int W = st.words();
   for (size_t i = 0; i < n_own; ++i)
     near_references(list, i, cut, [&](size_t j) {
-      if (unbonded(ijk, st, mask, W, i, j))
+      if (unbonded(ijk, st, mask, W, i, j, n_local))
         list.add((uint32_t)i, (uint32_t)j);
     });
   ++list.builds;
 }
 
 size_t repulsion_refresh(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
-                         const RepulsionParams &rp, RepulsionList &list) {
-  if (list.y_build.size() != 3 * n_local || list.rows.size() != n_own) {
-    repulsion_build(n_own, n_local, y4, ijk, st, mask, rp, list);
-    return n_local;
+                         const RepulsionParams &rp, RepulsionList &list, size_t n_far, const double *yf) {
+  const size_t N = n_local + n_far;
+  auto pos = [&](size_t p) { return p < n_local ? &y4[4 * p] : &yf[4 * (p - n_local)]; };
+  if (list.y_build.size() != 3 * N || list.rows.size() != n_own) {
+    repulsion_build(n_own, n_local, y4, ijk, st, mask, rp, list, n_far, yf);
+    return N;
   }
   const double half2 = 0.25 * list.skin * list.skin;
   list.moved.clear();
@@ -154,11 +161,17 @@ size_t repulsion_refresh(size_t n_own, size_t n_local, const double *y4, const I
     if (!(ex * ex + ey * ey + ez * ez <= half2)) // also a NaN: the guard stops the run after the step
       list.moved.push_back((uint32_t)p);
   }
+  for (size_t p = n_local; p < N; ++p) { // far ghosts, as the local points
+    const double *y = pos(p), ex = y[0] - list.y_build[3 * p], ey = y[1] - list.y_build[3 * p + 1],
+                 ez = y[2] - list.y_build[3 * p + 2];
+    if (!(ex * ex + ey * ey + ez * ez <= half2))
+      list.moved.push_back((uint32_t)p);
+  }
   if (list.moved.empty())
     return 0;
-  if (4 * list.moved.size() > n_local) { // most of the sheet moves: one build is cheaper
-    repulsion_build(n_own, n_local, y4, ijk, st, mask, rp, list);
-    return n_local;
+  if (4 * list.moved.size() > N) { // most of the sheet moves: one build is cheaper
+    repulsion_build(n_own, n_local, y4, ijk, st, mask, rp, list, n_far, yf);
+    return N;
   }
   // First each moved point leaves the rows of the owned points near its old reference (every row
   // that holds it: a listed pair's references are closer than d + skin), so that a row never keeps
@@ -173,7 +186,7 @@ size_t repulsion_refresh(size_t n_own, size_t n_local, const double *y4, const I
     });
   for (uint32_t p : list.moved) {
     for (int a = 0; a < 3; ++a)
-      list.y_build[3 * p + a] = y4[4 * p + a];
+      list.y_build[3 * p + a] = pos(p)[a];
     const uint64_t c = cell_of(&list.y_build[3 * p], inv_h);
     if (c != list.grid.cell[p]) {
       hash_remove(list.grid, (int32_t)p);
@@ -185,9 +198,9 @@ size_t repulsion_refresh(size_t n_own, size_t n_local, const double *y4, const I
     if (p < n_own)
       list.rows[p].clear(); // its candidates are found again below, from its new reference
     near_references(list, p, cut, [&](size_t q) {
-      if (p < n_own && unbonded(ijk, st, mask, W, p, q))
+      if (p < n_own && unbonded(ijk, st, mask, W, p, q, n_local))
         list.add(p, (uint32_t)q);
-      if (q < n_own && unbonded(ijk, st, mask, W, q, p))
+      if (q < n_own && unbonded(ijk, st, mask, W, q, p, n_local))
         list.add((uint32_t)q, p);
     });
   }
@@ -195,13 +208,66 @@ size_t repulsion_refresh(size_t n_own, size_t n_local, const double *y4, const I
   return list.moved.size();
 }
 
-size_t repulsion_list_forces(const RepulsionList &list, const double *y4, const RepulsionParams &rp, double *f4, double *energy) {
+bool repulsion_near_owned(const RepulsionList &L, size_t n_own, const double *p, double cut) {
+  const SpatialHash &g = L.grid;
+  if (g.head.empty())
+    return true; // no list yet: keep every candidate (the build will sort them out)
+  const double h = L.cell_size, inv_h = 1.0 / h, c2 = cut * cut;
+  const int r = (int)std::ceil(cut / h); // cells to search each way
+  const int64_t cx = (int64_t)std::floor(p[0] * inv_h), cy = (int64_t)std::floor(p[1] * inv_h), cz = (int64_t)std::floor(p[2] * inv_h);
+  for (int64_t a = -r; a <= r; ++a)
+    for (int64_t b = -r; b <= r; ++b)
+      for (int64_t c = -r; c <= r; ++c) {
+        const uint64_t id = cell_id(cx + a, cy + b, cz + c);
+        for (int32_t q = g.head[bucket_of(id, g.bits)]; q >= 0; q = g.next[q]) {
+          if (g.cell[q] != id || (size_t)q >= n_own)
+            continue;
+          const double *yq = &L.y_build[3 * q];
+          const double ex = p[0] - yq[0], ey = p[1] - yq[1], ez = p[2] - yq[2];
+          if (ex * ex + ey * ey + ez * ez < c2)
+            return true;
+        }
+      }
+  return false;
+}
+
+void repulsion_replace_far(size_t n_own, size_t n_local, const RepulsionParams &rp, RepulsionList &list, size_t n_far,
+                           const double *yf) {
+  if (list.rows.size() != n_own || list.y_build.size() < 3 * n_local)
+    return; // not built yet: the next refresh builds it with these far ghosts
+  const size_t old_n = list.y_build.size() / 3, N = n_local + n_far;
+  for (size_t p = n_local; p < old_n; ++p)
+    hash_remove(list.grid, (int32_t)p);
+  for (uint32_t i : list.active) { // the rows keep their local candidates, in order
+    auto &r = list.rows[i];
+    r.erase(std::remove_if(r.begin(), r.end(), [&](uint32_t j) { return j >= n_local; }), r.end());
+  }
+  list.y_build.resize(3 * N);
+  list.grid.next.resize(N);
+  list.grid.prev.resize(N);
+  list.grid.cell.resize(N);
+  const double cut = rp.d + list.skin, inv_h = 1.0 / cut;
+  for (size_t p = n_local; p < N; ++p) {
+    for (int a = 0; a < 3; ++a)
+      list.y_build[3 * p + a] = yf[4 * (p - n_local) + a];
+    hash_insert(list.grid, (int32_t)p, cell_of(&list.y_build[3 * p], inv_h));
+  }
+  for (size_t p = n_local; p < N; ++p)
+    near_references(list, p, cut, [&](size_t q) {
+      if (q < n_own)
+        list.add((uint32_t)q, (uint32_t)p);
+    });
+}
+
+size_t repulsion_list_forces(const RepulsionList &list, const double *y4, const RepulsionParams &rp, double *f4, double *energy,
+                             size_t n_local, const double *yf) {
   const double d2 = rp.d * rp.d;
   size_t pairs = 0;
   double u = 0;
   for (uint32_t i : list.active)
     for (uint32_t j : list.rows[i]) {
-      const double ex = y4[4 * i] - y4[4 * j], ey = y4[4 * i + 1] - y4[4 * j + 1], ez = y4[4 * i + 2] - y4[4 * j + 2];
+      const double *yj = j < n_local || !yf ? &y4[4 * j] : &yf[4 * (j - n_local)];
+      const double ex = y4[4 * i] - yj[0], ey = y4[4 * i + 1] - yj[1], ez = y4[4 * i + 2] - yj[2];
       const double r2 = ex * ex + ey * ey + ez * ez;
       if (r2 >= d2 || r2 == 0)
         continue;

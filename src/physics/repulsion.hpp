@@ -41,6 +41,7 @@ struct RepulsionList {
   std::vector<double> y_build;   // each local point's reference position (3 per point)
   SpatialHash grid;
   double skin = 0;               // (m)
+  double cell_size = 0;          // the hash's cells (m): d + skin
   size_t builds = 0;             // whole-list builds
   size_t searches = 0;           // points searched again alone
   std::vector<uint32_t> moved;   // scratch of refresh
@@ -59,8 +60,10 @@ struct RepulsionList {
 // point), and for each owned point i in [0, n_own) its row is every local j (owned or ghost) closer
 // than rp.d + list.skin whose bond with i is not intact: j outside i's stencil, or inside it with
 // its broken bit set in i's mask (mask: st.words() per owned point).
+// Far ghosts (n_far, positions yf, 4 per point; see RepulsionSet): other ranks' points beyond the
+// bond halo, numbered n_local, n_local + 1, ... after the local points; never bonded to a local one.
 void repulsion_build(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
-                     const RepulsionParams &rp, RepulsionList &list);
+                     const RepulsionParams &rp, RepulsionList &list, size_t n_far = 0, const double *yf = nullptr);
 
 // The spatial hash of list.y_build (cells of size rp.d + list.skin), built anew.
 void repulsion_hash_references(RepulsionList &list, const RepulsionParams &rp);
@@ -73,13 +76,24 @@ void repulsion_hash_references(RepulsionList &list, const RepulsionParams &rp);
 // than a quarter moved.
 // Returns the number of points searched again (n_local after a build).
 size_t repulsion_refresh(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,
-                         const RepulsionParams &rp, RepulsionList &list);
+                         const RepulsionParams &rp, RepulsionList &list, size_t n_far = 0, const double *yf = nullptr);
+
+// Whether some owned point's reference position lies closer than cut to p (a search of the
+// hash's cells; true before the first build).
+bool repulsion_near_owned(const RepulsionList &list, size_t n_own, const double *p, double cut);
+
+// A new set of far ghosts (n_far, their positions yf): the old ones leave the rows and the hash,
+// the new ones enter at their positions and join the rows of the owned points whose references
+// are within d + skin; the local part of the list is kept as it is (the list stays the one a build
+// at the references would give).  Before the first build it does nothing.
+void repulsion_replace_far(size_t n_own, size_t n_local, const RepulsionParams &rp, RepulsionList &list, size_t n_far,
+                           const double *yf);
 
 // Adds to f4 (4 per point) the repulsion of the listed pairs closer than rp.d, on their owned end i.
 // *energy (if given): the springs' energy 1/2 k (d - r)^2, each listed direction counting half (a
 // pair is listed from both ends, on one rank or two).  Returns the number of repelling (i, j) pairs.
 size_t repulsion_list_forces(const RepulsionList &list, const double *y4, const RepulsionParams &rp, double *f4,
-                             double *energy = nullptr);
+                             double *energy = nullptr, size_t n_local = 0, const double *yf = nullptr);
 
 // One-shot form (no skin, built and used at once): the same forces as a list of skin 0.
 size_t repulsion_forces(size_t n_own, size_t n_local, const double *y4, const Ijk *ijk, const Stencil &st, const uint32_t *mask,

@@ -7,7 +7,12 @@
   blocks' total momentum stays zero to rounding (the pair forces are equal and opposite), and no
   point of A comes within 0.5 dx of a point of B.  Kinetic energy after the bounce is not asserted:
   part of it rings in the blocks.
+* On 2 ranks (METIS and coordinate bisection both put one block on each rank, and no bond reaches
+  across) the blocks bounce as on one: the far ghosts carry each block's points to the other
+  rank.  Both probe histories equal one rank's to 1e-9 of the 5 m/s (round-off; each rank's sums
+  are its own block's, so measured equal).  Before the far ghosts, both passed through at 5 m/s.
 """
+import os, subprocess
 import h5py, numpy as np
 from icepd_test import *
 
@@ -36,4 +41,18 @@ mom = v[A, 0].sum() + v[B, 0].sum()
 check("total momentum stays zero", abs(mom) < 1e-9 * 5.0 * A.sum(), "sum of vx %.3g m/s over %d points" % (mom, len(v)))
 gap = min(np.min(np.linalg.norm(x[B] - p, axis=1)) for p in x[A])
 check("no point of A within 0.5 dx of B at the end", gap > 0.01, "closest %.4f m" % gap)
+MPI = ["mpiexec", "--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
+one = res["on"][0]
+for part in ("metis", "rcb"):
+    d = outdir("rep-2-" + part)
+    r = subprocess.run(MPI + ["-n", "2", ICEPD] + common + ["-pd_repulsion", "-pd_partition", part, "-output_dir", d],
+                       text=True, capture_output=True)
+    check("2 ranks (%s): the run ends" % part, r.returncode == 0, r.stderr[-300:])
+    if r.returncode:
+        continue
+    two = read_csv(d + "/probe.csv")
+    worst = max(abs(a - b) for k in one for a, b in zip(one[k], two[k]) if k.startswith("p"))
+    check("2 ranks (%s): A bounces back" % part, two["p0_vx_m/s"][-1] < -1.0, "mean vx of A %.3f m/s" % two["p0_vx_m/s"][-1])
+    check("2 ranks (%s): the probe histories equal one rank's" % part,
+          len(two["time_s"]) == len(one["time_s"]) and worst <= 1e-9 * 5.0, "largest difference %.3g" % worst)
 finish()

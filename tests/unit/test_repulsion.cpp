@@ -176,5 +176,81 @@ int main() {
     repulsion_list_forces(L2, p4.data(), rp, f.data());
     check_close("broken pair repels with k (d - r)", -f[0], rp.k * 0.5 * d, 1e-12, "one spring");
   }
+
+  // Far ghosts (other ranks' points beyond the bond halo, after the local ones): the same walk with
+  // the last 300 points far, and every 10 rounds a new far set (the same points, shuffled: a new
+  // choice renumbers them).  The forces on the owned points must be the brute-force ones over all
+  // points, and the rows those a build at the references (local and far) gives.
+  {
+    const size_t n_far = 300, n_loc = n - n_far, n_own = n_loc - 300;
+    std::vector<double> loc(y4.begin(), y4.begin() + 4 * n_loc), far(y4.begin() + 4 * n_loc, y4.end());
+    std::vector<size_t> who(n_far); // far slot k holds point who[k] of the walk
+    for (size_t k = 0; k < n_far; ++k) who[k] = n_loc + k;
+    RepulsionList list;
+    list.skin = 0.5 * d;
+    repulsion_refresh(n_own, n_loc, loc.data(), ijk.data(), st, mask.data(), rp, list, n_far, far.data());
+    std::uniform_real_distribution<double> W(-1, 1);
+    std::vector<double> all4(y4);
+    double worst = 0;
+    bool same = true, far_kept = true;
+    size_t bad = 0;
+    for (int round = 0; round < 40; ++round) {
+      for (size_t p = 0; p < n; ++p)
+        for (int a = 0; a < 3; ++a) all4[4 * p + a] += 0.1 * list.skin * W(rng);
+      for (size_t p = 0; p < n_loc; ++p)
+        for (int a = 0; a < 3; ++a) loc[4 * p + a] = all4[4 * p + a];
+      if (round % 10 == 9) {
+        std::shuffle(who.begin(), who.end(), rng);
+        for (size_t k = 0; k < n_far; ++k)
+          for (int a = 0; a < 3; ++a) far[4 * k + a] = all4[4 * who[k] + a];
+        repulsion_replace_far(n_own, n_loc, rp, list, n_far, far.data());
+        // the new far ghosts enter at their positions: the refresh after it searches only the local
+        // points that moved, and builds nothing whole
+        size_t expect = 0;
+        for (size_t p = 0; p < n_loc; ++p) {
+          double e2 = 0;
+          for (int a = 0; a < 3; ++a) e2 += std::pow(loc[4 * p + a] - list.y_build[3 * p + a], 2);
+          expect += e2 > 0.25 * list.skin * list.skin;
+        }
+        const size_t builds = list.builds;
+        const size_t got = repulsion_refresh(n_own, n_loc, loc.data(), ijk.data(), st, mask.data(), rp, list, n_far, far.data());
+        far_kept = far_kept && list.builds == builds && got == expect;
+      } else
+        for (size_t k = 0; k < n_far; ++k)
+          for (int a = 0; a < 3; ++a) far[4 * k + a] = all4[4 * who[k] + a];
+      repulsion_refresh(n_own, n_loc, loc.data(), ijk.data(), st, mask.data(), rp, list, n_far, far.data());
+      std::vector<double> f(4 * n_loc, 0.0), all(3 * n, 0.0);
+      const size_t lp = repulsion_list_forces(list, loc.data(), rp, f.data(), nullptr, n_loc, far.data());
+      brute_force(all4, rp, all);
+      size_t bp = 0;
+      for (size_t i = 0; i < n_own; ++i)
+        for (size_t j = 0; j < n; ++j) {
+          double r2 = 0;
+          for (int a = 0; a < 3; ++a) r2 += std::pow(all4[4 * i + a] - all4[4 * j + a], 2);
+          bp += i != j && r2 < d * d;
+        }
+      bad += lp != bp;
+      for (size_t i = 0; i < n_own; ++i)
+        for (int a = 0; a < 3; ++a) worst = std::max(worst, std::fabs(f[4 * i + a] - all[3 * i + a]) / scale);
+      std::vector<double> rl(4 * n_loc, 0.0), rf(4 * n_far, 0.0);
+      for (size_t p = 0; p < n_loc + n_far; ++p)
+        for (int a = 0; a < 3; ++a) (p < n_loc ? rl[4 * p + a] : rf[4 * (p - n_loc) + a]) = list.y_build[3 * p + a];
+      RepulsionList fresh;
+      fresh.skin = list.skin;
+      repulsion_build(n_own, n_loc, rl.data(), ijk.data(), st, mask.data(), rp, fresh, n_far, rf.data());
+      for (size_t i = 0; i < n_own; ++i) {
+        std::vector<uint32_t> a(list.rows[i]), b(fresh.rows[i]);
+        std::sort(a.begin(), a.end());
+        std::sort(b.begin(), b.end());
+        same = same && a == b;
+      }
+    }
+    check_true("far ghosts, 40 rounds, a new far set every 10: every repelling pair found (count equals brute force)", bad == 0);
+    check_below("far ghosts: list forces against brute force over all points, relative", worst, 1e-12,
+                "the same sums in another order");
+    check_true("far ghosts: after every round the rows are those a build at the references gives", same);
+    check_true("far ghosts: a new far set replaces the old in the list (no whole build, no far point searched again)",
+               far_kept);
+  }
   return finish("test_repulsion");
 }
