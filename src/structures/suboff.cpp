@@ -58,6 +58,18 @@ static constexpr double kFar = 0.05; // m: beyond this from a profile only "far"
 // distance's gradient (Suboff::sdf)
 static constexpr double kGradientTol = 0.25;
 
+// n + 1 equal steps along a cumulative length S (increasing, from 0): emit(j, w) for each, the
+// step's place between samples j and j + 1 (weight w on j + 1).
+template <class E> static void equal_steps(const std::vector<double> &S, int n, E emit) {
+  const size_t last = S.size() - 1;
+  size_t j = 0;
+  for (int k = 0; k <= n; ++k) {
+    const double s = S[last] * k / n;
+    while (j + 1 < last && S[j + 1] < s) ++j;
+    emit(j, S[j + 1] > S[j] ? (s - S[j]) / (S[j + 1] - S[j]) : 0.0);
+  }
+}
+
 template <class F> ProfileCurve::ProfileCurve(F r, double x0, double x1, double reach) : x0_(x0), reach_(reach) {
   // dense samples clustered at the ends, then re-sampled at equal arc length (about 1.5 mm)
   const int dense = 40000;
@@ -67,15 +79,10 @@ template <class F> ProfileCurve::ProfileCurve(F r, double x0, double x1, double 
     R[k] = r(X[k]);
     if (k) S[k] = S[k - 1] + std::hypot(X[k] - X[k - 1], R[k] - R[k - 1]);
   }
-  const int n = (int)std::ceil(S[dense] / 1.5e-3);
-  size_t j = 0;
-  for (int k = 0; k <= n; ++k) {
-    const double s = S[dense] * k / n;
-    while (j + 1 < (size_t)dense && S[j + 1] < s) ++j;
-    const double w = S[j + 1] > S[j] ? (s - S[j]) / (S[j + 1] - S[j]) : 0;
+  equal_steps(S, (int)std::ceil(S[dense] / 1.5e-3), [&](size_t j, double w) {
     px_.push_back(X[j] + w * (X[j + 1] - X[j]));
     pr_.push_back(R[j] + w * (R[j + 1] - R[j]));
-  }
+  });
   px_.front() = x0, pr_.front() = 0, px_.back() = x1, pr_.back() = 0;
   bins_.assign((size_t)std::ceil((x1 - x0 + 2 * reach) / bin_w_) + 1, {});
   for (int k = 0; k + 1 < (int)px_.size(); ++k) {
@@ -324,13 +331,7 @@ template <class F> static std::vector<double> arc_stations(F r, double x0, doubl
     prev_angle = angle;
   }
   std::vector<double> out;
-  size_t j = 0;
-  for (int k = 0; k <= n; ++k) {
-    const double s = S[dense] * k / n;
-    while (j + 1 < (size_t)dense && S[j + 1] < s) ++j;
-    const double w = S[j + 1] > S[j] ? (s - S[j]) / (S[j + 1] - S[j]) : 0;
-    out.push_back(X[j] + w * (X[j + 1] - X[j]));
-  }
+  equal_steps(S, n, [&](size_t j, double w) { out.push_back(X[j] + w * (X[j + 1] - X[j])); });
   out.front() = x0, out.back() = x1;
   // an interior station where the curve is within 1e-3 of its largest value of zero would make
   // slivers against the tip: left out
