@@ -116,10 +116,32 @@ PetscErrorCode RepulsionSet::exchange_far(MPI_Comm comm, size_t n_own, size_t n_
   PetscCall(PetscSFSetGraph(far_sf_, (PetscInt)(4 * n_own), (PetscInt)leaves.size(), ilocal.data(), PETSC_COPY_VALUES,
                             leaves.data(), PETSC_COPY_VALUES));
   PetscCall(PetscSFSetUp(far_sf_));
+  // Each owned point's slack: how far it may move before the choice must be made again.  A pair
+  // not chosen was at least max(cut, L_i, L_j) apart (L: the distance to the nearest other rank's
+  // box of owned points, j lies in its rank's box), so with slack s = far skin / 2 + max(0, L - cut) / 2
+  // at each end the pair stays further apart than cut - far skin = d + skin: points far from
+  // every other rank (debris in the middle of a rank's part) do not call for a new choice.
+  const double half = 0.5 * far_skin * rp.d;
   y_exch_.resize(3 * n_own);
-  for (size_t i = 0; i < n_own; ++i)
+  slack_.resize(n_own);
+  for (size_t i = 0; i < n_own; ++i) {
+    double L = HUGE_VAL;
+    for (PetscMPIInt q = 0; q < size; ++q) {
+      if (q == rank)
+        continue;
+      const double *b = &boxes[6 * (size_t)q]; // grown by `grow`: shrink back
+      double e2 = 0;
+      for (int a = 0; a < 3; ++a) {
+        const double lo = b[a] + grow, hi = b[3 + a] - grow, y = y4[4 * i + a];
+        const double g = lo > hi ? 0.0 : std::max({lo - y, 0.0, y - hi});
+        e2 += g * g;
+      }
+      L = std::min(L, std::sqrt(e2));
+    }
+    slack_[i] = half + 0.5 * std::max(0.0, std::min(L, 1e30) - grow);
     for (int a = 0; a < 3; ++a)
       y_exch_[3 * i + a] = y4[4 * i + a];
+  }
   replace_far_ = true; // once their positions have arrived
   ++exchanges_;
   chosen_ = true;
@@ -138,25 +160,29 @@ PetscErrorCode RepulsionSet::forces(MPI_Comm comm, size_t n_own, size_t n_local,
   if (size > 1) {
     if (!chosen_) // the local list first: the choice asks it which candidates are near owned points
       repulsion_refresh(n_own, n_local, y4, ijk, st, mask, rp, list_);
-    // Whether to choose again: checked every few evaluations, not every one (a reduction costs
-    // more than the check).  At a check, D = the largest move since the last choice and M = the
-    // largest since the last check (over all ranks); the next check comes after as many
-    // evaluations as points moving twice as fast as then take to reach half the far skin.
-    const double half = 0.5 * far_skin * rp.d;
+    // Whether to choose again: checked every few evaluations (at most 20), not every one (a
+    // reduction costs more than the check), and chosen again when some point has moved three
+    // quarters of its slack.
     bool again = !chosen_;
     if (chosen_ && --countdown_ <= 0) {
-      double dm[2] = {0, 0};
+      // r = the largest move since the last choice over the point's slack; k = the fewest
+      // evaluations in which a point moving twice as fast as since the last check uses its slack up
+      double rk[2] = {0, -20};
       for (size_t i = 0; i < n_own; ++i) {
         double e2 = 0, c2 = 0;
-        for (int a = 0; a < 3; ++a)
-          e2 += std::pow(y4[4 * i + a] - y_exch_[3 * i + a], 2), c2 += std::pow(y4[4 * i + a] - y_check_[3 * i + a], 2);
-        dm[0] = std::max(dm[0], e2), dm[1] = std::max(dm[1], c2);
+        for (int a = 0; a < 3; ++a) {
+          const double e = y4[4 * i + a] - y_exch_[3 * i + a], c = y4[4 * i + a] - y_check_[3 * i + a];
+          e2 += e * e, c2 += c * c;
+        }
+        const double moved = std::sqrt(e2), v = std::sqrt(c2) / std::max(1, since_check_);
+        rk[0] = std::max(rk[0], moved / slack_[i]);
+        if (v > 0)
+          rk[1] = std::max(rk[1], -std::floor((slack_[i] - moved) / (2 * v)));
       }
-      PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, dm, 2, MPI_DOUBLE, MPI_MAX, comm));
-      const double D = std::sqrt(dm[0]), v = std::sqrt(dm[1]) / std::max(1, since_check_);
-      late_ += D > half; // a point got past half the far skin between two checks: a pair may have been missed
-      again = D > 0.75 * half;
-      countdown_ = v > 0 ? (int)std::clamp(std::floor((half - D) / (2 * v)), 1.0, 20.0) : 20;
+      PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, rk, 2, MPI_DOUBLE, MPI_MAX, comm));
+      late_ += rk[0] > 1; // a point got past its slack between two checks: a pair may have been missed
+      again = rk[0] > 0.75;
+      countdown_ = (int)std::clamp(-rk[1], 1.0, 20.0);
       since_check_ = 0;
       for (size_t i = 0; i < n_own; ++i)
         for (int a = 0; a < 3; ++a)
@@ -253,8 +279,9 @@ PetscErrorCode RepulsionSet::report(MPI_Comm comm, long steps) const {
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &nf, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
   if (late_)
     PetscCall(PetscPrintf(comm,
-                          "IcePD repulsion warning: %zu times a point had moved more than half the far skin when the far ghosts "
-                          "were checked: pairs across ranks may have been missed; a larger -pd_repulsion_far_skin avoids it\n",
+                          "IcePD repulsion warning: %zu times a point had moved more than its slack (at least half the far skin) "
+                          "when the far ghosts were checked: pairs across ranks may have been missed; a larger "
+                          "-pd_repulsion_far_skin avoids it\n",
                           late_));
   PetscCall(PetscPrintf(comm,
                         "IcePD repulsion: candidate list built whole %lu times in %ld steps, %lu points searched again alone "
