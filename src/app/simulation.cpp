@@ -289,6 +289,13 @@ PetscErrorCode sim_run(Simulation &s) {
   if (s.ckpt.restarting()) {
     PetscCall(TSSetUp(s.ts));
     PetscCall(s.ckpt.restore_ts(s.ts, m));
+    // the energy schedule from the restored step: a stop one step before an energy row (step
+    // 1099 of rows every 100) must sum that row's energy in the step's own sweep, as the
+    // uninterrupted run does, or the row differs in its last digits (the separate sum rounds
+    // otherwise)
+    PetscInt step0;
+    PetscCall(TSGetStepNumber(s.ts, &step0));
+    m.schedule_energy(step0 + 1);
   } else { // initial state: energies and the forces on constrained points
     PetscCall(TSComputeRHSFunction(s.ts, 0.0, s.X, s.G_scratch));
     m.bonds.forget_over(); // nothing is stretched past s0 in the reference configuration

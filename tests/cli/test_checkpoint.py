@@ -15,6 +15,8 @@ running state all matter.  Checked:
 * a real SIGTERM at an arbitrary moment: exit status 75, the resume command printed, and the
   resumed run's files identical to the uninterrupted run's; a second signal: killed at once;
 * a periodic checkpoint (-checkpoint_every) resumed: identical files;
+* a stop one step before an energy row (step 3999) resumed: identical files (a SIGTERM that landed
+  there once failed the test);
 * refusals, each one line naming what does not fit, exit 1, the output folder untouched: a
   checkpoint of another model (-pd_dx), a truncated file, a corrupted dataset (checksum), an
   unknown format version.
@@ -91,6 +93,13 @@ for n in (1, 2):
             shutil.copytree(d("stop2"), d("stop2to%d" % m))
     icepd(n, "-output_dir", d("stop%d" % n), "-restart", d("stop%d" % n) + "/checkpoint.h5")
     identical("%d rank(s), stopped at step 4000 and resumed" % n, d("full%d" % n), d("stop%d" % n))
+
+# a stop one step before an energy row (rows every 100 steps): the resumed run must sum that row's
+# strain energy in the step's own sweep as the uninterrupted run does (before the fix, the row at
+# step 4000 differed in its last digits: the restart had scheduled no energy for its first step)
+icepd(1, "-output_dir", d("stop3999"), "-checkpoint_test_stop_step", "3999", expect=75)
+icepd(1, "-output_dir", d("stop3999"), "-restart", d("stop3999") + "/checkpoint.h5")
+identical("1 rank, stopped at step 3999 (before an energy row) and resumed", d("full1"), d("stop3999"))
 
 # another rank count
 for m in (1, 3):
