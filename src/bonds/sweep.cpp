@@ -188,13 +188,17 @@ static void add_to_both_ends(std::vector<A> *F, const T *__restrict tx, const T 
 // ends in two passes (measured: 2.3 times faster than one loop updating both ends, which a shift
 // shorter than a vector would also forbid).  Returns how many active pairs reached s0.  E: also
 // add the pairs' strain energy to *e (Eq. 3: 1/2 c s^2 |xi| V_i V_j, half for a pair with a ghost).
-template <bool E> static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
+// FLAG: also mark those pairs in flag (a byte store a pair, so only on a second pass over a run
+// that has some: that pass rewrites the pair forces from the same arithmetic, so the forces and the
+// marks come from one stretch per bond).
+template <bool E, bool FLAG>
+static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
   const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
   const uint8_t *__restrict act = sw.active.data() + k * (size_t)tot;
   const uint8_t *__restrict own = sw.own.data();
   const double *__restrict x = sw.X[0].data(), *__restrict y = sw.X[1].data(), *__restrict z = sw.X[2].data();
   double *__restrict tx = sw.tmp[0].data(), *__restrict ty = sw.tmp[1].data(), *__restrict tz = sw.tmp[2].data();
-  uint8_t *__restrict flag = sw.flag.data();
+  [[maybe_unused]] uint8_t *__restrict flag = sw.flag.data();
   const double ix = sw.inv_xi[k], cb = sw.cbvv[k], s0 = sw.s0;
   int nover = 0;
   double w = 0, sm = -1e300;
@@ -206,7 +210,8 @@ template <bool E> static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0
     const bool on = act[c] != 0, intact = st < s0; // Eq. 6: no force once s reaches s0
     const double t = (on && intact) ? cb * (ix - 1.0 / r) : 0.0; // Eq. 2 times V_i V_j, over |eta + xi|
     nover += on && !intact;
-    flag[c] = on && !intact; // the post-step commits exactly the bonds that carried no force
+    if constexpr (FLAG)
+      flag[c] = on && !intact; // the post-step commits exactly the bonds that carried no force
     tx[c] = t * dx;
     ty[c] = t * dy;
     tz[c] = t * dz;
@@ -219,19 +224,21 @@ template <bool E> static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0
     *e += 0.25 * cb / ix * w; // 1/2 c V^2 |xi| s^2 times (own_i + own_j) / 2
     *smax = std::max(*smax, sm);
   }
-  add_to_both_ends(sw.F, tx, ty, tz, s, c0, c1);
+  if (FLAG || !nover)
+    add_to_both_ends(sw.F, tx, ty, tz, s, c0, c1);
   return nover;
 }
 
 // Single precision, relative-displacement form (see sweep.hpp), the pair forces summed in float;
-// E: the energy as sweep_offset's, the stretches in float, their sum in double.
-template <bool E> static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
+// E: the energy as sweep_offset's, the stretches in float, their sum in double; FLAG as there.
+template <bool E, bool FLAG>
+static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
   const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
   const uint8_t *__restrict act = sw.active.data() + k * (size_t)tot;
   const uint8_t *__restrict own = sw.own.data();
   const float *__restrict ux = sw.U[0].data(), *__restrict uy = sw.U[1].data(), *__restrict uz = sw.U[2].data();
   float *__restrict tx = sw.tmpf[0].data(), *__restrict ty = sw.tmpf[1].data(), *__restrict tz = sw.tmpf[2].data();
-  uint8_t *__restrict flag = sw.flag.data();
+  [[maybe_unused]] uint8_t *__restrict flag = sw.flag.data();
   const float xx = sw.xif[0][k], xy = sw.xif[1][k], xz = sw.xif[2][k], L = sw.xilen[k], iL = 1.0f / L;
   const float cb = (float)(sw.cbvv[k]), s0 = (float)sw.s0;
   int nover = 0;
@@ -247,7 +254,8 @@ template <bool E> static int sweep_offset_single(LatticeSweep &sw, size_t k, int
     const bool on = act[c] != 0, intact = st < s0;
     const float t = (on && intact) ? cb * num * q * iL : 0.0f; // Eq. 2 times V_i V_j over |xi + eta|: c s / r
     nover += on && !intact;
-    flag[c] = on && !intact;
+    if constexpr (FLAG)
+      flag[c] = on && !intact;
     tx[c] = t * ex;
     ty[c] = t * ey;
     tz[c] = t * ez;
@@ -260,19 +268,29 @@ template <bool E> static int sweep_offset_single(LatticeSweep &sw, size_t k, int
     *e += 0.25 * sw.cbvv[k] * (double)L * w;
     *smax = std::max(*smax, sm);
   }
-  add_to_both_ends(sw.Ff, tx, ty, tz, s, c0, c1);
+  if (FLAG || !nover)
+    add_to_both_ends(sw.Ff, tx, ty, tz, s, c0, c1);
   return nover;
 }
 
 void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, const double *y4, double *f4,
                           std::vector<BondRef> *over, double *energy, double *smax) {
   const size_t n_local = sw.cell_of.size();
-  for (size_t i = 0; i < n_local; ++i) {
-    const int64_t c = sw.at(sw.cell_of[i]);
-    if (sw.single)
-      for (int a = 0; a < 3; ++a) sw.U[a][c] = (float)(y4[4 * i + a] - sw.Xref[a][c]);
-    else
-      for (int a = 0; a < 3; ++a) sw.X[a][c] = y4[4 * i + a];
+  const int64_t *__restrict cell = sw.cell_of.data();
+  if (sw.single) { // the arrays' addresses hoisted: through sw they were reloaded at every point
+    float *__restrict U0 = sw.U[0].data() + sw.pad, *__restrict U1 = sw.U[1].data() + sw.pad, *__restrict U2 = sw.U[2].data() + sw.pad;
+    const double *__restrict R0 = sw.Xref[0].data() + sw.pad, *__restrict R1 = sw.Xref[1].data() + sw.pad,
+                             *__restrict R2 = sw.Xref[2].data() + sw.pad;
+    for (size_t i = 0; i < n_local; ++i) {
+      const int64_t c = cell[i];
+      U0[c] = (float)(y4[4 * i] - R0[c]), U1[c] = (float)(y4[4 * i + 1] - R1[c]), U2[c] = (float)(y4[4 * i + 2] - R2[c]);
+    }
+  } else {
+    double *__restrict X0 = sw.X[0].data() + sw.pad, *__restrict X1 = sw.X[1].data() + sw.pad, *__restrict X2 = sw.X[2].data() + sw.pad;
+    for (size_t i = 0; i < n_local; ++i) {
+      const int64_t c = cell[i];
+      X0[c] = y4[4 * i], X1[c] = y4[4 * i + 1], X2[c] = y4[4 * i + 2];
+    }
   }
   if (sw.single)
     for (int a = 0; a < 3; ++a) std::fill(sw.Ff[a].begin(), sw.Ff[a].end(), 0.0f);
@@ -293,14 +311,17 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
   double w = 0, sm = -1e300;
   auto sweep = [&](size_t k, int64_t c0, int64_t c1) {
     if (energy)
-      return sw.single ? sweep_offset_single<true>(sw, k, c0, c1, &w, &sm) : sweep_offset<true>(sw, k, c0, c1, &w, &sm);
-    return sw.single ? sweep_offset_single<false>(sw, k, c0, c1, &w, &sm) : sweep_offset<false>(sw, k, c0, c1, &w, &sm);
+      return sw.single ? sweep_offset_single<true, false>(sw, k, c0, c1, &w, &sm) : sweep_offset<true, false>(sw, k, c0, c1, &w, &sm);
+    return sw.single ? sweep_offset_single<false, false>(sw, k, c0, c1, &w, &sm) : sweep_offset<false, false>(sw, k, c0, c1, &w, &sm);
   };
   auto run = [&](size_t k, int64_t c0, int64_t c1) { // cells [c0, c1) of the unpadded grid
     c0 += sw.pad, c1 += sw.pad;
-    if (c0 < c1 && sweep(k, c0, c1)) // rare: name them
+    if (c0 < c1 && sweep(k, c0, c1)) { // rare: again with the marks (its forces not added yet), then name them
+      double w1 = 0, sm1 = -1e300;     // the energy is the first pass's
+      sw.single ? sweep_offset_single<false, true>(sw, k, c0, c1, &w1, &sm1) : sweep_offset<false, true>(sw, k, c0, c1, &w1, &sm1);
       for (int64_t c = c0; c < c1; ++c)
-        if (sw.flag[c]) hits.push_back({c, (int)k});
+        if (sw.flag[c]) hits.push_back({c, (int)k}), sw.flag[c] = 0;
+    }
   };
   if (!sw.thin) {
     const int64_t tile = tile_env > 0 ? tile_env : std::max<int64_t>(slab, 8192);
@@ -315,12 +336,14 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
           if (sw.active_count[k] && q0 >= sw.lo0[k] && q0 < sw.hi0[k])
             run(k, q0 * slab + std::max(b0, sw.lo1[k]) * sw.n[2], q0 * slab + std::min(b0 + R, sw.hi1[k]) * sw.n[2]);
   }
-  for (size_t i = 0; i < n_own; ++i) {
-    const int64_t c = sw.at(sw.cell_of[i]);
-    if (sw.single)
-      for (int a = 0; a < 3; ++a) f4[4 * i + a] = sw.Ff[a][c];
-    else
-      for (int a = 0; a < 3; ++a) f4[4 * i + a] = sw.F[a][c];
+  if (sw.single) {
+    const float *__restrict F0 = sw.Ff[0].data() + sw.pad, *__restrict F1 = sw.Ff[1].data() + sw.pad, *__restrict F2 = sw.Ff[2].data() + sw.pad;
+    for (size_t i = 0; i < n_own; ++i)
+      f4[4 * i] = F0[cell[i]], f4[4 * i + 1] = F1[cell[i]], f4[4 * i + 2] = F2[cell[i]];
+  } else {
+    const double *__restrict F0 = sw.F[0].data() + sw.pad, *__restrict F1 = sw.F[1].data() + sw.pad, *__restrict F2 = sw.F[2].data() + sw.pad;
+    for (size_t i = 0; i < n_own; ++i)
+      f4[4 * i] = F0[cell[i]], f4[4 * i + 1] = F1[cell[i]], f4[4 * i + 2] = F2[cell[i]];
   }
   if (energy) *energy = w;
   if (smax) *smax = sm;
