@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <unordered_map>
 
 namespace icepd {
 
@@ -66,13 +67,44 @@ PetscErrorCode RepulsionSet::exchange_far(MPI_Comm comm, size_t n_own, size_t n_
       box[a] = std::min(box[a], y4[4 * i + a] - grow), box[3 + a] = std::max(box[3 + a], y4[4 * i + a] + grow);
   std::vector<double> boxes(6 * (size_t)size);
   PetscCallMPI(MPI_Allgather(box, 6, MPI_DOUBLE, boxes.data(), 6, MPI_DOUBLE, comm));
+  // Finer than the boxes: the cells of size `grow` that each rank's owned points occupy (a box
+  // holds every other rank's point once debris has flown across it).  A point within grow of an
+  // owned point of rank q lies in one of q's cells or next to one, so only such points are sent.
+  const double h = grow;
+  const CellSet mine = occupied_cells(n_own, y4, h);
+  std::vector<CellSet> theirs(size);
+  {
+    const int nk = (int)mine.keys.size();
+    std::vector<int> kc(size), kd(size);
+    PetscCallMPI(MPI_Allgather(&nk, 1, MPI_INT, kc.data(), 1, MPI_INT, comm));
+    int tot = 0;
+    for (PetscMPIInt q = 0; q < size; ++q)
+      kd[q] = tot, tot += kc[q];
+    std::vector<uint64_t> all(tot);
+    PetscCallMPI(MPI_Allgatherv(mine.keys.data(), nk, MPI_UINT64_T, all.data(), kc.data(), kd.data(), MPI_UINT64_T, comm));
+    for (PetscMPIInt q = 0; q < size; ++q)
+      if (q != rank)
+        theirs[q].keys.assign(all.begin() + kd[q], all.begin() + kd[q] + kc[q]);
+  }
+  // The distance in cells (up to 3: none within 2) from a point's cell to rank q's, once per cell
+  std::unordered_map<uint64_t, int8_t> dist_cache;
+  auto cell_dist = [&](PetscMPIInt q, const double *y) {
+    int64_t c[3];
+    cell_index(y, h, c);
+    const uint64_t m = (uint64_t)(std::lower_bound(mine.keys.begin(), mine.keys.end(), cell_key(c)) - mine.keys.begin());
+    auto it = dist_cache.try_emplace(m * (uint64_t)size + (uint64_t)q, (int8_t)-1).first;
+    if (it->second < 0)
+      it->second = (int8_t)cell_distance(theirs[q], c, 2);
+    return (int)it->second;
+  };
   constexpr int R = 5; // a record: key, index, x, y, z (the doubles' bits)
   std::vector<std::vector<uint64_t>> out(size);
   for (size_t i = 0; i < n_own; ++i) {
     const double *y = &y4[4 * i];
     for (PetscMPIInt q = 0; q < size; ++q) {
       const double *b = &boxes[6 * (size_t)q];
-      if (q != rank && y[0] >= b[0] && y[0] <= b[3] && y[1] >= b[1] && y[1] <= b[4] && y[2] >= b[2] && y[2] <= b[5]) {
+      if (q != rank && y[0] >= b[0] && y[0] <= b[3] && y[1] >= b[1] && y[1] <= b[4] && y[2] >= b[2] && y[2] <= b[5] &&
+          cell_dist(q, y) <= 1) {
         uint64_t rec[R] = {lattice_key(ijk[i]), (uint64_t)i, 0, 0, 0};
         std::memcpy(&rec[2], y, 3 * sizeof(double));
         out[q].insert(out[q].end(), rec, rec + R);
@@ -81,7 +113,7 @@ PetscErrorCode RepulsionSet::exchange_far(MPI_Comm comm, size_t n_own, size_t n_
   }
   std::vector<int> sc(size), rc(size), sd(size), rd(size);
   for (PetscMPIInt q = 0; q < size; ++q)
-    sc[q] = (int)out[q].size();
+    sc[q] = (int)out[q].size(), far_sent_ += out[q].size() / R;
   PetscCallMPI(MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, comm));
   std::vector<uint64_t> send, recv;
   for (PetscMPIInt q = 0; q < size; ++q)
@@ -136,7 +168,10 @@ PetscErrorCode RepulsionSet::exchange_far(MPI_Comm comm, size_t n_own, size_t n_
         const double g = lo > hi ? 0.0 : std::max({lo - y, 0.0, y - hi});
         e2 += g * g;
       }
-      L = std::min(L, std::sqrt(e2));
+      double Lq = std::sqrt(e2);
+      if (Lq < 2 * h) // the cells may say more: a point k cells from all of q's is at least (k - 1) h from them
+        Lq = std::max(Lq, (cell_dist(q, &y4[4 * i]) - 1) * h);
+      L = std::min(L, Lq);
     }
     slack_[i] = half + 0.5 * std::max(0.0, std::min(L, 1e30) - grow);
     for (int a = 0; a < 3; ++a)
@@ -277,6 +312,8 @@ PetscErrorCode RepulsionSet::report(MPI_Comm comm, long steps) const {
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ns, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
   unsigned long nf = n_far_;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &nf, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+  double sent = (double)far_sent_;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &sent, 1, MPI_DOUBLE, MPI_SUM, comm));
   if (late_)
     PetscCall(PetscPrintf(comm,
                           "IcePD repulsion warning: %zu times a point had moved more than its slack (at least half the far skin) "
@@ -285,8 +322,9 @@ PetscErrorCode RepulsionSet::report(MPI_Comm comm, long steps) const {
                           late_));
   PetscCall(PetscPrintf(comm,
                         "IcePD repulsion: candidate list built whole %lu times in %ld steps, %lu points searched again alone "
-                        "(skin %g dx), %lu candidate pairs at the end; far ghosts chosen %zu times (far skin %g dx), %lu at the end\n",
-                        nb, steps, ns, skin, np, exchanges_, far_skin, nf));
+                        "(skin %g dx), %lu candidate pairs at the end; far ghosts chosen %zu times (far skin %g dx, %.4g points "
+                        "sent a choice), %lu at the end\n",
+                        nb, steps, ns, skin, np, exchanges_, far_skin, sent / std::max<double>(1.0, (double)exchanges_), nf));
   PetscFunctionReturn(0);
 }
 

@@ -56,6 +56,7 @@ private:
   PetscSF far_sf_ = nullptr;
   std::unordered_set<uint64_t> local_keys_;
   size_t n_far_ = 0, exchanges_ = 0, late_ = 0, far_total_ = 0; // far_total_: over all ranks
+  size_t far_sent_ = 0;                                           // points sent to other ranks, all choices
   std::vector<double> y_check_; // owned positions at the last check (3 a point)
   std::vector<double> slack_;   // how far each owned point may move before a new choice (m)
   int countdown_ = 0, since_check_ = 0; // evaluations to the next check, and since the last

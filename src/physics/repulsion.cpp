@@ -231,6 +231,40 @@ bool repulsion_near_owned(const RepulsionList &L, size_t n_own, const double *p,
   return false;
 }
 
+bool CellSet::has(int64_t ix, int64_t iy, int64_t iz) const {
+  return std::binary_search(keys.begin(), keys.end(), cell_id(ix, iy, iz));
+}
+
+void cell_index(const double *p, double h, int64_t c[3]) {
+  const double inv_h = 1.0 / h; // as cell_of, so a point's cell is the same either way
+  for (int a = 0; a < 3; ++a)
+    c[a] = (int64_t)std::floor(p[a] * inv_h);
+}
+
+uint64_t cell_key(const int64_t c[3]) { return cell_id(c[0], c[1], c[2]); }
+
+CellSet occupied_cells(size_t n, const double *y4, double h) {
+  CellSet s;
+  s.keys.resize(n);
+  for (size_t i = 0; i < n; ++i)
+    s.keys[i] = cell_of(&y4[4 * i], 1.0 / h);
+  std::sort(s.keys.begin(), s.keys.end());
+  s.keys.erase(std::unique(s.keys.begin(), s.keys.end()), s.keys.end());
+  return s;
+}
+
+int cell_distance(const CellSet &s, const int64_t c[3], int kmax) {
+  if (s.keys.empty())
+    return kmax + 1;
+  for (int k = 0; k <= kmax; ++k) // the shell k cells away: its cells with some index k off
+    for (int64_t a = -k; a <= k; ++a)
+      for (int64_t b = -k; b <= k; ++b)
+        for (int64_t e = -k; e <= k; ++e)
+          if ((std::abs(a) == k || std::abs(b) == k || std::abs(e) == k) && s.has(c[0] + a, c[1] + b, c[2] + e))
+            return k;
+  return kmax + 1;
+}
+
 void repulsion_replace_far(size_t n_own, size_t n_local, const RepulsionParams &rp, RepulsionList &list, size_t n_far,
                            const double *yf) {
   if (list.rows.size() != n_own || list.y_build.size() < 3 * n_local)

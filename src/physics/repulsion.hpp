@@ -82,6 +82,22 @@ size_t repulsion_refresh(size_t n_own, size_t n_local, const double *y4, const I
 // hash's cells; true before the first build).
 bool repulsion_near_owned(const RepulsionList &list, size_t n_own, const double *p, double cut);
 
+// The far ghosts' coarse filter (model/repulsion_set.cpp): which cells of size h another rank's
+// points occupy.  A set of cells, searchable by their indices.
+struct CellSet {
+  std::vector<uint64_t> keys; // sorted, unique
+  bool has(int64_t ix, int64_t iy, int64_t iz) const;
+};
+// The cells of size h (m) that n points y4 (4 per point) occupy.
+CellSet occupied_cells(size_t n, const double *y4, double h);
+// The cell of size h (m) that holds p: its indices, and its key in a CellSet.
+void cell_index(const double *p, double h, int64_t c[3]);
+uint64_t cell_key(const int64_t c[3]);
+// The Chebyshev distance, in cells, from cell c to the nearest cell of s, searched up to kmax
+// cells away; kmax + 1 if none is that near.  A point of cell c and a point of a cell k cells away
+// are at least (k - 1) h apart.
+int cell_distance(const CellSet &s, const int64_t c[3], int kmax);
+
 // A new set of far ghosts (n_far, their positions yf): the old ones leave the rows and the hash,
 // the new ones enter at their positions and join the rows of the owned points whose references
 // are within d + skin; the local part of the list is kept as it is (the list stays the one a build

@@ -252,5 +252,40 @@ int main() {
     check_true("far ghosts: a new far set replaces the old in the list (no whole build, no far point searched again)",
                far_kept);
   }
+  { // the far ghosts' coarse filter: cell distances against brute force, and the bound they give
+    std::mt19937 g2(11);
+    std::uniform_real_distribution<double> W(-0.3, 0.3);
+    const double h = 0.0375; // grow at dx = 0.01 m: d + skin + far skin + skin / 2
+    std::vector<double> a4(4 * 400), b4(4 * 400);
+    for (size_t i = 0; i < 400; ++i)
+      for (int k = 0; k < 3; ++k)
+        a4[4 * i + k] = W(g2), b4[4 * i + k] = W(g2) + (k == 0 ? 0.45 : 0.0); // b overlaps a along x
+    const CellSet sb = occupied_cells(400, b4.data(), h);
+    size_t bad = 0, bound = 0, sent = 0, near = 0;
+    for (size_t i = 0; i < 400; ++i) {
+      int64_t c[3];
+      cell_index(&a4[4 * i], h, c);
+      int want = 3; // brute force: the Chebyshev distance to the cells of b's points, capped at 3
+      double dmin = HUGE_VAL;
+      for (size_t j = 0; j < 400; ++j) {
+        int64_t e[3];
+        cell_index(&b4[4 * j], h, e);
+        want = std::min<int>(want, (int)std::max({std::abs(c[0] - e[0]), std::abs(c[1] - e[1]), std::abs(c[2] - e[2])}));
+        double r2 = 0;
+        for (int k = 0; k < 3; ++k)
+          r2 += (a4[4 * i + k] - b4[4 * j + k]) * (a4[4 * i + k] - b4[4 * j + k]);
+        dmin = std::min(dmin, std::sqrt(r2));
+      }
+      const int got = cell_distance(sb, c, 2);
+      bad += got != want;
+      bound += dmin < (got - 1) * h; // the slack's lower bound must hold
+      near += dmin <= h;
+      sent += dmin <= h && got <= 1; // every point within h of b's passes the filter
+    }
+    check_true("cell distances (to 2 cells, 3 beyond) equal brute force's for 400 points", bad == 0);
+    check_true("a point k cells from all of another set's cells is at least (k - 1) h from its points", bound == 0);
+    check_true("every point within h of another set's points passes the cell filter", sent == near);
+    std::printf("      %zu of 400 points within h of the other set\n", near);
+  }
   return finish("test_repulsion");
 }
