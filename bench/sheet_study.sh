@@ -31,6 +31,11 @@ for c in "$@"; do
     cyl050_turn30) run $c -scene cylinder_penetration_dx050 -pd_lattice_angle 30 ;;
     cyl050_turn45) run $c -scene cylinder_penetration_dx050 -pd_lattice_angle 45 ;;
     # water under the sheet (issue 13): a Winkler foundation rho_w g (sea water), edges clamped or free (a floating sheet)
+    # the horizon factor as a knob at dx = 0.05 m (m = 4 is cyl050_t1), all at the preset's step fraction
+    cyl050_m3)     run $c -scene cylinder_penetration_dx050 -pd_horizon_factor 3 ;;
+    cyl050_m4)     run $c -scene cylinder_penetration_dx050 ;;
+    cyl050_m5)     run $c -scene cylinder_penetration_dx050 -pd_horizon_factor 5 ;;
+    cyl050_m6)     run $c -scene cylinder_penetration_dx050 -pd_horizon_factor 6 ;;
     cyl050_found)  run $c -scene cylinder_penetration_dx050 -sheet_foundation 1.005e4 ;;
     cyl050_float)  run $c -scene cylinder_penetration_dx050 -sheet_edges free -sheet_foundation 1.005e4 ;;
     cyl033_float)  run $c -scene cylinder_penetration_dx033 -sheet_edges free -sheet_foundation 1.005e4 ;;
