@@ -1,0 +1,140 @@
+#!/usr/bin/python3
+"""Weak scaling of the set-up and of the step's communication, 1 to 8 ranks (oversubscribed here).
+
+    python3 bench/weak_scaling.py [--ranks 1,2,4,8] [--per-rank 108] [--steps 100] [--icepd build/bin/icepd]
+
+The bench_beam lattice (dx = 0.02 m, delta = 4 dx, Table 1 ice, no bond failure) made longer
+with the rank count: P ranks get a beam of P x PER_RANK points along x (18 x 20 across), so the
+points per rank stay fixed.  From each run's -log_view and -memory_view (PETSc's own counters):
+
+- set-up (s): the stages before the time loop (main, PD setup, PD bond build), their average over
+  ranks; rank 0 generates the lattice and partitions it, so the others wait for it;
+- peak memory (MB): PETSc's maximum resident memory over the run, the largest rank (rank 0 while it
+  holds the whole lattice) and the smallest;
+- per step and rank: messages and bytes sent in the solve stage (the halo), and the global
+  reductions per step (PETSc counts every MPI_Allreduce and MPI_Bcast);
+- ms per step, which on 2 cores means nothing past 2 ranks (printed, not compared).
+
+On 2 cores, ranks past 2 share them: the set-up and the memory are what this measures; speed is
+the parallel-efficiency figures of docs/performance.md.  The load average is printed beside
+each row.  Then a projection of the per-rank figures to 10^7-10^9 points (--project).
+"""
+import argparse, math, os, re, subprocess, sys, tempfile, time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def mpi(n):
+    extra = ["--allow-run-as-root", "--oversubscribe"] if os.geteuid() == 0 else ["--oversubscribe"]
+    return ["mpiexec", "-n", str(n)] + extra
+
+
+def stage(log, name):
+    """(average time, messages, average message length, reductions) of a -log_view stage."""
+    m = re.search(r"^\s*\d+:\s+%s:\s+(\S+)\s+\S+\s+\S+\s+\S+\s+(\S+)\s+\S+\s+(\S+)\s+\S+\s+(\S+)" % re.escape(name), log, re.M)
+    if not m:
+        sys.exit("weak_scaling: no stage '%s' in the -log_view output" % name)
+    return tuple(float(v) for v in m.groups())
+
+
+def run(exe, p, per, steps, work):
+    nx = p * per
+    out = os.path.join(work, "p%d" % p)
+    args = mpi(p) + [exe, "-scene", "bench_beam", "-region_0_box", "0,0,0,%g,0.36,0.40" % (nx * 0.02), "-ts_max_steps",
+                     str(steps), "-output_dir", out, "-monitor_progress", "0", "-log_view", "-memory_view"]
+    load0 = os.getloadavg()[0]
+    t0 = time.time()
+    r = subprocess.run(args, text=True, capture_output=True)
+    wall = time.time() - t0
+    if r.returncode:
+        sys.exit("weak_scaling: %s failed:\n%s%s" % (" ".join(args), r.stdout[-3000:], r.stderr[-3000:]))
+    log = r.stdout + r.stderr
+    mem = re.search(r"Maximum \(over computational time\) process memory:\s+total\s+(\S+)\s+max\s+(\S+)\s+min\s+(\S+)", log)
+    if not mem:
+        sys.exit("weak_scaling: no -memory_view summary in the output")
+    setup = sum(stage(log, s)[0] for s in ("Main Stage", "PD setup", "PD bond build"))
+    t_solve, msg, length, red = stage(log, "PD solve")
+    summ = dict(re.findall(r"^(\w+): (\S+)$", open(os.path.join(out, "summary.txt")).read(), re.M))
+    return dict(p=p, points=int(summ["points"]), bonds=int(summ["bonds"]), setup=setup, mem_max=float(mem.group(2)) / 2**20,
+                mem_min=float(mem.group(3)) / 2**20, msg=msg / steps / p, bytes=msg * length / steps / p,
+                red=red / steps, ms=1e3 * t_solve / steps, wall=wall, load0=load0, load1=os.getloadavg()[0])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--ranks", default="1,2,4,8")
+    ap.add_argument("--per-rank", type=int, default=108, help="points along x per rank (18 x 20 across)")
+    ap.add_argument("--steps", type=int, default=100)
+    ap.add_argument("--icepd", default=os.path.join(ROOT, "build", "bin", "icepd"))
+    ap.add_argument("--project", action="store_true", help="also print the projection to 10^7-10^9 points")
+    ap.add_argument("--rate", type=float, default=4.924e8, help="bond loop, pair-bond updates/s per core, for --project")
+    a = ap.parse_args()
+    if not os.access(a.icepd, os.X_OK):
+        sys.exit("weak_scaling: --icepd %s: not an executable (build first: cmake --build build)" % a.icepd)
+    try:
+        ranks = [int(v) for v in a.ranks.split(",")]
+    except ValueError:
+        sys.exit("weak_scaling: --ranks %s: a comma-separated list of rank counts (1 to 64)" % a.ranks)
+    if not ranks or min(ranks) < 1 or max(ranks) > 64:
+        sys.exit("weak_scaling: --ranks %s: rank counts from 1 to 64" % a.ranks)
+    if a.per_rank < 9 or a.steps < 1:
+        sys.exit("weak_scaling: --per-rank (at least 9) and --steps (at least 1) out of range: %d, %d" % (a.per_rank, a.steps))
+    rows = []
+    with tempfile.TemporaryDirectory() as work:
+        for p in ranks:
+            rows.append(run(a.icepd, p, a.per_rank, a.steps, work))
+            r = rows[-1]
+            print("weak_scaling: %d ranks done, %.1f s, load average %.2f" % (p, r["wall"], r["load1"]), flush=True)
+    print()
+    print("| ranks | points | points/rank | set-up (s) | peak memory, largest rank (MB) | smallest rank (MB) | largest/smallest "
+          "| messages/step/rank | bytes/step/rank | reductions/step | ms/step (oversubscribed past 2) | load average |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print("| %d | %d | %d | %.2f | %.1f | %.1f | %.2f | %.1f | %.3g | %.2f | %.1f | %.2f-%.2f |" % (
+            r["p"], r["points"], r["points"] // r["p"], r["setup"], r["mem_max"], r["mem_min"], r["mem_max"] / r["mem_min"],
+            r["msg"], r["bytes"], r["red"], r["ms"], r["load0"], r["load1"]))
+    multi = [r for r in rows if r["p"] >= 2]
+    if len(multi) >= 2:
+        # memory against the whole problem's points, a straight line through the first and last
+        # rows: rank 0 (the largest) and the other ranks (the smallest), whose own points are fixed
+        a0, b0 = rows[0], rows[-1]
+        g0 = (b0["mem_max"] - a0["mem_max"]) * 2**20 / (b0["points"] - a0["points"])
+        a1, b1 = multi[0], multi[-1]
+        go = (b1["mem_min"] - a1["mem_min"]) * 2**20 / (b1["points"] - a1["points"])
+        print("\nrank 0 grows by %.0f bytes per point of the whole problem, the smallest rank by %.0f (its own points fixed)"
+              % (g0, go))
+        if a.project:
+            project(rows, g0, go, a.rate)
+
+
+def project(rows, g0, go, rate):
+    """Today's memory extrapolated along the measured lines; the step as the bond loop at a measured
+    rate per core plus the halo, whose bytes scale with a cubic part's surface."""
+    r = rows[-1]
+    per = r["points"] / r["p"]
+    # a rank's own part: the smallest rank's memory less what grows with the whole problem, per own
+    # point (the process's fixed baseline included, so an overestimate at few points a rank)
+    own = (r["mem_min"] * 2**20 - go * r["points"]) / per
+    pairs = r["bonds"] / r["points"]  # pairs per point (each pair once)
+    # bytes a ghost point costs a step: the beam's parts are cut across x, so a rank has on average
+    # 2 (P - 1) / P faces of 18 x 20 points, each with a ghost layer of the stencil's reach (4)
+    ghosts = 2.0 * (r["p"] - 1) / r["p"] * 18 * 20 * 4
+    per_ghost = r["bytes"] / ghosts
+    print("\nProjection (assumptions: memory: a rank's own part at %.0f B per own point, plus the lines above for "
+          "what grows with the whole problem; the bond loop at %.3g pair-bond updates/s per core "
+          "(the dx = 0.02 m beam, one core, README); halo bytes as measured per ghost point, on a cubic part's "
+          "six faces four layers deep, 26 neighbours, "
+          "25 GB/s and 2 us a message between nodes; no set-up time: it is serial on rank 0 today):" % (own, rate))
+    print("| points | ranks | points/rank | rank 0 memory (GB) | other ranks (GB) | halo bytes/step/rank | step (ms) |")
+    print("|---|---|---|---|---|---|---|")
+    for n in (1e7, 1e8, 1e9):
+        for p in (100, 1000, 10000):
+            pr = n / p
+            halo = per_ghost * 6 * 4 * pr ** (2.0 / 3.0)  # a cube's six faces, 4 layers deep
+            step = pairs * pr / rate + halo / 25e9 + 26 * 2e-6
+            print("| %.0e | %d | %.0e | %.1f | %.2f | %.3g | %.3g |" % (
+                n, p, pr, (own * pr + g0 * n) / 1e9, (own * pr + go * n) / 1e9, halo, 1e3 * step))
+
+
+if __name__ == "__main__":
+    main()
