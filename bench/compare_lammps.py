@@ -52,25 +52,32 @@ def ensure_icepd(build):
     return exe
 
 
-def lammps_input(nx, ny, nz, dt, steps, warmup, probe, every):
+def lammps_lattice(dx, nx, ny, nz, s0, cut_rel):
+    """LAMMPS input lines for a simple cubic block of nx x ny x nz points at cell centres, Table 1
+    ice in peri/pmb (c = 18 k / (pi delta^4), delta = M dx, alpha = 0).  The cut-off is
+    delta (1 + cut_rel) so the neighbours at exactly delta are in; their partial volume is then
+    1/2 + 4 cut_rel instead of IcePD's 1/2 (bench/lammps_fracture.py measures what that does)."""
     k = E / (3 * (1 - 2 * NU))
-    delta = M * DX
+    delta = M * dx
     c = 18 * k / (math.pi * delta ** 4)
-    L = nx * DX
     return f"""units si
 atom_style peri
 atom_modify map array
 boundary s s s
-lattice sc {DX} origin 0.5 0.5 0.5
+lattice sc {dx} origin 0.5 0.5 0.5
 region box block 0 {nx} 0 {ny} 0 {nz}
 create_box 1 box
 create_atoms 1 box
-# c = 18 k / (pi delta^4); cut-off 4 dx (1 + 1e-6) so the neighbours at exactly 4 dx are in
 pair_style peri/pmb
-pair_coeff * * {c:.9e} {delta * (1 + 1e-6):.9e} 0.0015 0.0
+pair_coeff * * {c:.17e} {delta * (1 + cut_rel):.17e} {s0} 0.0
 set group all density {RHO}
-set group all volume {DX ** 3:.9e}
-variable vz atom 0.1*sin(PI*x/{L})
+set group all volume {dx ** 3:.9e}
+"""
+
+
+def lammps_input(nx, ny, nz, dt, steps, warmup, probe, every):
+    L = nx * DX
+    return lammps_lattice(DX, nx, ny, nz, 0.0015, 1e-6) + f"""variable vz atom 0.1*sin(PI*x/{L})
 velocity all set 0.0 0.0 v_vz
 region p block {probe[0]} {probe[3]} {probe[1]} {probe[4]} {probe[2]} {probe[5]} units box
 group probe region p

@@ -23,15 +23,15 @@ Prints one table and writes it to --out.  The crack pattern of this bar is a bif
 crack or two, README), so the point is whether the two codes take the same branch at the same
 step, not the branch itself.
 """
-import argparse, math, os, re, subprocess, sys, tempfile
+import argparse, os, re, subprocess, sys, tempfile
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from compare_lammps import ensure_icepd, ensure_lammps  # noqa: E402
+from compare_lammps import ensure_icepd, ensure_lammps, lammps_lattice  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-E, NU, RHO, DX, M, S0 = 5.0e9, 0.25, 900.0, 0.01, 4.0, 0.0015
+DX, S0 = 0.01, 0.0015
 NX, NY, NZ, GRIP, V, T_END = 60, 10, 10, 3, 0.5, 2.0e-3
 PROBE = 15  # probe point's layer: x = 0.15 m
 
@@ -40,23 +40,8 @@ CUT_REL = 1e-12  # LAMMPS's cut-off is delta (1 + CUT_REL), so that its neighbou
 
 
 def lammps_input(dt, steps):
-    k = E / (3 * (1 - 2 * NU))
-    delta = M * DX
-    c = 18 * k / (math.pi * delta ** 4)
     j, l = NY // 2, NZ // 2
-    return f"""units si
-atom_style peri
-atom_modify map array
-boundary s s s
-lattice sc {DX} origin 0.5 0.5 0.5
-region box block 0 {NX} 0 {NY} 0 {NZ}
-create_box 1 box
-create_atoms 1 box
-pair_style peri/pmb
-pair_coeff * * {c:.17e} {delta * (1 + CUT_REL):.17e} {S0} 0.0
-set group all density {RHO}
-set group all volume {DX ** 3:.9e}
-region gl block 0 {GRIP} 0 {NY} 0 {NZ}
+    return lammps_lattice(DX, NX, NY, NZ, S0, CUT_REL) + f"""region gl block 0 {GRIP} 0 {NY} 0 {NZ}
 region gr block {NX - GRIP} {NX} 0 {NY} 0 {NZ}
 group left region gl
 group right region gr
