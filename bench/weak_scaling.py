@@ -19,14 +19,12 @@ On 2 cores, ranks past 2 share them: the set-up and the memory are what this mea
 the parallel-efficiency figures of docs/performance.md.  The load average is printed beside
 each row.  Then a projection of the per-rank figures to 10^7-10^9 points (--project).
 """
-import argparse, math, os, re, subprocess, sys, tempfile, time
+import argparse, os, re, subprocess, sys, tempfile, time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from compare_lammps import mpi  # noqa: E402  (mpiexec with the flags this machine needs; nothing for 1 rank)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-def mpi(n):
-    extra = ["--allow-run-as-root", "--oversubscribe"] if os.geteuid() == 0 else ["--oversubscribe"]
-    return ["mpiexec", "-n", str(n)] + extra
 
 
 def stage(log, name):
