@@ -274,26 +274,26 @@ PetscErrorCode Model::estimate_step() {
   if (has_end && t_end > 0)
     n_reach = structures.reach(n, X0.data(), t_end, reach);
   else
-    reach.assign(n, 1), n_reach = structures.empty() ? 0 : n; // no end time: every point may touch
+    reach.assign(n, 0x3f), n_reach = structures.empty() ? 0 : n; // no end time: every point may touch, from any side
   if (structures.empty())
     std::fill(reach.begin(), reach.end(), 0), n_reach = 0;
-  // Of those, the ice's surface points (a face neighbour missing): while the ice is intact a
-  // structure touches only its surface; a point a crack exposes later has lost bonds with it.
+  // Of those, the ice's surface points facing a structure (a face neighbour missing on a side a
+  // structure can arrive from, StructureSet::reach): while the ice is intact a structure touches
+  // only that surface; a point a crack exposes later has lost bonds with it.
   {
     std::unordered_set<uint64_t> have;
     const std::vector<Ijk> &ijk = dec.ijk();
     for (const Ijk &p : ijk)
       have.insert(lattice_key(p));
-    static const int face[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    static const int face[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}}; // bits of reach()
     n_reach = 0;
     for (size_t i = 0; i < n; ++i) {
-      if (!reach[i])
-        continue;
-      bool surface = false;
-      for (const auto &f : face)
-        surface = surface || !have.count(lattice_key({ijk[i][0] + f[0], ijk[i][1] + f[1], ijk[i][2] + f[2]}));
-      reach[i] = surface;
-      n_reach += surface;
+      bool exposed = false;
+      for (int f = 0; f < 6; ++f)
+        exposed = exposed || ((reach[i] >> f & 1) &&
+                              !have.count(lattice_key({ijk[i][0] + face[f][0], ijk[i][1] + face[f][1], ijk[i][2] + face[f][2]})));
+      reach[i] = exposed;
+      n_reach += exposed;
     }
   }
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &n_reach, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));

@@ -434,6 +434,29 @@ PetscErrorCode StructureSet::report_cull(MPI_Comm comm) const {
 } // namespace icepd
 
 namespace icepd {
+// The sides a structure can arrive from (bits as in reach()).  Moving along +e_a only (every
+// velocity a non-negative multiple of e_a), a structure's material point that reaches a lattice
+// point q passed dx earlier through q's neighbour q - dx e_a: while that neighbour is in place
+// (intact), the structure touches it first, and reaches q only once it has been pushed aside by
+// about dx, far past the critical stretch of its bonds, q's bond to it included.
+static uint8_t approach_sides(const Motion &m) {
+  int axis = -1, sign = 0;
+  for (const Vec3 &v : m.v) {
+    const double vn = v.norm();
+    if (vn == 0)
+      continue;
+    int a = 0;
+    v.cwiseAbs().maxCoeff(&a);
+    const int sg = v[a] > 0 ? 1 : -1;
+    if (std::fabs(v[a]) < vn * (1 - 1e-12) || (axis >= 0 && (a != axis || sg != sign)))
+      return 0x3f; // not along one lattice axis one way
+    axis = a, sign = sg;
+  }
+  if (axis < 0)
+    return 0x3f; // at rest: the ice moves into it from any side
+  return (uint8_t)(1u << (2 * axis + (sign > 0 ? 0 : 1))); // from -e_a when moving +e_a
+}
+
 size_t StructureSet::reach(size_t n, const double *X0, double t_end, std::vector<uint8_t> &mark) const {
   mark.assign(n, 0);
   size_t count = 0;
@@ -457,11 +480,12 @@ size_t StructureSet::reach(size_t n, const double *X0, double t_end, std::vector
       vmax = std::max(vmax, v.norm());
     const double pad = cp.radius + vmax * t_end / ns;
     const Vec3 lo = B.lo + dlo - Vec3::Constant(pad), hi = B.hi + dhi + Vec3::Constant(pad);
+    const uint8_t sides = approach_sides(B.motion);
     for (size_t i = 0; i < n; ++i) {
       const double *p = X0 + 3 * i;
-      if (!mark[i] && p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1] && p[2] >= lo[2] && p[2] <= hi[2]) {
-        mark[i] = 1;
-        ++count;
+      if (p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1] && p[2] >= lo[2] && p[2] <= hi[2]) {
+        count += !mark[i];
+        mark[i] |= sides;
       }
     }
   }

@@ -72,9 +72,14 @@ public:
   // would pass through a thin part unseen); refused with the speed and the step.
   PetscErrorCode check_speed(MPI_Comm comm, double dt, double dx) const;
 
-  // The points a structure can touch by t_end: 1 for an owned point whose reference position lies
-  // in the box the structure's bounds sweep over [0, t_end], grown by the contact radius (X0: 3
-  // per point).  The stable-step estimate puts the penalty spring on these.  Returns how many.
+  // The points a structure can touch by t_end: nonzero for an owned point whose reference
+  // position lies in the box the structure's bounds sweep over [0, t_end], grown by the contact
+  // radius (X0: 3 per point).  The value says from which sides: bit f (the faces -x, +x, -y, +y,
+  // -z, +z for f = 0..5) is set when a structure can arrive at the point through its neighbour on
+  // that side.  A structure that moves only along one lattice axis, one way, arrives only from the
+  // side it comes from (a structure moving +z: bit 4, -z); any other, from every side (all six).
+  // The stable-step estimate puts the penalty spring on the points whose neighbour on a marked
+  // side is missing.  Returns how many points are marked.
   size_t reach(size_t n, const double *X0, double t_end, std::vector<uint8_t> &mark) const;
 
   // Adds contact forces to f4 and sets the per-structure load (this rank's points).

@@ -1,0 +1,52 @@
+"""Which points the stable-step estimate puts the contact penalty spring on.
+
+The Lanczos estimate (model/model.cpp estimate_step) holds the penalty spring, isotropic, on
+every surface point a structure can touch in the run.  A structure that moves along one lattice
+axis, one way, touches an intact point only through the point's face on the side it comes from:
+any material point of it that reaches q passed dx earlier through q's neighbour on that side,
+which it meets first and must push aside by about dx, far past the critical stretch of its bonds
+(q's included), before it can reach q.  At rest, or moving any other way, it may touch a surface
+point from any side.
+
+On the cylinder smoke sheet (dx = 0.05 m, 68 x 68 x 2 points with the clamped margin
+4 dx wide round the 3 x 3 m sheet) under a cylinder of radius 5 m
+(its reach box covers the whole sheet in x and y; from below, it reaches the bottom layer,
+z = 0.025 m, and, moving up 0.05 m, not the top one, z = 0.075 m, until it has moved 0.05 m),
+the counts follow from the lattice alone, exactly:
+* rising (+z, the scene's motion): the bottom layer, 4,624 (its -z neighbour is missing);
+* at rest: every surface point in the box, the bottom layer, 4,624 (only it is in reach);
+* moving +x (sliding under the sheet): the bottom layer's points with no -x neighbour, 68;
+* moving +x and +z: not along one axis, so every surface point it can reach, now both layers
+  (it rises 0.05 m by 0.5 s): 9,248.
+And the stable limit must not fall as points leave the set (fewer springs cannot raise
+lambda_max).
+"""
+import re
+from icepd_test import *
+
+base = ["-scene", "cylinder_penetration_smoke", "-body_0_radius", "5", "-ts_max_steps", "1", "-monitor_progress", "0",
+        "-write_fields", "0"]
+
+
+def setup(*extra):
+    p = run(*(base + ["-output_dir", outdir("reach")] + list(extra)))
+    n = int(re.search(r"the penalty spring on the (\d+) surface points", p.stdout).group(1))
+    dt = float(re.search(r"IcePD stable limit ([0-9.e+-]+) s", p.stdout).group(1))
+    return n, dt
+
+
+cases = [("rising +z", ["-body_0_velocity", "0,0,0.1"], 4624),
+         ("at rest", ["-body_0_velocity", "0,0,0"], 4624),
+         ("sliding +x", ["-body_0_velocity", "0.1,0,0"], 68),
+         ("moving +x +z", ["-body_0_velocity", "0.1,0,0.1"], 9248)]
+got = {}
+for name, extra, want in cases:
+    n, dt = setup(*extra)
+    got[name] = (n, dt)
+    check("penalty points, %s: %d" % (name, want), n == want, "got %d (the lattice's own count: exact)" % n)
+check("the limit with the 68 points of the slide is at least the limit with the 4,624 of the rise",
+      got["sliding +x"][1] >= got["rising +z"][1], "%.4g against %.4g s" % (got["sliding +x"][1], got["rising +z"][1]))
+check("the limit with the 4,624 points is at least the limit with the 9,248",
+      got["rising +z"][1] >= got["moving +x +z"][1], "%.4g against %.4g s" % (got["rising +z"][1], got["moving +x +z"][1]))
+
+finish()
