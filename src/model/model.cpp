@@ -254,9 +254,10 @@ PetscErrorCode Model::set_springs_and_step(double vmax, bool estimate) {
 
 // The sharp limit: Lanczos on M^-1/2 K M^-1/2 of the free points, K the model's own bond forces
 // linearised at t = 0 (every weight, correction and cut bond as the run has them) plus the
-// penalty spring k_contact (isotropic: above the normal-only spring) on every point a structure
-// can reach by the end time.  The repulsion acts only between points that no intact bond joins,
-// which an intact lattice does not have: it is not in the operator (the lattice bound has it).
+// penalty spring k_contact (isotropic: above the normal-only spring) on every surface point a
+// structure can reach by the end time through a face on the side it comes from.  The repulsion
+// acts only between points that no intact bond joins, which an intact lattice does not have: it
+// is not in the operator (the lattice bound has it).
 PetscErrorCode Model::estimate_step() {
   const size_t n = n_own(), n3 = 3 * n;
   PetscFunctionBeginUser;
