@@ -298,8 +298,24 @@ size_t repulsion_list_forces(const RepulsionList &list, const double *y4, const 
   const double d2 = rp.d * rp.d;
   size_t pairs = 0;
   double u = 0;
-  for (uint32_t i : list.active)
-    for (uint32_t j : list.rows[i]) {
+  // The active points are in no useful order, so every row's header and every row's entries are a
+  // cache miss (perf on the SUBOFF sheet's last phase: half of this loop's samples on those two
+  // loads).  Prefetched ahead, the header A rows ahead, the entries and the point's position and
+  // force B rows ahead (the header is in cache by then); the order of the sums is the same.
+  constexpr size_t A = 16, B = 8;
+  const size_t na = list.active.size();
+  const uint32_t *act = list.active.data();
+  const std::vector<uint32_t> *rows = list.rows.data();
+  for (size_t k = 0; k < na; ++k) {
+    if (k + A < na)
+      __builtin_prefetch(&rows[act[k + A]]);
+    if (k + B < na && !rows[act[k + B]].empty()) {
+      __builtin_prefetch(rows[act[k + B]].data());
+      __builtin_prefetch(&y4[4 * act[k + B]]);
+      __builtin_prefetch(&f4[4 * act[k + B]], 1);
+    }
+    const uint32_t i = act[k];
+    for (uint32_t j : rows[i]) {
       const double *yj = j < n_local || !yf ? &y4[4 * j] : &yf[4 * (j - n_local)];
       const double ex = y4[4 * i] - yj[0], ey = y4[4 * i + 1] - yj[1], ez = y4[4 * i + 2] - yj[2];
       const double r2 = ex * ex + ey * ey + ez * ez;
@@ -312,6 +328,7 @@ size_t repulsion_list_forces(const RepulsionList &list, const double *y4, const 
       f4[4 * i + 2] += s * ez;
       ++pairs;
     }
+  }
   if (energy)
     *energy = u;
   return pairs;
