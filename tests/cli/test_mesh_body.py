@@ -122,8 +122,7 @@ for name in ("mesh", "up", "down"):
     rows[name] = (abs(m[0] - ma[0]), abs(m[1] - ma[1]), sum(abs(x - y) for x, y in zip(m[2], ma[2])) / sum(abs(y) for y in ma[2]))
     print("%-8s sail-stage mean %9.1f N, hull-stage mean %9.1f N; against the analytic: %6.1f N, %6.1f N, L1 %.3f" %
           ((name, m[0], m[1]) + rows[name]))
-for k, what in ((2, "sail-stage L1 difference"),):
-    yard = max(rows["up"][k], rows["down"][k])
-    check("SUBOFF mesh: %s within the analytic body's own spread at +-2e-4 m" % what, rows["mesh"][k] <= yard,
-          "mesh %.4g, displaced bodies up to %.4g" % (rows["mesh"][k], yard))
+yard = max(rows["up"][2], rows["down"][2])
+check("SUBOFF mesh: sail-stage L1 difference within the analytic body's own spread at +-2e-4 m", rows["mesh"][2] <= yard,
+      "mesh %.4g, displaced bodies up to %.4g" % (rows["mesh"][2], yard))
 finish()

@@ -9,10 +9,9 @@ which it meets first and must push aside by about dx, far past the critical stre
 point from any side.
 
 On the cylinder smoke sheet (dx = 0.05 m, 68 x 68 x 2 points with the clamped margin
-4 dx wide round the 3 x 3 m sheet) under a cylinder of radius 5 m
-(its reach box covers the whole sheet in x and y; from below, it reaches the bottom layer,
-z = 0.025 m, and, moving up 0.05 m, not the top one, z = 0.075 m, until it has moved 0.05 m),
-the counts follow from the lattice alone, exactly:
+4 dx wide round the 3 x 3 m sheet) under a cylinder of radius 5 m, its reach box covers the
+whole sheet in x and y. In z it holds the bottom layer (z = 0.025 m) and, unless the cylinder
+rises, not the top one (z = 0.075 m). The counts follow from the lattice alone, exactly:
 * rising (+z, the scene's motion): the bottom layer, 4,624 (its -z neighbour is missing);
 * at rest: every surface point in the box, the bottom layer, 4,624 (only it is in reach);
 * moving +x (sliding under the sheet): the bottom layer's points with no -x neighbour, 68;
