@@ -52,6 +52,14 @@ icepd_layer(metrics SOURCES metrics/crack_rings.cpp)
 foreach(k lattice physics bonds structures metrics)
   target_compile_options(icepd_${k} PRIVATE ${ICEPD_KERNEL_FLAGS})
 endforeach()
+# the bonds layer again with the sweep's portable loops (no AVX-512 intrinsics), so a machine with
+# AVX-512 still tests and measures the loops every other CPU runs (unit.test_sweep_portable,
+# kernel_bench_portable)
+add_library(icepd_bonds_portable STATIC bonds/family.cpp bonds/sweep.cpp bonds/precrack.cpp)
+target_include_directories(icepd_bonds_portable PUBLIC ${CMAKE_BINARY_DIR}/layers/bonds)
+target_link_libraries(icepd_bonds_portable PUBLIC icepd_physics icepd_lattice)
+target_compile_options(icepd_bonds_portable PRIVATE ${ICEPD_KERNEL_FLAGS})
+target_compile_definitions(icepd_bonds_portable PRIVATE ICEPD_SWEEP_AVX512=0)
 add_library(icepd_kernels INTERFACE) # every kernel, for the unit tests and kernel_bench
 target_link_libraries(icepd_kernels INTERFACE icepd_lattice icepd_physics icepd_bonds icepd_structures icepd_metrics)
 
@@ -85,6 +93,9 @@ set_target_properties(icepd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_D
 add_executable(kernel_bench ${CMAKE_SOURCE_DIR}/bench/kernel_bench.cpp)
 target_link_libraries(kernel_bench PRIVATE icepd_kernels)
 set_target_properties(kernel_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_executable(kernel_bench_portable ${CMAKE_SOURCE_DIR}/bench/kernel_bench.cpp)
+target_link_libraries(kernel_bench_portable PRIVATE icepd_bonds_portable)
+set_target_properties(kernel_bench_portable PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 add_executable(icepd_stl tools/icepd_stl.cpp) # meshes for the tests and example scenes; checks a user's mesh
 target_link_libraries(icepd_stl PRIVATE icepd_structures)

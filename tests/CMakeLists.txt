@@ -6,6 +6,11 @@ foreach(t test_formulas test_kernels test_structures test_suboff test_mesh test_
   set_tests_properties(unit.${t} PROPERTIES LABELS "unit" TIMEOUT 60)
 endforeach()
 
+add_executable(test_sweep_portable unit/test_sweep.cpp) # the same test on the sweep's portable loops
+target_link_libraries(test_sweep_portable PRIVATE icepd_bonds_portable)
+add_test(NAME unit.test_sweep_portable COMMAND test_sweep_portable)
+set_tests_properties(unit.test_sweep_portable PROPERTIES LABELS "unit" TIMEOUT 60)
+
 # Command-line tests: run the icepd executable and check its output files.
 set(cli_env "ICEPD=$<TARGET_FILE:icepd>;ICEPD_STL=$<TARGET_FILE:icepd_stl>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/cli;ICEPD_OPTIONS_DIR=${CMAKE_SOURCE_DIR}/options;OMPI_MCA_rmaps_base_oversubscribe=1")
 foreach(t wave ts_types energy failure bad_input eval_count repulsion options monitors write_failure energy_springs contact_cull checkpoint option_fuzz hard_cases foundation mesh_body precrack step_reach)

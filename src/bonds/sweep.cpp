@@ -3,6 +3,19 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <type_traits>
+
+// -DICEPD_SWEEP_AVX512=0 builds the portable loops on any CPU (for A/B measurements and tests)
+#ifndef ICEPD_SWEEP_AVX512
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__)
+#define ICEPD_SWEEP_AVX512 1
+#else
+#define ICEPD_SWEEP_AVX512 0
+#endif
+#endif
+#if ICEPD_SWEEP_AVX512
+#include <immintrin.h>
+#endif
 
 namespace icepd {
 
@@ -191,8 +204,84 @@ static void add_to_both_ends(std::vector<A> *F, const T *__restrict tx, const T 
 // FLAG: also mark those pairs in flag (a byte store a pair, so only on a second pass over a run
 // that has some: that pass rewrites the pair forces from the same arithmetic, so the forces and the
 // marks come from one stretch per bond).
+#if ICEPD_SWEEP_AVX512
+// GCC 12's own intrinsics start from _mm512_undefined_pd(), which -Wuninitialized flags wherever
+// they are inlined (a false positive in its headers, not in this code)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// The same sweep as the loop below, written for AVX-512 because the compiler has no vector form of
+// an approximate reciprocal square root in double: 1/|xi + eta| from vrsqrt14pd (relative error
+// below 2^-14) and two Newton steps y <- y + y (1/2 - q y^2 / 2) (the correction
+// added last, so the step rounds once more, not twice; error 1.5 e^2: 2^-14 -> 5.6e-9 ->
+// 4.7e-17, below double's half ulp 1.1e-16, so the result is within a few ulp of 1 / sqrt(q)), and
+// |xi + eta| = q y.  That replaces a square root and a division, the two slowest instructions of
+// the loop (kernel_bench, docs/performance.md).  Every variant (energy, marks) takes the same
+// arithmetic, so forces and the bonds past s0 do not depend on which monitors run.
+template <bool E, bool FLAG>
+static int sweep_offset_avx512(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
+  const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
+  const uint8_t *act = sw.active.data() + k * (size_t)tot;
+  const uint8_t *own = sw.own.data();
+  const double *x = sw.X[0].data(), *y = sw.X[1].data(), *z = sw.X[2].data();
+  double *tx = sw.tmp[0].data(), *ty = sw.tmp[1].data(), *tz = sw.tmp[2].data();
+  [[maybe_unused]] uint8_t *flag = sw.flag.data();
+  const __m512d ix = _mm512_set1_pd(sw.inv_xi[k]), cb = _mm512_set1_pd(sw.cbvv[k]), s0 = _mm512_set1_pd(sw.s0);
+  const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
+  __m512d w = _mm512_setzero_pd(), sm = _mm512_set1_pd(-1e300);
+  int nover = 0;
+  // whole vectors with plain loads and stores, then the tail with masked ones
+  auto lanes = [&](int64_t c, __mmask8 m, auto whole) {
+    constexpr bool W = decltype(whole)::value;
+    auto load = [&](const double *a) { return W ? _mm512_loadu_pd(a) : _mm512_maskz_loadu_pd(m, a); };
+    auto store = [&](double *a, __m512d v) { W ? _mm512_storeu_pd(a, v) : _mm512_mask_storeu_pd(a, m, v); };
+    const __m512d dx = _mm512_sub_pd(load(x + c + s), load(x + c));
+    const __m512d dy = _mm512_sub_pd(load(y + c + s), load(y + c));
+    const __m512d dz = _mm512_sub_pd(load(z + c + s), load(z + c));
+    const __m512d q = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
+    // a lane masked off (tail) has q = 0 (rsqrt gives inf, then NaN): it is never selected below
+    __m512d r1 = _mm512_rsqrt14_pd(q);
+    const __m512d hq = _mm512_mul_pd(half, q);
+    r1 = _mm512_fmadd_pd(r1, _mm512_fnmadd_pd(_mm512_mul_pd(hq, r1), r1, half), r1);
+    r1 = _mm512_fmadd_pd(r1, _mm512_fnmadd_pd(_mm512_mul_pd(hq, r1), r1, half), r1); // 1 / |xi + eta|
+    const __m512d st = _mm512_fmsub_pd(_mm512_mul_pd(q, r1), ix, one);                  // Eq. 4
+    const __mmask8 on = _mm_test_epi8_mask(_mm_loadl_epi64((const __m128i *)(act + c)), _mm_set1_epi8(-1)) & m;
+    const __mmask8 intact = _mm512_cmp_pd_mask(st, s0, _CMP_LT_OQ) & on; // Eq. 6: no force once s reaches s0
+    const __mmask8 past = on & (__mmask8)~intact;
+    nover += __builtin_popcount((unsigned)past);
+    if constexpr (FLAG)
+      for (int l = 0; l < 8; ++l)
+        if ((m >> l) & 1) flag[c + l] = (past >> l) & 1;
+    const __m512d t = _mm512_maskz_mul_pd(intact, cb, _mm512_sub_pd(ix, r1)); // Eq. 2 times V_i V_j, over |eta + xi|
+    store(tx + c, _mm512_mul_pd(t, dx));
+    store(ty + c, _mm512_mul_pd(t, dy));
+    store(tz + c, _mm512_mul_pd(t, dz));
+    if constexpr (E) {
+      const __m512d oi = _mm512_cvtepi32_pd(_mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)(own + c))));
+      const __m512d oj = _mm512_cvtepi32_pd(_mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)(own + c + s))));
+      w = _mm512_mask_add_pd(w, intact, w, _mm512_mul_pd(_mm512_add_pd(oi, oj), _mm512_mul_pd(st, st)));
+      sm = _mm512_mask_max_pd(sm, intact, sm, st);
+    }
+  };
+  int64_t c = c0;
+  for (; c + 8 <= c1; c += 8) lanes(c, (__mmask8)0xff, std::true_type{});
+  if (c < c1) lanes(c, (__mmask8)((1u << (c1 - c)) - 1), std::false_type{});
+  if constexpr (E) {
+    *e += 0.25 * sw.cbvv[k] / sw.inv_xi[k] * _mm512_reduce_add_pd(w);
+    *smax = std::max(*smax, _mm512_reduce_max_pd(sm));
+  }
+  if (FLAG || !nover)
+    add_to_both_ends(sw.F, tx, ty, tz, s, c0, c1);
+  return nover;
+}
+#pragma GCC diagnostic pop
+#endif
+
 template <bool E, bool FLAG>
 static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
+#if ICEPD_SWEEP_AVX512
+  return sweep_offset_avx512<E, FLAG>(sw, k, c0, c1, e, smax);
+#endif
   const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
   const uint8_t *__restrict act = sw.active.data() + k * (size_t)tot;
   const uint8_t *__restrict own = sw.own.data();
@@ -229,10 +318,89 @@ static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, doub
   return nover;
 }
 
+#if ICEPD_SWEEP_AVX512
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// sweep_offset_single's arithmetic for AVX-512, 16 lanes: 1/|xi + eta| from vrsqrt14ps and one
+// Newton step (2^-14 -> 3e-9, below float's half ulp 6e-8), |xi + eta| = q y, and 1/(|xi + eta| + |xi|)
+// from vrcp14ps and one Newton step; the stretch num / (|xi| (|xi + eta| + |xi|)) and the force
+// c s / |xi + eta| are the loop's, without its square root and division.
+template <bool E, bool FLAG>
+static int sweep_offset_single_avx512(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
+  const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
+  const uint8_t *act = sw.active.data() + k * (size_t)tot;
+  const uint8_t *own = sw.own.data();
+  const float *ux = sw.U[0].data(), *uy = sw.U[1].data(), *uz = sw.U[2].data();
+  float *tx = sw.tmpf[0].data(), *ty = sw.tmpf[1].data(), *tz = sw.tmpf[2].data();
+  [[maybe_unused]] uint8_t *flag = sw.flag.data();
+  const __m512 xx = _mm512_set1_ps(sw.xif[0][k]), xy = _mm512_set1_ps(sw.xif[1][k]), xz = _mm512_set1_ps(sw.xif[2][k]);
+  const __m512 L = _mm512_set1_ps(sw.xilen[k]), iL = _mm512_set1_ps(1.0f / sw.xilen[k]);
+  const __m512 cb = _mm512_set1_ps((float)sw.cbvv[k]), s0 = _mm512_set1_ps((float)sw.s0);
+  const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f), two = _mm512_set1_ps(2.0f);
+  __m512d w = _mm512_setzero_pd(), sm = _mm512_set1_pd(-1e300);
+  int nover = 0;
+  auto lanes = [&](int64_t c, __mmask16 m, auto whole) {
+    constexpr bool W = decltype(whole)::value;
+    auto load = [&](const float *a) { return W ? _mm512_loadu_ps(a) : _mm512_maskz_loadu_ps(m, a); };
+    auto store = [&](float *a, __m512 v) { W ? _mm512_storeu_ps(a, v) : _mm512_mask_storeu_ps(a, m, v); };
+    const __m512 hx = _mm512_sub_ps(load(ux + c + s), load(ux + c)); // eta
+    const __m512 hy = _mm512_sub_ps(load(uy + c + s), load(uy + c));
+    const __m512 hz = _mm512_sub_ps(load(uz + c + s), load(uz + c));
+    const __m512 ex = _mm512_add_ps(xx, hx), ey = _mm512_add_ps(xy, hy), ez = _mm512_add_ps(xz, hz); // xi + eta
+    const __m512 q = _mm512_fmadd_ps(ez, ez, _mm512_fmadd_ps(ey, ey, _mm512_mul_ps(ex, ex)));
+    __m512 y = _mm512_rsqrt14_ps(q);
+    y = _mm512_fmadd_ps(y, _mm512_fnmadd_ps(_mm512_mul_ps(_mm512_mul_ps(half, q), y), y, half), y); // 1 / |xi + eta|
+    const __m512 a = _mm512_fmadd_ps(q, y, L);                                                     // |xi + eta| + |xi|
+    __m512 z = _mm512_rcp14_ps(a);
+    z = _mm512_fmadd_ps(z, _mm512_fnmadd_ps(a, z, one), z);
+    const __m512 num = _mm512_fmadd_ps(two, _mm512_fmadd_ps(xz, hz, _mm512_fmadd_ps(xy, hy, _mm512_mul_ps(xx, hx))),
+                                       _mm512_fmadd_ps(hz, hz, _mm512_fmadd_ps(hy, hy, _mm512_mul_ps(hx, hx))));
+    const __m512 st = _mm512_mul_ps(_mm512_mul_ps(num, z), iL); // Eq. 4 without cancellation
+    const __mmask16 on = _mm_test_epi8_mask(_mm_loadu_si128((const __m128i *)(act + c)), _mm_set1_epi8(-1)) & m;
+    const __mmask16 intact = _mm512_cmp_ps_mask(st, s0, _CMP_LT_OQ) & on;
+    const __mmask16 past = on & (__mmask16)~intact;
+    nover += __builtin_popcount((unsigned)past);
+    if constexpr (FLAG)
+      for (int l = 0; l < 16; ++l)
+        if ((m >> l) & 1) flag[c + l] = (past >> l) & 1;
+    const __m512 t = _mm512_maskz_mul_ps(intact, _mm512_mul_ps(cb, st), y); // Eq. 2 times V_i V_j over |xi + eta|: c s / r
+    store(tx + c, _mm512_mul_ps(t, ex));
+    store(ty + c, _mm512_mul_ps(t, ey));
+    store(tz + c, _mm512_mul_ps(t, ez));
+    if constexpr (E) {
+      const __m512 o = _mm512_cvtepi32_ps(_mm512_add_epi32(_mm512_cvtepu8_epi32(_mm_loadu_si128((const __m128i *)(own + c))),
+                                                           _mm512_cvtepu8_epi32(_mm_loadu_si128((const __m128i *)(own + c + s)))));
+      const __m512d st_lo = _mm512_cvtps_pd(_mm512_castps512_ps256(st)), st_hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(st, 1));
+      const __m512d o_lo = _mm512_cvtps_pd(_mm512_castps512_ps256(o)), o_hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(o, 1));
+      const __mmask8 in_lo = (__mmask8)intact, in_hi = (__mmask8)(intact >> 8);
+      w = _mm512_mask_add_pd(w, in_lo, w, _mm512_mul_pd(o_lo, _mm512_mul_pd(st_lo, st_lo)));
+      w = _mm512_mask_add_pd(w, in_hi, w, _mm512_mul_pd(o_hi, _mm512_mul_pd(st_hi, st_hi)));
+      sm = _mm512_mask_max_pd(sm, in_lo, sm, st_lo);
+      sm = _mm512_mask_max_pd(sm, in_hi, sm, st_hi);
+    }
+  };
+  int64_t c = c0;
+  for (; c + 16 <= c1; c += 16) lanes(c, (__mmask16)0xffff, std::true_type{});
+  if (c < c1) lanes(c, (__mmask16)((1u << (c1 - c)) - 1), std::false_type{});
+  if constexpr (E) {
+    *e += 0.25 * sw.cbvv[k] * (double)sw.xilen[k] * _mm512_reduce_add_pd(w);
+    *smax = std::max(*smax, _mm512_reduce_max_pd(sm));
+  }
+  if (FLAG || !nover)
+    add_to_both_ends(sw.Ff, tx, ty, tz, s, c0, c1);
+  return nover;
+}
+#pragma GCC diagnostic pop
+#endif
+
 // Single precision, relative-displacement form (see sweep.hpp), the pair forces summed in float;
 // E: the energy as sweep_offset's, the stretches in float, their sum in double; FLAG as there.
 template <bool E, bool FLAG>
 static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
+#if ICEPD_SWEEP_AVX512
+  return sweep_offset_single_avx512<E, FLAG>(sw, k, c0, c1, e, smax);
+#endif
   const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
   const uint8_t *__restrict act = sw.active.data() + k * (size_t)tot;
   const uint8_t *__restrict own = sw.own.data();

@@ -2,8 +2,10 @@
 // a 15 x 9 x 7 block with 10 % of its points removed at random, split into owned points and ghosts
 // (as a rank sees them), a fifth of the bonds broken at random, and positions perturbed so that some
 // bonds stretch past s0.  Both kernels must give the same forces on owned points to round-off
-// (1e-12 of the largest: the same double-precision expressions, summed in another order) and name
-// exactly the same bonds past s0 (one stretch per bond decides both its force and its report).
+// (1e-12 of the largest: the same equations in double, summed in another order; on AVX-512 the
+// sweep takes 1/|xi + eta| from a reciprocal square root refined by Newton, within a few ulp of the
+// CSR kernel's sqrt and division) and name exactly the same bonds past s0 (one stretch per bond
+// decides both its force and its report; a stretch within a few ulp of s0 is not among them).
 // Then those bonds are committed, cleared from the sweep, and the comparison is repeated.
 #include "check.hpp"
 #include "bonds/family.hpp"
@@ -30,7 +32,7 @@ static void compare(const char *when, size_t n_own, const std::vector<Ijk> &ijk,
     for (int a = 0; a < 3; ++a) err = std::max(err, std::fabs(fa[4 * i + a] - fb[4 * i + a])), scale = std::max(scale, std::fabs(fa[4 * i + a]));
   char what[120];
   std::snprintf(what, sizeof(what), "%s: forces on owned points, sweep against CSR", when);
-  check_below(what, err / scale, 1e-12, "the same expressions summed in another order");
+  check_below(what, err / scale, 1e-12, "round-off: another order of the sums, and the sweep's 1/|xi + eta|");
   bool same = over_sw.size() == over_csr.size();
   for (size_t k = 0; same && k < over_sw.size(); ++k) same = over_sw[k].i == over_csr[k].i && over_sw[k].b == over_csr[k].b;
   std::snprintf(what, sizeof(what), "%s: the same %zu bonds past s0, in the same order", when, over_csr.size());
@@ -49,7 +51,7 @@ static void compare(const char *when, size_t n_own, const std::vector<Ijk> &ijk,
   check_below(what, std::fabs(e - want) / want, 1e-12, "the same terms summed in another order");
   std::snprintf(what, sizeof(what), "%s: the sweep's largest stretch below s0 against the CSR's", when);
   const double want_s = pmb_max_stretch(n_own, g, p, y4.data(), p.s0);
-  check_below(what, std::fabs(sm - want_s) / want_s, 1e-12, "one stretch, computed alike");
+  check_below(what, std::fabs(sm - want_s) / want_s, 1e-12, "one stretch, to a few ulp");
 }
 
 // One damaged lattice nx x 9 x nz: owned ix < 8, ghosts 8 <= ix < 8 + reach (the halo a rank
@@ -135,7 +137,7 @@ static void check_lattice(int nz, bool thin) {
       check_true("single precision, with the energy: the same forces bit for bit", fc == fb);
       // float's 6e-8 on each stretch, the sum in double; pairs within 1e-5 of s0 may count or not
       check_below("single precision: the strain energy against the double CSR sum", std::fabs(e / pmb_strain_energy(n_own, g, p, y4.data()) - 1),
-                  1e-6, "float stretches summed in double: 4e-9 to 5e-9 measured, no bond here named past s0 differently");
+                  1e-6, "float stretches summed in double: 4e-9 to 8e-9 measured, no bond here named past s0 differently");
       check_below("single precision: the largest stretch against the double CSR's", std::fabs(sm / pmb_max_stretch(n_own, g, p, y4.data(), p.s0) - 1),
                   1e-5, "float's resolution of the stretch");
     }
