@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <new>
+#include <sys/mman.h>
 #include <type_traits>
 
 // -DICEPD_SWEEP_AVX512=0 builds the portable loops on any CPU (for A/B measurements and tests)
@@ -18,6 +21,37 @@
 #endif
 
 namespace icepd {
+
+SweepPool::~SweepPool() { release(); }
+
+void SweepPool::release() {
+  std::free(base);
+  base = nullptr, bytes = 0;
+}
+
+std::vector<char *> SweepPool::carve(size_t n, const std::vector<size_t> &elem) {
+  release();
+  const size_t huge = size_t(2) << 20, stagger = 256;
+  std::vector<size_t> at;
+  size_t end = 0;
+  for (size_t k = 0; k < elem.size(); ++k) {
+    const size_t start = (end + 4095) / 4096 * 4096 + k * stagger; // each array k x 256 B into a page
+    at.push_back(start);
+    end = start + n * elem[k];
+  }
+  bytes = std::max<size_t>(end, 1);
+  const size_t align = bytes >= huge ? huge : 4096;
+  bytes = (bytes + align - 1) / align * align;
+  base = std::aligned_alloc(align, bytes);
+  if (!base) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+  if (align == huge) madvise(base, bytes, MADV_HUGEPAGE); // a hint: without huge pages the layout is only less certain
+#endif
+  std::memset(base, 0, bytes);
+  std::vector<char *> out;
+  for (size_t a : at) out.push_back(static_cast<char *>(base) + a);
+  return out;
+}
 
 int64_t LatticeSweep::cell(const Ijk &q) const {
   const int64_t a = q[perm[0]] - lo[perm[0]], b = q[perm[1]] - lo[perm[1]], c = q[perm[2]] - lo[perm[2]];
@@ -104,10 +138,25 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
     sw.cell_of[i] = sw.cell(ijk[i]);
     sw.point_of[sw.at(sw.cell_of[i])] = (int32_t)i;
   }
-  for (int a = 0; a < 3; ++a) {
-    sw.X[a].assign(tot, 0.0);
-    sw.F[a].assign(tot, 0.0);
-    sw.tmp[a].assign(tot, 0.0);
+  // the per-cell arrays: double X, F, tmp; or single U, Ff, tmpf and double X, which holds the
+  // lattice coordinates of every cell until it becomes Xref (below)
+  {
+    std::vector<size_t> elem(single ? 12 : 9, sizeof(double));
+    if (single)
+      for (int k = 3; k < 12; ++k) elem[k] = sizeof(float);
+    elem.push_back(sw.offset.size()); // active: a byte per forward offset and cell
+    const std::vector<char *> at = sw.pool.carve((size_t)tot, elem);
+    auto view = [&](auto &arr, int k) { arr.p = reinterpret_cast<decltype(arr.p)>(at[k]), arr.len = (size_t)tot; };
+    for (int a = 0; a < 3; ++a) {
+      sw.X[a] = {}, sw.F[a] = {}, sw.tmp[a] = {}, sw.Xref[a] = {}, sw.U[a] = {}, sw.Ff[a] = {}, sw.tmpf[a] = {};
+      view(sw.X[a], a);
+      if (single)
+        view(sw.U[a], 3 + a), view(sw.Ff[a], 6 + a), view(sw.tmpf[a], 9 + a);
+      else
+        view(sw.F[a], 3 + a), view(sw.tmp[a], 6 + a);
+    }
+    view(sw.active, (int)elem.size() - 1);
+    sw.active.len = sw.offset.size() * (size_t)tot;
   }
   sw.flag.assign(tot, 0);
   sw.own.assign(tot, 0);
@@ -125,7 +174,6 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
     sw.X[sw.perm[2]][c] = (double)q2;
   }
   const size_t K = sw.offset.size();
-  sw.active.assign(K * (size_t)tot, 0);
   sw.active_count.assign(K, 0);
   sw.bonds = 0;
   for (size_t i = 0; i < n_own; ++i)
@@ -146,28 +194,15 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
   sw.single = single;
   const LatticeFrame f = frame ? *frame : LatticeFrame{};
   sw.dx = f.dx;
-  for (int a = 0; a < 3; ++a) {
-    sw.Xref[a].clear();
-    sw.U[a].clear();
-    sw.Ff[a].clear();
-    sw.tmpf[a].clear();
-    sw.xif[a].clear();
-  }
   sw.xilen.clear();
+  for (int a = 0; a < 3; ++a) sw.xif[a].clear();
   if (single) {
-    for (int a = 0; a < 3; ++a) {
-      sw.Xref[a].resize(tot);
-      sw.U[a].assign(tot, 0.0f);
-      sw.tmpf[a].assign(tot, 0.0f);
-      sw.Ff[a].assign(tot, 0.0f);
-      std::vector<double>().swap(sw.F[a]); // the double sums are not used
-      std::vector<double>().swap(sw.tmp[a]);
-    }
-    for (int64_t c = 0; c < tot; ++c) { // X holds lattice coordinates here
+    for (int64_t c = 0; c < tot; ++c) { // X holds lattice coordinates here; they become positions in place
       double x[3];
       f.position({(int32_t)(sw.lo[0] + sw.X[0][c]), (int32_t)(sw.lo[1] + sw.X[1][c]), (int32_t)(sw.lo[2] + sw.X[2][c])}, x);
-      for (int a = 0; a < 3; ++a) sw.Xref[a][c] = x[a];
+      for (int a = 0; a < 3; ++a) sw.X[a][c] = x[a];
     }
+    for (int a = 0; a < 3; ++a) sw.Xref[a] = sw.X[a], sw.X[a] = {};
     for (const Ijk &d : sw.offset) {
       double v[3], r2 = 0;
       f.vector(d, v);
@@ -180,7 +215,7 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
 // The pair forces t of one offset onto both ends, in two passes (a shift shorter than a vector
 // would make one loop's lanes collide): F[c] += t[c], F[c + s] -= t[c].
 template <class T, class A>
-static void add_to_both_ends(std::vector<A> *F, const T *__restrict tx, const T *__restrict ty, const T *__restrict tz, int64_t s,
+static void add_to_both_ends(SweepArray<A> *F, const T *__restrict tx, const T *__restrict ty, const T *__restrict tz, int64_t s,
                              int64_t c0, int64_t c1) {
   A *__restrict fx = F[0].data(), *__restrict fy = F[1].data(), *__restrict fz = F[2].data();
 #pragma omp simd

@@ -26,6 +26,34 @@
 
 namespace icepd {
 
+// One per-cell array of the sweep: a view into the sweep's pool (SweepPool).
+template <class T> struct SweepArray {
+  T *p = nullptr;
+  size_t len = 0;
+  T *data() { return p; }
+  const T *data() const { return p; }
+  T &operator[](size_t i) { return p[i]; }
+  T *begin() { return p; }
+  T *end() { return p + len; }
+};
+
+// The memory of the per-cell arrays, one block: each array's start moved by k x 256 bytes for the
+// k-th (the kernel reads and writes up to a dozen of them at the same cell index, and arrays that
+// start at the same offset within a page compete for the same cache sets), and a block of 2 MB
+// or more asks for transparent huge pages (madvise), so its layout in the caches does not depend
+// on which physical pages a run is given (measured: docs/performance.md).
+struct SweepPool {
+  void *base = nullptr;
+  size_t bytes = 0;
+  SweepPool() = default;
+  SweepPool(const SweepPool &) = delete;
+  SweepPool &operator=(const SweepPool &) = delete;
+  ~SweepPool();
+  void release();
+  // carve n-element arrays of the given element sizes (bytes), zeroed; returns their starts
+  std::vector<char *> carve(size_t n, const std::vector<size_t> &elem);
+};
+
 struct LatticeSweep {
   // grid over the bounding box of the local points' lattice indices; axes permuted so the
   // longest varies slowest (perm[0]) and the shortest fastest, or on a thin grid the shortest
@@ -42,10 +70,11 @@ struct LatticeSweep {
   std::vector<int64_t> lo0, hi0, lo1, hi1; // per forward offset: the source cells' range [lo, hi) along the slowest
                                            // and the middle grid axis whose partner is inside the grid
   std::vector<double> cbvv, inv_xi;   // per forward offset: c V_i V_j (partial-volume weight included), 1/|xi|
-  std::vector<uint8_t> active;        // offset.size() x (cells + 2 pad): 1 = an intact bond from this cell
+  SweepArray<uint8_t> active;         // offset.size() x (cells + 2 pad): 1 = an intact bond from this cell
   std::vector<size_t> active_count;   // per forward offset: how many (an offset no bond uses is skipped: a
                                       // two-layer sheet uses 46 of the 128 at m = 4)
-  std::vector<double> X[3], F[3], tmp[3]; // positions, forces, pair forces of one offset (SoA, padded)
+  SweepPool pool;                         // the memory of every SweepArray below
+  SweepArray<double> X[3], F[3], tmp[3];  // positions, forces, pair forces of one offset (SoA, padded)
   std::vector<uint8_t> flag;               // per cell: the pair of this offset reached s0
   std::vector<uint8_t> own;                // per cell: 1 = an owned point (a pair with a ghost counts half its energy)
   double s0 = 0;
@@ -56,9 +85,9 @@ struct LatticeSweep {
   // sheet; no error beyond the double sums' measured: docs/ice_sheets.md, "Time to solution")
   bool single = false;
   double dx = 0;
-  std::vector<double> Xref[3];        // reference positions per cell (m)
-  std::vector<float> U[3], tmpf[3];   // displacements, pair forces of one offset
-  std::vector<float> Ff[3];           // forces (summed in float)
+  SweepArray<double> Xref[3];         // reference positions per cell (m)
+  SweepArray<float> U[3], tmpf[3];    // displacements, pair forces of one offset
+  SweepArray<float> Ff[3];            // forces (summed in float)
   std::vector<float> xif[3], xilen;   // per forward offset: xi (m), |xi| (m)
   int64_t at(int64_t c) const { return c + pad; }
   int64_t cell(const Ijk &q) const;
