@@ -2,6 +2,7 @@
 """Weak scaling of the set-up and of the step's communication, 1 to 8 ranks (oversubscribed here).
 
     python3 bench/weak_scaling.py [--ranks 1,2,4,8] [--per-rank 108] [--steps 100] [--icepd build/bin/icepd]
+                                  [--partition metis|rcb] [--project]
 
 The bench_beam lattice (dx = 0.02 m, delta = 4 dx, Table 1 ice, no bond failure) made longer
 with the rank count: P ranks get a beam of P x PER_RANK points along x (18 x 20 across), so the
@@ -35,11 +36,11 @@ def stage(log, name):
     return tuple(float(v) for v in m.groups())
 
 
-def run(exe, p, per, steps, work):
+def run(exe, p, per, steps, work, partition="metis"):
     nx = p * per
     out = os.path.join(work, "p%d" % p)
     args = mpi(p) + [exe, "-scene", "bench_beam", "-region_0_box", "0,0,0,%g,0.36,0.40" % (nx * 0.02), "-ts_max_steps",
-                     str(steps), "-output_dir", out, "-monitor_progress", "0", "-log_view", "-memory_view"]
+                     str(steps), "-output_dir", out, "-monitor_progress", "0", "-log_view", "-memory_view", "-pd_partition", partition]
     load0 = os.getloadavg()[0]
     t0 = time.time()
     r = subprocess.run(args, text=True, capture_output=True)
@@ -64,6 +65,9 @@ def main():
     ap.add_argument("--per-rank", type=int, default=108, help="points along x per rank (18 x 20 across)")
     ap.add_argument("--steps", type=int, default=100)
     ap.add_argument("--icepd", default=os.path.join(ROOT, "build", "bin", "icepd"))
+    ap.add_argument("--partition", default="metis", choices=("metis", "rcb"),
+                    help="-pd_partition: metis (rank 0 holds the whole lattice, its bond graph and METIS's copy) or rcb "
+                         "(each rank keeps its own part before the swarm exists)")
     ap.add_argument("--project", action="store_true", help="also print the projection to 10^7-10^9 points")
     ap.add_argument("--rate", type=float, default=4.924e8, help="bond loop, pair-bond updates/s per core, for --project")
     a = ap.parse_args()
@@ -80,7 +84,7 @@ def main():
     rows = []
     with tempfile.TemporaryDirectory() as work:
         for p in ranks:
-            rows.append(run(a.icepd, p, a.per_rank, a.steps, work))
+            rows.append(run(a.icepd, p, a.per_rank, a.steps, work, a.partition))
             r = rows[-1]
             print("weak_scaling: %d ranks done, %.1f s, load average %.2f" % (p, r["wall"], r["load1"]), flush=True)
     print()

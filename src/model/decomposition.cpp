@@ -26,6 +26,27 @@ PetscErrorCode Decomposition::set_from_options(MPI_Comm comm) {
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode Decomposition::place(MPI_Comm comm, std::vector<Ijk> &pts, bool &local) {
+  PetscMPIInt size, rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  local = placed_ = size > 1 && partitioner == Partitioner::rcb;
+  if (!local)
+    PetscFunctionReturn(0);
+  PetscCall(PetscLogEventBegin(g_ev.partition, 0, 0, 0, 0));
+  std::vector<int> part;
+  rcb_partition(pts, size, part);
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i)
+    if (part[i] == rank) pts[k++] = pts[i];
+  pts.resize(k);
+  pts.shrink_to_fit();
+  order_lattice_points(pts); // the order PointSet::reorder gives
+  PetscCall(PetscLogEventEnd(g_ev.partition, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode Decomposition::distribute(PointSet &ps, const Stencil &st) {
   PetscMPIInt size, rank;
   PetscInt n;
@@ -35,7 +56,7 @@ PetscErrorCode Decomposition::distribute(PointSet &ps, const Stencil &st) {
   PetscCallMPI(MPI_Comm_rank(comm_, &rank));
   PetscCall(DMSwarmGetLocalSize(ps.dm(), &n));
   n_own_ = (size_t)n;
-  if (size == 1)
+  if (size == 1 || placed_)
     PetscFunctionReturn(0);
   PetscCall(PetscLogEventBegin(g_ev.partition, 0, 0, 0, 0));
   if (rank == 0 && partitioner == Partitioner::rcb) {
@@ -95,6 +116,94 @@ PetscErrorCode Decomposition::distribute(PointSet &ps, const Stencil &st) {
   PetscFunctionReturn(0);
 }
 
+// The directory rank of a lattice key: a mixing hash (splitmix64's finaliser), so the lattice's
+// points spread evenly over the ranks whatever their shape.
+static int directory_rank(uint64_t key, int size) {
+  key ^= key >> 30, key *= 0xbf58476d1ce4e5b9ULL;
+  key ^= key >> 27, key *= 0x94d049bb133111ebULL;
+  key ^= key >> 31;
+  return (int)(key % (uint64_t)size);
+}
+
+// mine: key -> local index of this rank's owned points.  found[w] = (owner rank, its local index)
+// of wanted[w], or (-1, -1) if no rank owns it.  Two all-to-all rounds: registration, then the
+// queries and their answers; each rank holds only the directory entries that hash to it.
+PetscErrorCode Decomposition::directory_lookup(const std::unordered_map<uint64_t, size_t> &mine,
+                                               const std::vector<uint64_t> &wanted,
+                                               std::vector<std::pair<int, int>> &found) const {
+  PetscMPIInt size, rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(comm_, &size));
+  PetscCallMPI(MPI_Comm_rank(comm_, &rank));
+  // counts and displacements for an all-to-all of items grouped by destination rank
+  auto exchange = [&](const std::vector<int> &dest, const std::vector<uint64_t> &item, int width,
+                      std::vector<uint64_t> &got, std::vector<int> &from_count) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    std::vector<int> sc(size, 0), sd(size, 0), rc(size), rd(size, 0);
+    for (int r : dest) sc[r] += width;
+    PetscCallMPI(MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, comm_));
+    for (int r = 1; r < size; ++r) sd[r] = sd[r - 1] + sc[r - 1], rd[r] = rd[r - 1] + rc[r - 1];
+    std::vector<uint64_t> send((size_t)sd[size - 1] + sc[size - 1]);
+    std::vector<int> fill(sd);
+    for (size_t k = 0; k < dest.size(); ++k)
+      for (int c = 0; c < width; ++c) send[fill[dest[k]]++] = item[(size_t)width * k + c];
+    got.resize((size_t)rd[size - 1] + rc[size - 1]);
+    PetscCallMPI(MPI_Alltoallv(send.data(), sc.data(), sd.data(), MPI_UINT64_T, got.data(), rc.data(), rd.data(), MPI_UINT64_T,
+                               comm_));
+    from_count = rc;
+    PetscFunctionReturn(0);
+  };
+  // 1. registration: (key, owner rank, local index) to the key's directory rank
+  std::unordered_map<uint64_t, std::pair<int, int>> dir;
+  {
+    std::vector<int> dest;
+    std::vector<uint64_t> item;
+    dest.reserve(mine.size());
+    item.reserve(2 * mine.size());
+    for (const auto &e : mine) {
+      dest.push_back(directory_rank(e.first, size));
+      item.push_back(e.first);
+      item.push_back(((uint64_t)rank << 32) | (uint64_t)e.second);
+    }
+    std::vector<uint64_t> got;
+    std::vector<int> rc;
+    PetscCall(exchange(dest, item, 2, got, rc));
+    dir.reserve(got.size() / 2);
+    for (size_t k = 0; k < got.size(); k += 2)
+      dir[got[k]] = {(int)(got[k + 1] >> 32), (int)(got[k + 1] & 0xffffffffu)};
+  }
+  // 2. queries to the directory ranks, answered in the order asked, back to the asker
+  std::vector<int> dest(wanted.size());
+  for (size_t w = 0; w < wanted.size(); ++w) dest[w] = directory_rank(wanted[w], size);
+  std::vector<uint64_t> asked;
+  std::vector<int> rc;
+  PetscCall(exchange(dest, wanted, 1, asked, rc));
+  std::vector<uint64_t> answer(asked.size());
+  for (size_t k = 0; k < asked.size(); ++k) {
+    auto it = dir.find(asked[k]);
+    answer[k] = it == dir.end() ? ~0ULL : ((uint64_t)it->second.first << 32) | (uint64_t)(uint32_t)it->second.second;
+  }
+  { // the answers go back along the queries' counts, reversed
+    std::vector<int> sc(rc), sd(size, 0), bc(size), bd(size, 0);
+    for (int r = 1; r < size; ++r) sd[r] = sd[r - 1] + sc[r - 1];
+    std::vector<int> qc(size, 0);
+    for (int r : dest) ++qc[r];
+    bc = qc;
+    for (int r = 1; r < size; ++r) bd[r] = bd[r - 1] + bc[r - 1];
+    std::vector<uint64_t> back(wanted.size());
+    PetscCallMPI(MPI_Alltoallv(answer.data(), sc.data(), sd.data(), MPI_UINT64_T, back.data(), bc.data(), bd.data(), MPI_UINT64_T,
+                               comm_));
+    // the answers from rank r come in the order this rank asked r: walk wanted in order
+    std::vector<int> next(bd);
+    found.resize(wanted.size());
+    for (size_t w = 0; w < wanted.size(); ++w) {
+      const uint64_t v = back[next[dest[w]]++];
+      found[w] = v == ~0ULL ? std::pair<int, int>{-1, -1} : std::pair<int, int>{(int)(v >> 32), (int)(v & 0xffffffffu)};
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode Decomposition::build_halo(const PointSet &ps, const Stencil &st) {
   PetscMPIInt size, rank;
   PetscFunctionBeginUser;
@@ -106,38 +215,39 @@ PetscErrorCode Decomposition::build_halo(const PointSet &ps, const Stencil &st) 
   n_ghost_ = 0;
   std::vector<PetscSFNode> remote;
   if (size > 1) {
-    // Who owns which lattice point: every rank's (key, local index).  O(N) per rank, fine to tens
-    // of millions of points; a distributed directory keyed by lattice index replaces it beyond.
-    std::vector<uint64_t> mine(n_own_);
+    // Who owns which lattice point, from a directory spread over the ranks by a hash of the
+    // lattice key (no rank holds every point's owner): each owned point is registered with its
+    // directory rank, each rank asks the directory ranks about the lattice points its stencils
+    // reach, and the answers give the ghosts in the order the stencil sweep first meets them.
+    std::unordered_map<uint64_t, size_t> mine;
+    mine.reserve(n_own_);
     for (size_t i = 0; i < n_own_; ++i)
-      mine[i] = lattice_key(ijk_[i]);
-    int nloc = (int)n_own_;
-    std::vector<int> counts(size), displs(size, 0);
-    PetscCallMPI(MPI_Allgather(&nloc, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_));
-    for (int r = 1; r < size; ++r)
-      displs[r] = displs[r - 1] + counts[r - 1];
-    std::vector<uint64_t> all(displs[size - 1] + counts[size - 1]);
-    PetscCallMPI(MPI_Allgatherv(mine.data(), nloc, MPI_UINT64_T, all.data(), counts.data(), displs.data(), MPI_UINT64_T, comm_));
-    std::unordered_map<uint64_t, std::pair<int, int>> owner; // key -> (rank, index)
-    owner.reserve(all.size());
-    for (int r = 0; r < size; ++r)
-      for (int k = 0; k < counts[r]; ++k)
-        owner[all[displs[r] + k]] = {r, k};
-    std::unordered_map<uint64_t, size_t> ghost_of;
-    for (size_t i = 0; i < n_own_; ++i)
-      for (const Ijk &d : st.offsets) {
-        const Ijk q = {ijk_[i][0] + d[0], ijk_[i][1] + d[1], ijk_[i][2] + d[2]};
-        const uint64_t k = lattice_key(q);
-        auto it = owner.find(k);
-        if (it == owner.end() || it->second.first == rank || ghost_of.count(k))
-          continue;
-        ghost_of[k] = ijk_.size();
-        ijk_.push_back(q);
-        PetscSFNode nd;
-        nd.rank = it->second.first;
-        nd.index = it->second.second;
-        remote.push_back(nd);
-      }
+      mine[lattice_key(ijk_[i])] = i;
+    std::vector<uint64_t> wanted; // remote candidates, in first-met order
+    std::vector<Ijk> wanted_ijk;
+    {
+      std::unordered_map<uint64_t, char> seen;
+      for (size_t i = 0; i < n_own_; ++i)
+        for (const Ijk &d : st.offsets) {
+          const Ijk q = {ijk_[i][0] + d[0], ijk_[i][1] + d[1], ijk_[i][2] + d[2]};
+          const uint64_t k = lattice_key(q);
+          if (mine.count(k) || !seen.emplace(k, 1).second)
+            continue;
+          wanted.push_back(k);
+          wanted_ijk.push_back(q);
+        }
+    }
+    std::vector<std::pair<int, int>> found;
+    PetscCall(directory_lookup(mine, wanted, found));
+    for (size_t w = 0; w < wanted.size(); ++w) {
+      if (found[w].first < 0)
+        continue; // no ice there
+      ijk_.push_back(wanted_ijk[w]);
+      PetscSFNode nd;
+      nd.rank = found[w].first;
+      nd.index = found[w].second;
+      remote.push_back(nd);
+    }
     n_ghost_ = ijk_.size() - n_own_;
   }
   PetscCall(PetscSFCreate(comm_, &halo_));

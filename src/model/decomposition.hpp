@@ -8,6 +8,9 @@
 
 #include <petscsf.h>
 
+#include <cstdint>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace icepd {
@@ -26,6 +29,13 @@ public:
   // again.  METIS's index is 32 bits: a bond graph with 2^31 or more directed edges is refused
   // with the count.
   PetscErrorCode distribute(PointSet &pts, const Stencil &st);
+  // Before the swarm exists, with the same lattice list on every rank: under -pd_partition rcb on
+  // more than one rank, keeps only this rank's part of pts (the bisection of the lattice indices,
+  // the same on every rank), in the order distribute() would leave it, and returns true; the
+  // swarm is then created from each rank's own points and distribute() moves nothing, so no rank
+  // holds the swarm, the bond rows or a partitioner's graph of the whole lattice.  Otherwise
+  // (METIS, or one rank) leaves pts alone and returns false.
+  PetscErrorCode place(MPI_Comm comm, std::vector<Ijk> &pts, bool &local);
   // Finds the ghosts (remote points within the horizon of an owned point), lists every local
   // point's lattice index (ijk()), and builds the halo: roots = owned points, leaves = ghosts.
   PetscErrorCode build_halo(const PointSet &pts, const Stencil &st);
@@ -48,7 +58,10 @@ public:
   }
 
 private:
+  PetscErrorCode directory_lookup(const std::unordered_map<uint64_t, size_t> &mine, const std::vector<uint64_t> &wanted,
+                                  std::vector<std::pair<int, int>> &found) const;
   MPI_Comm comm_ = MPI_COMM_NULL;
+  bool placed_ = false; // place() kept each rank's own points
   size_t n_own_ = 0, n_ghost_ = 0;
   std::vector<Ijk> ijk_;
   PetscSF halo_ = nullptr;                 // owned points (roots) to ghost slots (leaves), unit 4 reals

@@ -149,7 +149,9 @@ PetscErrorCode Model::make_points(const char *scene) {
   PetscCall(PetscPrintf(
       comm, "IcePD scene %s: E = %g Pa, rho = %g kg/m^3, nu = %g, s0 = %.5g%s, dx = %g m, delta = %g m, c = %.5g N/m^6\n", scene,
       mat.E, mat.rho, mat.nu, bonds.s0, mat.G0_set ? " (from -pd_G0, Eq. 7)" : "", lat.dx, bonds.delta, bonds.c));
-  PetscCall(points.create(comm, pts, lat.frame(), bonds.st.words()));
+  bool local = false;
+  PetscCall(dec.place(comm, pts, local));
+  PetscCall(points.create(comm, pts, lat.frame(), bonds.st.words(), local));
   pts.clear();
   pts.shrink_to_fit();
   PetscCall(dec.distribute(points, bonds.st));

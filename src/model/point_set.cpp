@@ -5,7 +5,7 @@
 
 namespace icepd {
 
-PetscErrorCode PointSet::create(MPI_Comm comm, const std::vector<Ijk> &pts, const LatticeFrame &frame, int mask_words) {
+PetscErrorCode PointSet::create(MPI_Comm comm, const std::vector<Ijk> &pts, const LatticeFrame &frame, int mask_words, bool local) {
   const double dx = frame.dx;
   PetscMPIInt rank;
   PetscFunctionBeginUser;
@@ -20,8 +20,9 @@ PetscErrorCode PointSet::create(MPI_Comm comm, const std::vector<Ijk> &pts, cons
   for (const PointField &f : kPointFields)
     PetscCall(DMSwarmRegisterPetscDatatypeField(sw_, f.name, f.bs ? f.bs : words_, f.type));
   PetscCall(DMSwarmFinalizeFieldRegister(sw_));
-  // All points start on rank 0; distribution over ranks is the decomposition's job.
-  const PetscInt n = rank == 0 ? (PetscInt)pts.size() : 0;
+  // All points start on rank 0, and distribution over ranks is the decomposition's job; or, local,
+  // each rank's own points (Decomposition::place) start on it.
+  const PetscInt n = local || rank == 0 ? (PetscInt)pts.size() : 0;
   PetscCall(DMSwarmSetLocalSizes(sw_, n, 0));
   {
     Field<PetscReal> X0, uv, vol, dmg, fam, brk;

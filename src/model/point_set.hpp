@@ -62,9 +62,10 @@ public:
     PetscFunctionReturn(0);
   }
 
-  // Registers the fields and puts the points (given on rank 0, lattice indices) on rank 0:
+  // Registers the fields and puts the points (lattice indices) on rank 0, or with local each rank's
+  // own on it (Decomposition::place):
   // reference positions at cell centres origin + (ijk + 1/2) dx, volume dx^3, at rest, intact.
-  PetscErrorCode create(MPI_Comm comm, const std::vector<Ijk> &pts, const LatticeFrame &frame, int mask_words);
+  PetscErrorCode create(MPI_Comm comm, const std::vector<Ijk> &pts, const LatticeFrame &frame, int mask_words, bool local = false);
   PetscErrorCode destroy();
   // Re-order this rank's points along the lattice (longest axis slowest), moving every field.
   PetscErrorCode reorder();

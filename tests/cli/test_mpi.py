@@ -12,6 +12,9 @@ apart, so the comparison runs through fracture, and the pieces fly apart across 
   and the same broken-bond count at the end (the ghosts' correction factors come from their
   owners; before that exchange the two ranks of a pair applied different factors: 4.7e-3 and
   57,688 against 58,096 broken bonds).
+* With -pd_partition rcb on 2 and 4 ranks (each rank keeps its own part of the lattice before the
+  swarm exists; the ghosts' owners from a directory spread over the ranks): the same checks
+  against the 1-rank run.
 """
 import os, subprocess, h5py, numpy as np
 from icepd_test import *
@@ -72,6 +75,28 @@ check("surface correction on 3 ranks before fracture: energies within 1e-10", wo
 check("surface correction on 3 ranks: same broken-bond count at the end", A["broken_bonds"][-1] == B["broken_bonds"][-1],
       "%d vs %d" % (B["broken_bonds"][-1], A["broken_bonds"][-1]))
 
+# -pd_partition rcb on 2 and 4 ranks: each rank keeps its own part of the lattice before the swarm
+# exists (no rank holds the whole swarm or bond rows), and the ghosts' owners come from the
+# directory spread over the ranks; the same answers as the 1-rank run, as above.
+for n in (2, 4):
+    d = outdir("mpircb%d" % n)
+    cmd = MPI + ["-n", str(n), ICEPD, "-scene", "bar_tension", "-output_dir", d, "-monitor_progress", "0",
+                 "-monitor_energy_every", "5", "-pd_partition", "rcb"]
+    p = subprocess.run(cmd, text=True, capture_output=True, timeout=300)
+    check("rcb, %d ranks: run ended as asked" % n, p.returncode == 0, p.stderr[-500:])
+    if p.returncode:
+        finish()
+    runs["rcb%d" % n] = d
+    for f in ("energy.csv", "reactions.csv"):
+        A, B = read_csv(runs[1] + "/" + f), read_csv(d + "/" + f)
+        cols = [c for c in A if c not in ("step", "time_s", "kinetic_over_strain")]
+        worst = max(max(abs(A[c][k] - B[c][k]) for c in cols) / (max(abs(A[c][k]) for c in cols) or 1.0)
+                    for k in range(len(A["step"])) if A["time_s"][k] < t_break)
+        check("rcb, %s on %d ranks before fracture: entries within 1e-10" % (f, n), worst <= 1e-10, "worst %.2e" % worst)
+    e = read_csv(d + "/energy.csv")
+    check("rcb, %d ranks: same broken-bond count at the end" % n, e["broken_bonds"][-1] == e1["broken_bonds"][-1],
+          "%d vs %d" % (e["broken_bonds"][-1], e1["broken_bonds"][-1]))
+
 
 def points(d):
     with h5py.File(d + "/fields.h5") as f:
@@ -79,7 +104,8 @@ def points(d):
     order = np.lexsort(X.T)
     return X[order], V.sum()
 X1, V1 = points(runs[1])
-for n in (2, 3):
+for n in (2, 3, "rcb2", "rcb4"):
     X, V = points(runs[n])
-    check("%d ranks: every point kept, same total volume" % n, X.shape == X1.shape and np.array_equal(X, X1) and V == V1)
+    label = "%d ranks" % n if isinstance(n, int) else "rcb, %s ranks" % n[3:]
+    check("%s: every point kept, same total volume" % label, X.shape == X1.shape and np.array_equal(X, X1) and V == V1)
 finish()
