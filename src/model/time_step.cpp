@@ -107,6 +107,110 @@ PetscErrorCode TimeStep::refine(MPI_Comm comm, size_t n3, const double *v0, cons
   PetscFunctionReturn(0);
 }
 
+// y' = (y1, -y0): an undamped mode of unit frequency in the first-order form the generic TS types
+// integrate (the model's modes are this at their frequencies, so the top one sets the step).
+static PetscErrorCode oscillator_rhs(TS, PetscReal, Vec Y, Vec F, void *) {
+  const PetscScalar *y;
+  PetscScalar *f;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetArrayRead(Y, &y));
+  PetscCall(VecGetArray(F, &f));
+  f[0] = y[1], f[1] = -y[0];
+  PetscCall(VecRestoreArray(F, &f));
+  PetscCall(VecRestoreArrayRead(Y, &y));
+  PetscFunctionReturn(0);
+}
+
+// The growth a step of like's method gives that mode at h = omega dt: the spectral radius of the
+// 2 x 2 step matrix, its columns one step each from (1, 0) and (0, 1) by a fresh TS of the same
+// type and subtype (a fresh one, so no first-same-as-last stage carries over).
+static PetscErrorCode step_growth(TS like, double h, double *rho) {
+  TSType type;
+  double G[2][2];
+  PetscFunctionBeginUser;
+  PetscCall(TSGetType(like, &type));
+  for (int col = 0; col < 2; ++col) {
+    TS t;
+    Vec y;
+    PetscCall(VecCreateSeq(PETSC_COMM_SELF, 2, &y));
+    PetscCall(VecZeroEntries(y));
+    PetscCall(VecSetValue(y, col, 1.0, INSERT_VALUES));
+    PetscCall(VecAssemblyBegin(y));
+    PetscCall(VecAssemblyEnd(y));
+    PetscCall(TSCreate(PETSC_COMM_SELF, &t));
+    PetscCall(TSSetProblemType(t, TS_NONLINEAR));
+    PetscCall(TSSetType(t, type));
+    if (!std::strcmp(type, TSRK)) {
+      TSRKType rk;
+      PetscCall(TSRKGetType(like, &rk));
+      PetscCall(TSRKSetType(t, rk));
+    } else if (!std::strcmp(type, TSSSP)) {
+      TSSSPType ssp;
+      PetscInt ns;
+      PetscCall(TSSSPGetType(like, &ssp));
+      PetscCall(TSSSPGetNumStages(like, &ns));
+      PetscCall(TSSSPSetType(t, ssp));
+      PetscCall(TSSSPSetNumStages(t, ns));
+    }
+    PetscCall(TSSetRHSFunction(t, NULL, oscillator_rhs, NULL));
+    PetscCall(TSSetSolution(t, y));
+    PetscCall(TSSetTime(t, 0.0));
+    PetscCall(TSSetTimeStep(t, h));
+    PetscCall(TSSetMaxSteps(t, 1));
+    {
+      TSAdapt adapt;
+      PetscCall(TSGetAdapt(t, &adapt));
+      PetscCall(TSAdaptSetType(adapt, TSADAPTNONE));
+    }
+    PetscCall(TSSetUp(t));
+    PetscCall(TSStep(t));
+    const PetscScalar *a;
+    PetscCall(VecGetArrayRead(y, &a));
+    G[0][col] = PetscRealPart(a[0]), G[1][col] = PetscRealPart(a[1]);
+    PetscCall(VecRestoreArrayRead(y, &a));
+    PetscCall(TSDestroy(&t));
+    PetscCall(VecDestroy(&y));
+  }
+  const double tr = G[0][0] + G[1][1], det = G[0][0] * G[1][1] - G[0][1] * G[1][0], disc = tr * tr - 4 * det;
+  *rho = disc < 0 ? std::sqrt(det) : 0.5 * (std::fabs(tr) + std::sqrt(disc));
+  PetscFunctionReturn(0);
+}
+
+// The method's stable step over velocity Verlet's (2 / omega): half the largest h with no growth
+// on (0, h] (a scan in 0.01, then bisection to 1e-4, rounded down), so 1 for Verlet, 1.414 for
+// 4th-order RK, 0.866 for any 3-stage 3rd-order RK; 0 when even small steps grow (forward Euler,
+// 2nd-order SSP RK: no stable interval on the imaginary axis).  Measured with bench/dt_limit.py
+// --ts on block_vibration (docs/design.md).
+static PetscErrorCode method_factor(TS ts, double *factor) {
+  TSType type;
+  PetscFunctionBeginUser;
+  PetscCall(TSGetType(ts, &type));
+  *factor = 1;
+  if (!std::strcmp(type, "pdverlet")) // TSPDVERLET (integrate/, a layer above this one): the limit is its own
+    PetscFunctionReturn(0);
+  const double tol = 1e-12; // growth a step below round-off's reach over a run
+  double good = 0, bad = -1, rho = 0;
+  for (double h = 0.01; h <= 6.0 + 1e-9; h += 0.01) {
+    PetscCall(step_growth(ts, h, &rho));
+    if (rho > 1 + tol) {
+      bad = h;
+      break;
+    }
+    good = h;
+  }
+  if (bad < 0) { // stable to h = 6: say 3, the scan's end
+    *factor = 3;
+    PetscFunctionReturn(0);
+  }
+  while (bad - good > 1e-4) {
+    const double mid = 0.5 * (good + bad);
+    PetscCall(step_growth(ts, mid, &rho));
+    (rho > 1 + tol ? bad : good) = mid;
+  }
+  *factor = good < 0.02 ? 0.0 : std::floor(0.5 * good * 1e4) / 1e4;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode TimeStep::check(TS ts, double dx, double mass_scale, bool corrected) {
   MPI_Comm comm;
   PetscReal tstep, tmax;
@@ -120,17 +224,41 @@ PetscErrorCode TimeStep::check(TS ts, double dx, double mass_scale, bool correct
              (double)tstep, dt_crit);
   PetscCheck(tmax > 0, comm, PETSC_ERR_USER_INPUT, "-ts_max_time %.6g: out of range; allowed: > 0 s", (double)tmax);
   PetscCheck(smax > 0, comm, PETSC_ERR_USER_INPUT, "-ts_max_steps %d: out of range; allowed: >= 1", (int)smax);
-  if (tstep > dt_crit && !allow_unstable) {
-    const double S_needed = mass_scale * (tstep / dt_crit) * (tstep / dt_crit);
-    SETERRQ(comm, PETSC_ERR_USER_INPUT,
-            "-ts_dt %g s is above the stable limit %.4g s (-pd_dt_limit %s at -pd_dx %g m, -pd_mass_scale %g); allowed: "
-            "0 < dt <= %.4g s. Remedies: omit -ts_dt (uses -pd_dt_safety %g x the limit), lower it, raise -pd_mass_scale to "
-            "%.3g or more for this dt (quasi-static loading only), or add -pd_allow_unstable_dt to run anyway",
-            (double)tstep, dt_crit, kDtLimitNames[(int)limit_rule], dx, mass_scale, dt_crit, safety, S_needed);
-  }
-  dt = tstep;
   TSType type;
   PetscCall(TSGetType(ts, &type));
+  PetscCall(method_factor(ts, &method));
+  // the limit of this method: Verlet's times its factor; a method with no stable interval keeps
+  // Verlet's as the check and is warned about below
+  const double limit = method > 0 ? method * dt_crit : dt_crit;
+  if (tstep > limit && !allow_unstable) {
+    PetscBool user_dt;
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-ts_dt", &user_dt));
+    const double S_needed = mass_scale * (tstep / limit) * (tstep / limit);
+    if (!user_dt) // the default step, -pd_dt_safety of Verlet's limit, is above this method's
+      SETERRQ(comm, PETSC_ERR_USER_INPUT,
+              "-pd_dt_safety %g gives dt = %g s, above the stable limit %.4g s of -ts_type %s (%.4f of velocity Verlet's %.4g "
+              "s); allowed with this method: 0 < -pd_dt_safety <= %.4f, or -ts_dt at most %.4g s",
+              safety, (double)tstep, limit, type, method, dt_crit, method, limit);
+    SETERRQ(comm, PETSC_ERR_USER_INPUT,
+            "-ts_dt %g s is above the stable limit %.4g s (-pd_dt_limit %s at -pd_dx %g m, -pd_mass_scale %g%s%s%s); allowed: "
+            "0 < dt <= %.4g s. Remedies: omit -ts_dt (uses -pd_dt_safety %g x the limit), lower it, raise -pd_mass_scale to "
+            "%.3g or more for this dt (quasi-static loading only), or add -pd_allow_unstable_dt to run anyway",
+            (double)tstep, limit, kDtLimitNames[(int)limit_rule], dx, mass_scale, method != 1 ? ", -ts_type " : "",
+            method != 1 ? type : "", method != 1 ? " at its stability interval's share of velocity Verlet's limit" : "", limit,
+            safety, S_needed);
+  }
+  if (method == 0) {
+    const double f = tstep / dt_crit; // the top mode's omega dt is 2 f
+    double rho = 1;
+    PetscCall(step_growth(ts, 2 * f, &rho));
+    const double steps = std::min((double)smax, std::ceil(tmax / tstep));
+    PetscCall(PetscPrintf(comm,
+                          "IcePD warning: -ts_type %s has no stable step for undamped vibration (no stable interval on the "
+                          "imaginary axis): at dt = %.4g s the top mode grows by %.6g a step, %.3g over the run's %.0f steps; "
+                          "pdverlet, rk (3rd order and up) or ssp rks3 are stable below their limits\n",
+                          type, (double)tstep, rho, std::pow(rho, steps), steps));
+  }
+  dt = tstep;
   if (lz.done)
     PetscCall(PetscPrintf(comm,
                           "IcePD stable limit %.4g s (Lanczos on the model at t = 0, rho x %g: %d steps, top Ritz value %.5g "
@@ -148,9 +276,9 @@ PetscErrorCode TimeStep::check(TS ts, double dx, double mass_scale, bool correct
                           sharp.lambda_contact, sharp.lambda_repulsion, sharp.k_star[0] / M_PI, sharp.k_star[1] / M_PI,
                           sharp.k_star[2] / M_PI, sharp.damping, dt_sa, dt_sa / sharp.dt));
   PetscCall(PetscPrintf(comm,
-                        "IcePD time step: stable limit %.4g s (-pd_dt_limit %s), using %.4g s (%.3f of it) with TS %s; "
-                        "end time %g s\n",
-                        dt_crit, kDtLimitNames[(int)limit_rule], (double)tstep, tstep / dt_crit, type, (double)tmax));
+                        "IcePD time step: stable limit %.4g s (-pd_dt_limit %s), using %.4g s (%.3f of it) with TS %s "
+                        "(its stable step %.4f of velocity Verlet's, from one step of an undamped mode); end time %g s\n",
+                        dt_crit, kDtLimitNames[(int)limit_rule], (double)tstep, tstep / dt_crit, type, method, (double)tmax));
   PetscFunctionReturn(0);
 }
 

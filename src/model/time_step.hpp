@@ -57,6 +57,7 @@ public:
   double dt_sa = 0;   // Silling-Askari bound (s)
   double dt_crit = 0; // the limit in use (s)
   double dt = 0;      // the step (s)
+  double method = 1;  // the TS method's stable step over velocity Verlet's (check(); 0: no stable interval)
 };
 
 } // namespace icepd
