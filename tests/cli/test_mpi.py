@@ -20,16 +20,30 @@ import os, subprocess, h5py, numpy as np
 from icepd_test import *
 
 MPI = ["mpiexec", "--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
-runs = {}
-for n in (1, 2, 3):
-    d = outdir("mpi%d" % n)
+
+
+def bar(n, label, extra=()):
+    """bar_tension on n ranks; its output folder (the test ends here if the run failed)."""
+    d = outdir("mpi")
     cmd = MPI + ["-n", str(n), ICEPD, "-scene", "bar_tension", "-output_dir", d, "-monitor_progress", "0",
-                 "-monitor_energy_every", "5"]
+                 "-monitor_energy_every", "5", *extra]
     p = subprocess.run(cmd, text=True, capture_output=True, timeout=300)
-    check("%d rank(s): run ended as asked" % n, p.returncode == 0, p.stderr[-500:])
+    check("%s%d rank(s): run ended as asked" % (label, n), p.returncode == 0, p.stderr[-500:])
     if p.returncode:
         finish()
-    runs[n] = d
+    return d, p
+
+
+def worst_before(A, B, t_end):
+    """The largest difference of two CSV tables' rows before t_end, relative to each row's largest entry."""
+    cols = [c for c in A if c not in ("step", "time_s", "kinetic_over_strain")]
+    return max(max(abs(A[c][k] - B[c][k]) for c in cols) / (max(abs(A[c][k]) for c in cols) or 1.0)
+               for k in range(len(A["step"])) if A["time_s"][k] < t_end)
+
+
+runs = {}
+for n in (1, 2, 3):
+    runs[n], p = bar(n, "")
     for line in p.stdout.splitlines():
         if "partition" in line or line.startswith("  rank"):
             print(line)
@@ -38,16 +52,10 @@ e1 = read_csv(runs[1] + "/energy.csv")
 t_break = next(t for t, b in zip(e1["time_s"], e1["broken_bonds"]) if b > 0)
 for f in ("energy.csv", "reactions.csv"):
     A = read_csv(runs[1] + "/" + f)
-    cols = [c for c in A if c not in ("step", "time_s", "kinetic_over_strain")]
     for n in (2, 3):
         B = read_csv(runs[n] + "/" + f)
         check("%s on %d ranks: same rows" % (f, n), len(B["step"]) == len(A["step"]))
-        worst = 0.0
-        for k in range(len(A["step"])):
-            if A["time_s"][k] >= t_break:
-                break
-            scale = max(abs(A[c][k]) for c in cols) or 1.0
-            worst = max(worst, max(abs(A[c][k] - B[c][k]) for c in cols) / scale)
+        worst = worst_before(A, B, t_break)
         check("%s on %d ranks before fracture: entries within 1e-10" % (f, n), worst <= 1e-10, "worst %.2e" % worst)
 r1 = read_csv(runs[1] + "/reactions.csv")
 peak1 = max(r1["bc1_Fx_N"])
@@ -60,17 +68,11 @@ for n in (2, 3):
 
 corr = {}
 for n in (1, 3):
-    d = outdir("mpicorr%d" % n)
-    cmd = MPI + ["-n", str(n), ICEPD, "-scene", "bar_tension", "-output_dir", d, "-monitor_progress", "0",
-                 "-monitor_energy_every", "5", "-pd_surface_correction", "directional"]
-    p = subprocess.run(cmd, text=True, capture_output=True, timeout=300)
-    check("surface correction, %d rank(s): run ended as asked" % n, p.returncode == 0, p.stderr[-500:])
+    d, _ = bar(n, "surface correction, ", ["-pd_surface_correction", "directional"])
     corr[n] = read_csv(d + "/energy.csv")
 A, B = corr[1], corr[3]
-cols = [c for c in A if c not in ("step", "time_s", "kinetic_over_strain")]
 tb = next(t for t, b in zip(A["time_s"], A["broken_bonds"]) if b > 0)
-worst = max(max(abs(A[c][k] - B[c][k]) for c in cols) / (max(abs(A[c][k]) for c in cols) or 1.0)
-            for k in range(len(A["step"])) if A["time_s"][k] < tb)
+worst = worst_before(A, B, tb)
 check("surface correction on 3 ranks before fracture: energies within 1e-10", worst <= 1e-10, "worst %.2e" % worst)
 check("surface correction on 3 ranks: same broken-bond count at the end", A["broken_bonds"][-1] == B["broken_bonds"][-1],
       "%d vs %d" % (B["broken_bonds"][-1], A["broken_bonds"][-1]))
@@ -79,19 +81,10 @@ check("surface correction on 3 ranks: same broken-bond count at the end", A["bro
 # exists (no rank holds the whole swarm or bond rows), and the ghosts' owners come from the
 # directory spread over the ranks; the same answers as the 1-rank run, as above.
 for n in (2, 4):
-    d = outdir("mpircb%d" % n)
-    cmd = MPI + ["-n", str(n), ICEPD, "-scene", "bar_tension", "-output_dir", d, "-monitor_progress", "0",
-                 "-monitor_energy_every", "5", "-pd_partition", "rcb"]
-    p = subprocess.run(cmd, text=True, capture_output=True, timeout=300)
-    check("rcb, %d ranks: run ended as asked" % n, p.returncode == 0, p.stderr[-500:])
-    if p.returncode:
-        finish()
+    d, _ = bar(n, "rcb, ", ["-pd_partition", "rcb"])
     runs["rcb%d" % n] = d
     for f in ("energy.csv", "reactions.csv"):
-        A, B = read_csv(runs[1] + "/" + f), read_csv(d + "/" + f)
-        cols = [c for c in A if c not in ("step", "time_s", "kinetic_over_strain")]
-        worst = max(max(abs(A[c][k] - B[c][k]) for c in cols) / (max(abs(A[c][k]) for c in cols) or 1.0)
-                    for k in range(len(A["step"])) if A["time_s"][k] < t_break)
+        worst = worst_before(read_csv(runs[1] + "/" + f), read_csv(d + "/" + f), t_break)
         check("rcb, %s on %d ranks before fracture: entries within 1e-10" % (f, n), worst <= 1e-10, "worst %.2e" % worst)
     e = read_csv(d + "/energy.csv")
     check("rcb, %d ranks: same broken-bond count at the end" % n, e["broken_bonds"][-1] == e1["broken_bonds"][-1],
