@@ -245,6 +245,14 @@ static void add_to_both_ends(SweepArray<A> *F, const T *__restrict tx, const T *
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// lanes(c, mask, whole) over [c0, c1) in vectors of W cells: whole ones with plain loads and stores
+// (whole = std::true_type), then the tail with masked ones
+template <int W, class Mask, class F> static void in_vectors(int64_t c0, int64_t c1, F &&lanes) {
+  int64_t c = c0;
+  for (; c + W <= c1; c += W) lanes(c, (Mask)~0u, std::true_type{});
+  if (c < c1) lanes(c, (Mask)((1u << (c1 - c)) - 1), std::false_type{});
+}
+
 // The same sweep as the loop below, written for AVX-512 because the compiler has no vector form of
 // an approximate reciprocal square root in double: 1/|xi + eta| from vrsqrt14pd (relative error
 // below 2^-14) and two Newton steps y <- y + y (1/2 - q y^2 / 2) (the correction
@@ -265,7 +273,6 @@ static int sweep_offset_avx512(LatticeSweep &sw, size_t k, int64_t c0, int64_t c
   const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
   __m512d w = _mm512_setzero_pd(), sm = _mm512_set1_pd(-1e300);
   int nover = 0;
-  // whole vectors with plain loads and stores, then the tail with masked ones
   auto lanes = [&](int64_t c, __mmask8 m, auto whole) {
     constexpr bool W = decltype(whole)::value;
     auto load = [&](const double *a) { return W ? _mm512_loadu_pd(a) : _mm512_maskz_loadu_pd(m, a); };
@@ -298,9 +305,7 @@ static int sweep_offset_avx512(LatticeSweep &sw, size_t k, int64_t c0, int64_t c
       sm = _mm512_mask_max_pd(sm, intact, sm, st);
     }
   };
-  int64_t c = c0;
-  for (; c + 8 <= c1; c += 8) lanes(c, (__mmask8)0xff, std::true_type{});
-  if (c < c1) lanes(c, (__mmask8)((1u << (c1 - c)) - 1), std::false_type{});
+  in_vectors<8, __mmask8>(c0, c1, lanes);
   if constexpr (E) {
     *e += 0.25 * sw.cbvv[k] / sw.inv_xi[k] * _mm512_reduce_add_pd(w);
     *smax = std::max(*smax, _mm512_reduce_max_pd(sm));
@@ -309,54 +314,7 @@ static int sweep_offset_avx512(LatticeSweep &sw, size_t k, int64_t c0, int64_t c
     add_to_both_ends(sw.F, tx, ty, tz, s, c0, c1);
   return nover;
 }
-#pragma GCC diagnostic pop
-#endif
 
-template <bool E, bool FLAG>
-static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
-#if ICEPD_SWEEP_AVX512
-  return sweep_offset_avx512<E, FLAG>(sw, k, c0, c1, e, smax);
-#endif
-  const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
-  const uint8_t *__restrict act = sw.active.data() + k * (size_t)tot;
-  const uint8_t *__restrict own = sw.own.data();
-  const double *__restrict x = sw.X[0].data(), *__restrict y = sw.X[1].data(), *__restrict z = sw.X[2].data();
-  double *__restrict tx = sw.tmp[0].data(), *__restrict ty = sw.tmp[1].data(), *__restrict tz = sw.tmp[2].data();
-  [[maybe_unused]] uint8_t *__restrict flag = sw.flag.data();
-  const double ix = sw.inv_xi[k], cb = sw.cbvv[k], s0 = sw.s0;
-  int nover = 0;
-  double w = 0, sm = -1e300;
-#pragma omp simd reduction(+ : nover, w) reduction(max : sm)
-  for (int64_t c = c0; c < c1; ++c) {
-    const double dx = x[c + s] - x[c], dy = y[c + s] - y[c], dz = z[c + s] - z[c];
-    const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double st = r * ix - 1.0;              // Eq. 4
-    const bool on = act[c] != 0, intact = st < s0; // Eq. 6: no force once s reaches s0
-    const double t = (on && intact) ? cb * (ix - 1.0 / r) : 0.0; // Eq. 2 times V_i V_j, over |eta + xi|
-    nover += on && !intact;
-    if constexpr (FLAG)
-      flag[c] = on && !intact; // the post-step commits exactly the bonds that carried no force
-    tx[c] = t * dx;
-    ty[c] = t * dy;
-    tz[c] = t * dz;
-    if constexpr (E) {
-      w += (on && intact) ? (double)(own[c] + own[c + s]) * st * st : 0.0;
-      sm = std::max(sm, (on && intact) ? st : -1e300);
-    }
-  }
-  if constexpr (E) {
-    *e += 0.25 * cb / ix * w; // 1/2 c V^2 |xi| s^2 times (own_i + own_j) / 2
-    *smax = std::max(*smax, sm);
-  }
-  if (FLAG || !nover)
-    add_to_both_ends(sw.F, tx, ty, tz, s, c0, c1);
-  return nover;
-}
-
-#if ICEPD_SWEEP_AVX512
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 // sweep_offset_single's arithmetic for AVX-512, 16 lanes: 1/|xi + eta| from vrsqrt14ps and one
 // Newton step (2^-14 -> 3e-9, below float's half ulp 6e-8), |xi + eta| = q y, and 1/(|xi + eta| + |xi|)
 // from vrcp14ps and one Newton step; the stretch num / (|xi| (|xi + eta| + |xi|)) and the force
@@ -415,9 +373,7 @@ static int sweep_offset_single_avx512(LatticeSweep &sw, size_t k, int64_t c0, in
       sm = _mm512_mask_max_pd(sm, in_hi, sm, st_hi);
     }
   };
-  int64_t c = c0;
-  for (; c + 16 <= c1; c += 16) lanes(c, (__mmask16)0xffff, std::true_type{});
-  if (c < c1) lanes(c, (__mmask16)((1u << (c1 - c)) - 1), std::false_type{});
+  in_vectors<16, __mmask16>(c0, c1, lanes);
   if constexpr (E) {
     *e += 0.25 * sw.cbvv[k] * (double)sw.xilen[k] * _mm512_reduce_add_pd(w);
     *smax = std::max(*smax, _mm512_reduce_max_pd(sm));
@@ -428,6 +384,48 @@ static int sweep_offset_single_avx512(LatticeSweep &sw, size_t k, int64_t c0, in
 }
 #pragma GCC diagnostic pop
 #endif
+
+template <bool E, bool FLAG>
+static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
+#if ICEPD_SWEEP_AVX512
+  return sweep_offset_avx512<E, FLAG>(sw, k, c0, c1, e, smax);
+#endif
+  const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
+  const uint8_t *__restrict act = sw.active.data() + k * (size_t)tot;
+  const uint8_t *__restrict own = sw.own.data();
+  const double *__restrict x = sw.X[0].data(), *__restrict y = sw.X[1].data(), *__restrict z = sw.X[2].data();
+  double *__restrict tx = sw.tmp[0].data(), *__restrict ty = sw.tmp[1].data(), *__restrict tz = sw.tmp[2].data();
+  [[maybe_unused]] uint8_t *__restrict flag = sw.flag.data();
+  const double ix = sw.inv_xi[k], cb = sw.cbvv[k], s0 = sw.s0;
+  int nover = 0;
+  double w = 0, sm = -1e300;
+#pragma omp simd reduction(+ : nover, w) reduction(max : sm)
+  for (int64_t c = c0; c < c1; ++c) {
+    const double dx = x[c + s] - x[c], dy = y[c + s] - y[c], dz = z[c + s] - z[c];
+    const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double st = r * ix - 1.0;              // Eq. 4
+    const bool on = act[c] != 0, intact = st < s0; // Eq. 6: no force once s reaches s0
+    const double t = (on && intact) ? cb * (ix - 1.0 / r) : 0.0; // Eq. 2 times V_i V_j, over |eta + xi|
+    nover += on && !intact;
+    if constexpr (FLAG)
+      flag[c] = on && !intact; // the post-step commits exactly the bonds that carried no force
+    tx[c] = t * dx;
+    ty[c] = t * dy;
+    tz[c] = t * dz;
+    if constexpr (E) {
+      w += (on && intact) ? (double)(own[c] + own[c + s]) * st * st : 0.0;
+      sm = std::max(sm, (on && intact) ? st : -1e300);
+    }
+  }
+  if constexpr (E) {
+    *e += 0.25 * cb / ix * w; // 1/2 c V^2 |xi| s^2 times (own_i + own_j) / 2
+    *smax = std::max(*smax, sm);
+  }
+  if (FLAG || !nover)
+    add_to_both_ends(sw.F, tx, ty, tz, s, c0, c1);
+  return nover;
+}
+
 
 // Single precision, relative-displacement form (see sweep.hpp), the pair forces summed in float;
 // E: the energy as sweep_offset's, the stretches in float, their sum in double; FLAG as there.
