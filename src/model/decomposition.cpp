@@ -59,16 +59,7 @@ PetscErrorCode Decomposition::distribute(PointSet &ps, const Stencil &st) {
   if (size == 1 || placed_)
     PetscFunctionReturn(0);
   PetscCall(PetscLogEventBegin(g_ev.partition, 0, 0, 0, 0));
-  if (rank == 0 && partitioner == Partitioner::rcb) {
-    std::vector<Ijk> pts;
-    PetscCall(ps.lattice_indices(pts));
-    std::vector<int> part;
-    rcb_partition(pts, size, part);
-    PointSet::Field<PetscInt> target;
-    PetscCall(ps.get(DMSwarmField_rank, target));
-    for (PetscInt i = 0; i < n; ++i)
-      target[i] = (PetscInt)part[i];
-  } else if (rank == 0) {
+  if (rank == 0) { // METIS (rcb was placed before the swarm existed: place())
     // the bond graph, symmetric, from the same cell-list build the solver uses
     std::vector<Ijk> pts;
     PetscCall(ps.lattice_indices(pts));

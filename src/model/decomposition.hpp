@@ -22,11 +22,10 @@ public:
   // -pd_partition metis | rcb
   Partitioner partitioner = Partitioner::metis;
   PetscErrorCode set_from_options(MPI_Comm comm);
-  // Rank 0 holds every point on entry.  Partitions the points by METIS (vertex weight = family
-  // size, so each rank gets equal bond work; edges = bonds, so few bonds cross ranks) or by
-  // recursive coordinate bisection of the lattice indices (lattice/partition.hpp: plane cuts,
-  // equal points, no bond graph), migrates them, and orders each rank's points for locality
-  // again.  METIS's index is 32 bits: a bond graph with 2^31 or more directed edges is refused
+  // Rank 0 holds every point on entry, unless place() kept each rank's own (rcb: then this moves
+  // nothing).  Partitions the points by METIS (vertex weight = family size, so each rank gets
+  // equal bond work; edges = bonds, so few bonds cross ranks), migrates them, and orders each
+  // rank's points for locality again.  METIS's index is 32 bits: a bond graph with 2^31 or more directed edges is refused
   // with the count.
   PetscErrorCode distribute(PointSet &pts, const Stencil &st);
   // Before the swarm exists, with the same lattice list on every rank: under -pd_partition rcb on
