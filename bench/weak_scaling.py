@@ -69,7 +69,8 @@ def main():
                     help="-pd_partition: metis (rank 0 holds the whole lattice, its bond graph and METIS's copy) or rcb "
                          "(each rank keeps its own part before the swarm exists)")
     ap.add_argument("--project", action="store_true", help="also print the projection to 10^7-10^9 points")
-    ap.add_argument("--rate", type=float, default=4.924e8, help="bond loop, pair-bond updates/s per core, for --project")
+    ap.add_argument("--rate", type=float, default=6.3e8,
+                    help="bond loop, pair-bond updates/s per core, for --project (compare_lammps, 2026-12-18: 628-643 M)")
     a = ap.parse_args()
     if not os.access(a.icepd, os.X_OK):
         sys.exit("weak_scaling: --icepd %s: not an executable (build first: cmake --build build)" % a.icepd)
