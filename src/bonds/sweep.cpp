@@ -232,6 +232,22 @@ static void add_to_both_ends(SweepArray<A> *F, const T *__restrict tx, const T *
   }
 }
 
+// How every offset's sweep ends: with E its strain energy (Eq. 3: 1/2 c V^2 |xi| s^2 times
+// (own_i + own_j) / 2, summed) and its largest stretch into the totals; its pair forces onto both
+// ends unless some pair reached s0 and a pass with the marks follows (FLAG is that pass); the
+// count past s0.
+template <bool E, bool FLAG, class T, class A>
+static int offset_done(SweepArray<A> *F, const T *tx, const T *ty, const T *tz, int64_t s, int64_t c0, int64_t c1, int nover,
+                       double energy, double stretch_max, double *e, double *smax) {
+  if constexpr (E) {
+    *e += energy;
+    *smax = std::max(*smax, stretch_max);
+  }
+  if (FLAG || !nover)
+    add_to_both_ends(F, tx, ty, tz, s, c0, c1);
+  return nover;
+}
+
 // One forward offset over cells [c0, c1) of the padded grid: pair forces into tmp, then onto both
 // ends in two passes (measured: 2.3 times faster than one loop updating both ends, which a shift
 // shorter than a vector would also forbid).  Returns how many active pairs reached s0.  E: also
@@ -306,13 +322,8 @@ static int sweep_offset_avx512(LatticeSweep &sw, size_t k, int64_t c0, int64_t c
     }
   };
   in_vectors<8, __mmask8>(c0, c1, lanes);
-  if constexpr (E) {
-    *e += 0.25 * sw.cbvv[k] / sw.inv_xi[k] * _mm512_reduce_add_pd(w);
-    *smax = std::max(*smax, _mm512_reduce_max_pd(sm));
-  }
-  if (FLAG || !nover)
-    add_to_both_ends(sw.F, tx, ty, tz, s, c0, c1);
-  return nover;
+  return offset_done<E, FLAG>(sw.F, tx, ty, tz, s, c0, c1, nover, E ? 0.25 * sw.cbvv[k] / sw.inv_xi[k] * _mm512_reduce_add_pd(w) : 0.0,
+                              E ? _mm512_reduce_max_pd(sm) : 0.0, e, smax);
 }
 
 // sweep_offset_single's arithmetic for AVX-512, 16 lanes: 1/|xi + eta| from vrsqrt14ps and one
@@ -374,13 +385,9 @@ static int sweep_offset_single_avx512(LatticeSweep &sw, size_t k, int64_t c0, in
     }
   };
   in_vectors<16, __mmask16>(c0, c1, lanes);
-  if constexpr (E) {
-    *e += 0.25 * sw.cbvv[k] * (double)sw.xilen[k] * _mm512_reduce_add_pd(w);
-    *smax = std::max(*smax, _mm512_reduce_max_pd(sm));
-  }
-  if (FLAG || !nover)
-    add_to_both_ends(sw.Ff, tx, ty, tz, s, c0, c1);
-  return nover;
+  return offset_done<E, FLAG>(sw.Ff, tx, ty, tz, s, c0, c1, nover,
+                              E ? 0.25 * sw.cbvv[k] * (double)sw.xilen[k] * _mm512_reduce_add_pd(w) : 0.0,
+                              E ? _mm512_reduce_max_pd(sm) : 0.0, e, smax);
 }
 #pragma GCC diagnostic pop
 #endif
@@ -417,13 +424,7 @@ static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, doub
       sm = std::max(sm, (on && intact) ? st : -1e300);
     }
   }
-  if constexpr (E) {
-    *e += 0.25 * cb / ix * w; // 1/2 c V^2 |xi| s^2 times (own_i + own_j) / 2
-    *smax = std::max(*smax, sm);
-  }
-  if (FLAG || !nover)
-    add_to_both_ends(sw.F, tx, ty, tz, s, c0, c1);
-  return nover;
+  return offset_done<E, FLAG>(sw.F, tx, ty, tz, s, c0, c1, nover, 0.25 * cb / ix * w, sm, e, smax);
 }
 
 
@@ -465,13 +466,7 @@ static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c
       sm = std::max(sm, (on && intact) ? (double)st : -1e300);
     }
   }
-  if constexpr (E) {
-    *e += 0.25 * sw.cbvv[k] * (double)L * w;
-    *smax = std::max(*smax, sm);
-  }
-  if (FLAG || !nover)
-    add_to_both_ends(sw.Ff, tx, ty, tz, s, c0, c1);
-  return nover;
+  return offset_done<E, FLAG>(sw.Ff, tx, ty, tz, s, c0, c1, nover, 0.25 * sw.cbvv[k] * (double)L * w, sm, e, smax);
 }
 
 void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, const double *y4, double *f4,

@@ -8,10 +8,11 @@
 // are zeros of that mask.  Pair forces go to a buffer, then onto both ends (two passes, so a shift
 // shorter than the vector width carries no dependency).  The grid is swept in tiles so both ends
 // stay in cache, and each offset only over the cells whose partner lies inside the grid along the
-// two slower axes (a five-layer sheet's offset dz = 4 is swept over one layer, not all five).  The arithmetic is pmb_bond_forces's, in the same double precision (on a CPU with
-// AVX-512, 1/|xi + eta| comes from a reciprocal square root and two Newton steps instead of a
-// square root and a division, within a few ulp: sweep.cpp): forces agree with it to round-off,
-// and the bonds past s0 are the same (one stretch per bond decides both).
+// two slower axes (a five-layer sheet's offset dz = 4 is swept over one layer, not all five).
+// The arithmetic is pmb_bond_forces's, in the same double precision (on a CPU with AVX-512,
+// 1/|xi + eta| comes from a reciprocal square root and two Newton steps instead of a square root
+// and a division, within a few ulp: sweep.cpp): forces agree with it to round-off, and the bonds
+// past s0 are the same (one stretch per bond decides both).
 //
 // BondCSR stays the record of which bonds are intact (energy, monitors, commit); the sweep is a
 // second view of it, built from it and cleared bond by bond when the post-step commits.

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <climits>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace icepd {
 
@@ -174,34 +175,28 @@ PetscErrorCode Decomposition::directory_lookup(const std::unordered_map<uint64_t
     auto it = dir.find(asked[k]);
     answer[k] = it == dir.end() ? ~0ULL : ((uint64_t)it->second.first << 32) | (uint64_t)(uint32_t)it->second.second;
   }
-  { // the answers go back along the queries' counts, reversed
-    std::vector<int> sc(rc), sd(size, 0), bc(size), bd(size, 0);
-    for (int r = 1; r < size; ++r) sd[r] = sd[r - 1] + sc[r - 1];
-    std::vector<int> qc(size, 0);
-    for (int r : dest) ++qc[r];
-    bc = qc;
-    for (int r = 1; r < size; ++r) bd[r] = bd[r - 1] + bc[r - 1];
-    std::vector<uint64_t> back(wanted.size());
-    PetscCallMPI(MPI_Alltoallv(answer.data(), sc.data(), sd.data(), MPI_UINT64_T, back.data(), bc.data(), bd.data(), MPI_UINT64_T,
-                               comm_));
-    // the answers from rank r come in the order this rank asked r: walk wanted in order
-    std::vector<int> next(bd);
-    found.resize(wanted.size());
-    for (size_t w = 0; w < wanted.size(); ++w) {
-      const uint64_t v = back[next[dest[w]]++];
-      found[w] = v == ~0ULL ? std::pair<int, int>{-1, -1} : std::pair<int, int>{(int)(v >> 32), (int)(v & 0xffffffffu)};
-    }
+  // the answers back to their askers, in the order asked (asked is grouped by asking rank)
+  std::vector<int> asker;
+  for (int r = 0; r < size; ++r) asker.insert(asker.end(), rc[r], r);
+  std::vector<uint64_t> back;
+  std::vector<int> bc;
+  PetscCall(exchange(asker, answer, 1, back, bc));
+  std::vector<int> next(size, 0); // back is grouped by directory rank, each group in the order this rank asked it
+  for (int r = 1; r < size; ++r) next[r] = next[r - 1] + bc[r - 1];
+  found.resize(wanted.size());
+  for (size_t w = 0; w < wanted.size(); ++w) {
+    const uint64_t v = back[next[dest[w]]++];
+    found[w] = v == ~0ULL ? std::pair<int, int>{-1, -1} : std::pair<int, int>{(int)(v >> 32), (int)(v & 0xffffffffu)};
   }
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode Decomposition::build_halo(const PointSet &ps, const Stencil &st) {
-  PetscMPIInt size, rank;
+  PetscMPIInt size;
   PetscFunctionBeginUser;
   comm_ = ps.comm();
   n_own_ = ps.n_own();
   PetscCallMPI(MPI_Comm_size(comm_, &size));
-  PetscCallMPI(MPI_Comm_rank(comm_, &rank));
   PetscCall(ps.lattice_indices(ijk_));
   n_ghost_ = 0;
   std::vector<PetscSFNode> remote;
@@ -217,12 +212,12 @@ PetscErrorCode Decomposition::build_halo(const PointSet &ps, const Stencil &st) 
     std::vector<uint64_t> wanted; // remote candidates, in first-met order
     std::vector<Ijk> wanted_ijk;
     {
-      std::unordered_map<uint64_t, char> seen;
+      std::unordered_set<uint64_t> seen;
       for (size_t i = 0; i < n_own_; ++i)
         for (const Ijk &d : st.offsets) {
           const Ijk q = {ijk_[i][0] + d[0], ijk_[i][1] + d[1], ijk_[i][2] + d[2]};
           const uint64_t k = lattice_key(q);
-          if (mine.count(k) || !seen.emplace(k, 1).second)
+          if (mine.count(k) || !seen.insert(k).second)
             continue;
           wanted.push_back(k);
           wanted_ijk.push_back(q);
