@@ -9,12 +9,20 @@ with the rank count: P ranks get a beam of P x PER_RANK points along x (18 x 20 
 points per rank stay fixed.  From each run's -log_view and -memory_view (PETSc's own counters):
 
 - set-up (s): the stages before the time loop (main, PD setup, PD bond build), their average over
-  ranks; rank 0 generates the lattice and partitions it, so the others wait for it;
+  ranks; with metis rank 0 generates the lattice and partitions it, so the others wait for it;
+  with rcb each rank generates a slab and the bisection runs on all of them; of it, the partition
+  (PDPartition) and the stable-step estimate (PDStepEstimate, Lanczos: a halo exchange and
+  reductions an iteration, which oversubscribed ranks make slow), each its slowest rank's;
+- the most lattice points one rank held at set-up (summary.txt): the whole lattice on rank 0
+  with metis, a slab and then its own part with rcb;
 - peak memory (MB): PETSc's maximum resident memory over the run, the largest rank (rank 0 while it
   holds the whole lattice) and the smallest;
 - per step and rank: messages and bytes sent in the solve stage (the halo), and the global
   reductions per step (PETSc counts every MPI_Allreduce and MPI_Bcast);
-- ms per step, which on 2 cores means nothing past 2 ranks (printed, not compared).
+- ms per step, which on 2 cores means nothing past 2 ranks (printed, not compared);
+- then the largest rank count and one rank again at twice the points a rank, which separates
+  what grows with the whole problem (bytes per point) from what grows with the rank count (MPI's
+  buffers for each peer): a fit through the rank counts alone mixes the two.
 
 On 2 cores, ranks past 2 share them: the set-up and the memory are what this measures; speed is
 the parallel-efficiency figures of docs/performance.md.  The load average is printed beside
@@ -52,9 +60,11 @@ def run(exe, p, per, steps, work, partition="metis"):
     if not mem:
         sys.exit("weak_scaling: no -memory_view summary in the output")
     setup = sum(stage(log, s)[0] for s in ("Main Stage", "PD setup", "PD bond build"))
+    ev = lambda name: sum(float(t) for t in re.findall(r"^%s\s+\d+\s+\S+\s+(\S+)" % name, log, re.M))  # max over ranks
     t_solve, msg, length, red = stage(log, "PD solve")
     summ = dict(re.findall(r"^(\w+): (\S+)$", open(os.path.join(out, "summary.txt")).read(), re.M))
-    return dict(p=p, points=int(summ["points"]), bonds=int(summ["bonds"]), setup=setup, mem_max=float(mem.group(2)) / 2**20,
+    return dict(p=p, points=int(summ["points"]), bonds=int(summ["bonds"]), held=int(summ.get("setup_points_max_rank", -1)),
+                setup=setup, t_part=ev("PDPartition"), t_est=ev("PDStepEstimate"), mem_max=float(mem.group(2)) / 2**20,
                 mem_min=float(mem.group(3)) / 2**20, msg=msg / steps / p, bytes=msg * length / steps / p,
                 red=red / steps, ms=1e3 * t_solve / steps, wall=wall, load0=load0, load1=os.getloadavg()[0])
 
@@ -89,45 +99,65 @@ def main():
             r = rows[-1]
             print("weak_scaling: %d ranks done, %.1f s, load average %.2f" % (p, r["wall"], r["load1"]), flush=True)
     print()
-    print("| ranks | points | points/rank | set-up (s) | peak memory, largest rank (MB) | smallest rank (MB) | largest/smallest "
+    print("| ranks | points | points/rank | most lattice points one rank held at set-up | set-up (s) | of it: partition, stable-step estimate (s) | peak memory, largest rank (MB) | smallest rank (MB) | largest/smallest "
           "| messages/step/rank | bytes/step/rank | reductions/step | ms/step (oversubscribed past 2) | load average |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        print("| %d | %d | %d | %.2f | %.1f | %.1f | %.2f | %.1f | %.3g | %.2f | %.1f | %.2f-%.2f |" % (
-            r["p"], r["points"], r["points"] // r["p"], r["setup"], r["mem_max"], r["mem_min"], r["mem_max"] / r["mem_min"],
+        print("| %d | %d | %d | %d | %.2f | %.3f, %.2f | %.1f | %.1f | %.2f | %.1f | %.3g | %.2f | %.1f | %.2f-%.2f |" % (
+            r["p"], r["points"], r["points"] // r["p"], r["held"], r["setup"], r["t_part"], r["t_est"], r["mem_max"], r["mem_min"], r["mem_max"] / r["mem_min"],
             r["msg"], r["bytes"], r["red"], r["ms"], r["load0"], r["load1"]))
     multi = [r for r in rows if r["p"] >= 2]
-    if len(multi) >= 2:
-        # memory against the whole problem's points, a straight line through the first and last
-        # rows: rank 0 (the largest) and the other ranks (the smallest), whose own points are fixed
-        a0, b0 = rows[0], rows[-1]
-        g0 = (b0["mem_max"] - a0["mem_max"]) * 2**20 / (b0["points"] - a0["points"])
-        a1, b1 = multi[0], multi[-1]
-        go = (b1["mem_min"] - a1["mem_min"]) * 2**20 / (b1["points"] - a1["points"])
-        print("\nrank 0 grows by %.0f bytes per point of the whole problem, the smallest rank by %.0f (its own points fixed)"
-              % (g0, go))
+    if rows[0]["p"] == 1 and multi:
+        # What grows with the whole problem, apart from what grows with the rank count (MPI's
+        # buffers for each peer): the largest rank count and one rank again at twice the points a
+        # rank.  A rank's excess over one rank with the same points a rank is overhead + g N; two
+        # sizes N at the same rank count give g, whatever the overhead.
+        top = multi[-1]
+        with tempfile.TemporaryDirectory() as work:
+            one2 = run(a.icepd, 1, 2 * a.per_rank, a.steps, work, a.partition)
+            top2 = run(a.icepd, top["p"], 2 * a.per_rank, a.steps, work, a.partition)
+        print("| %d (twice the points a rank) | %d | %d | %d | %.2f | %.3f, %.2f | %.1f | %.1f | %.2f | %.1f | %.3g | %.2f | %.1f | %.2f-%.2f |" % (
+            top2["p"], top2["points"], top2["points"] // top2["p"], top2["held"], top2["setup"], top2["t_part"], top2["t_est"], top2["mem_max"], top2["mem_min"],
+            top2["mem_max"] / top2["mem_min"], top2["msg"], top2["bytes"], top2["red"], top2["ms"], top2["load0"], top2["load1"]))
+        print("| 1 (twice the points a rank) | %d | %d | %d | %.2f | %.3f, %.2f | %.1f | %.1f | 1.00 | | | | %.1f | %.2f-%.2f |" % (
+            one2["points"], one2["points"], one2["held"], one2["setup"], one2["t_part"], one2["t_est"], one2["mem_max"], one2["mem_min"], one2["ms"], one2["load0"],
+            one2["load1"]))
+        dn = top2["points"] - top["points"]
+        ex = {k: (top[k] - rows[0]["mem_max"], top2[k] - one2["mem_max"]) for k in ("mem_max", "mem_min")}
+        g0 = (ex["mem_max"][1] - ex["mem_max"][0]) * 2**20 / dn
+        go = (ex["mem_min"][1] - ex["mem_min"][0]) * 2**20 / dn
+        over0 = ex["mem_max"][0] - g0 * top["points"] / 2**20
+        overo = ex["mem_min"][0] - go * top["points"] / 2**20
+        print("\nat %d ranks, over one rank with the same points a rank: the largest rank +%.1f and +%.1f MB, the smallest "
+              "%+.1f and %+.1f MB (%d and %d points in all)" % (top["p"], ex["mem_max"][0], ex["mem_max"][1], ex["mem_min"][0],
+                                                                ex["mem_min"][1], top["points"], top2["points"]))
+        print("so the largest rank grows by %.1f bytes per point of the whole problem and the smallest by %.1f, over %.1f "
+              "and %.1f MB that come with %d ranks (the resolution: the bond sweep's block is rounded to 2 MB huge pages, "
+              "%.1f B a point here, so growth below that is not resolved)"
+              % (g0, go, over0, overo, top["p"], 2.0 * 2**20 / dn))
         if a.project:
-            project(rows, g0, go, a.rate)
+            project(rows, g0, go, a.rate, over0, overo)
 
 
-def project(rows, g0, go, rate):
+def project(rows, g0, go, rate, over0, overo):
     """Today's memory extrapolated along the measured lines; the step as the bond loop at a measured
     rate per core plus the halo, whose bytes scale with a cubic part's surface."""
     r = rows[-1]
     per = r["points"] / r["p"]
     # a rank's own part: the smallest rank's memory less what grows with the whole problem, per own
     # point (the process's fixed baseline included, so an overestimate at few points a rank)
-    own = (r["mem_min"] * 2**20 - go * r["points"]) / per
+    own = (r["mem_min"] * 2**20 - go * r["points"] - overo * 2**20) / per
     pairs = r["bonds"] / r["points"]  # pairs per point (each pair once)
     # bytes a ghost point costs a step: the beam's parts are cut across x, so a rank has on average
     # 2 (P - 1) / P faces of 18 x 20 points, each with a ghost layer of the stencil's reach (4)
     ghosts = 2.0 * (r["p"] - 1) / r["p"] * 18 * 20 * 4
     per_ghost = r["bytes"] / ghosts
     print("\nProjection (assumptions: memory: a rank's own part at %.0f B per own point, plus the lines above for "
-          "what grows with the whole problem; the bond loop at %.3g pair-bond updates/s per core "
+          "what grows with the whole problem, plus the overhead measured at %d ranks (%.1f MB on the largest, %.1f on the "
+          "smallest; an MPI library's buffers for its peers depend on it and the network); the bond loop at %.3g pair-bond updates/s per core "
           "(the dx = 0.02 m beam, one core, README); halo bytes as measured per ghost point, on a cubic part's "
           "six faces four layers deep, 26 neighbours, "
-          "25 GB/s and 2 us a message between nodes; no set-up time: it is serial on rank 0 today):" % (own, rate))
+          "25 GB/s and 2 us a message between nodes; no set-up time):" % (own, r["p"], over0, overo, rate))
     print("| points | ranks | points/rank | rank 0 memory (GB) | other ranks (GB) | halo bytes/step/rank | step (ms) |")
     print("|---|---|---|---|---|---|---|")
     for n in (1e7, 1e8, 1e9):
@@ -136,7 +166,8 @@ def project(rows, g0, go, rate):
             halo = per_ghost * 6 * 4 * pr ** (2.0 / 3.0)  # a cube's six faces, 4 layers deep
             step = pairs * pr / rate + halo / 25e9 + 26 * 2e-6
             print("| %.0e | %d | %.0e | %.1f | %.2f | %.3g | %.3g |" % (
-                n, p, pr, (own * pr + g0 * n) / 1e9, (own * pr + go * n) / 1e9, halo, 1e3 * step))
+                n, p, pr, (own * pr + g0 * n + over0 * 2**20) / 1e9, (own * pr + go * n + overo * 2**20) / 1e9, halo,
+                1e3 * step))
 
 
 if __name__ == "__main__":

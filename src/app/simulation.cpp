@@ -220,8 +220,9 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
   PartialFile sum;
   PetscCall(sum.open(m.comm, s.opt.output_dir + "/summary.txt"));
   if (FILE *f = sum.fp()) { // a summary of the run for scripts (key: value)
-    std::fprintf(f, "scene: %s\npoints: %zu\nbonds: %zu\nsteps: %d\nwall_s: %.3f\ndt_s: %.6e\ndt_crit_s: %.6e\n",
-                 s.opt.scene.c_str(), m.bonds.n_global, m.bonds.pairs_global, (int)steps, wall, m.step.dt, m.step.dt_crit);
+    std::fprintf(f, "scene: %s\npoints: %zu\nbonds: %zu\nsetup_points_max_rank: %zu\nsteps: %d\nwall_s: %.3f\ndt_s: %.6e\ndt_crit_s: %.6e\n",
+                 s.opt.scene.c_str(), m.bonds.n_global, m.bonds.pairs_global, m.setup_points_max, (int)steps, wall, m.step.dt,
+                 m.step.dt_crit);
     std::fprintf(f,
                  "dt_limit: %s\ndt_lanczos_s: %.6e\nlanczos_iterations: %d\ndt_lattice_s: %.6e\ndt_silling_askari_s: %.6e\n"
                  "ms_per_step: %.4f\nwall_s_per_simulated_s: %.4g\npair_bond_updates_per_s: %.4g\n",

@@ -31,35 +31,39 @@ int Stencil::lookup(const Ijk &d) const {
   return index[((size_t)(d[2] + reach) * w + (d[1] + reach)) * w + (d[0] + reach)];
 }
 
-void lattice_points_in_box(const Box &b, const LatticeFrame &f, std::vector<Ijk> &out) {
+IjkRange lattice_index_range(const Box &b, const LatticeFrame &f) {
   const double dx = f.dx, *origin = f.origin;
-  if (f.turned()) { // every index whose centre can lie in the box, kept by the one box rule
-    double r[2];      // the box's corners in lattice coordinates bound the indices
-    int lo[2] = {INT32_MAX, INT32_MAX}, hi[2] = {INT32_MIN, INT32_MIN};
+  IjkRange r;
+  for (int a = 0; a < 3; ++a) { // centre (i + 1/2) dx + origin in [lo, hi)
+    r.lo[a] = (int32_t)std::ceil((b.lo[a] - origin[a]) / dx - 0.5 - kGeomTol);
+    r.hi[a] = (int32_t)std::ceil((b.hi[a] - origin[a]) / dx - 0.5 - kGeomTol);
+  }
+  if (f.turned()) { // the box's corners in lattice coordinates bound the indices in the plane
+    r.lo[0] = r.lo[1] = INT32_MAX, r.hi[0] = r.hi[1] = INT32_MIN;
     for (int k = 0; k < 4; ++k) {
       const double x = (k & 1 ? b.hi[0] : b.lo[0]) - origin[0], y = (k & 2 ? b.hi[1] : b.lo[1]) - origin[1];
-      r[0] = (f.c * x + f.s * y) / dx - 0.5, r[1] = (-f.s * x + f.c * y) / dx - 0.5;
-      for (int a = 0; a < 2; ++a) lo[a] = std::min(lo[a], (int)std::floor(r[a]) - 1), hi[a] = std::max(hi[a], (int)std::ceil(r[a]) + 2);
+      const double q[2] = {(f.c * x + f.s * y) / dx - 0.5, (-f.s * x + f.c * y) / dx - 0.5};
+      for (int a = 0; a < 2; ++a)
+        r.lo[a] = std::min(r.lo[a], (int32_t)std::floor(q[a]) - 1), r.hi[a] = std::max(r.hi[a], (int32_t)std::ceil(q[a]) + 2);
     }
-    const int klo = (int)std::ceil((b.lo[2] - origin[2]) / dx - 0.5 - kGeomTol), khi = (int)std::ceil((b.hi[2] - origin[2]) / dx - 0.5 - kGeomTol);
-    double x[3];
-    for (int k = klo; k < khi; ++k)
-      for (int j = lo[1]; j < hi[1]; ++j)
-        for (int i = lo[0]; i < hi[0]; ++i) {
+  }
+  return r;
+}
+
+void lattice_points_in_box(const Box &b, const LatticeFrame &f, std::vector<Ijk> &out, const IjkRange &clip) {
+  IjkRange r = lattice_index_range(b, f);
+  r.intersect(clip);
+  if (r.empty()) return;
+  double x[3];
+  for (int k = r.lo[2]; k < r.hi[2]; ++k)
+    for (int j = r.lo[1]; j < r.hi[1]; ++j)
+      for (int i = r.lo[0]; i < r.hi[0]; ++i) {
+        if (f.turned()) { // every index whose centre can lie in the box, kept by the one box rule
           f.position({i, j, k}, x);
-          if (box_contains(b, x, dx)) out.push_back({i, j, k});
+          if (!box_contains(b, x, f.dx)) continue;
         }
-    return;
-  }
-  int lo[3], hi[3];
-  for (int a = 0; a < 3; ++a) {
-    // centre (i + 1/2) dx + origin in [lo, hi)
-    lo[a] = (int)std::ceil((b.lo[a] - origin[a]) / dx - 0.5 - kGeomTol);
-    hi[a] = (int)std::ceil((b.hi[a] - origin[a]) / dx - 0.5 - kGeomTol); // exclusive
-  }
-  for (int k = lo[2]; k < hi[2]; ++k)
-    for (int j = lo[1]; j < hi[1]; ++j)
-      for (int i = lo[0]; i < hi[0]; ++i) out.push_back({i, j, k});
+        out.push_back({i, j, k});
+      }
 }
 
 void order_lattice_points(std::vector<Ijk> &pts) {

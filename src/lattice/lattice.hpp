@@ -3,7 +3,9 @@
 // identity unless -pd_lattice_angle), so a bond's reference vector is dx times a turned integer
 // offset and |xi|^2/dx^2 is an integer.
 #pragma once
+#include <algorithm>
 #include <array>
+#include <climits>
 #include <cstdint>
 #include <vector>
 
@@ -66,8 +68,26 @@ struct Stencil {
   static Stencil make(double m);
 };
 
-// Lattice cells whose centre lies in [lo, hi) (within kGeomTol dx).  Appends to out.
-void lattice_points_in_box(const Box &b, const LatticeFrame &f, std::vector<Ijk> &out);
+// A box of lattice indices, lo inclusive, hi exclusive (the whole lattice by default): the part of
+// the lattice one rank generates.
+struct IjkRange {
+  int32_t lo[3] = {INT32_MIN, INT32_MIN, INT32_MIN}, hi[3] = {INT32_MAX, INT32_MAX, INT32_MAX};
+  bool empty() const { return lo[0] >= hi[0] || lo[1] >= hi[1] || lo[2] >= hi[2]; }
+  bool contains(const Ijk &q) const {
+    return q[0] >= lo[0] && q[0] < hi[0] && q[1] >= lo[1] && q[1] < hi[1] && q[2] >= lo[2] && q[2] < hi[2];
+  }
+  void intersect(const IjkRange &o) {
+    for (int a = 0; a < 3; ++a) lo[a] = std::max(lo[a], o.lo[a]), hi[a] = std::min(hi[a], o.hi[a]);
+  }
+};
+
+// The indices lattice_points_in_box visits for a box (a superset of those it keeps when the
+// lattice is turned).
+IjkRange lattice_index_range(const Box &b, const LatticeFrame &f);
+
+// Lattice cells whose centre lies in [lo, hi) (within kGeomTol dx) and whose index lies in clip.
+// Appends to out.
+void lattice_points_in_box(const Box &b, const LatticeFrame &f, std::vector<Ijk> &out, const IjkRange &clip = IjkRange());
 
 // Sort and deduplicate (regions may overlap), ordering points for locality: the
 // longest axis of the bounding box varies slowest, so a bond's two ends are close in memory.

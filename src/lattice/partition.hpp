@@ -8,6 +8,7 @@
 #pragma once
 #include "lattice/lattice.hpp"
 
+#include <cstdint>
 #include <vector>
 
 namespace icepd {
@@ -15,5 +16,14 @@ namespace icepd {
 // part[i] in [0, nparts) for every point of pts; deterministic (ties: the lowest axis, the plane
 // below).
 void rcb_partition(const std::vector<Ijk> &pts, int nparts, std::vector<int> &part);
+
+// One bisection's two choices, shared with the distributed form (Decomposition::place), which
+// takes its points' bounds and plane counts from every rank:
+// the axis to cut, the longest extent of the bounds lo..hi (inclusive; ties: the lowest axis) ...
+int rcb_axis(const int32_t lo[3], const int32_t hi[3]);
+// ... and the cut into P parts (P / 2 below it): count[c] points on plane lo + c of that axis,
+// c < planes, total their sum; the cut lies between planes c - 1 and c, the first c in
+// [1, planes) whose points below come nearest total (P / 2) / P (1 when there is one plane).
+size_t rcb_cut(const uint64_t *count, size_t planes, uint64_t total, int P);
 
 } // namespace icepd

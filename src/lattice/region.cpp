@@ -35,12 +35,22 @@ bool Region::contains(const double p[3], double dx) const {
   return in;
 }
 
-void lattice_points_in_region(const Region &g, const LatticeFrame &f, std::vector<Ijk> &out) {
-  if (g.shape == RegionShape::box) return lattice_points_in_box(g.box, f, out);
-  Box b = g.box; // every lattice point of the bounding box (grown by a cell), then the region's own rule
-  for (int a = 0; a < 2; ++a) b.lo[a] -= f.dx, b.hi[a] += f.dx;
-  std::vector<Ijk> cand;
-  lattice_points_in_box(b, f, cand);
+// A cylinder's or a prism's candidates: every lattice point of its bounding box grown by a cell.
+static Box candidate_box(const Region &g, const LatticeFrame &f) {
+  Box b = g.box;
+  if (g.shape != RegionShape::box)
+    for (int a = 0; a < 2; ++a) b.lo[a] -= f.dx, b.hi[a] += f.dx;
+  return b;
+}
+
+IjkRange region_index_range(const Region &g, const LatticeFrame &f) {
+  return lattice_index_range(candidate_box(g, f), f);
+}
+
+void lattice_points_in_region(const Region &g, const LatticeFrame &f, std::vector<Ijk> &out, const IjkRange &clip) {
+  if (g.shape == RegionShape::box) return lattice_points_in_box(g.box, f, out, clip);
+  std::vector<Ijk> cand; // then the region's own rule
+  lattice_points_in_box(candidate_box(g, f), f, cand, clip);
   double x[3];
   for (const Ijk &q : cand) {
     f.position(q, x);

@@ -20,8 +20,10 @@ struct Region {
   bool contains(const double p[3], double dx) const;
 };
 
-// Lattice points of the region (within its half-open rule), appended to out.
-void lattice_points_in_region(const Region &g, const LatticeFrame &f, std::vector<Ijk> &out);
+// Lattice points of the region (within its half-open rule) whose index lies in clip, appended to out.
+void lattice_points_in_region(const Region &g, const LatticeFrame &f, std::vector<Ijk> &out, const IjkRange &clip = IjkRange());
+// The indices lattice_points_in_region visits (a superset of those it keeps).
+IjkRange region_index_range(const Region &g, const LatticeFrame &f);
 
 // A simple polygon's self-intersection: the first pair of non-adjacent edges that cross, or -1.
 int polygon_self_crossing(const std::vector<double> &xy, int *other);

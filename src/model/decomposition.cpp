@@ -27,6 +27,102 @@ PetscErrorCode Decomposition::set_from_options(MPI_Comm comm) {
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode Decomposition::generation_range(MPI_Comm comm, const IjkRange &all, IjkRange &mine, bool &distributed) const {
+  PetscMPIInt size, rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  mine = all;
+  distributed = size > 1 && partitioner == Partitioner::rcb;
+  if (!distributed) {
+    if (rank > 0)
+      mine.hi[0] = mine.lo[0]; // nothing
+    PetscFunctionReturn(0);
+  }
+  int ax = 0;
+  for (int a = 1; a < 3; ++a)
+    if ((int64_t)all.hi[a] - all.lo[a] > (int64_t)all.hi[ax] - all.lo[ax])
+      ax = a;
+  const int64_t planes = std::max<int64_t>(0, (int64_t)all.hi[ax] - all.lo[ax]);
+  mine.lo[ax] = (int32_t)(all.lo[ax] + planes * rank / size);
+  mine.hi[ax] = (int32_t)(all.lo[ax] + planes * (rank + 1) / size);
+  PetscFunctionReturn(0);
+}
+
+// rcb_partition's bisection with the points spread over the ranks: level by level, every node's
+// bounds (an MPI_MIN) and its plane counts along the axis they choose (an MPI_SUM) are summed
+// over the ranks, and the shared rcb_axis / rcb_cut choose as the serial form does, so each point
+// gets the part rcb_partition would give it in the whole list.  part[i] for pts[i].
+static PetscErrorCode rcb_partition_distributed(MPI_Comm comm, const std::vector<Ijk> &pts, int nparts, std::vector<int> &part) {
+  struct Node {
+    int p0, P;
+  };
+  PetscFunctionBeginUser;
+  std::vector<Node> level = {{0, nparts}};
+  std::vector<int> node(pts.size(), 0); // the point's node in this level, -1 once its part is known
+  part.assign(pts.size(), 0);
+  while (!level.empty()) {
+    const size_t L = level.size();
+    std::vector<int64_t> ext(6 * L, INT64_MAX); // per node: lo, then -hi
+    for (size_t i = 0; i < pts.size(); ++i) {
+      if (node[i] < 0)
+        continue;
+      int64_t *e = &ext[6 * (size_t)node[i]];
+      for (int a = 0; a < 3; ++a)
+        e[a] = std::min<int64_t>(e[a], pts[i][a]), e[3 + a] = std::min<int64_t>(e[3 + a], -(int64_t)pts[i][a]);
+    }
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, ext.data(), (int)ext.size(), MPI_INT64_T, MPI_MIN, comm));
+    std::vector<int> axis(L, -1); // -1: a leaf (one part, or no points)
+    std::vector<int32_t> lo(L, 0);
+    std::vector<size_t> off(L + 1, 0);
+    for (size_t k = 0; k < L; ++k) {
+      off[k + 1] = off[k];
+      if (level[k].P <= 1 || ext[6 * k] == INT64_MAX)
+        continue;
+      int32_t l[3], h[3];
+      for (int a = 0; a < 3; ++a)
+        l[a] = (int32_t)ext[6 * k + a], h[a] = (int32_t)-ext[6 * k + 3 + a];
+      axis[k] = rcb_axis(l, h);
+      lo[k] = l[axis[k]];
+      off[k + 1] += (size_t)((int64_t)h[axis[k]] - l[axis[k]] + 1);
+    }
+    PetscCheck(off[L] < (size_t)INT_MAX, comm, PETSC_ERR_SUP, "rcb: %zu plane counts in one level exceed MPI's 32-bit count",
+               off[L]);
+    std::vector<uint64_t> count(off[L], 0);
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const int k = node[i];
+      if (k < 0)
+        continue;
+      if (axis[k] < 0)
+        part[i] = level[k].p0, node[i] = -1;
+      else
+        ++count[off[k] + (size_t)(pts[i][axis[k]] - lo[k])];
+    }
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, count.data(), (int)count.size(), MPI_UINT64_T, MPI_SUM, comm));
+    std::vector<Node> next;
+    std::vector<int> first(L, -1);
+    std::vector<int32_t> cut(L, 0);
+    for (size_t k = 0; k < L; ++k) {
+      if (axis[k] < 0)
+        continue;
+      const size_t planes = off[k + 1] - off[k];
+      uint64_t total = 0;
+      for (size_t c = 0; c < planes; ++c)
+        total += count[off[k] + c];
+      cut[k] = lo[k] + (int32_t)rcb_cut(&count[off[k]], planes, total, level[k].P);
+      first[k] = (int)next.size();
+      const int P1 = level[k].P / 2;
+      next.push_back({level[k].p0, P1});
+      next.push_back({level[k].p0 + P1, level[k].P - P1});
+    }
+    for (size_t i = 0; i < pts.size(); ++i)
+      if (node[i] >= 0)
+        node[i] = first[node[i]] + (pts[i][axis[node[i]]] >= cut[node[i]]);
+    level.swap(next);
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode Decomposition::place(MPI_Comm comm, std::vector<Ijk> &pts, bool &local) {
   PetscMPIInt size, rank;
   PetscFunctionBeginUser;
@@ -37,12 +133,34 @@ PetscErrorCode Decomposition::place(MPI_Comm comm, std::vector<Ijk> &pts, bool &
     PetscFunctionReturn(0);
   PetscCall(PetscLogEventBegin(g_ev.partition, 0, 0, 0, 0));
   std::vector<int> part;
-  rcb_partition(pts, size, part);
-  size_t k = 0;
+  PetscCall(rcb_partition_distributed(comm, pts, size, part));
+  // each point to its part's rank (3 int32 a point)
+  std::vector<size_t> n_to(size, 0);
+  for (int p : part)
+    ++n_to[p];
+  std::vector<int> sc(size, 0), sd(size, 0), rc(size), rd(size, 0);
+  for (int r = 0; r < size; ++r) {
+    PetscCheck(3 * n_to[r] < (size_t)INT_MAX, PETSC_COMM_SELF, PETSC_ERR_SUP,
+               "rcb: %zu points from one rank to another, more than MPI's 32-bit count holds", n_to[r]);
+    sc[r] = (int)(3 * n_to[r]);
+  }
+  PetscCallMPI(MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, comm));
+  for (int r = 1; r < size; ++r)
+    sd[r] = sd[r - 1] + sc[r - 1], rd[r] = rd[r - 1] + rc[r - 1];
+  std::vector<int32_t> send(3 * pts.size()), got((size_t)rd[size - 1] + rc[size - 1]);
+  {
+    std::vector<int> fill(sd);
+    for (size_t i = 0; i < pts.size(); ++i)
+      for (int a = 0; a < 3; ++a)
+        send[fill[part[i]]++] = pts[i][a];
+  }
+  std::vector<Ijk>().swap(pts);
+  std::vector<int>().swap(part);
+  PetscCallMPI(MPI_Alltoallv(send.data(), sc.data(), sd.data(), MPI_INT32_T, got.data(), rc.data(), rd.data(), MPI_INT32_T, comm));
+  std::vector<int32_t>().swap(send);
+  pts.resize(got.size() / 3);
   for (size_t i = 0; i < pts.size(); ++i)
-    if (part[i] == rank) pts[k++] = pts[i];
-  pts.resize(k);
-  pts.shrink_to_fit();
+    pts[i] = {got[3 * i], got[3 * i + 1], got[3 * i + 2]};
   order_lattice_points(pts); // the order PointSet::reorder gives
   PetscCall(PetscLogEventEnd(g_ev.partition, 0, 0, 0, 0));
   PetscFunctionReturn(0);

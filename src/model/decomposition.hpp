@@ -28,12 +28,19 @@ public:
   // rank's points for locality again.  METIS's index is 32 bits: a bond graph with 2^31 or more directed edges is refused
   // with the count.
   PetscErrorCode distribute(PointSet &pts, const Stencil &st);
-  // Before the swarm exists, with the same lattice list on every rank: under -pd_partition rcb on
-  // more than one rank, keeps only this rank's part of pts (the bisection of the lattice indices,
-  // the same on every rank), in the order distribute() would leave it, and returns true; the
-  // swarm is then created from each rank's own points and distribute() moves nothing, so no rank
-  // holds the swarm, the bond rows or a partitioner's graph of the whole lattice.  Otherwise
-  // (METIS, or one rank) leaves pts alone and returns false.
+  // The part of the lattice this rank generates, from the lattice's index range all alone: under
+  // -pd_partition rcb on more than one rank a slab of all's longest axis, as many planes to each
+  // rank (distributed = true: the ranks share the lattice from the start); otherwise rank 0 the
+  // whole lattice and every other rank nothing.
+  PetscErrorCode generation_range(MPI_Comm comm, const IjkRange &all, IjkRange &mine, bool &distributed) const;
+  // Before the swarm exists, with pts this rank's part of the lattice (generation_range): under
+  // -pd_partition rcb on more than one rank, bisects the lattice indices of every rank's points
+  // (the same partition rcb_partition gives the whole list, from each rank's plane counts summed
+  // over the ranks), sends each point to its part's rank, keeps this rank's in the order
+  // distribute() would leave it, and returns true; the swarm is then created from each rank's
+  // own points and distribute() moves nothing, so no rank holds the lattice list, the swarm, the
+  // bond rows or a partitioner's graph of the whole lattice.  Otherwise (METIS, or one rank)
+  // leaves pts alone and returns false.
   PetscErrorCode place(MPI_Comm comm, std::vector<Ijk> &pts, bool &local);
   // Finds the ghosts (remote points within the horizon of an owned point), lists every local
   // point's lattice index (ijk()), and builds the halo: roots = owned points, leaves = ghosts.

@@ -196,12 +196,21 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts) {
+PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts, const IjkRange &clip, bool distributed) {
+  PetscMPIInt size, node_size;
   PetscFunctionBeginUser;
   PetscCheck(!regions.empty(), comm, PETSC_ERR_USER_INPUT,
              "no ice: give at least -region_0_box xmin,ymin,zmin,xmax,ymax,zmax (m) or -sheet_box, or a -scene");
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  {
+    MPI_Comm node;
+    PetscCallMPI(MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node));
+    PetscCallMPI(MPI_Comm_size(node, &node_size));
+    PetscCallMPI(MPI_Comm_free(&node));
+  }
   // Before allocating anything: the points the regions hold and the memory they need, against
   // the machine's (a dx that needs terabytes is refused, not allocated until the kernel kills it).
+  // Shared by the ranks, a node holds its ranks' share.
   double n_est = 0;
   for (const Region &g : regions) {
     const Box &b = g.box;
@@ -212,26 +221,30 @@ PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts) {
   }
   const double family = 4.0 / 3.0 * M_PI * m * m * m;         // bonds of an interior point
   const double bytes = n_est * (5.0 * family / 2 + 12 + 400); // bond rows, the lattice list, fields and work
+  const double node_bytes = distributed ? bytes * node_size / size : bytes;
   const double phys = (double)sysconf(_SC_PHYS_PAGES) * (double)sysconf(_SC_PAGESIZE);
-  PetscCheck(
-      n_est < 2e9 && (phys <= 0 || bytes < 0.8 * phys), comm, PETSC_ERR_USER_INPUT,
-      "-pd_dx %g m: the ice regions would hold about %.3g points, about %.3g GB (%.0f B a point at -pd_horizon_factor %g); "
-      "this machine has %.3g GB: use a larger -pd_dx or smaller regions",
-      dx, n_est, bytes / 1e9, bytes / std::max(n_est, 1.0), m, phys / 1e9);
+  PetscCheck(n_est < 2e9 && (phys <= 0 || node_bytes < 0.8 * phys), comm, PETSC_ERR_USER_INPUT,
+             "-pd_dx %g m: the ice regions would hold about %.3g points, about %.3g GB (%.0f B a point at -pd_horizon_factor %g), "
+             "%.3g GB for this machine's %d rank(s), and this machine has %.3g GB: use a larger -pd_dx or smaller regions%s",
+             dx, n_est, bytes / 1e9, bytes / std::max(n_est, 1.0), m, node_bytes / 1e9, distributed ? node_size : 1, phys / 1e9,
+             n_est >= 2e9 ? " (PETSc's 32-bit indices hold fewer than 2^31 points)" : "");
   pts.clear();
+  std::vector<uint64_t> held(regions.size());
   for (size_t r = 0; r < regions.size(); ++r) {
     const Box &b = regions[r].box;
     const size_t before = pts.size();
-    lattice_points_in_region(regions[r], frame(), pts);
+    lattice_points_in_region(regions[r], frame(), pts, clip);
+    held[r] = pts.size() - before;
     for (int a = 0; a < 3 && regions[r].shape == RegionShape::box; ++a) {
       const double L = b.hi[a] - b.lo[a], n = std::round(L / dx);
       if (std::fabs(n * dx - L) > 1e-6 * dx)
         PetscCall(PetscPrintf(comm, "IcePD note: -region_%d_box extent %g m in %c is not a multiple of -pd_dx %g m\n", (int)r, L,
                               "xyz"[a], dx));
     }
-    PetscCheck(pts.size() > before, comm, PETSC_ERR_USER_INPUT, "-region_%d_box: holds no lattice point at -pd_dx %g m", (int)r,
-               dx);
   }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, held.data(), (int)held.size(), MPI_UINT64_T, MPI_SUM, comm));
+  for (size_t r = 0; r < regions.size(); ++r)
+    PetscCheck(held[r] > 0, comm, PETSC_ERR_USER_INPUT, "-region_%d_box: holds no lattice point at -pd_dx %g m", (int)r, dx);
   order_lattice_points(pts);
   notched = 0;
   if (!notches.empty()) {
@@ -246,11 +259,23 @@ PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts) {
                                return false;
                              }),
               pts.end());
-    notched = before - pts.size();
+    uint64_t counts[2] = {before - pts.size(), pts.size()}; // removed, left
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_UINT64_T, MPI_SUM, comm));
+    notched = (size_t)counts[0];
     PetscCall(PetscPrintf(comm, "IcePD: the notches removed %zu points\n", notched));
-    PetscCheck(!pts.empty(), comm, PETSC_ERR_USER_INPUT, "-notch_0_...: the notches remove every point of the ice");
+    PetscCheck(counts[1] > 0, comm, PETSC_ERR_USER_INPUT, "-notch_0_...: the notches remove every point of the ice");
   }
   PetscFunctionReturn(0);
+}
+
+IjkRange IceLattice::index_range() const {
+  IjkRange u;
+  for (int a = 0; a < 3; ++a) u.lo[a] = INT32_MAX, u.hi[a] = INT32_MIN;
+  for (const Region &g : regions) {
+    const IjkRange r = region_index_range(g, frame());
+    for (int a = 0; a < 3; ++a) u.lo[a] = std::min(u.lo[a], r.lo[a]), u.hi[a] = std::max(u.hi[a], r.hi[a]);
+  }
+  return u;
 }
 
 LatticeFrame IceLattice::frame() const {

@@ -48,11 +48,13 @@ struct IceLattice {
     return m * dx;
   }
   PetscErrorCode set_from_options(MPI_Comm comm);
-  // The lattice points of the ice regions, sorted for locality (every rank computes the same list).
-  PetscErrorCode generate(MPI_Comm comm, std::vector<Ijk> &pts);
+  // The lattice points of the ice regions whose index lies in clip (this rank's part), sorted for
+  // locality; the checks and counts are over every rank's.  distributed: the ranks' clips share
+  // the lattice (each node's memory holds its ranks' share), otherwise one rank holds it whole.
+  PetscErrorCode generate(MPI_Comm comm, std::vector<Ijk> &pts, const IjkRange &clip, bool distributed);
+  IjkRange index_range() const; // the indices generate visits (their union over the regions)
   Box bounds() const; // of the regions (m)
-  // every lattice point of the ice is in a region and in no notch (points: every lattice point)
-  size_t notched = 0; // points the notches removed (set by generate)
+  size_t notched = 0; // points the notches removed, on every rank (set by generate)
 };
 
 } // namespace icepd

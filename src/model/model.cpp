@@ -141,16 +141,25 @@ PetscErrorCode Model::make_points(const char *scene) {
   structures.build(lat.dx);
 
   // material points: the lattice of the ice regions, less the structures' initial volume
+  // Each rank generates only the part of the lattice the decomposition gives it (rank 0 all of
+  // it for a METIS partition or one rank); every check and count below is over all the parts.
   std::vector<Ijk> pts;
-  PetscCall(lat.generate(comm, pts));
+  IjkRange part;
+  bool distributed = false;
+  PetscCall(dec.generation_range(comm, lat.index_range(), part, distributed));
+  PetscCall(lat.generate(comm, pts, part, distributed));
   PetscCall(warn_one_layer(pts));
   PetscCall(structures.seat(comm, pts, lat.frame()));
   PetscCall(structures.clear_initial_volume(comm, pts, lat.frame()));
   PetscCall(PetscPrintf(
       comm, "IcePD scene %s: E = %g Pa, rho = %g kg/m^3, nu = %g, s0 = %.5g%s, dx = %g m, delta = %g m, c = %.5g N/m^6\n", scene,
       mat.E, mat.rho, mat.nu, bonds.s0, mat.G0_set ? " (from -pd_G0, Eq. 7)" : "", lat.dx, bonds.delta, bonds.c));
+  uint64_t held = pts.size();
   bool local = false;
   PetscCall(dec.place(comm, pts, local));
+  held = std::max<uint64_t>(held, pts.size());
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &held, 1, MPI_UINT64_T, MPI_MAX, comm));
+  setup_points_max = (size_t)held;
   PetscCall(points.create(comm, pts, lat.frame(), bonds.st.words(), local));
   pts.clear();
   pts.shrink_to_fit();
@@ -162,20 +171,19 @@ PetscErrorCode Model::make_points(const char *scene) {
 
 // Ice one lattice layer thick along an axis has no bending stiffness in bond-based PD: every bond
 // lies in its plane, so nothing resists a deflection across it.  A warning, not a refusal: in-plane
-// loading of such a membrane is a valid use.  pts: every point (each rank generates them all).
+// loading of such a membrane is a valid use.  pts: this rank's part of the ice.
 PetscErrorCode Model::warn_one_layer(const std::vector<Ijk> &pts) const {
   PetscFunctionBeginUser;
-  if (pts.empty())
-    PetscFunctionReturn(0);
-  int32_t lo[3], hi[3];
-  for (int a = 0; a < 3; ++a)
-    lo[a] = hi[a] = pts[0][a];
+  int64_t ext[6] = {INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX}; // lo, -hi
   for (const Ijk &p : pts)
     for (int a = 0; a < 3; ++a)
-      lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+      ext[a] = std::min<int64_t>(ext[a], p[a]), ext[3 + a] = std::min<int64_t>(ext[3 + a], -(int64_t)p[a]);
+  int64_t count = (int64_t)pts.size();
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, ext, 6, MPI_INT64_T, MPI_MIN, comm)); // over every rank's part
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &count, 1, MPI_INT64_T, MPI_SUM, comm));
   static const char axis[3] = {'x', 'y', 'z'};
   for (int a = 0; a < 3; ++a)
-    if (lo[a] == hi[a] && pts.size() > 1)
+    if (ext[a] == -ext[3 + a] && count > 1)
       PetscCall(PetscPrintf(comm,
                             "IcePD warning: the ice is one lattice layer thick along %c (-pd_dx %g m): bond-based PD gives it no "
                             "bending stiffness across that axis (every bond lies in its plane); for bending, at least 2 layers: "

@@ -49,6 +49,7 @@ struct Model {
   std::vector<double> accel_scale; // inv_mass, 0 on constrained points (their acceleration is zero)
   std::vector<double> mass;     // S rho V (kg), owned
   double total_volume = 0;      // m^3
+  size_t setup_points_max = 0;  // the most lattice points one rank held at set-up (generated or placed)
 
   // Every component's options (each in its own block of -help).
   PetscErrorCode set_from_options();

@@ -286,8 +286,10 @@ PetscErrorCode StructureSet::seat(MPI_Comm comm, const std::vector<Ijk> &pts, co
     // gap(h): the nearest ice point's distance from the surface, minus the contact radius, with the
     // structure moved by h e; it falls as h grows (the structure moves towards the ice).
     const Shape &S = *bodies[b].shape;
-    auto gap = [&](double h) {
-      double g = HUGE_VAL;
+    // The ice is shared by the ranks: each gap is the minimum over all of them.
+    auto gap = [&](double h, double &g) -> PetscErrorCode {
+      PetscFunctionBeginUser;
+      g = HUGE_VAL;
       Vec3 n;
       for (const Ijk &q : pts) {
         double p[3];
@@ -295,21 +297,33 @@ PetscErrorCode StructureSet::seat(MPI_Comm comm, const std::vector<Ijk> &pts, co
         const Vec3 x(p[0], p[1], p[2]);
         g = std::min(g, S.sdf(x - h * e, &n));
       }
-      return g - cp.radius;
+      PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &g, 1, MPI_DOUBLE, MPI_MIN, comm));
+      g -= cp.radius;
+      PetscFunctionReturn(0);
     };
-    double lo = 0, hi = 0, step = dx;
-    if (gap(0) > 0)
-      for (hi = step; gap(hi) > 0 && hi < 1e3 * dx; hi *= 2)
+    double lo = 0, hi = 0, step = dx, g = 0, glo = 0, ghi = 0;
+    PetscCall(gap(0, g));
+    if (g > 0)
+      for (hi = step;; hi *= 2) {
+        PetscCall(gap(hi, ghi));
+        if (!(ghi > 0 && hi < 1e3 * dx)) break;
         lo = hi;
+      }
     else
-      for (lo = -step; gap(lo) <= 0 && lo > -1e3 * dx; lo *= 2)
+      for (lo = -step;; lo *= 2) {
+        PetscCall(gap(lo, glo));
+        if (!(glo <= 0 && lo > -1e3 * dx)) break;
         hi = lo;
-    PetscCheck(gap(lo) > 0 && gap(hi) <= 0, comm, PETSC_ERR_USER_INPUT,
+      }
+    PetscCall(gap(lo, glo));
+    PetscCall(gap(hi, ghi));
+    PetscCheck(glo > 0 && ghi <= 0, comm, PETSC_ERR_USER_INPUT,
                "-body_%zu_seat: no ice within 1000 dx along the direction (%g, %g, %g)", b, bs.seat_dir[0], bs.seat_dir[1],
                bs.seat_dir[2]);
     for (int it = 0; it < 200 && hi - lo > 1e-15 * dx; ++it) { // bisection to round-off
       const double mid = 0.5 * (lo + hi);
-      (gap(mid) > 0 ? lo : hi) = mid;
+      PetscCall(gap(mid, g));
+      (g > 0 ? lo : hi) = mid;
     }
     const double h = lo; // the last position with no overlap
     for (PartSpec &p : bs.parts)
@@ -334,7 +348,7 @@ PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk
   if (bodies.empty())
     PetscFunctionReturn(0);
   const size_t before = pts.size();
-  std::vector<size_t> pressed(bodies.size(), 0);
+  std::vector<uint64_t> pressed(bodies.size(), 0);
   pts.erase(std::remove_if(pts.begin(), pts.end(),
                            [&](const Ijk &q) {
                              double p[3];
@@ -352,8 +366,11 @@ PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk
                              return inside;
                            }),
             pts.end());
-  if (pts.size() < before)
-    PetscCall(PetscPrintf(comm, "IcePD: %zu points inside the structures at t = 0 removed\n", before - pts.size()));
+  uint64_t removed = before - pts.size(); // over every rank's part of the ice
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &removed, 1, MPI_UINT64_T, MPI_SUM, comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, pressed.data(), (int)pressed.size(), MPI_UINT64_T, MPI_SUM, comm));
+  if (removed)
+    PetscCall(PetscPrintf(comm, "IcePD: %zu points inside the structures at t = 0 removed\n", (size_t)removed));
   pressed_at_start = 0;
   for (size_t b = 0; b < bodies.size(); ++b)
     pressed_at_start += pressed[b];
@@ -363,7 +380,7 @@ PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk
                             "IcePD warning: structure %zu starts overlapping the ice: %zu points lie closer than the contact "
                             "radius %g m to its surface at t = 0 and start pressed (a preload, not a contact the loading made); "
                             "move it by at least dx/2 from the ice if that is not meant\n",
-                            b, pressed[b], cp.radius));
+                            b, (size_t)pressed[b], cp.radius));
   PetscFunctionReturn(0);
 }
 

@@ -55,11 +55,12 @@ public:
     return bodies.size();
   }
   // Every structure with -body_N_seat is moved along its direction until its nearest ice point
-  // is exactly at the contact radius: touching, no slack and no preload, at any dx (pts: every
-  // lattice point of the ice; the same list on every rank).  Rebuilds the shapes.
+  // is exactly at the contact radius: touching, no slack and no preload, at any dx (pts: this
+  // rank's part of the ice; the nearest point is over every rank's).  Rebuilds the shapes.
   PetscErrorCode seat(MPI_Comm comm, const std::vector<Ijk> &pts, const LatticeFrame &frame);
   // A structure's initial volume holds no ice: removes the lattice points inside one (prints how
-  // many) and says how many start within the contact radius (they start pressed: pressed_at_start).
+  // many, over every rank's part) and says how many start within the contact radius (they start
+  // pressed: pressed_at_start).
   PetscErrorCode clear_initial_volume(MPI_Comm comm, std::vector<Ijk> &pts, const LatticeFrame &frame);
   size_t pressed_at_start = 0; // points within the contact radius of a structure at t = 0 (all ranks)
   // One penalty stiffness for every point, contact_factor times the stiffest point's bond

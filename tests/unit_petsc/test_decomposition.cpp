@@ -6,9 +6,13 @@
 //    their point's lattice index, and every ghost slot must then hold that value for its own index
 //    (an exact comparison: the halo copies, it does not compute).
 //  * Every partner a point's horizon reaches is local (owned or ghost): no bond is lost at a cut.
+//  * -pd_partition rcb from the ranks' own slabs (generation_range, place): each rank ends with
+//    exactly the points rcb_partition gives its rank from the whole list, on lattices whose
+//    shapes make the cuts fall across each axis, with a hole and with empty slabs.
 #include "../unit/check.hpp"
 #include "bonds/family.hpp"
 #include "model/decomposition.hpp"
+#include "lattice/partition.hpp"
 #include "model/point_set.hpp"
 
 #include <petscsys.h>
@@ -111,9 +115,65 @@ static PetscErrorCode run() {
   PetscFunctionReturn(0);
 }
 
+// The distributed bisection against the serial one: each rank takes its slab of the lattice (the
+// points of all inside generation_range's part), place() sends them to their parts, and the points
+// each rank keeps must be those rcb_partition gives its rank in the whole list, in the order
+// order_lattice_points gives them.
+static PetscErrorCode check_rcb(int nx, int ny, int nz, int shift, bool hole) {
+  PetscMPIInt rank, size;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
+  PetscCallMPI(MPI_Comm_size(PETSC_COMM_WORLD, &size));
+  std::vector<Ijk> all;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        if (!hole || (i - nx / 3) * (i - nx / 3) + (j - ny / 2) * (j - ny / 2) >= (ny / 4) * (ny / 4))
+          all.push_back({i + shift, j - 2 * shift, k + shift});
+  order_lattice_points(all);
+  IjkRange range; // the whole block, with empty planes beyond it on one side
+  for (int a = 0; a < 3; ++a)
+    range.lo[a] = all.front()[a], range.hi[a] = all.front()[a] + 1;
+  for (const Ijk &q : all)
+    for (int a = 0; a < 3; ++a)
+      range.lo[a] = std::min(range.lo[a], q[a]), range.hi[a] = std::max(range.hi[a], q[a] + 1);
+  range.hi[0] += nx; // empty slabs: the ranks beyond the ice generate nothing
+  PetscCall(PetscOptionsSetValue(NULL, "-pd_partition", "rcb"));
+  Decomposition dec;
+  PetscCall(dec.set_from_options(PETSC_COMM_WORLD));
+  IjkRange mine;
+  bool distributed = false;
+  PetscCall(dec.generation_range(PETSC_COMM_WORLD, range, mine, distributed));
+  std::vector<Ijk> pts;
+  for (const Ijk &q : all)
+    if (mine.contains(q)) pts.push_back(q);
+  bool local = false;
+  PetscCall(dec.place(PETSC_COMM_WORLD, pts, local));
+  std::vector<int> part;
+  rcb_partition(all, size, part);
+  std::vector<Ijk> want;
+  for (size_t i = 0; i < all.size(); ++i)
+    if (part[i] == rank) want.push_back(all[i]);
+  order_lattice_points(want);
+  int bad = (size > 1) != (local && distributed) || (size > 1 && pts != want);
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &bad, 1, MPI_INT, MPI_SUM, PETSC_COMM_WORLD));
+  if (rank == 0 && size > 1) {
+    char what[160];
+    std::snprintf(what, sizeof(what), "%d ranks, rcb from slabs, %d x %d x %d%s: each rank keeps rcb_partition's points for it",
+                  size, nx, ny, nz, hole ? " with a hole" : "");
+    check_true(what, bad == 0);
+  }
+  PetscCall(PetscOptionsClearValue(NULL, "-pd_partition"));
+  PetscFunctionReturn(0);
+}
+
 int main(int argc, char **argv) {
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
   PetscCall(run());
+  PetscCall(check_rcb(13, 7, 5, 0, true));
+  PetscCall(check_rcb(40, 9, 3, -5, false));
+  PetscCall(check_rcb(6, 30, 4, 3, true));
+  PetscCall(check_rcb(5, 6, 24, 1, false));
   int f = g_failures, all = 0;
   MPI_Allreduce(&f, &all, 1, MPI_INT, MPI_SUM, PETSC_COMM_WORLD);
   int rank;
