@@ -42,7 +42,9 @@ PetscErrorCode BondSystem::set_from_options(MPI_Comm comm) {
 
 void BondSystem::set_constants(const Material &mat, const IceLattice &lat) {
   delta = lat.delta();
-  c = pmb_micromodulus(mat.E, mat.nu, delta);
+  // Eq. 3, with -pd_section_fill's factor on E; not on s0 (Eq. 7): the fracture energy per lattice
+  // area scales as E does, so s0 stays the material's
+  c = pmb_micromodulus(mat.section * mat.E, mat.nu, delta);
   s0 = mat.G0_set ? pmb_critical_stretch(mat.G0, mat.E, mat.nu, delta) : mat.s0;
   st = Stencil::make(lat.m);
   xi_tab.assign(st.max_d2 + 1, 0.0);

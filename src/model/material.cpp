@@ -10,6 +10,7 @@ namespace icepd {
 
 const char *const kPartialVolumeNames[] = {"none", "lammps", "PartialVolume", "PV_", nullptr};
 const char *const kSheetEdgesNames[] = {"free", "fixed", "SheetEdges", "SE_", nullptr};
+const char *const kFillAxisNames[] = {"none", "x", "y", "z", "FillAxis", "FILL_", nullptr};
 const char *const kRegionShapeNames[] = {"box", "cylinder", "prism", "RegionShape", "RS_", nullptr};
 
 // One ice region or notch, options pre + shape, box, center, radius, polygon, z (what: "Ice region"
@@ -180,6 +181,14 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
                              NULL, kSheetEdgesNames, (PetscEnum)sheet_edges, (PetscEnum *)&sheet_edges, &set));
   PetscCheck(!set || has_sheet, comm, PETSC_ERR_USER_INPUT, "-sheet_edges %s needs -sheet_box xmin,ymin,zmin,xmax,ymax,zmax (m)",
              kSheetEdgesNames[(int)sheet_edges]);
+  ICEPD_OPT_ENUM("-pd_dx_fill",
+                 "Change -pd_dx to the nearest spacing whose cells fill region 0's extent along this axis exactly (a beam's "
+                 "height at any dx): none, x, y or z",
+                 kFillAxisNames, dx_fill, NULL);
+  ICEPD_OPT_ENUM("-pd_section_fill",
+                 "Scale every point's mass and bond stiffness by region 0's extent along this axis over its cells' (a beam's "
+                 "width exact: stiffness, strength and mass go as the width): none, x, y or z",
+                 kFillAxisNames, section_fill, NULL);
   PetscOptionsEnd();
   ICEPD_CHECK_RANGE(dx > 0, "-pd_dx", dx, "> 0 m");
   ICEPD_CHECK_RANGE(m >= 1 && m <= 15, "-pd_horizon_factor", m, "1 <= m <= 15");
@@ -192,6 +201,45 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
     Region g;
     g.box = b;
     regions.push_back(g);
+  }
+  PetscCall(fill_region0(comm));
+  PetscFunctionReturn(0);
+}
+
+// -pd_dx_fill, then -pd_section_fill (with the spacing that leaves), on region 0's box.
+PetscErrorCode IceLattice::fill_region0(MPI_Comm comm) {
+  PetscFunctionBeginUser;
+  for (int k = 0; k < 2; ++k) {
+    const FillAxis ax = k ? section_fill : dx_fill;
+    const char *opt = k ? "-pd_section_fill" : "-pd_dx_fill";
+    if (ax == FillAxis::none)
+      continue;
+    const int a = (int)ax - 1;
+    PetscCheck(!regions.empty() && regions[0].shape == RegionShape::box, comm, PETSC_ERR_USER_INPUT,
+               "%s %s: needs region 0 to be a box (-region_0_box or -sheet_box), whose extent along %s the cells fill", opt,
+               kFillAxisNames[(int)ax], kFillAxisNames[(int)ax]);
+    PetscCheck(angle_deg == 0 || a == 2, comm, PETSC_ERR_USER_INPUT,
+               "%s %s: the lattice is turned (-pd_lattice_angle %g), so its cells do not line up with x or y; allowed: z, or "
+               "-pd_lattice_angle 0",
+               opt, kFillAxisNames[(int)ax], angle_deg);
+    const Box &b = regions[0].box;
+    const double L = b.hi[a] - b.lo[a];
+    if (k == 0) {
+      const double given = dx, n = std::max(1.0, std::round(L / dx));
+      dx = L / n;
+      PetscCall(PetscPrintf(comm, "IcePD: -pd_dx_fill %s: dx = %.10g m, %d cells across region 0's %g m (-pd_dx was %g m)\n",
+                            kFillAxisNames[(int)ax], dx, (int)n, L, given));
+    } else {
+      const IjkRange r = lattice_index_range(b, frame());
+      const double cells = std::max(0, r.hi[a] - r.lo[a]);
+      PetscCheck(cells > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: region 0 holds no cell along %s at -pd_dx %g m", opt,
+                 kFillAxisNames[(int)ax], kFillAxisNames[(int)ax], dx);
+      section_factor = L / (cells * dx);
+      PetscCall(PetscPrintf(comm,
+                            "IcePD: -pd_section_fill %s: every point's mass and bond stiffness x %.6f, region 0's %g m over its %d cells' "
+                            "%.6g m\n",
+                            kFillAxisNames[(int)ax], section_factor, L, (int)cells, cells * dx));
+    }
   }
   PetscFunctionReturn(0);
 }
@@ -236,6 +284,8 @@ PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts, const 
     lattice_points_in_region(regions[r], frame(), pts, clip);
     held[r] = pts.size() - before;
     for (int a = 0; a < 3 && regions[r].shape == RegionShape::box; ++a) {
+      if (r == 0 && (a == (int)dx_fill - 1 || a == (int)section_fill - 1))
+        continue; // fitted
       const double L = b.hi[a] - b.lo[a], n = std::round(L / dx);
       if (std::fabs(n * dx - L) > 1e-6 * dx)
         PetscCall(PetscPrintf(comm, "IcePD note: -region_%d_box extent %g m in %c is not a multiple of -pd_dx %g m\n", (int)r, L,

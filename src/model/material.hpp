@@ -16,8 +16,14 @@ struct Material {
   double s0 = 0.0015, G0 = 0;               // critical stretch (1), or the fracture energy (J/m^2) it follows from
   bool G0_set = false;
   double mass_scale = 1.0; // inertia S rho for quasi-static loading (1)
+  // -pd_section_fill's factor: a point's mass and bond stiffness (E and rho alike, so waves, the
+  // step and s0 are unchanged) as if the lattice's cross-section had the region's extent (1)
+  double section = 1.0;
+  double density() const {
+    return section * rho;
+  }
   double rho_inertia() const {
-    return mass_scale * rho;
+    return mass_scale * density();
   }
   PetscErrorCode set_from_options(MPI_Comm comm);
 };
@@ -26,12 +32,22 @@ enum class PartialVolume { none, lammps };
 extern const char *const kPartialVolumeNames[];
 
 enum class SheetEdges { free, fixed };
+
+// An axis of region 0 whose extent the lattice is fitted to (-pd_dx_fill, -pd_section_fill).
+enum class FillAxis { none, x, y, z };
+extern const char *const kFillAxisNames[];
 extern const char *const kSheetEdgesNames[];
 
 struct IceLattice {
   double dx = 0.02, m = 4.0; // spacing (m), horizon over spacing (1)
   double origin[3] = {0, 0, 0};
   double angle_deg = 0; // the lattice turned about z under the world-fixed regions (degrees)
+  // A box's extent is a whole number of cells only when dx divides it: -pd_dx_fill changes dx to
+  // the nearest spacing that fills region 0's extent along an axis (a beam's height exact), and
+  // -pd_section_fill scales every point's mass and bond stiffness by that extent over the cells'
+  // (its width exact for bending: stiffness, strength and mass all go as the width).
+  FillAxis dx_fill = FillAxis::none, section_fill = FillAxis::none;
+  double section_factor = 1; // the extent over the cells' (Material::section)
   LatticeFrame frame() const;
   PartialVolume partial_volume = PartialVolume::none;
   std::vector<Region> regions; // the ice: their union, less the notches
@@ -48,6 +64,7 @@ struct IceLattice {
     return m * dx;
   }
   PetscErrorCode set_from_options(MPI_Comm comm);
+  PetscErrorCode fill_region0(MPI_Comm comm);
   // The lattice points of the ice regions whose index lies in clip (this rank's part), sorted for
   // locality; the checks and counts are over every rank's.  distributed: the ranks' clips share
   // the lattice (each node's memory holds its ranks' share), otherwise one rank holds it whole.

@@ -13,7 +13,15 @@ PetscErrorCode Model::set_from_options() {
   PetscFunctionBeginUser;
   PetscCall(mat.set_from_options(comm));
   PetscCall(lat.set_from_options(comm));
+  mat.section = lat.section_factor;
   PetscCall(bonds.set_from_options(comm));
+  // the directional correction matches each point's bond energy to the continuum's, so it would
+  // divide the section factor out again
+  PetscCheck(lat.section_fill == FillAxis::none || bonds.surface_correction == SurfaceCorrection::none, comm,
+             PETSC_ERR_USER_INPUT,
+             "-pd_section_fill %s with -pd_surface_correction directional: the correction would scale the section factor "
+             "out again; allowed: one or the other",
+             kFillAxisNames[(int)lat.section_fill]);
   PetscCall(conditions.set_from_options(comm));
   PetscCall(structures.set_from_options(comm));
   PetscCall(repulsion.set_from_options(comm));
@@ -164,7 +172,7 @@ PetscErrorCode Model::make_points(const char *scene) {
   pts.clear();
   pts.shrink_to_fit();
   PetscCall(dec.distribute(points, bonds.st));
-  PetscCall(conditions.apply(points, lat.dx, mat.rho));
+  PetscCall(conditions.apply(points, lat.dx, mat.density()));
   PetscCall(dec.build_halo(points, bonds.st));
   PetscFunctionReturn(0);
 }
@@ -509,7 +517,7 @@ PetscErrorCode Model::spring_energy(double *ue) const {
 double Model::reference_speed() {
   if (v_ref_ > 0)
     return v_ref_;
-  double c = std::sqrt(1.2 * mat.E / mat.rho_inertia());
+  double c = std::sqrt(1.2 * mat.E / (mat.mass_scale * mat.rho)); // the section factor scales E and rho alike
   for (const BCSpec &b : conditions.bcs)
     if (b.type == BCType::velocity || b.type == BCType::initial_velocity)
       c = std::max(c, std::sqrt(b.value[0] * b.value[0] + b.value[1] * b.value[1] + b.value[2] * b.value[2]));
@@ -546,7 +554,7 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
   // The guard's floor: 1e-3 of the strain energy the whole body would hold in a uniform
   // dilatation at s0, 9/2 k s0^2 V (start-up energy the budget does not count, such as penalty
   // springs touching at t = 0).
-  const double floor_J = 1e-3 * 4.5 * bulk_modulus(mat.E, mat.nu) * bonds.s0 * bonds.s0 * total_volume;
+  const double floor_J = 1e-3 * 4.5 * bulk_modulus(mat.section * mat.E, mat.nu) * bonds.s0 * bonds.s0 * total_volume;
   struct {
     double v;
     int r;
