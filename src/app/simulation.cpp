@@ -235,6 +235,7 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
     for (const Monitor *mon : s.monitors)
       mon->summary(f);
   }
+  PetscCall(m.structures.report_friction(m.comm, sum.fp(), false)); // every rank: it reduces
   PetscCall(sum.commit());
   PetscFunctionReturn(0);
 }
@@ -341,6 +342,7 @@ PetscErrorCode sim_run(Simulation &s) {
     PetscCall(mon->report(m.comm));
   PetscCall(m.repulsion.report(m.comm, (long)steps));
   PetscCall(m.structures.report_cull(m.comm));
+  PetscCall(m.structures.report_friction(m.comm, nullptr, true));
   size_t broken;
   double dmax;
   PetscCall(m.bonds.totals(m.comm, &broken, &dmax));

@@ -549,6 +549,7 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
   PetscInt imax = -1;
   PetscCall(external_power(x, t, &P, &Q));
   ledger.add_power(t, P, Q);
+  structures.count_friction();
   PetscCall(kinetic_energy(x, &ke, nullptr, &v2max)); // the point itself only if a guard trips
 
   // The guard's floor: 1e-3 of the strain energy the whole body would hold in a uniform

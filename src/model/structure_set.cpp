@@ -435,6 +435,24 @@ PetscErrorCode StructureSet::report(MPI_Comm comm) const {
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode StructureSet::report_friction(MPI_Comm comm, FILE *summary, bool warn) const {
+  PetscFunctionBeginUser;
+  unsigned long sc[2] = {sliding_steps, capped_steps};
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sc, 2, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+  if (sc[0] == 0)
+    PetscFunctionReturn(0);
+  const double frac = (double)sc[1] / (double)sc[0];
+  if (summary) // rank 0's
+    std::fprintf(summary, "friction_capped_fraction: %.4g\n", frac);
+  if (warn && frac > 0.01)
+    PetscCall(PetscPrintf(comm,
+                          "IcePD warning: friction: on %.1f %% of the sliding contacts (point-steps) the explicit step's cap "
+                          "m s / dt (s the slip speed) held the friction below mu fn, so the tangential load is low there; a "
+                          "smaller -pd_dt_safety raises the cap as 1/dt\n",
+                          100 * frac));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode StructureSet::report_cull(MPI_Comm comm) const {
   PetscFunctionBeginUser;
   if (bodies.empty() || !cull)

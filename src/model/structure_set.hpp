@@ -97,6 +97,15 @@ public:
   std::vector<double> load; // scratch of the last evaluation: force on each structure (N), 3 each, this rank
   size_t touching = 0;      // points in contact in the last evaluation
   ContactTally tally;       // its penalty energy and dissipated power, this rank
+  // over the run's steps (count_friction, from each step's last evaluation): sliding points, and
+  // of them those whose friction the stability cap held below Coulomb
+  unsigned long sliding_steps = 0, capped_steps = 0;
+  void count_friction() {
+    sliding_steps += tally.sliding, capped_steps += tally.capped;
+  }
+  // Collective: the fraction to summary (if given: rank 0's), and with warn a warning when the
+  // cap held more than 1 % of them (since a restart: the counts are not checkpointed).
+  PetscErrorCode report_friction(MPI_Comm comm, FILE *summary, bool warn) const;
   // the distance cull's memo (contact_forces): which points cannot touch yet; it changes no force
   std::vector<ContactCache> cache_;
 };

@@ -11,6 +11,7 @@ size_t contact_forces(size_t n, const double *y4, const double *uv, const double
   if (cache && cache->size() != bodies.size())
     cache->resize(bodies.size());
   double energy = 0, dissipation = 0;
+  unsigned long sliding = 0, capped = 0;
   for (size_t b = 0; b < bodies.size(); ++b) {
     const RigidBody &B = bodies[b];
     const Vec3 off = B.motion.displacement(t), V = B.motion.velocity(t);
@@ -62,8 +63,9 @@ size_t contact_forces(size_t n, const double *y4, const double *uv, const double
         const double s = vt.norm();
         if (s > 0) {
           double ft = B.friction * fn * std::min(1.0, s / cp.v_slip);
-          if (cp.dt > 0)
-            ft = std::min(ft, m[i] * s / cp.dt); // stability cap, see contact.hpp
+          ++sliding;
+          if (cp.dt > 0 && ft > m[i] * s / cp.dt) // stability cap, see contact.hpp
+            ft = m[i] * s / cp.dt, ++capped;
           f -= ft * (vt / s);
           dissipation += ft * s;
         }
@@ -76,7 +78,7 @@ size_t contact_forces(size_t n, const double *y4, const double *uv, const double
       load[3 * b + a] = F[a];
   }
   if (tally)
-    tally->energy = energy, tally->dissipation = dissipation;
+    tally->energy = energy, tally->dissipation = dissipation, tally->sliding = sliding, tally->capped = capped;
   return touching;
 }
 
