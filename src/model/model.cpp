@@ -38,6 +38,7 @@ PetscErrorCode Model::set_up(const char *scene, const PointRestart *restart) {
   double vmax;
   PetscFunctionBeginUser;
   PetscCall(make_points(scene));
+  PetscCall(warn_mass_scale());
   if (restart)
     PetscCall(restore_points(*restart, false));
   PetscCall(make_work_arrays(&vmax));
@@ -197,6 +198,30 @@ PetscErrorCode Model::warn_one_layer(const std::vector<Ijk> &pts) const {
                             "bending stiffness across that axis (every bond lies in its plane); for bending, at least 2 layers: "
                             "-pd_dx at most half the thickness\n",
                             axis[a], lat.dx));
+  PetscFunctionReturn(0);
+}
+
+// Mass scaling (-pd_mass_scale S) holds only for quasi-static loading: the ice must reach
+// equilibrium many times over the run.  A P wave at the scaled inertia, c = sqrt(1.2 E / (S rho))
+// (the speed guard's), crosses the ice's longest extent L in L / c; fewer than 10 crossings in the
+// run's -ts_max_time is a warning with the largest S that gives 10 (S scales as 1 / c^2).  The
+// presets: the beam at S = 100 crosses 290 times, the calibrated beam at S = 4 about 150.
+PetscErrorCode Model::warn_mass_scale() const {
+  PetscFunctionBeginUser;
+  PetscReal t_end = 0;
+  PetscBool has_end = PETSC_FALSE;
+  PetscCall(PetscOptionsGetReal(NULL, NULL, "-ts_max_time", &t_end, &has_end));
+  if (mat.mass_scale <= 1 || !has_end || t_end <= 0)
+    PetscFunctionReturn(0);
+  const Box b = lat.bounds();
+  const double L = std::max({b.hi[0] - b.lo[0], b.hi[1] - b.lo[1], b.hi[2] - b.lo[2]});
+  const double c = std::sqrt(1.2 * mat.E / (mat.mass_scale * mat.rho)), crossings = t_end * c / L;
+  if (crossings < 10)
+    PetscCall(PetscPrintf(comm,
+                          "IcePD warning: -pd_mass_scale %g: at that inertia a P wave (%.4g m/s) crosses the ice's %g m only %.3g "
+                          "times in the run's %g s, so the loading is not quasi-static and the scaling changes the answer; "
+                          "-pd_mass_scale at most %.3g gives 10 crossings\n",
+                          mat.mass_scale, c, L, crossings, (double)t_end, mat.mass_scale * crossings * crossings / 100));
   PetscFunctionReturn(0);
 }
 

@@ -97,6 +97,7 @@ struct Model {
 private:
   PetscErrorCode make_points(const char *scene);
   PetscErrorCode warn_one_layer(const std::vector<Ijk> &pts) const;
+  PetscErrorCode warn_mass_scale() const;
   PetscErrorCode cut_precracks(bool after_build);
   PetscErrorCode restore_points(const PointRestart &r, bool after_build);
   PetscErrorCode make_work_arrays(double *vmax);

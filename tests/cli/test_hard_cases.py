@@ -106,6 +106,17 @@ else:
           err[0][:160] if err else "no message")
     check("overlap at t = 0: nothing passed off as a result", not os.path.exists(d + "/energy.csv"))
 
+# a very large mass scale: the loading is no longer quasi-static, and the run says so with the
+# largest scale that is (the smoke cylinder: 3.4 m of ice with its clamped band, 0.5 s; at S = 1e6 a
+# P wave at 2.6 m/s crosses it 0.38 times, at S = 100 38 times: no warning below 10)
+for S, warn in ((1e6, True), (100, False)):
+    d = outdir("mass")
+    p = run("-scene", "cylinder_penetration_smoke", "-pd_mass_scale", S, "-ts_max_steps", "2", "-monitor_progress", "0",
+            "-output_dir", d)
+    said = "IcePD warning: -pd_mass_scale" in p.stdout and "not quasi-static" in p.stdout
+    check("-pd_mass_scale %g on the smoke cylinder: %s" % (S, "warned, naming the largest quasi-static scale" if warn else "no warning"),
+          said == warn, [l for l in p.stdout.splitlines() if "mass_scale" in l][:1])
+
 # one layer through the thickness
 for dx, warn in ((0.02, True), (0.01, False)):
     d = outdir("layer")
