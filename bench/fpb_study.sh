@@ -70,8 +70,9 @@ for c in $cases; do
     d025_s129)     run $c -scene four_point_bending_dx025 -pd_s0 1.29e-4 -pd_mass_scale 4 -ts_max_time 0.42 ;;
     d015_s129)     run $c -scene four_point_bending_dx015 -pd_s0 1.29e-4 -pd_mass_scale 4 -ts_max_time 0.42 ;;
     # the beam's real cross-section at any dx (issue 13): -pd_dx_fill z makes its 0.39 m height whole
-    # cells (dx 0.0195 and 0.024375 m), -pd_section_fill y its 0.36 m width exact through the masses and bond stiffness;
-    # d020_s129 is the same s0 on the plain lattice with today's code, the control
+    # cells (dx 0.0195 and 0.024375 m) and centres the cells in the box (symmetric supports),
+    # -pd_section_fill y its 0.36 m width exact through the masses and bond stiffness; d020_s129 and
+    # d025_s129 are the same s0 on the plain lattices with today's code, the controls
     h020_s129)     run $c -scene four_point_bending -pd_dx_fill z -pd_section_fill y -pd_s0 1.29e-4 -pd_mass_scale 4 -ts_max_time 0.42 ;;
     h025_s129)     run $c -scene four_point_bending -pd_dx 0.025 -pd_dx_fill z -pd_section_fill y -pd_s0 1.29e-4 -pd_mass_scale 4 -ts_max_time 0.42 ;;
     d020_s129)     run $c -scene four_point_bending -pd_s0 1.29e-4 -pd_mass_scale 4 -ts_max_time 0.42 ;;

@@ -120,6 +120,7 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
                              NULL, kPartialVolumeNames, (PetscEnum)partial_volume, (PetscEnum *)&partial_volume, NULL));
   PetscCall(read_vec3_option(PetscOptionsObject, comm, "-pd_lattice_origin", "Lattice origin: points at origin + (i+1/2) dx (m)",
                              origin, &set));
+  origin_set = set;
   ICEPD_OPT_REAL("-pd_lattice_angle",
                  "Lattice turned about z by this angle under the ice regions, structures and boundaries, which stay put: "
                  "cracks that turn with it follow the grid; 0 <= a < 90 (degrees)",
@@ -229,6 +230,17 @@ PetscErrorCode IceLattice::fill_region0(MPI_Comm comm) {
       dx = L / n;
       PetscCall(PetscPrintf(comm, "IcePD: -pd_dx_fill %s: dx = %.10g m, %d cells across region 0's %g m (-pd_dx was %g m)\n",
                             kFillAxisNames[(int)ax], dx, (int)n, L, given));
+      // and the cells centred in region 0 along every axis (equal margins), so that a scene
+      // symmetric about the box's middle stays symmetric on the lattice (a beam on four supports
+      // rocks onto one of its two lower supports otherwise); -pd_lattice_origin, if given, wins
+      if (!origin_set && angle_deg == 0) {
+        for (int c = 0; c < 3; ++c) {
+          const double Lc = b.hi[c] - b.lo[c], nc = std::floor(Lc / dx * (1 + 1e-12));
+          origin[c] = b.lo[c] + 0.5 * (Lc - nc * dx);
+        }
+        PetscCall(PetscPrintf(comm, "IcePD: -pd_dx_fill: the cells centred in region 0, lattice origin (%.10g, %.10g, %.10g) m\n",
+                              origin[0], origin[1], origin[2]));
+      }
     } else {
       const IjkRange r = lattice_index_range(b, frame());
       const double cells = std::max(0, r.hi[a] - r.lo[a]);

@@ -41,9 +41,11 @@ extern const char *const kSheetEdgesNames[];
 struct IceLattice {
   double dx = 0.02, m = 4.0; // spacing (m), horizon over spacing (1)
   double origin[3] = {0, 0, 0};
+  bool origin_set = false; // -pd_lattice_origin given
   double angle_deg = 0; // the lattice turned about z under the world-fixed regions (degrees)
   // A box's extent is a whole number of cells only when dx divides it: -pd_dx_fill changes dx to
-  // the nearest spacing that fills region 0's extent along an axis (a beam's height exact), and
+  // the nearest spacing that fills region 0's extent along an axis (a beam's height exact) and
+  // centres the cells in region 0 (unless -pd_lattice_origin is given), and
   // -pd_section_fill scales every point's mass and bond stiffness by that extent over the cells'
   // (its width exact for bending: stiffness, strength and mass all go as the width).
   FillAxis dx_fill = FillAxis::none, section_fill = FillAxis::none;

@@ -8,7 +8,8 @@
   the same with every product scaled, so nothing else should differ).
 * -pd_dx_fill z changes the spacing to fill the z extent with whole cells: 0.05 m at -pd_dx 0.012
   gives 4 cells of 0.0125 m, so the block holds exactly 4 layers (points = nx ny 4) and summary.txt
-  reports that spacing.
+  reports that spacing; the whole cells are centred in x and y (origin 0.00375 = (0.12 - 9 x
+  0.0125) / 2 and 0.006 = (0.037 - 2 x 0.0125) / 2), so a symmetric scene stays symmetric.
 * Bad combinations are one error line naming the option, exit 1, nothing written: the
   directional surface correction (it would divide the factor out again), a turned lattice with an
   x or y fill, and an axis that is not x, y, z or none.
@@ -40,10 +41,10 @@ dz = os.path.join(d, "dz")
 p = run(*block, "-pd_dx", "0.012", "-pd_dx_fill", "z", "-output_dir", dz)
 summ = dict(l.split(": ", 1) for l in open(dz + "/summary.txt").read().splitlines() if ": " in l)
 dx = float(summ["dx_m"])
-nx, ny = sum(1 for i in range(100) if (i + 0.5) * dx < 0.12), sum(1 for j in range(100) if (j + 0.5) * dx < 0.037)
-check("-pd_dx_fill z: 0.05 m at -pd_dx 0.012 becomes 4 cells of 0.0125 m, 4 layers of points",
-      abs(dx - 0.0125) < 1e-15 and int(summ["points"]) == nx * ny * 4, "dx %s, %s points, %d x %d x 4 = %d" % (
-          summ["dx_m"], summ["points"], nx, ny, nx * ny * 4))
+nx, ny = int(0.12 / dx), int(0.037 / dx)  # whole cells, centred in the box: 9 and 2
+check("-pd_dx_fill z: 0.05 m at -pd_dx 0.012 becomes 4 cells of 0.0125 m, 4 layers of points, whole cells centred in x and y",
+      abs(dx - 0.0125) < 1e-15 and int(summ["points"]) == nx * ny * 4 and "lattice origin (0.00375, 0.006, 0)" in p.stdout,
+      "dx %s, %s points, %d x %d x 4 = %d" % (summ["dx_m"], summ["points"], nx, ny, nx * ny * 4))
 
 for what, extra, names in [
         ("with the directional correction", ["-pd_section_fill", "y", "-pd_surface_correction", "directional"],
