@@ -24,6 +24,8 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "postprocess"))
 from compare_loads import load, fall_time  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from work_precision import split_extra  # noqa: E402
 
 ICEPD = os.environ.get("ICEPD", os.path.join(ROOT, "build", "bin", "icepd"))
 
@@ -35,9 +37,7 @@ def broken(d):
 
 
 def main():
-    argv = sys.argv[1:]
-    extra = argv[argv.index("--") + 1:] if "--" in argv else []
-    argv = argv[:argv.index("--")] if "--" in argv else argv
+    argv, extra = split_extra(sys.argv[1:])
     ap = argparse.ArgumentParser()
     ap.add_argument("--scene", required=True)
     ap.add_argument("--fractions", default="0.9,0.75,0.6,0.45,0.3,0.15")

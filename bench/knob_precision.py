@@ -25,9 +25,7 @@ import work_precision as wp  # noqa: E402  (its runner and load readers)
 
 
 def main():
-    argv = sys.argv[1:]
-    extra = argv[argv.index("--") + 1:] if "--" in argv else []
-    argv = argv[:argv.index("--")] if "--" in argv else argv
+    argv, extra = wp.split_extra(sys.argv[1:])
     ap = argparse.ArgumentParser()
     ap.add_argument("--scene", required=True)
     ap.add_argument("--option", required=True, help="the icepd option that is the knob, given as --option=-contact_stiffness_factor (its leading - would read as a flag)")

@@ -115,10 +115,15 @@ def broken(d):
     return np.array([float(x["time_s"]) for x in r]), np.array([float(x["broken_bonds"]) for x in r])
 
 
+def split_extra(argv):
+    """The bench's own arguments, and the icepd options after a lone --."""
+    if "--" in argv:
+        return argv[:argv.index("--")], argv[argv.index("--") + 1:]
+    return argv, []
+
+
 def main():
-    argv = sys.argv[1:]
-    extra = argv[argv.index("--") + 1:] if "--" in argv else []
-    argv = argv[:argv.index("--")] if "--" in argv else argv
+    argv, extra = split_extra(sys.argv[1:])
     ap = argparse.ArgumentParser()
     ap.add_argument("--scene", required=True)
     ap.add_argument("--fractions", default="0.9,0.75,0.6,0.45,0.3")
