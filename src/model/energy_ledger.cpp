@@ -22,9 +22,14 @@ PetscErrorCode EnergyLedger::set_from_options(MPI_Comm comm) {
                  "Speed guard: stop when a point moves faster than this times the ice's P-wave speed sqrt(1.2 E / (S rho)); "
                  "0 = off (1)",
                  &speed_guard, NULL);
+  ICEPD_OPT_REAL("-pd_depth_guard",
+                 "Penetration guard: stop when a point is deeper inside a structure than this many lattice spacings (the "
+                 "penalty no longer holds it, and inside a solid its normal can point to another face); 0 = off (dx)",
+                 &depth_guard, NULL);
   PetscOptionsEnd();
   ICEPD_CHECK_RANGE(guard > 1, "-pd_energy_guard", guard, "> 1");
   ICEPD_CHECK_RANGE(speed_guard >= 0, "-pd_speed_guard", speed_guard, ">= 0");
+  ICEPD_CHECK_RANGE(depth_guard >= 0, "-pd_depth_guard", depth_guard, ">= 0 dx");
   ICEPD_CHECK_RANGE(created_guard >= 0, "-pd_energy_created_guard", created_guard, ">= 0");
   ICEPD_CHECK_RANGE(check_every >= 1, "-pd_energy_check_every", (double)check_every, ">= 1");
   PetscFunctionReturn(0);

@@ -12,6 +12,7 @@ public:
   double created_guard = 0.1;  // stop when the balance exceeds this fraction of the budget: energy created (1)
   PetscInt check_every = 100;  // steps between the created-energy checks (each costs a bond-energy sweep)
   double speed_guard = 1.0;    // stop when a point moves faster than this times the P-wave speed (1)
+  double depth_guard = 1.0;    // stop when a point is deeper than this many dx inside a structure (1)
   PetscErrorCode set_from_options(MPI_Comm comm);
 
   // ke, se: kinetic and bond energy; ue: the contact and repulsion springs'; P: external power;

@@ -622,6 +622,38 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
                   "the ice: their penalty springs' energy is not in the budget"
                 : "");
   }
+  // The penetration guard: a point deeper than depth_guard dx inside a structure is past what the
+  // penalty holds (its force grows only linearly) and, inside a solid, its nearest face, and so the
+  // normal that pushes it out, can be another face than the one it came through; it would then be
+  // thrown through the structure.  Each step's last evaluation (the cull may skip a query, never
+  // of a point that can have reached the surface).
+  if (ledger.depth_guard > 0 && !structures.empty()) {
+    struct {
+      double d;
+      int r;
+    } deep = {structures.tally.depth, 0};
+    PetscCallMPI(MPI_Comm_rank(comm, &deep.r));
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &deep, 1, MPI_DOUBLE_INT, MPI_MAXLOC, comm));
+    if (deep.d > ledger.depth_guard * lat.dx) {
+      PetscMPIInt rank;
+      PetscCallMPI(MPI_Comm_rank(comm, &rank));
+      double p[4] = {0, 0, 0, -1};
+      if (rank == deep.r) {
+        PointSet::Field<PetscReal> X0;
+        PetscCall(points.get("X0", X0));
+        for (int a = 0; a < 3; ++a)
+          p[a] = X0[3 * structures.tally.deep_point + a];
+        p[3] = structures.tally.deep_body;
+      }
+      PetscCallMPI(MPI_Bcast(p, 4, MPI_DOUBLE, deep.r, comm));
+      SETERRQ(comm, PETSC_ERR_NOT_CONVERGED,
+              "penetration guard tripped at step %d, t = %.6g s: the point that started at (%.4g, %.4g, %.4g) m is %.4g m "
+              "inside structure %d, more than %g dx = %.4g m (-pd_depth_guard): the contact penalty cannot hold the ice "
+              "pressed against it; a stiffer -contact_stiffness_factor (a smaller stable step), a slower structure, or "
+              "-pd_depth_guard 0 to go on regardless",
+              (int)stepno, (double)t, p[0], p[1], p[2], deep.d, (int)p[3], ledger.depth_guard, ledger.depth_guard * lat.dx);
+    }
+  }
   if (ledger.created_guard > 0 && stepno % ledger.check_every == 0) {
     double se, ue;
     PetscCall(strain_energy(x, &se, stepno));

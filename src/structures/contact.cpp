@@ -12,6 +12,9 @@ size_t contact_forces(size_t n, const double *y4, const double *uv, const double
     cache->resize(bodies.size());
   double energy = 0, dissipation = 0;
   unsigned long sliding = 0, capped = 0;
+  double depth = 0;
+  long deep_point = -1;
+  int deep_body = -1;
   for (size_t b = 0; b < bodies.size(); ++b) {
     const RigidBody &B = bodies[b];
     const Vec3 off = B.motion.displacement(t), V = B.motion.velocity(t);
@@ -48,6 +51,8 @@ size_t contact_forces(size_t n, const double *y4, const double *uv, const double
       if (d >= cp.radius)
         continue;
       ++touching;
+      if (-d > depth)
+        depth = -d, deep_point = (long)i, deep_body = (int)b;
       const Vec3 vrel = Vec3(uv[6 * i + 3], uv[6 * i + 4], uv[6 * i + 5]) - V;
       const double fs = cp.k * (cp.radius - d); // the spring, > 0, along the outward normal
       double fn = fs;
@@ -78,7 +83,8 @@ size_t contact_forces(size_t n, const double *y4, const double *uv, const double
       load[3 * b + a] = F[a];
   }
   if (tally)
-    tally->energy = energy, tally->dissipation = dissipation, tally->sliding = sliding, tally->capped = capped;
+    tally->energy = energy, tally->dissipation = dissipation, tally->sliding = sliding, tally->capped = capped,
+    tally->depth = depth, tally->deep_point = deep_point, tally->deep_body = deep_body;
   return touching;
 }
 

@@ -34,13 +34,17 @@ struct ContactParams {
 // coefficient below 2 m / dt, so it is capped at m / dt (the friction can stop a point's sliding in one
 // step, never reverse it).
 // *tally (if given): the penalty springs' energy 1/2 k (r - d)^2 (J) and the power the damper and
-// friction take out of the relative motion (W, >= 0), for the energy ledger; the points sliding and
+// friction take out of the relative motion (W, >= 0), for the energy ledger; the deepest point inside
+// a structure (the penetration guard's); the points sliding and
 // how many of them the cap held below their regularised Coulomb force (the tangential load is then
 // low: a smaller step raises the cap).
 // Returns the number of points in contact.
 struct ContactTally {
   double energy = 0, dissipation = 0;
   unsigned long sliding = 0, capped = 0; // points sliding, and of them those whose friction the cap held below mu fn
+  double depth = 0;                      // the deepest point inside a structure, -sdf (m; 0 if none is inside)
+  long deep_point = -1;                  // its local index, and the structure
+  int deep_body = -1;
 };
 // The distance cull (cache, if given; one per body): a point's distance to a structure changes by
 // at most L times how far the point and the structure have moved since it was last evaluated (a

@@ -117,6 +117,33 @@ for S, warn in ((1e6, True), (100, False)):
     check("-pd_mass_scale %g on the smoke cylinder: %s" % (S, "warned, naming the largest quasi-static scale" if warn else "no warning"),
           said == warn, [l for l in p.stdout.splitlines() if "mass_scale" in l][:1])
 
+# A flat punch with sharp edges and corners (a rigid 0.2 m box) driven 4 cm into a 0.6 x 0.6 x 0.2 m
+# block on a fixed base at 2 m/s, repulsion on: inside a box the nearest face, and so the normal
+# that pushes a point out, jumps between faces, so a point the penalty lets in deep could be thrown
+# through it.  The penetration guard (-pd_depth_guard, 1 dx) watches every step.  At the default
+# penalty the run is bounded with no energy created (measured: the balance at most 0.18 J of 66 kJ
+# of work) and the guard silent; the debris is fast (up to about 250 m/s from the punch's rim at
+# 0.3 and 0.6 of the limit and at a penalty 4 times stiffer: the block is squeezed by 20 %, which
+# PMB bonds hold elastically, seed Eq. 6 breaking them in tension only), but that is the model's
+# physics, not the contact's.  A penalty 250 times softer lets the pressed points in: the guard
+# stops the run in one line naming the point and -contact_stiffness_factor, exit 1.
+punch = ["-pd_dx", "0.02", "-region_0_box", "0,0,0,0.6,0.6,0.2", "-bc_0_type", "fixed", "-bc_0_box", "0,0,0,0.6,0.6,0.02",
+         "-body_0_shape", "box", "-body_0_box", "0.2,0.2,0.2,0.4,0.4,0.4", "-body_0_seat", "0,0,-1", "-body_0_velocity", "0,0,-2",
+         "-pd_repulsion", "-ts_max_time", "0.02", "-monitor_energy_every", "10", "-monitor_progress", "0"]
+d = outdir("punch")
+p = run(*punch, "-output_dir", d, expect_ok=False)
+E = read_csv(d + "/energy.csv") if p.returncode == 0 else None
+check("a sharp-edged punch at 2 m/s: bounded, the penetration guard silent, no energy created",
+      p.returncode == 0 and max(E["balance_J"]) <= 1e-3 * E["external_work_J"][-1],
+      "exit %d%s" % (p.returncode, ", largest balance %.3g J of %.3g J of work" % (max(E["balance_J"]), E["external_work_J"][-1])
+                     if E else ": " + p.stderr.strip()[-200:]))
+d = outdir("punch_soft")
+p = run(*punch, "-contact_stiffness_factor", "0.001", "-output_dir", d, expect_ok=False)
+err = [l for l in p.stderr.splitlines() if l.strip()]
+check("the same punch on a penalty 250 times softer: stopped by the penetration guard in one line naming the remedy",
+      p.returncode == 1 and len(err) == 1 and "penetration guard tripped at step" in err[0] and "-contact_stiffness_factor" in err[0]
+      and not os.path.exists(d + "/energy.csv"), err[0][:200] if err else "no message")
+
 # one layer through the thickness
 for dx, warn in ((0.02, True), (0.01, False)):
     d = outdir("layer")
