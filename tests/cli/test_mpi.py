@@ -12,7 +12,7 @@ apart, so the comparison runs through fracture, and the pieces fly apart across 
   and the same broken-bond count at the end (the ghosts' correction factors come from their
   owners; before that exchange the two ranks of a pair applied different factors: 4.7e-3 and
   57,688 against 58,096 broken bonds).
-* With -pd_partition rcb on 2 and 4 ranks (each rank keeps its own part of the lattice before the
+* With -pd_partition rcb on 2, 4 and 8 ranks (each rank keeps its own part of the lattice before the
   swarm exists; the ghosts' owners from a directory spread over the ranks): the same checks
   against the 1-rank run.
 """
@@ -77,10 +77,11 @@ check("surface correction on 3 ranks before fracture: energies within 1e-10", wo
 check("surface correction on 3 ranks: same broken-bond count at the end", A["broken_bonds"][-1] == B["broken_bonds"][-1],
       "%d vs %d" % (B["broken_bonds"][-1], A["broken_bonds"][-1]))
 
-# -pd_partition rcb on 2 and 4 ranks: each rank keeps its own part of the lattice before the swarm
-# exists (no rank holds the whole swarm or bond rows), and the ghosts' owners come from the
-# directory spread over the ranks; the same answers as the 1-rank run, as above.
-for n in (2, 4):
+# -pd_partition rcb on 2, 4 and 8 ranks (8 oversubscribed: about 8 s): each rank generates only a
+# slab of the lattice and keeps its own part before the swarm exists (no rank holds the whole
+# lattice, swarm or bond rows), and the ghosts' owners come from the directory spread over the
+# ranks; the same answers as the 1-rank run, as above.
+for n in (2, 4, 8):
     d, _ = bar(n, "rcb, ", ["-pd_partition", "rcb"])
     runs["rcb%d" % n] = d
     for f in ("energy.csv", "reactions.csv"):
@@ -97,7 +98,7 @@ def points(d):
     order = np.lexsort(X.T)
     return X[order], V.sum()
 X1, V1 = points(runs[1])
-for n in (2, 3, "rcb2", "rcb4"):
+for n in (2, 3, "rcb2", "rcb4", "rcb8"):
     X, V = points(runs[n])
     label = "%d ranks" % n if isinstance(n, int) else "rcb, %s ranks" % n[3:]
     check("%s: every point kept, same total volume" % label, X.shape == X1.shape and np.array_equal(X, X1) and V == V1)
