@@ -111,6 +111,7 @@ def main():
 
     if a.figure:
         import matplotlib
+        import matplotlib.ticker
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         fig, axs = plt.subplots(1, len(names), figsize=(5 * len(names), 4.2))
@@ -122,8 +123,13 @@ def main():
                 ax.annotate(v, (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
             front = [i for i in range(len(W)) if not any(W[j] <= W[i] and E[j] < E[i] for j in range(len(W)) if j != i)]
             ax.loglog(W[front], E[front], "o", mfc="none", ms=14, mec="k", label="Pareto front")
-            if floor and floor[key] is not None:
-                ax.axhline(max(floor[key], 1e-9), color="0.5", ls="--", label="noise floor (s0 x (1 + 1e-4))")
+            if floor and floor[key]:  # a floor of 0 (the same answer) has no place on a log axis
+                ax.axhline(floor[key], color="0.5", ls="--", label="noise floor (s0 x (1 + 1e-4))")
+            ticks = [x for x in (5, 10, 15, 20, 25, 30, 40, 50, 60, 80, 100, 150, 200, 300, 500, 1000, 2000)
+                     if 0.9 * W.min() <= x <= 1.1 * W.max()]
+            ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+            ax.set_xticks(ticks)
+            ax.set_xticklabels([str(x) for x in ticks])
             ax.set_xlabel("wall time, one rank (s)")
             ax.set_ylabel("%s\nagainst the value %s" % (name, a.ref), fontsize=9)
             ax.grid(True, which="both", alpha=0.3)
