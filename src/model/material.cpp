@@ -184,7 +184,7 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
              kSheetEdgesNames[(int)sheet_edges]);
   ICEPD_OPT_ENUM("-pd_dx_fill",
                  "Change -pd_dx to the nearest spacing whose cells fill region 0's extent along this axis exactly (a beam's "
-                 "height at any dx): none, x, y or z",
+                 "height at any dx), and centre the cells in region 0 unless -pd_lattice_origin is given: none, x, y or z",
                  kFillAxisNames, dx_fill, NULL);
   ICEPD_OPT_ENUM("-pd_section_fill",
                  "Scale every point's mass and bond stiffness by region 0's extent along this axis over its cells' (a beam's "
