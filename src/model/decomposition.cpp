@@ -39,10 +39,7 @@ PetscErrorCode Decomposition::generation_range(MPI_Comm comm, const IjkRange &al
       mine.hi[0] = mine.lo[0]; // nothing
     PetscFunctionReturn(0);
   }
-  int ax = 0;
-  for (int a = 1; a < 3; ++a)
-    if ((int64_t)all.hi[a] - all.lo[a] > (int64_t)all.hi[ax] - all.lo[ax])
-      ax = a;
+  const int ax = rcb_axis(all.lo, all.hi); // the longest extent (hi exclusive here: the same order)
   const int64_t planes = std::max<int64_t>(0, (int64_t)all.hi[ax] - all.lo[ax]);
   mine.lo[ax] = (int32_t)(all.lo[ax] + planes * rank / size);
   mine.hi[ax] = (int32_t)(all.lo[ax] + planes * (rank + 1) / size);
