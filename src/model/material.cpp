@@ -210,48 +210,51 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
 // -pd_dx_fill, then -pd_section_fill (with the spacing that leaves), on region 0's box.
 PetscErrorCode IceLattice::fill_region0(MPI_Comm comm) {
   PetscFunctionBeginUser;
-  for (int k = 0; k < 2; ++k) {
-    const FillAxis ax = k ? section_fill : dx_fill;
-    const char *opt = k ? "-pd_section_fill" : "-pd_dx_fill";
-    if (ax == FillAxis::none)
-      continue;
-    const int a = (int)ax - 1;
+  // the axis an option fills, after the checks both share
+  auto axis_of = [&](FillAxis ax, const char *opt, int *a) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    *a = (int)ax - 1;
     PetscCheck(!regions.empty() && regions[0].shape == RegionShape::box, comm, PETSC_ERR_USER_INPUT,
                "%s %s: needs region 0 to be a box (-region_0_box or -sheet_box), whose extent along %s the cells fill", opt,
                kFillAxisNames[(int)ax], kFillAxisNames[(int)ax]);
-    PetscCheck(angle_deg == 0 || a == 2, comm, PETSC_ERR_USER_INPUT,
+    PetscCheck(angle_deg == 0 || *a == 2, comm, PETSC_ERR_USER_INPUT,
                "%s %s: the lattice is turned (-pd_lattice_angle %g), so its cells do not line up with x or y; allowed: z, or "
                "-pd_lattice_angle 0",
                opt, kFillAxisNames[(int)ax], angle_deg);
+    PetscFunctionReturn(0);
+  };
+  int a;
+  if (dx_fill != FillAxis::none) {
+    PetscCall(axis_of(dx_fill, "-pd_dx_fill", &a));
     const Box &b = regions[0].box;
-    const double L = b.hi[a] - b.lo[a];
-    if (k == 0) {
-      const double given = dx, n = std::max(1.0, std::round(L / dx));
-      dx = L / n;
-      PetscCall(PetscPrintf(comm, "IcePD: -pd_dx_fill %s: dx = %.10g m, %d cells across region 0's %g m (-pd_dx was %g m)\n",
-                            kFillAxisNames[(int)ax], dx, (int)n, L, given));
-      // and the cells centred in region 0 along every axis (equal margins), so that a scene
-      // symmetric about the box's middle stays symmetric on the lattice (a beam on four supports
-      // rocks onto one of its two lower supports otherwise); -pd_lattice_origin, if given, wins
-      if (!origin_set && angle_deg == 0) {
-        for (int c = 0; c < 3; ++c) {
-          const double Lc = b.hi[c] - b.lo[c], nc = std::floor(Lc / dx * (1 + 1e-12));
-          origin[c] = b.lo[c] + 0.5 * (Lc - nc * dx);
-        }
-        PetscCall(PetscPrintf(comm, "IcePD: -pd_dx_fill: the cells centred in region 0, lattice origin (%.10g, %.10g, %.10g) m\n",
-                              origin[0], origin[1], origin[2]));
+    const double L = b.hi[a] - b.lo[a], given = dx, n = std::max(1.0, std::round(L / dx));
+    dx = L / n;
+    PetscCall(PetscPrintf(comm, "IcePD: -pd_dx_fill %s: dx = %.10g m, %d cells across region 0's %g m (-pd_dx was %g m)\n",
+                          kFillAxisNames[(int)dx_fill], dx, (int)n, L, given));
+    // and the cells centred in region 0 along every axis (equal margins), so that a scene
+    // symmetric about the box's middle stays symmetric on the lattice (a beam on four supports
+    // rocks onto one of its two lower supports otherwise); -pd_lattice_origin, if given, wins
+    if (!origin_set && angle_deg == 0) {
+      for (int c = 0; c < 3; ++c) {
+        const double Lc = b.hi[c] - b.lo[c], nc = std::floor(Lc / dx * (1 + 1e-12));
+        origin[c] = b.lo[c] + 0.5 * (Lc - nc * dx);
       }
-    } else {
-      const IjkRange r = lattice_index_range(b, frame());
-      const double cells = std::max(0, r.hi[a] - r.lo[a]);
-      PetscCheck(cells > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: region 0 holds no cell along %s at -pd_dx %g m", opt,
-                 kFillAxisNames[(int)ax], kFillAxisNames[(int)ax], dx);
-      section_factor = L / (cells * dx);
-      PetscCall(PetscPrintf(comm,
-                            "IcePD: -pd_section_fill %s: every point's mass and bond stiffness x %.6f, region 0's %g m over its %d cells' "
-                            "%.6g m\n",
-                            kFillAxisNames[(int)ax], section_factor, L, (int)cells, cells * dx));
+      PetscCall(PetscPrintf(comm, "IcePD: -pd_dx_fill: the cells centred in region 0, lattice origin (%.10g, %.10g, %.10g) m\n",
+                            origin[0], origin[1], origin[2]));
     }
+  }
+  if (section_fill != FillAxis::none) {
+    PetscCall(axis_of(section_fill, "-pd_section_fill", &a));
+    const Box &b = regions[0].box;
+    const IjkRange r = lattice_index_range(b, frame());
+    const double L = b.hi[a] - b.lo[a], cells = std::max(0, r.hi[a] - r.lo[a]);
+    PetscCheck(cells > 0, comm, PETSC_ERR_USER_INPUT, "-pd_section_fill %s: region 0 holds no cell along %s at -pd_dx %g m",
+               kFillAxisNames[(int)section_fill], kFillAxisNames[(int)section_fill], dx);
+    section_factor = L / (cells * dx);
+    PetscCall(PetscPrintf(comm,
+                          "IcePD: -pd_section_fill %s: every point's mass and bond stiffness x %.6f, region 0's %g m over its %d cells' "
+                          "%.6g m\n",
+                          kFillAxisNames[(int)section_fill], section_factor, L, (int)cells, cells * dx));
   }
   PetscFunctionReturn(0);
 }
@@ -338,6 +341,10 @@ IjkRange IceLattice::index_range() const {
     for (int a = 0; a < 3; ++a) u.lo[a] = std::min(u.lo[a], r.lo[a]), u.hi[a] = std::max(u.hi[a], r.hi[a]);
   }
   return u;
+}
+
+double Material::p_wave_speed() const {
+  return std::sqrt(1.2 * E / (mass_scale * rho));
 }
 
 LatticeFrame IceLattice::frame() const {

@@ -25,6 +25,9 @@ struct Material {
   double rho_inertia() const {
     return mass_scale * density();
   }
+  // The P-wave speed at the scaled inertia, sqrt(1.2 E / (S rho)) (bond-based PD fixes nu = 1/4, so
+  // lambda + 2 mu = 1.2 E); the section factor scales E and rho alike, so it is not in it (m/s).
+  double p_wave_speed() const;
   PetscErrorCode set_from_options(MPI_Comm comm);
 };
 

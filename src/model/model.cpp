@@ -201,21 +201,31 @@ PetscErrorCode Model::warn_one_layer(const std::vector<Ijk> &pts) const {
   PetscFunctionReturn(0);
 }
 
+// The run's end, -ts_max_time (s), as the set-up needs it before TS reads it: has is false without
+// one, or with one that is not > 0 (TS's own check refuses that later).
+static PetscErrorCode run_end_time(PetscReal *t_end, PetscBool *has) {
+  PetscFunctionBeginUser;
+  *t_end = 0;
+  PetscCall(PetscOptionsGetReal(NULL, NULL, "-ts_max_time", t_end, has));
+  *has = *has && *t_end > 0 ? PETSC_TRUE : PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
 // Mass scaling (-pd_mass_scale S) holds only for quasi-static loading: the ice must reach
-// equilibrium many times over the run.  A P wave at the scaled inertia, c = sqrt(1.2 E / (S rho))
-// (the speed guard's), crosses the ice's longest extent L in L / c; fewer than 10 crossings in the
+// equilibrium many times over the run.  A P wave at the scaled inertia (Material::p_wave_speed,
+// the speed guard's), crosses the ice's longest extent L in L / c; fewer than 10 crossings in the
 // run's -ts_max_time is a warning with the largest S that gives 10 (S scales as 1 / c^2).  The
 // presets: the beam at S = 100 crosses 290 times, the calibrated beam at S = 4 about 150.
 PetscErrorCode Model::warn_mass_scale() const {
   PetscFunctionBeginUser;
-  PetscReal t_end = 0;
-  PetscBool has_end = PETSC_FALSE;
-  PetscCall(PetscOptionsGetReal(NULL, NULL, "-ts_max_time", &t_end, &has_end));
-  if (mat.mass_scale <= 1 || !has_end || t_end <= 0)
+  PetscReal t_end;
+  PetscBool has_end;
+  PetscCall(run_end_time(&t_end, &has_end));
+  if (mat.mass_scale <= 1 || !has_end)
     PetscFunctionReturn(0);
   const Box b = lat.bounds();
   const double L = std::max({b.hi[0] - b.lo[0], b.hi[1] - b.lo[1], b.hi[2] - b.lo[2]});
-  const double c = std::sqrt(1.2 * mat.E / (mat.mass_scale * mat.rho)), crossings = t_end * c / L;
+  const double c = mat.p_wave_speed(), crossings = t_end * c / L;
   if (crossings < 10)
     PetscCall(PetscPrintf(comm,
                           "IcePD warning: -pd_mass_scale %g: at that inertia a P wave (%.4g m/s) crosses the ice's %g m only %.3g "
@@ -310,12 +320,12 @@ PetscErrorCode Model::estimate_step() {
     PetscCall(points.get("X0", X));
     std::copy(X.data(), X.data() + n3, X0.begin());
   }
-  PetscReal t_end = 0;
-  PetscBool has_end = PETSC_FALSE;
-  PetscCall(PetscOptionsGetReal(NULL, NULL, "-ts_max_time", &t_end, &has_end));
+  PetscReal t_end;
+  PetscBool has_end;
+  PetscCall(run_end_time(&t_end, &has_end));
   std::vector<uint8_t> reach;
   unsigned long n_reach = 0;
-  if (has_end && t_end > 0)
+  if (has_end)
     n_reach = structures.reach(n, X0.data(), t_end, reach);
   else
     reach.assign(n, 0x3f), n_reach = structures.empty() ? 0 : n; // no end time: every point may touch, from any side
@@ -542,7 +552,7 @@ PetscErrorCode Model::spring_energy(double *ue) const {
 double Model::reference_speed() {
   if (v_ref_ > 0)
     return v_ref_;
-  double c = std::sqrt(1.2 * mat.E / (mat.mass_scale * mat.rho)); // the section factor scales E and rho alike
+  double c = mat.p_wave_speed();
   for (const BCSpec &b : conditions.bcs)
     if (b.type == BCType::velocity || b.type == BCType::initial_velocity)
       c = std::max(c, std::sqrt(b.value[0] * b.value[0] + b.value[1] * b.value[1] + b.value[2] * b.value[2]));
