@@ -48,6 +48,15 @@ foreach(n 1 2 3)
   set_tests_properties(unit.test_decomposition_${n} PROPERTIES LABELS "unit;mpi" TIMEOUT 60
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()
+# The rows each rank writes of a point file (io/h5_util.hpp), on 1, 2, 3 and 5 ranks.
+add_executable(test_rows unit_petsc/test_rows.cpp)
+target_link_libraries(test_rows PRIVATE icepd_io)
+foreach(n 1 2 3 5)
+  add_test(NAME unit.test_rows_${n} COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${n} --oversubscribe
+           $<TARGET_FILE:test_rows>)
+  set_tests_properties(unit.test_rows_${n} PROPERTIES LABELS "unit;mpi" TIMEOUT 60
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endforeach()
 add_executable(test_options unit_petsc/test_options.cpp)
 target_link_libraries(test_options PRIVATE icepd_app)
 add_test(NAME unit.test_options COMMAND test_options)

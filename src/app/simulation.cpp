@@ -236,6 +236,17 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
       mon->summary(f);
   }
   PetscCall(m.structures.report_friction(m.comm, sum.fp(), false)); // every rank: it reduces
+  // Peak resident memory of each rank (getrusage), the output written at the end included.
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  int rank;
+  PetscCallMPI(MPI_Comm_rank(m.comm, &rank));
+  double mb[3] = {ru.ru_maxrss / 1024.0, ru.ru_maxrss / 1024.0, rank == 0 ? ru.ru_maxrss / 1024.0 : 0.0};
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, mb, 1, MPI_DOUBLE, MPI_MAX, m.comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, mb + 1, 1, MPI_DOUBLE, MPI_MIN, m.comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, mb + 2, 1, MPI_DOUBLE, MPI_MAX, m.comm));
+  if (FILE *f = sum.fp())
+    std::fprintf(f, "peak_rss_mb_max_rank: %.1f\npeak_rss_mb_min_rank: %.1f\npeak_rss_mb_rank0: %.1f\n", mb[0], mb[1], mb[2]);
   PetscCall(sum.commit());
   PetscFunctionReturn(0);
 }

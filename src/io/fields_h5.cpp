@@ -13,111 +13,119 @@ namespace icepd {
 using h5::put;
 using h5::attr;
 
-// Gathers to rank 0 (h5_util.hpp: refused past 2^31 values), in lattice-key order when the points
-// carry keys, so the files are the same on any rank count.
-static PetscErrorCode gather_cols(const PointData &p, const h5::KeyOrder &order, const double *a, int stride, int first,
-                                  int ncol, std::vector<double> &all) {
-  std::vector<double> loc((size_t)ncol * p.n);
+// One dataset of ncol columns of a (a[stride i + first + c]): this rank's block of it, then the
+// collective write; one block held at a time.  mine: whether this rank's calls succeeded.
+static PetscErrorCode put_field(int64_t loc, const char *name, const h5::RowPlan &plan, const double *a, int stride, int first,
+                                int ncol, bool &mine) {
+  std::vector<double> block;
   PetscFunctionBeginUser;
-  for (size_t i = 0; i < p.n; ++i)
-    for (int c = 0; c < ncol; ++c)
-      loc[(size_t)ncol * i + c] = a[(size_t)stride * i + first + c];
-  PetscCall(h5::gather_rows(p.comm, order, loc.data(), p.n, ncol, all));
+  PetscCall(h5::to_block(plan, a, stride, first, ncol, block));
+  mine = h5::put_block(loc, name, plan, block, ncol) && mine;
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode order_of(const PointData &p, h5::KeyOrder &order) {
+// Whether every rank's calls succeeded.
+static PetscErrorCode all_ok(MPI_Comm comm, bool mine, int &ok) {
+  int m = mine;
   PetscFunctionBeginUser;
-  if (p.key)
-    PetscCall(h5::key_order(p.comm, p.key, p.n, order));
+  PetscCallMPI(MPI_Allreduce(&m, &ok, 1, MPI_INT, MPI_MIN, comm));
+  PetscFunctionReturn(0);
+}
+
+// Rank 0 reserves the bytes of rows x cols doubles and their metadata at the end of path
+// (h5_util.hpp: a full disk is then an error HDF5 never meets); `what` names the file.
+static PetscErrorCode reserve(MPI_Comm comm, const std::string &path, unsigned long long rows, int cols, bool probe,
+                              const std::string &what) {
+  int rank;
+  char why[128] = "";
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0)
+    std::snprintf(why, sizeof(why), "%s", h5::reserve(path, 8ull * cols * rows + (1ull << 16), probe).c_str());
+  PetscCallMPI(MPI_Bcast(why, sizeof(why), MPI_CHAR, 0, comm));
+  PetscCheck(!why[0], comm, PETSC_ERR_FILE_WRITE, "cannot write %s: %s; it keeps its .partial name", what.c_str(), why);
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode write_fields_h5(const PointData &p, double t, double dx, double delta, const std::string &path) {
-  int rank;
+  int rank, ok = 1;
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(p.comm, &rank));
-  std::vector<double> X0a, ua, va, da, vola;
-  h5::KeyOrder order;
-  PetscCall(order_of(p, order));
-  PetscCall(gather_cols(p, order, p.X0, 3, 0, 3, X0a));
-  PetscCall(gather_cols(p, order, p.vol, 1, 0, 1, vola));
-  PetscCall(gather_cols(p, order, p.damage, 1, 0, 1, da));
-  PetscCall(gather_cols(p, order, p.uv, 6, 0, 3, ua));
-  PetscCall(gather_cols(p, order, p.uv, 6, 3, 3, va));
-  int ok = 1;
-  if (rank == 0) {
-    const std::string tmp = path + ".partial";
-    h5::quiet();
-    hid_t f = h5::create_in_memory(tmp); // written to disk whole below (h5_util.hpp)
-    if (f < 0)
-      ok = 0;
-    else {
-      ok = put(f, "reference_position", X0a, 3) && put(f, "displacement", ua, 3) && put(f, "velocity", va, 3) &&
-           put(f, "damage", da, 1) && put(f, "volume", vola, 1) && attr(f, "time", t) && attr(f, "dx", dx) &&
-           attr(f, "delta", delta);
-      if (ok)
-        ok = h5::write_image(f, tmp).empty() && std::rename(tmp.c_str(), path.c_str()) == 0;
-      else
-        H5Fclose(f);
-    }
+  h5::RowPlan plan;
+  PetscCall(h5::row_plan(p.comm, p.key, p.n, plan));
+  const std::string tmp = path + ".partial";
+  PetscCall(reserve(p.comm, tmp, plan.total, 13, true, path));
+  h5::quiet();
+  const hid_t f = h5::create_parallel(p.comm, tmp); // collective: the same outcome on every rank
+  bool mine = f >= 0;
+  if (f >= 0)
+    PetscCall(reserve(p.comm, tmp, plan.total, 13, false, path));
+  if (f >= 0) { // every rank makes every call (h5_util.hpp), whatever an earlier one returned
+    PetscCall(put_field(f, "reference_position", plan, p.X0, 3, 0, 3, mine));
+    PetscCall(put_field(f, "displacement", plan, p.uv, 6, 0, 3, mine));
+    PetscCall(put_field(f, "velocity", plan, p.uv, 6, 3, 3, mine));
+    PetscCall(put_field(f, "damage", plan, p.damage, 1, 0, 1, mine));
+    PetscCall(put_field(f, "volume", plan, p.vol, 1, 0, 1, mine));
+    mine = (attr(f, "time", t) & attr(f, "dx", dx) & attr(f, "delta", delta)) & mine;
+    mine = (H5Fflush(f, H5F_SCOPE_GLOBAL) >= 0) & mine;
+    mine = (H5Fclose(f) >= 0) & mine;
   }
+  PetscCall(all_ok(p.comm, mine, ok));
+  if (rank == 0 && ok)
+    ok = std::rename(tmp.c_str(), path.c_str()) == 0;
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, p.comm));
   PetscCheck(ok, p.comm, PETSC_ERR_FILE_WRITE, "cannot write %s", path.c_str());
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SnapshotFile::open(const PointData &p, double dx, double delta, const std::string &dir) {
-  int rank, ok = 1;
+  int ok = 1;
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_rank(p.comm, &rank));
+  comm_ = p.comm;
   dir_ = dir;
-  std::vector<double> X0a, vola;
-  h5::KeyOrder order;
-  PetscCall(order_of(p, order));
-  PetscCall(gather_cols(p, order, p.X0, 3, 0, 3, X0a));
-  PetscCall(gather_cols(p, order, p.vol, 1, 0, 1, vola));
-  if (rank == 0) {
-    n_ = vola.size();
-    h5::quiet();
-    fid_ = H5Fcreate((dir + "/snapshots.h5.partial").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (fid_ < 0)
-      ok = 0;
-    else {
-      ok = put(fid_, "reference_position", X0a, 3) && put(fid_, "volume", vola, 1) && attr(fid_, "dx", dx) &&
-           attr(fid_, "delta", delta);
-    }
+  PetscCall(h5::row_plan(p.comm, p.key, p.n, plan_)); // the points stay on their ranks from here on
+  n_ = plan_.total;
+  const std::string tmp = dir + "/snapshots.h5.partial";
+  PetscCall(reserve(p.comm, tmp, n_, 4, true, tmp));
+  h5::quiet();
+  fid_ = h5::create_parallel(p.comm, tmp);
+  bool mine = fid_ >= 0;
+  if (fid_ >= 0)
+    PetscCall(reserve(p.comm, tmp, n_, 4, false, tmp));
+  if (fid_ >= 0) {
+    PetscCall(put_field(fid_, "reference_position", plan_, p.X0, 3, 0, 3, mine));
+    PetscCall(put_field(fid_, "volume", plan_, p.vol, 1, 0, 1, mine));
+    mine = (attr(fid_, "dx", dx) & attr(fid_, "delta", delta)) & mine;
+    mine = (H5Fflush(fid_, H5F_SCOPE_GLOBAL) >= 0) & mine;
   }
-  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, p.comm));
+  PetscCall(all_ok(p.comm, mine, ok));
   PetscCheck(ok, p.comm, PETSC_ERR_FILE_WRITE, "cannot write %s/snapshots.h5.partial", dir.c_str());
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SnapshotFile::write(const PointData &p, double t) {
-  int rank, ok = 1;
+  int ok = 1;
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_rank(p.comm, &rank));
-  std::vector<double> pos(3 * p.n), ua, pa, da;
+  PetscCheck(p.n == plan_.send_order.size() || !plan_.exchange, p.comm, PETSC_ERR_PLIB,
+             "snapshots: the points moved between ranks after the file was opened");
+  std::vector<double> pos(3 * p.n);
   for (size_t i = 0; i < p.n; ++i)
     for (int a = 0; a < 3; ++a)
       pos[3 * i + a] = p.X0[3 * i + a] + p.uv[6 * i + a];
-  h5::KeyOrder order;
-  PetscCall(order_of(p, order));
-  PetscCall(gather_cols(p, order, p.uv, 6, 0, 3, ua));
-  PetscCall(gather_cols(p, order, pos.data(), 3, 0, 3, pa));
-  PetscCall(gather_cols(p, order, p.damage, 1, 0, 1, da));
-  if (rank == 0) {
-    char name[32];
-    std::snprintf(name, sizeof(name), "snap_%03zu", times_.size());
-    hid_t g = H5Gcreate2(fid_, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (g < 0)
-      ok = 0;
-    else {
-      ok = put(g, "position", pa, 3) && put(g, "displacement", ua, 3) && put(g, "damage", da, 1) && attr(g, "time", t);
-      ok = H5Gclose(g) >= 0 && ok && H5Fflush(fid_, H5F_SCOPE_GLOBAL) >= 0;
-    }
+  PetscCall(reserve(p.comm, dir_ + "/snapshots.h5.partial", n_, 7, false, dir_ + "/snapshots.h5.partial"));
+  char name[32];
+  std::snprintf(name, sizeof(name), "snap_%03zu", times_.size());
+  const hid_t g = H5Gcreate2(fid_, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  bool mine = g >= 0;
+  if (g >= 0) {
+    PetscCall(put_field(g, "position", plan_, pos.data(), 3, 0, 3, mine));
+    PetscCall(put_field(g, "displacement", plan_, p.uv, 6, 0, 3, mine));
+    PetscCall(put_field(g, "damage", plan_, p.damage, 1, 0, 1, mine));
+    mine = attr(g, "time", t) & mine;
+    mine = (H5Gclose(g) >= 0) & mine;
+    mine = (H5Fflush(fid_, H5F_SCOPE_GLOBAL) >= 0) & mine;
   }
-  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, p.comm));
+  PetscCall(all_ok(p.comm, mine, ok));
   PetscCheck(ok, p.comm, PETSC_ERR_FILE_WRITE, "cannot write snapshot %zu to %s/snapshots.h5.partial", times_.size(),
              dir_.c_str());
   times_.push_back(t);
@@ -128,9 +136,9 @@ PetscErrorCode SnapshotFile::commit(MPI_Comm comm) {
   int rank, ok = 1;
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  if (rank == 0) {
-    ok = H5Fclose(fid_) >= 0;
-    fid_ = -1;
+  PetscCall(all_ok(comm, H5Fclose(fid_) >= 0, ok)); // collective
+  fid_ = -1;
+  if (rank == 0 && ok) {
     const std::string xmf = dir_ + "/snapshots.xmf";
     FILE *f = std::fopen((xmf + ".partial").c_str(), "w");
     if (!f)
@@ -156,8 +164,7 @@ PetscErrorCode SnapshotFile::commit(MPI_Comm comm) {
       std::fprintf(f, "</Grid>\n</Domain>\n</Xdmf>\n");
       const bool werr = std::fflush(f) != 0 || std::ferror(f);
       const bool closed = std::fclose(f) == 0; // closed once, whatever happened before
-      ok = ok && !werr && closed &&
-           std::rename((dir_ + "/snapshots.h5.partial").c_str(), (dir_ + "/snapshots.h5").c_str()) == 0 &&
+      ok = !werr && closed && std::rename((dir_ + "/snapshots.h5.partial").c_str(), (dir_ + "/snapshots.h5").c_str()) == 0 &&
            std::rename((xmf + ".partial").c_str(), xmf.c_str()) == 0;
     }
   }
@@ -166,41 +173,57 @@ PetscErrorCode SnapshotFile::commit(MPI_Comm comm) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapshotFile::save(MPI_Comm comm, int64_t ckpt, std::vector<double> &times) const {
+// The checkpoint file is rank 0's alone, so the copies between it and the snapshots go through a
+// serial opening of the snapshot file on rank 0: the parallel one is closed (collectively) for it
+// and opened again after.  into_ckpt: from the snapshot file to the checkpoint, else back.
+PetscErrorCode SnapshotFile::copy_groups(int64_t ckpt, size_t count, bool into_ckpt, bool &copied) {
   int rank, ok = 1;
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  times = times_;
-  if (rank == 0) {
-    ok = H5Fflush(fid_, H5F_SCOPE_GLOBAL) >= 0;
+  PetscCallMPI(MPI_Comm_rank(comm_, &rank));
+  const std::string path = dir_ + "/snapshots.h5.partial";
+  PetscCall(all_ok(comm_, H5Fclose(fid_) >= 0, ok));
+  fid_ = -1;
+  int done = ok;
+  if (rank == 0 && ok) {
+    const hid_t f = H5Fopen(path.c_str(), into_ckpt ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
+    done = f >= 0;
     const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
     H5Pset_create_intermediate_group(lcpl, 1);
-    for (size_t k = 0; ok && k < times_.size(); ++k) {
-      char src[32], dst[48];
-      std::snprintf(src, sizeof(src), "snap_%03zu", k);
-      std::snprintf(dst, sizeof(dst), "snapshots/snap_%03zu", k);
-      ok = H5Ocopy(fid_, src, ckpt, dst, H5P_DEFAULT, lcpl) >= 0;
+    for (size_t k = 0; done && k < count; ++k) {
+      char snap[32], kept[48];
+      std::snprintf(snap, sizeof(snap), "snap_%03zu", k);
+      std::snprintf(kept, sizeof(kept), "snapshots/snap_%03zu", k);
+      done = into_ckpt ? H5Ocopy(f, snap, ckpt, kept, H5P_DEFAULT, lcpl) >= 0 : H5Ocopy(ckpt, kept, f, snap, H5P_DEFAULT, H5P_DEFAULT) >= 0;
     }
     H5Pclose(lcpl);
+    if (f >= 0)
+      done = H5Fclose(f) >= 0 && done;
   }
-  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
-  PetscCheck(ok, comm, PETSC_ERR_FILE_WRITE, "checkpoint: cannot copy the snapshots of %s/snapshots.h5.partial", dir_.c_str());
+  PetscCallMPI(MPI_Bcast(&done, 1, MPI_INT, 0, comm_));
+  if (ok) {
+    fid_ = h5::open_parallel(comm_, path);
+    PetscCall(all_ok(comm_, fid_ >= 0, ok));
+  }
+  copied = ok && done;
+  PetscCheck(ok, comm_, PETSC_ERR_FILE_WRITE, "cannot reopen %s", path.c_str());
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapshotFile::restore(MPI_Comm comm, int64_t ckpt, const std::vector<double> &times) {
-  int rank, ok = 1;
+PetscErrorCode SnapshotFile::save(int64_t ckpt, std::vector<double> &times) {
+  bool copied;
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  if (rank == 0)
-    for (size_t k = 0; ok && k < times.size(); ++k) {
-      char src[48], dst[32];
-      std::snprintf(src, sizeof(src), "snapshots/snap_%03zu", k);
-      std::snprintf(dst, sizeof(dst), "snap_%03zu", k);
-      ok = H5Ocopy(ckpt, src, fid_, dst, H5P_DEFAULT, H5P_DEFAULT) >= 0;
-    }
-  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
-  PetscCheck(ok, comm, PETSC_ERR_FILE_READ, "-restart: cannot copy the checkpoint's snapshots into %s/snapshots.h5.partial",
+  times = times_;
+  PetscCall(copy_groups(ckpt, times_.size(), true, copied));
+  PetscCheck(copied, comm_, PETSC_ERR_FILE_WRITE, "checkpoint: cannot copy the snapshots of %s/snapshots.h5.partial",
+             dir_.c_str());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapshotFile::restore(int64_t ckpt, const std::vector<double> &times) {
+  bool copied;
+  PetscFunctionBeginUser;
+  PetscCall(copy_groups(ckpt, times.size(), false, copied));
+  PetscCheck(copied, comm_, PETSC_ERR_FILE_READ, "-restart: cannot copy the checkpoint's snapshots into %s/snapshots.h5.partial",
              dir_.c_str());
   times_ = times;
   PetscFunctionReturn(0);
@@ -208,7 +231,7 @@ PetscErrorCode SnapshotFile::restore(MPI_Comm comm, int64_t ckpt, const std::vec
 
 SnapshotFile::~SnapshotFile() {
   if (fid_ >= 0)
-    H5Fclose(fid_); // a run that did not end as asked leaves snapshots.h5.partial
+    H5Fclose(fid_); // a run that did not end as asked leaves snapshots.h5.partial (every rank is here: collective)
 }
 
 } // namespace icepd

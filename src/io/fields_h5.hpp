@@ -1,7 +1,10 @@
-// Point fields to HDF5 (rank 0 writes after a gather, points in lattice-key order): the final state (fields.h5) and damage
+// Point fields to HDF5 (every rank writes its block of rows through parallel HDF5, points in lattice-key order:
+// io/h5_util.hpp): the final state (fields.h5) and damage
 // snapshots at chosen times (snapshots.h5 with an XDMF index, snapshots.xmf, that ParaView opens).
 #pragma once
 #include <petscsys.h>
+
+#include "io/h5_util.hpp"
 
 #include <cstdint>
 #include <string>
@@ -32,13 +35,17 @@ public:
   PetscErrorCode commit(MPI_Comm comm);
   // A checkpoint holds the snapshots written so far (groups copied into snapshots/ of the HDF5
   // file ckpt, a hid_t on rank 0); a restart copies them back into a freshly opened file.
-  PetscErrorCode save(MPI_Comm comm, int64_t ckpt, std::vector<double> &times) const;
-  PetscErrorCode restore(MPI_Comm comm, int64_t ckpt, const std::vector<double> &times);
+  // Collective.
+  PetscErrorCode save(int64_t ckpt, std::vector<double> &times);
+  PetscErrorCode restore(int64_t ckpt, const std::vector<double> &times);
   ~SnapshotFile();
   size_t count() const { return times_.size(); }
 
 private:
-  int64_t fid_ = -1; // hid_t on rank 0
+  PetscErrorCode copy_groups(int64_t ckpt, size_t count, bool into_ckpt, bool &copied);
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  int64_t fid_ = -1; // hid_t, open on every rank
+  h5::RowPlan plan_; // this rank's rows
   std::string dir_;
   std::vector<double> times_;
   size_t n_ = 0; // points over all ranks

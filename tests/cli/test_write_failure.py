@@ -4,26 +4,44 @@ one error line naming the file, and no file may get its final name (every one st
 
 * 16 kB with fields.h5 on: fields.h5 is written first at the end and fails.
 * 8 kB with -write_fields 0: the CSV rows themselves fail mid-run (the stream's error flag).
+* The same 16 kB on 2 ranks: fields.h5 is written by both ranks at once (parallel HDF5), whose
+  MPI-IO crashes on a failed write, so rank 0 must have reserved its space first and failed there.
+* 600 kB with two snapshots of bar_tension (about 350 kB each with their metadata): the second
+  snapshot cannot be reserved mid-run.
 * A checkpoint on a 1,200 kB tmpfs (the output folder elsewhere): bar_tension's checkpoint is
   about 790 kB, so the first fits and the second cannot (its .partial beside the first): exit 1,
   one line naming the checkpoint, the first checkpoint kept whole (its step readable), no .partial.
 """
-import os, subprocess, sys, tempfile
+import os, re, subprocess, sys, tempfile
 from icepd_test import *
 
 if os.geteuid() != 0:
     print("SKIP: mounting a tmpfs needs root")
     sys.exit(77)
 mnt = tempfile.mkdtemp(prefix="icepd-tinyfs-")
-for size, extra in (("16k", []), ("8k", ["-write_fields", "0"])):
+def mpiexec_notes_cut(text):
+    """stderr without mpiexec's own notes (blocks between lines of dashes)."""
+    return re.sub(r"^-{20,}\n.*?^-{20,}\n", "", text, flags=re.S | re.M)
+
+
+MPI2 = ["mpiexec", "--oversubscribe", "--allow-run-as-root", "-n", "2", ICEPD]
+cases = (("16k", [], []), ("8k", ["-write_fields", "0"], []), ("16k", [], MPI2),
+         ("600k", ["-snapshot_times", "0.0002,0.0005"], []))
+for size, extra, launch in cases:
     if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=" + size, "tmpfs", mnt]).returncode != 0:
         print("SKIP: cannot mount a tmpfs here")
         sys.exit(77)
     try:
         out = os.path.join(mnt, "out")
-        p = run("-scene", "bar_tension", "-output_dir", out, "-monitor_progress", "0", "-monitor_energy_every", "1", *extra,
-                expect_ok=False)
-        err = [l for l in p.stderr.splitlines() if l.strip()]
+        args = ["-scene", "bar_tension", "-output_dir", out, "-monitor_progress", "0", "-monitor_energy_every", "1", *extra]
+        if launch:
+            p = subprocess.run(launch + args, text=True, capture_output=True, timeout=300)
+            size += " on 2 ranks"
+        else:
+            p = run(*args, expect_ok=False)
+        if extra and extra[0] == "-snapshot_times":
+            size += " with snapshots"
+        err = [l for l in mpiexec_notes_cut(p.stderr).splitlines() if l.strip()]
         files = sorted(os.listdir(out)) if os.path.isdir(out) else []
         check("%s disk: non-zero exit" % size, p.returncode != 0, "exit %d" % p.returncode)
         check("%s disk: one error line naming the file" % size,
