@@ -19,7 +19,7 @@
 namespace icepd {
 
 static const char *const kFormat = "icepd-checkpoint";
-static const long long kFormatVersion = 1;
+static const long long kFormatVersion = 2; // 2: per-point rows with row checksums (rows_sum), written in parallel
 
 PetscErrorCode Checkpointer::set_from_options(MPI_Comm comm, const std::string &output_dir) {
   char buf[PETSC_MAX_PATH_LEN];
@@ -146,18 +146,46 @@ PetscErrorCode Checkpointer::read(MPI_Comm comm) {
   long long words;
   PetscCall(in_.attr("mask_words", &words));
   pts_.words = (int)words;
-  PetscCall(in_.get("points/key", pts_.key));
-  PetscCall(in_.get("points/uv", pts_.uv, 6));
-  PetscCall(in_.get("points/bmask", pts_.bmask, (size_t)std::max(1, pts_.words)));
-  PetscCall(in_.get("points/brokenvol", pts_.brokenvol));
-  PetscCall(in_.get("points/damage", pts_.damage));
-  const size_t n = pts_.key.size();
-  PetscCheck(pts_.uv.size() == 6 * n && pts_.bmask.size() == (size_t)pts_.words * n && pts_.brokenvol.size() == n &&
-                 pts_.damage.size() == n && std::is_sorted(pts_.key.begin(), pts_.key.end()),
-             comm, PETSC_ERR_FILE_UNEXPECTED, "-restart %s: its point arrays do not match (%zu keys): a damaged checkpoint",
-             restart.c_str(), n);
-  PetscCall(PetscPrintf(comm, "IcePD restart from %s (IcePD %s, %lld rank(s)): %zu points\n", restart.c_str(), version.c_str(),
-                        ranks, n));
+  PetscCheck(pts_.words >= 1, comm, PETSC_ERR_FILE_UNEXPECTED, "-restart %s: its bond masks have %lld words a point: a damaged checkpoint",
+             restart.c_str(), words);
+  // this rank's block of the rows (every rank one, in rank order; Model::set_up sends them on to
+  // the owners of their points)
+  PetscMPIInt size, rank;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  const long long N = in_.rows_of("points/key");
+  PetscCheck(N >= 0, comm, PETSC_ERR_FILE_READ, "-restart %s: points/key is missing (a truncated or corrupted checkpoint)",
+             restart.c_str());
+  const unsigned long long first = (unsigned long long)((unsigned __int128)N * rank / size),
+                           rows = (unsigned long long)((unsigned __int128)N * (rank + 1) / size) - first;
+  unsigned long long total[6] = {0, 0, 0, 0, 0, 0};
+  PetscCall(in_.get_rows("points/key", first, rows, 1, pts_.key, &total[0]));
+  PetscCall(in_.get_rows("points/uv", first, rows, 6, pts_.uv, &total[1]));
+  PetscCall(in_.get_rows("points/bmask", first, rows, pts_.words, pts_.bmask, &total[2]));
+  PetscCall(in_.get_rows("points/brokenvol", first, rows, 1, pts_.brokenvol, &total[3]));
+  PetscCall(in_.get_rows("points/damage", first, rows, 1, pts_.damage, &total[4]));
+  pts_.has_accel = in_.has("points/accel");
+  total[5] = (unsigned long long)N;
+  if (pts_.has_accel)
+    PetscCall(in_.get_rows("points/accel", first, rows, 3, pts_.accel, &total[5]));
+  pts_.total = (unsigned long long)N;
+  // sorted within the block, and the blocks in order
+  int sorted = std::is_sorted(pts_.key.begin(), pts_.key.end()) && std::adjacent_find(pts_.key.begin(), pts_.key.end()) == pts_.key.end();
+  uint64_t ends[3] = {rows, rows ? pts_.key.front() : 0, rows ? pts_.key.back() : 0};
+  std::vector<uint64_t> all(3 * (size_t)size);
+  PetscCallMPI(MPI_Allgather(ends, 3, MPI_UINT64_T, all.data(), 3, MPI_UINT64_T, comm));
+  uint64_t last = 0;
+  bool any = false;
+  for (int q = 0; q < size; ++q)
+    if (all[3 * q]) {
+      sorted = sorted && (!any || all[3 * q + 1] > last);
+      last = all[3 * q + 2], any = true;
+    }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &sorted, 1, MPI_INT, MPI_MIN, comm));
+  PetscCheck(sorted && std::all_of(total, total + 6, [&](unsigned long long t) { return t == (unsigned long long)N; }), comm,
+             PETSC_ERR_FILE_UNEXPECTED, "-restart %s: its point arrays do not match (%lld keys): a damaged checkpoint", restart.c_str(), N);
+  PetscCall(PetscPrintf(comm, "IcePD restart from %s (IcePD %s, %lld rank(s)): %lld points\n", restart.c_str(), version.c_str(),
+                        ranks, N));
   PetscFunctionReturn(0);
 }
 
@@ -172,9 +200,9 @@ static uint64_t local_keys_sum(const Model &m) {
 
 PetscErrorCode Checkpointer::restore_model(Model &m) {
   PetscFunctionBeginUser;
-  PetscCheck(m.bonds.n_global == pts_.key.size(), m.comm, PETSC_ERR_USER_INPUT,
-             "-restart %s: the checkpoint has %zu points, this model %zu: a checkpoint of another model", restart.c_str(),
-             pts_.key.size(), m.bonds.n_global);
+  PetscCheck(m.bonds.n_global == pts_.total, m.comm, PETSC_ERR_USER_INPUT,
+             "-restart %s: the checkpoint has %llu points, this model %zu: a checkpoint of another model", restart.c_str(),
+             pts_.total, m.bonds.n_global);
   long long done, it, pairs;
   PetscCall(in_.attr("pairs_t0", &pairs)); // the bonds at set-up (a restart builds only the intact ones)
   m.bonds.pairs_global = (size_t)pairs;
@@ -251,9 +279,8 @@ PetscErrorCode Checkpointer::restore_ts(TS ts, Model &m) {
   PetscCall(pdverlet_get_rhs(ts, &G));
   PetscBool verlet;
   PetscCall(PetscObjectTypeCompare((PetscObject)ts, TSPDVERLET, &verlet));
-  if (verlet && in_.has("points/accel")) {
-    std::vector<double> acc;
-    PetscCall(in_.get("points/accel", acc, 3));
+  if (verlet && pts_.has_accel) { // pts_: this rank's points' rows since Model::set_up
+    const std::vector<double> &acc = pts_.accel;
     Vec X, Gn;
     PetscCall(TSGetSolution(ts, &X));
     PetscCall(VecDuplicate(X, &Gn));
@@ -341,9 +368,8 @@ PetscErrorCode Checkpointer::write(TS ts, Model &m, const std::vector<Monitor *>
   PetscCall(PetscTime(&now));
   CheckpointWriter w;
   PetscCall(w.create(m.comm, file));
-  PetscMPIInt size, rank;
+  PetscMPIInt size;
   PetscCallMPI(MPI_Comm_size(m.comm, &size));
-  PetscCallMPI(MPI_Comm_rank(m.comm, &rank));
   PetscReal dt;
   PetscCall(TSGetTimeStep(ts, &dt));
   w.attr("format", std::string(kFormat));
@@ -378,24 +404,28 @@ PetscErrorCode Checkpointer::write(TS ts, Model &m, const std::vector<Monitor *>
   w.attr("ledger_t_prev", L.t_prev);
   w.attr("wall_s", wall_before + (now - wall0));
   w.attr("monitors", (long long)mons.size());
-  // per point, in lattice-key order
+  // per point, in lattice-key order: each rank writes its block of the rows (io/h5_util.hpp)
   const size_t n = m.n_own();
   const int W = m.bonds.st.words();
   std::vector<uint64_t> key(n);
   for (size_t i = 0; i < n; ++i)
     key[i] = lattice_key(m.dec.ijk()[i]);
-  h5::KeyOrder order;
-  PetscCall(h5::key_order(m.comm, key.data(), n, order));
-  w.put("points/key", order.keys);
-  std::vector<double> all, acc(3 * n);
+  h5::RowPlan plan;
+  PetscCall(h5::row_plan(m.comm, key.data(), n, plan));
+  {
+    std::vector<uint64_t> kb;
+    PetscCall(h5::to_block(plan, key.data(), 1, 0, 1, kb));
+    w.put_rows("points/key", plan, kb, 1);
+  }
+  std::vector<double> block, acc(3 * n);
   {
     Vec X;
     const PetscScalar *x;
     PetscCall(TSGetSolution(ts, &X));
     PetscCall(VecGetArrayRead(X, &x));
-    PetscCall(h5::gather_rows(m.comm, order, x, n, 6, all));
+    PetscCall(h5::to_block(plan, x, 6, 0, 6, block));
     PetscCall(VecRestoreArrayRead(X, &x));
-    w.put("points/uv", all, 6);
+    w.put_rows("points/uv", plan, block, 6);
   }
   Vec G;
   PetscCall(pdverlet_get_rhs(ts, &G));
@@ -408,8 +438,8 @@ PetscErrorCode Checkpointer::write(TS ts, Model &m, const std::vector<Monitor *>
       for (int a = 0; a < 3; ++a)
         acc[3 * i + a] = g[6 * i + 3 + a];
     PetscCall(VecRestoreArrayRead(G, &g));
-    PetscCall(h5::gather_rows(m.comm, order, acc.data(), n, 3, all));
-    w.put("points/accel", all, 3);
+    PetscCall(h5::to_block(plan, acc.data(), 3, 0, 3, block));
+    w.put_rows("points/accel", plan, block, 3);
   }
   {
     PointSet::Field<PetscInt> mask;
@@ -418,29 +448,15 @@ PetscErrorCode Checkpointer::write(TS ts, Model &m, const std::vector<Monitor *>
     PetscCall(m.points.get("brokenvol", brk));
     PetscCall(m.points.get("damage", dmg));
     std::vector<uint32_t> bits;
-    PetscCall(h5::gather_rows(m.comm, order, (const uint32_t *)mask.data(), n, W, bits));
-    w.put("points/bmask", bits, (size_t)std::max(1, W));
-    PetscCall(h5::gather_rows(m.comm, order, brk.data(), n, 1, all));
-    w.put("points/brokenvol", all);
-    PetscCall(h5::gather_rows(m.comm, order, dmg.data(), n, 1, all));
-    w.put("points/damage", all);
+    PetscCall(h5::to_block(plan, (const uint32_t *)mask.data(), W, 0, W, bits));
+    w.put_rows("points/bmask", plan, bits, W);
+    PetscCall(h5::to_block(plan, brk.data(), 1, 0, 1, block));
+    w.put_rows("points/brokenvol", plan, block, 1);
+    PetscCall(h5::to_block(plan, dmg.data(), 1, 0, 1, block));
+    w.put_rows("points/damage", plan, block, 1);
   }
-  { // per rank: the repulsion list, as bytes
-    const std::string mine = m.repulsion.on ? m.repulsion.export_state(local_keys_sum(m)) : std::string();
-    int len = (int)mine.size();
-    std::vector<int> lens(size), displs(size, 0);
-    PetscCallMPI(MPI_Gather(&len, 1, MPI_INT, lens.data(), 1, MPI_INT, 0, m.comm));
-    long total = 0;
-    for (int r = 0; r < size; ++r)
-      displs[r] = (int)total, total += lens[r];
-    PetscCheck(total < INT_MAX, m.comm, PETSC_ERR_SUP, "checkpoint: the repulsion lists are %ld bytes, over the gather's 2^31",
-               total);
-    std::string every_rank(rank == 0 ? (size_t)total : 0, '\0');
-    PetscCallMPI(MPI_Gatherv(mine.data(), len, MPI_CHAR, every_rank.data(), lens.data(), displs.data(), MPI_CHAR, 0, m.comm));
-    if (rank == 0)
-      for (int r = 0; r < size; ++r)
-        w.put(("rank_" + std::to_string(r) + "/repulsion").c_str(), every_rank.substr(displs[r], lens[r]));
-  }
+  // per rank: the repulsion list, as bytes (rank_R/repulsion)
+  w.put_each("repulsion", m.repulsion.on ? m.repulsion.export_state(local_keys_sum(m)) : std::string());
   for (size_t k = 0; k < mons.size(); ++k)
     PetscCall(mons[k]->save(w, "monitor_" + std::to_string(k)));
   PetscCall(w.commit());

@@ -1,6 +1,7 @@
 // Checkpoint and restart (options -checkpoint_*, -restart).  A checkpoint is the whole state of a
-// run in one HDF5 file (io/checkpoint_h5.hpp), written atomically: per point, by lattice key (so it
-// restarts on any rank count), the state, the right-hand side the next step starts from, the
+// run in one HDF5 file (io/checkpoint_h5.hpp), written atomically by every rank at once: per
+// point, by lattice key (so it restarts on any rank count; each rank writes and reads a block of
+// the rows, and a restart sends each row to its point's owner), the state, the right-hand side the next step starts from, the
 // broken-bond bits, broken volume and damage; the time, step and stable step; the energy ledger;
 // every monitor's running state and file so far; per rank, the repulsion list (its order is the
 // order forces are summed in: a restart on the same decomposition is bit-identical); the options
@@ -37,7 +38,7 @@ public:
   // A restart, before the model is set up: opens the file, checks its format, version and model
   // options against this run's (one error naming the first that differs), reads the points.
   PetscErrorCode read(MPI_Comm comm);
-  const PointRestart *points() const {
+  PointRestart *points() {
     return restarting() ? &pts_ : nullptr;
   }
   // After Model::set_up: the stable step, the energy ledger and the repulsion list as they were.

@@ -32,16 +32,15 @@ static PetscErrorCode all_ok(MPI_Comm comm, bool mine, int &ok) {
   PetscFunctionReturn(0);
 }
 
-// Rank 0 reserves the bytes of rows x cols doubles and their metadata at the end of path
-// (h5_util.hpp: a full disk is then an error HDF5 never meets); `what` names the file.
-static PetscErrorCode reserve(MPI_Comm comm, const std::string &path, unsigned long long rows, int cols, bool probe,
-                              const std::string &what) {
+// Rank 0 reserves the first `upto` bytes of path (h5_util.hpp: a full disk is then an error HDF5
+// never meets; probe: before the file is created); `what` names the file.
+static PetscErrorCode reserve(MPI_Comm comm, const std::string &path, unsigned long long upto, bool probe, const std::string &what) {
   int rank;
   char why[128] = "";
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank == 0)
-    std::snprintf(why, sizeof(why), "%s", h5::reserve(path, 8ull * cols * rows + (1ull << 16), probe).c_str());
+    std::snprintf(why, sizeof(why), "%s", h5::reserve(path, upto, probe).c_str());
   PetscCallMPI(MPI_Bcast(why, sizeof(why), MPI_CHAR, 0, comm));
   PetscCheck(!why[0], comm, PETSC_ERR_FILE_WRITE, "cannot write %s: %s; it keeps its .partial name", what.c_str(), why);
   PetscFunctionReturn(0);
@@ -54,12 +53,13 @@ PetscErrorCode write_fields_h5(const PointData &p, double t, double dx, double d
   h5::RowPlan plan;
   PetscCall(h5::row_plan(p.comm, p.key, p.n, plan));
   const std::string tmp = path + ".partial";
-  PetscCall(reserve(p.comm, tmp, plan.total, 13, true, path));
+  const unsigned long long need = 8ull * 13 * plan.total + h5::reserve_margin(5);
+  PetscCall(reserve(p.comm, tmp, need, true, path));
   h5::quiet();
   const hid_t f = h5::create_parallel(p.comm, tmp); // collective: the same outcome on every rank
   bool mine = f >= 0;
   if (f >= 0)
-    PetscCall(reserve(p.comm, tmp, plan.total, 13, false, path));
+    PetscCall(reserve(p.comm, tmp, need, false, path));
   if (f >= 0) { // every rank makes every call (h5_util.hpp), whatever an earlier one returned
     PetscCall(put_field(f, "reference_position", plan, p.X0, 3, 0, 3, mine));
     PetscCall(put_field(f, "displacement", plan, p.uv, 6, 0, 3, mine));
@@ -86,12 +86,13 @@ PetscErrorCode SnapshotFile::open(const PointData &p, double dx, double delta, c
   PetscCall(h5::row_plan(p.comm, p.key, p.n, plan_)); // the points stay on their ranks from here on
   n_ = plan_.total;
   const std::string tmp = dir + "/snapshots.h5.partial";
-  PetscCall(reserve(p.comm, tmp, n_, 4, true, tmp));
+  reserved_ = 8ull * 4 * n_ + h5::reserve_margin(2);
+  PetscCall(reserve(p.comm, tmp, reserved_, true, tmp));
   h5::quiet();
   fid_ = h5::create_parallel(p.comm, tmp);
   bool mine = fid_ >= 0;
   if (fid_ >= 0)
-    PetscCall(reserve(p.comm, tmp, n_, 4, false, tmp));
+    PetscCall(reserve(p.comm, tmp, reserved_, false, tmp));
   if (fid_ >= 0) {
     PetscCall(put_field(fid_, "reference_position", plan_, p.X0, 3, 0, 3, mine));
     PetscCall(put_field(fid_, "volume", plan_, p.vol, 1, 0, 1, mine));
@@ -112,7 +113,8 @@ PetscErrorCode SnapshotFile::write(const PointData &p, double t) {
   for (size_t i = 0; i < p.n; ++i)
     for (int a = 0; a < 3; ++a)
       pos[3 * i + a] = p.X0[3 * i + a] + p.uv[6 * i + a];
-  PetscCall(reserve(p.comm, dir_ + "/snapshots.h5.partial", n_, 7, false, dir_ + "/snapshots.h5.partial"));
+  reserved_ += 8ull * 7 * n_ + h5::reserve_margin(3);
+  PetscCall(reserve(p.comm, dir_ + "/snapshots.h5.partial", reserved_, false, dir_ + "/snapshots.h5.partial"));
   char name[32];
   std::snprintf(name, sizeof(name), "snap_%03zu", times_.size());
   const hid_t g = H5Gcreate2(fid_, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -173,57 +175,64 @@ PetscErrorCode SnapshotFile::commit(MPI_Comm comm) {
   PetscFunctionReturn(0);
 }
 
-// The checkpoint file is rank 0's alone, so the copies between it and the snapshots go through a
-// serial opening of the snapshot file on rank 0: the parallel one is closed (collectively) for it
-// and opened again after.  into_ckpt: from the snapshot file to the checkpoint, else back.
-PetscErrorCode SnapshotFile::copy_groups(int64_t ckpt, size_t count, bool into_ckpt, bool &copied) {
-  int rank, ok = 1;
-  PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_rank(comm_, &rank));
-  const std::string path = dir_ + "/snapshots.h5.partial";
-  PetscCall(all_ok(comm_, H5Fclose(fid_) >= 0, ok));
-  fid_ = -1;
-  int done = ok;
-  if (rank == 0 && ok) {
-    const hid_t f = H5Fopen(path.c_str(), into_ckpt ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
-    done = f >= 0;
-    const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
-    H5Pset_create_intermediate_group(lcpl, 1);
-    for (size_t k = 0; done && k < count; ++k) {
-      char snap[32], kept[48];
-      std::snprintf(snap, sizeof(snap), "snap_%03zu", k);
-      std::snprintf(kept, sizeof(kept), "snapshots/snap_%03zu", k);
-      done = into_ckpt ? H5Ocopy(f, snap, ckpt, kept, H5P_DEFAULT, lcpl) >= 0 : H5Ocopy(ckpt, kept, f, snap, H5P_DEFAULT, H5P_DEFAULT) >= 0;
-    }
-    H5Pclose(lcpl);
-    if (f >= 0)
-      done = H5Fclose(f) >= 0 && done;
-  }
-  PetscCallMPI(MPI_Bcast(&done, 1, MPI_INT, 0, comm_));
-  if (ok) {
-    fid_ = h5::open_parallel(comm_, path);
-    PetscCall(all_ok(comm_, fid_ >= 0, ok));
-  }
-  copied = ok && done;
-  PetscCheck(ok, comm_, PETSC_ERR_FILE_WRITE, "cannot reopen %s", path.c_str());
-  PetscFunctionReturn(0);
-}
+// The snapshot datasets and their columns (snapshots.h5: snap_KKK/NAME).
+static const struct {
+  const char *name;
+  int ncol;
+} kSnapFields[] = {{"position", 3}, {"displacement", 3}, {"damage", 1}};
 
-PetscErrorCode SnapshotFile::save(int64_t ckpt, std::vector<double> &times) {
-  bool copied;
+PetscErrorCode SnapshotFile::save(CheckpointWriter &w, std::vector<double> &times) {
+  int ok = 1;
   PetscFunctionBeginUser;
   times = times_;
-  PetscCall(copy_groups(ckpt, times_.size(), true, copied));
-  PetscCheck(copied, comm_, PETSC_ERR_FILE_WRITE, "checkpoint: cannot copy the snapshots of %s/snapshots.h5.partial",
-             dir_.c_str());
+  bool mine = H5Fflush(fid_, H5F_SCOPE_GLOBAL) >= 0;
+  for (size_t k = 0; k < times_.size(); ++k)
+    for (const auto &f : kSnapFields) { // each rank its block of rows, from this file to the checkpoint
+      char src[48], dst[64];
+      std::snprintf(src, sizeof(src), "snap_%03zu/%s", k, f.name);
+      std::snprintf(dst, sizeof(dst), "snapshots/snap_%03zu/%s", k, f.name);
+      std::vector<double> block;
+      unsigned long long total = 0;
+      mine = h5::get_block(fid_, src, plan_.first, plan_.rows, f.ncol, block, &total) && total == plan_.total && mine;
+      block.resize((size_t)f.ncol * plan_.rows);
+      w.put_rows(dst, plan_, block, f.ncol);
+    }
+  PetscCall(all_ok(comm_, mine, ok));
+  if (!ok)
+    w.fail();
+  PetscCheck(ok, comm_, PETSC_ERR_FILE_WRITE, "checkpoint: cannot read the snapshots of %s/snapshots.h5.partial", dir_.c_str());
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapshotFile::restore(int64_t ckpt, const std::vector<double> &times) {
-  bool copied;
+PetscErrorCode SnapshotFile::restore(const CheckpointReader &r, const std::vector<double> &times) {
+  int ok = 1;
   PetscFunctionBeginUser;
-  PetscCall(copy_groups(ckpt, times.size(), false, copied));
-  PetscCheck(copied, comm_, PETSC_ERR_FILE_READ, "-restart: cannot copy the checkpoint's snapshots into %s/snapshots.h5.partial",
+  reserved_ += times.size() * (8ull * 7 * n_ + h5::reserve_margin(3));
+  PetscCall(reserve(comm_, dir_ + "/snapshots.h5.partial", reserved_, false, dir_ + "/snapshots.h5.partial"));
+  bool mine = true;
+  for (size_t k = 0; k < times.size(); ++k) {
+    char g[32];
+    std::snprintf(g, sizeof(g), "snap_%03zu", k);
+    const hid_t grp = H5Gcreate2(fid_, g, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    int made = grp >= 0, all;
+    PetscCallMPI(MPI_Allreduce(&made, &all, 1, MPI_INT, MPI_MIN, comm_));
+    PetscCheck(all, comm_, PETSC_ERR_FILE_WRITE, "-restart: cannot write %s/snapshots.h5.partial", dir_.c_str());
+    for (const auto &f : kSnapFields) {
+      char src[64];
+      std::snprintf(src, sizeof(src), "snapshots/snap_%03zu/%s", k, f.name);
+      std::vector<double> block;
+      unsigned long long total;
+      PetscCall(r.get_rows(src, plan_.first, plan_.rows, f.ncol, block, &total));
+      PetscCheck(total == plan_.total, comm_, PETSC_ERR_FILE_UNEXPECTED,
+                 "-restart %s: its snapshot %zu has %llu points, this model %llu", r.path().c_str(), k, total, plan_.total);
+      mine = h5::put_block(grp, f.name, plan_, block, f.ncol) && mine;
+    }
+    mine = attr(grp, "time", times[k]) && mine;
+    mine = H5Gclose(grp) >= 0 && mine;
+  }
+  mine = H5Fflush(fid_, H5F_SCOPE_GLOBAL) >= 0 && mine;
+  PetscCall(all_ok(comm_, mine, ok));
+  PetscCheck(ok, comm_, PETSC_ERR_FILE_WRITE, "-restart: cannot copy the checkpoint's snapshots into %s/snapshots.h5.partial",
              dir_.c_str());
   times_ = times;
   PetscFunctionReturn(0);

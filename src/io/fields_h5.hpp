@@ -4,6 +4,7 @@
 #pragma once
 #include <petscsys.h>
 
+#include "io/checkpoint_h5.hpp"
 #include "io/h5_util.hpp"
 
 #include <cstdint>
@@ -33,21 +34,20 @@ public:
   PetscErrorCode open(const PointData &p, double dx, double delta, const std::string &dir);
   PetscErrorCode write(const PointData &p, double t);
   PetscErrorCode commit(MPI_Comm comm);
-  // A checkpoint holds the snapshots written so far (groups copied into snapshots/ of the HDF5
-  // file ckpt, a hid_t on rank 0); a restart copies them back into a freshly opened file.
-  // Collective.
-  PetscErrorCode save(int64_t ckpt, std::vector<double> &times);
-  PetscErrorCode restore(int64_t ckpt, const std::vector<double> &times);
+  // A checkpoint holds the snapshots written so far (snapshots/snap_KKK/NAME, per-point rows); a
+  // restart writes them back into the freshly opened file.  Collective.
+  PetscErrorCode save(CheckpointWriter &w, std::vector<double> &times);
+  PetscErrorCode restore(const CheckpointReader &r, const std::vector<double> &times);
   ~SnapshotFile();
   size_t count() const { return times_.size(); }
 
 private:
-  PetscErrorCode copy_groups(int64_t ckpt, size_t count, bool into_ckpt, bool &copied);
   MPI_Comm comm_ = MPI_COMM_NULL;
   int64_t fid_ = -1; // hid_t, open on every rank
   h5::RowPlan plan_; // this rank's rows
   std::string dir_;
   std::vector<double> times_;
   size_t n_ = 0; // points over all ranks
+  unsigned long long reserved_ = 0; // bytes of the file reserved so far (h5_util.hpp: reserve)
 };
 } // namespace icepd

@@ -28,33 +28,6 @@ uint64_t fnv1a(const void *data, size_t bytes, uint64_t h) {
   return h;
 }
 
-int64_t create_in_memory(const std::string &name) {
-  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-  H5Pset_fapl_core(fapl, 1 << 20, 0);
-  const hid_t f = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
-  H5Pclose(fapl);
-  return f;
-}
-
-std::string write_image(int64_t fid, const std::string &path) {
-  std::vector<char> image;
-  const ssize_t size = H5Fflush(fid, H5F_SCOPE_GLOBAL) >= 0 ? H5Fget_file_image(fid, NULL, 0) : -1;
-  if (size > 0) {
-    image.resize((size_t)size);
-    if (H5Fget_file_image(fid, image.data(), image.size()) != size)
-      image.clear();
-  }
-  H5Fclose(fid); // in memory: it closes whatever happened before
-  if (image.empty())
-    return "HDF5 could not build it";
-  FILE *f = std::fopen(path.c_str(), "wb");
-  bool ok = f && std::fwrite(image.data(), 1, image.size(), f) == image.size() && std::fflush(f) == 0 && fsync(fileno(f)) == 0;
-  const int e = errno;
-  if (f)
-    ok = std::fclose(f) == 0 && ok;
-  return ok ? "" : std::string("a write failed: ") + std::strerror(e);
-}
-
 bool put(int64_t loc, const char *name, int64_t file_type, int64_t mem_type, const void *data, unsigned long long rows,
          unsigned long long ncol) {
   hsize_t dims[2] = {rows, ncol};
@@ -128,71 +101,6 @@ template <> hid_t h5_type<uint32_t>(bool file) {
 }
 template <> hid_t h5_type<uint64_t>(bool file) {
   return file ? H5T_STD_U64LE : H5T_NATIVE_UINT64;
-}
-
-// Rank order gather of n values a rank (MPI's int counts: refused past 2^31 - 1 values in all).
-template <class T> static PetscErrorCode gather(MPI_Comm comm, const T *local, size_t n_, std::vector<T> &all) {
-  int size, rank;
-  PetscFunctionBeginUser;
-  unsigned long long n64 = n_;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &n64, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm));
-  PetscCheck(n64 < (unsigned long long)INT_MAX, comm, PETSC_ERR_SUP,
-             "output: a field of %llu values is more than the gather to rank 0 can count (2^31 - 1); use -write_fields 0 "
-             "and no -snapshot_times or checkpoints for a run this large",
-             n64);
-  const int n = (int)n_;
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  std::vector<int> counts(size), displs(size, 0);
-  PetscCallMPI(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm));
-  int total = 0;
-  if (rank == 0)
-    for (int r = 0; r < size; ++r) {
-      displs[r] = total;
-      total += counts[r];
-    }
-  all.resize(rank == 0 ? total : 0);
-  PetscCallMPI(MPI_Gatherv(local, n, mpi_type<T>(), all.data(), counts.data(), displs.data(), mpi_type<T>(), 0, comm));
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode key_order(MPI_Comm comm, const uint64_t *keys, size_t n, KeyOrder &order) {
-  std::vector<uint64_t> all;
-  PetscFunctionBeginUser;
-  PetscCall(gather(comm, keys, n, all));
-  order.row.resize(all.size());
-  std::iota(order.row.begin(), order.row.end(), 0);
-  std::sort(order.row.begin(), order.row.end(), [&](size_t a, size_t b) { return all[a] < all[b]; });
-  order.keys.resize(all.size());
-  for (size_t k = 0; k < all.size(); ++k)
-    order.keys[k] = all[order.row[k]];
-  order.on = true;
-  PetscFunctionReturn(0);
-}
-
-template <class T>
-static PetscErrorCode gather_rows_t(MPI_Comm comm, const KeyOrder &order, const T *local, size_t n, int ncol, std::vector<T> &all) {
-  std::vector<T> g;
-  PetscFunctionBeginUser;
-  PetscCall(gather(comm, local, (size_t)ncol * n, g));
-  if (!order.on) {
-    all.swap(g);
-    PetscFunctionReturn(0);
-  }
-  all.resize(g.size());
-  for (size_t k = 0; k < order.row.size(); ++k)
-    for (int c = 0; c < ncol; ++c)
-      all[(size_t)ncol * k + c] = g[(size_t)ncol * order.row[k] + c];
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode gather_rows(MPI_Comm comm, const KeyOrder &order, const double *local, size_t n, int ncol,
-                           std::vector<double> &all) {
-  return gather_rows_t(comm, order, local, n, ncol, all);
-}
-PetscErrorCode gather_rows(MPI_Comm comm, const KeyOrder &order, const uint32_t *local, size_t n, int ncol,
-                           std::vector<uint32_t> &all) {
-  return gather_rows_t(comm, order, local, n, ncol, all);
 }
 
 PetscErrorCode row_plan(MPI_Comm comm, const uint64_t *keys, size_t n, RowPlan &plan) {
@@ -330,31 +238,35 @@ uint64_t rows_sum(const void *block, size_t rows, size_t row_bytes, unsigned lon
   return sum;
 }
 
-static hid_t mpio_fapl(MPI_Comm comm) {
+// Writers make every metadata call on every rank (collective metadata: faster, and required for
+// writes anyway); a reader may read metadata on one rank alone (a rank's own repulsion list).
+static hid_t mpio_fapl(MPI_Comm comm, bool write) {
   const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL);
-  H5Pset_all_coll_metadata_ops(fapl, 1);
-  H5Pset_coll_metadata_write(fapl, 1);
+  if (write) {
+    H5Pset_all_coll_metadata_ops(fapl, 1);
+    H5Pset_coll_metadata_write(fapl, 1);
+  }
   return fapl;
 }
 
 int64_t create_parallel(MPI_Comm comm, const std::string &path) {
-  const hid_t fapl = mpio_fapl(comm);
+  const hid_t fapl = mpio_fapl(comm, true);
   const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
   H5Pclose(fapl);
   return f;
 }
 
-int64_t open_parallel(MPI_Comm comm, const std::string &path) {
-  const hid_t fapl = mpio_fapl(comm);
-  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl);
+int64_t open_parallel(MPI_Comm comm, const std::string &path, bool write) {
+  const hid_t fapl = mpio_fapl(comm, write);
+  const hid_t f = H5Fopen(path.c_str(), write ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl);
   H5Pclose(fapl);
   return f;
 }
 
-template <class T>
-static bool put_block_t(int64_t loc, const char *name, const RowPlan &plan, const std::vector<T> &block, int ncol) {
-  hsize_t dims[2] = {plan.total, (hsize_t)ncol}, start[2] = {plan.first, 0}, count[2] = {plan.rows, (hsize_t)ncol};
+bool put_part(int64_t loc, const char *name, int64_t ftype, int64_t mtype, const void *data, unsigned long long total,
+              unsigned long long first, unsigned long long rows, int ncol) {
+  hsize_t dims[2] = {total, (hsize_t)ncol}, start[2] = {first, 0}, count[2] = {rows, (hsize_t)ncol};
   const int rank = ncol > 1 ? 2 : 1;
   const hid_t fs = H5Screate_simple(rank, dims, NULL);
   if (fs < 0)
@@ -364,16 +276,16 @@ static bool put_block_t(int64_t loc, const char *name, const RowPlan &plan, cons
   H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER); // every row is written
   H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
   bool ok = false;
-  const hid_t ds = H5Dcreate2(loc, name, h5_type<T>(true), fs, lcpl, dcpl, H5P_DEFAULT);
+  const hid_t ds = H5Dcreate2(loc, name, ftype, fs, lcpl, dcpl, H5P_DEFAULT);
   if (ds >= 0) { // collective: every rank writes, its block or nothing
-    hsize_t mdims[2] = {std::max<hsize_t>(plan.rows, 1), (hsize_t)ncol};
+    hsize_t mdims[2] = {std::max<hsize_t>(rows, 1), (hsize_t)ncol};
     const hid_t ms = H5Screate_simple(rank, mdims, NULL);
-    if (plan.rows) {
+    if (rows)
       ok = H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) >= 0;
-    } else {
+    else
       ok = H5Sselect_none(fs) >= 0 && H5Sselect_none(ms) >= 0;
-    }
-    ok = H5Dwrite(ds, h5_type<T>(false), ms, fs, dxpl, block.data()) >= 0 && ok;
+    if (total) // a dataset of no rows is written by nobody
+      ok = H5Dwrite(ds, mtype, ms, fs, dxpl, data) >= 0 && ok;
     H5Sclose(ms);
     ok = H5Dclose(ds) >= 0 && ok;
   }
@@ -381,6 +293,11 @@ static bool put_block_t(int64_t loc, const char *name, const RowPlan &plan, cons
   H5Pclose(dcpl);
   H5Pclose(dxpl);
   return H5Sclose(fs) >= 0 && ok;
+}
+
+template <class T>
+static bool put_block_t(int64_t loc, const char *name, const RowPlan &plan, const std::vector<T> &block, int ncol) {
+  return put_part(loc, name, h5_type<T>(true), h5_type<T>(false), block.data(), plan.total, plan.first, plan.rows, ncol);
 }
 
 bool put_block(int64_t loc, const char *name, const RowPlan &plan, const std::vector<double> &block, int ncol) {
@@ -451,12 +368,11 @@ bool get_block(int64_t loc, const char *name, unsigned long long first, unsigned
   return get_block_t(loc, name, first, rows, ncol, out, total);
 }
 
-std::string reserve(const std::string &path, unsigned long long bytes, bool probe) {
+std::string reserve(const std::string &path, unsigned long long upto, bool probe) {
   const int fd = open(path.c_str(), probe ? O_WRONLY | O_CREAT | O_TRUNC : O_WRONLY, 0644);
   if (fd < 0)
     return std::strerror(errno);
-  struct stat st;
-  int e = fstat(fd, &st) == 0 ? posix_fallocate(fd, st.st_size, (off_t)bytes) : errno;
+  int e = posix_fallocate(fd, 0, (off_t)upto);
   if (probe && ftruncate(fd, 0) != 0 && !e)
     e = errno;
   close(fd);

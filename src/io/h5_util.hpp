@@ -1,9 +1,7 @@
 // What the io layer's HDF5 writers share: plain datasets and attributes (each returns whether
-// every HDF5 call succeeded), HDF5's own error printing off, the gather of per-point rows to rank
-// 0 in lattice-key order (the checkpoint), and the collective form that no rank holds whole (the
-// point fields): the rows redistributed in lattice-key order, one contiguous block a rank,
-// written by all ranks at once through parallel HDF5.  Either way a file's point order does not
-// depend on the rank count.
+// every HDF5 call succeeded), HDF5's own error printing off, and per-point rows that no rank holds
+// whole: redistributed in lattice-key order, one contiguous block a rank, and written by all
+// ranks at once through parallel HDF5, so a file's point order does not depend on the rank count.
 #pragma once
 #include <petscsys.h>
 
@@ -24,28 +22,6 @@ bool attr(int64_t loc, const char *name, double value);
 bool attr(int64_t loc, const char *name, long long value);
 bool attr(int64_t loc, const char *name, const std::string &value);
 uint64_t fnv1a(const void *data, size_t bytes, uint64_t h = 1469598103934665603ull);
-
-// A file written whole: built in memory (HDF5's core driver, nothing on disk yet), then its image
-// written to `path` with fwrite, fflush and fsync.  A full disk is then an ordinary failed write:
-// HDF5 never holds a file it cannot close (through its disk driver, a failed H5Fclose on a full
-// disk crashed HDF5 at MPI_Finalize).  write_image closes fid whatever happens and returns "" or
-// what failed.
-int64_t create_in_memory(const std::string &name);
-std::string write_image(int64_t fid, const std::string &path);
-
-// The order of the points over all ranks by lattice key: rank 0 holds, for the k-th smallest key,
-// the row it has in the rank-order gather.  Collective.
-struct KeyOrder {
-  std::vector<uint64_t> keys; // rank 0: sorted
-  std::vector<size_t> row;    // rank 0: row[k] in the gather of the k-th key
-  bool on = false;
-};
-PetscErrorCode key_order(MPI_Comm comm, const uint64_t *keys, size_t n, KeyOrder &order);
-// Gathers n rows of ncol values (rank order), then puts them in key order when order.on.
-PetscErrorCode gather_rows(MPI_Comm comm, const KeyOrder &order, const double *local, size_t n, int ncol,
-                           std::vector<double> &all);
-PetscErrorCode gather_rows(MPI_Comm comm, const KeyOrder &order, const uint32_t *local, size_t n, int ncol,
-                           std::vector<uint32_t> &all);
 
 // The rows of a per-point file in lattice-key order over all ranks (rank order without keys), cut
 // into one contiguous block a rank: rank r writes rows [r N / P, (r + 1) N / P).  The block's
@@ -75,7 +51,11 @@ uint64_t rows_sum(const void *block, size_t rows, size_t row_bytes, unsigned lon
 // plan.total x ncol dataset, each rank its block, in one collective write.  Every rank must make
 // the same calls in the same order, whatever an earlier one returned.
 int64_t create_parallel(MPI_Comm comm, const std::string &path);
-int64_t open_parallel(MPI_Comm comm, const std::string &path);
+int64_t open_parallel(MPI_Comm comm, const std::string &path, bool write);
+// The low form of put_block: a total x ncol dataset of file type ftype, rows [first, first + rows)
+// from data (memory type mtype) on this rank.
+bool put_part(int64_t loc, const char *name, int64_t ftype, int64_t mtype, const void *data, unsigned long long total,
+              unsigned long long first, unsigned long long rows, int ncol);
 bool put_block(int64_t loc, const char *name, const RowPlan &plan, const std::vector<double> &block, int ncol);
 bool put_block(int64_t loc, const char *name, const RowPlan &plan, const std::vector<uint32_t> &block, int ncol);
 bool put_block(int64_t loc, const char *name, const RowPlan &plan, const std::vector<uint64_t> &block, int ncol);
@@ -90,11 +70,16 @@ bool get_block(int64_t loc, const char *name, unsigned long long first, unsigned
 // A dataset's row count (-1: none).  Not collective.
 long long rows_of(int64_t loc, const char *name);
 // A full disk must be an ordinary error: an MPI-IO write that fails inside HDF5 crashes it (a
-// segfault, measured with HDF5 1.10 on a full tmpfs).  So rank 0 reserves the bytes a write
-// needs before HDF5 makes it: `bytes` more at the end of `path` (posix_fallocate; HDF5 trims
-// the file to what it uses when it flushes).  probe: create `path` empty, reserve, and give the
-// space back (before H5Fcreate, which truncates).  Returns "" or why not.  Not collective.
-std::string reserve(const std::string &path, unsigned long long bytes, bool probe);
+// segfault, measured with HDF5 1.10 on a full tmpfs).  So rank 0 reserves the bytes a file will
+// need before HDF5 writes them: its first `upto` bytes allocated (posix_fallocate; the writer
+// counts them: its data so far and a margin for HDF5's metadata; HDF5 trims the file to what it
+// uses when it closes it).  probe: before H5Fcreate (which truncates): `path` created empty,
+// `upto` allocated and given back.  Returns "" or why not.  Not collective.
+std::string reserve(const std::string &path, unsigned long long upto, bool probe);
+// The margin a file's reservation adds for HDF5's metadata: 64 kB and 4 kB a dataset.
+inline unsigned long long reserve_margin(unsigned long long datasets) {
+  return (1ull << 16) + 4096ull * datasets;
+}
 
 } // namespace h5
 } // namespace icepd

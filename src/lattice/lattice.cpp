@@ -34,9 +34,11 @@ int Stencil::lookup(const Ijk &d) const {
 IjkRange lattice_index_range(const Box &b, const LatticeFrame &f) {
   const double dx = f.dx, *origin = f.origin;
   IjkRange r;
+  // An index past +-2^30 is clamped there (no lattice key holds it: callers refuse such a range).
+  const auto index = [](double q) { return (int32_t)std::max(-1073741824.0, std::min(1073741824.0, q)); };
   for (int a = 0; a < 3; ++a) { // centre (i + 1/2) dx + origin in [lo, hi)
-    r.lo[a] = (int32_t)std::ceil((b.lo[a] - origin[a]) / dx - 0.5 - kGeomTol);
-    r.hi[a] = (int32_t)std::ceil((b.hi[a] - origin[a]) / dx - 0.5 - kGeomTol);
+    r.lo[a] = index(std::ceil((b.lo[a] - origin[a]) / dx - 0.5 - kGeomTol));
+    r.hi[a] = index(std::ceil((b.hi[a] - origin[a]) / dx - 0.5 - kGeomTol));
   }
   if (f.turned()) { // the box's corners in lattice coordinates bound the indices in the plane
     r.lo[0] = r.lo[1] = INT32_MAX, r.hi[0] = r.hi[1] = INT32_MIN;
@@ -44,7 +46,7 @@ IjkRange lattice_index_range(const Box &b, const LatticeFrame &f) {
       const double x = (k & 1 ? b.hi[0] : b.lo[0]) - origin[0], y = (k & 2 ? b.hi[1] : b.lo[1]) - origin[1];
       const double q[2] = {(f.c * x + f.s * y) / dx - 0.5, (-f.s * x + f.c * y) / dx - 0.5};
       for (int a = 0; a < 2; ++a)
-        r.lo[a] = std::min(r.lo[a], (int32_t)std::floor(q[a]) - 1), r.hi[a] = std::max(r.hi[a], (int32_t)std::ceil(q[a]) + 2);
+        r.lo[a] = std::min(r.lo[a], index(std::floor(q[a]) - 1)), r.hi[a] = std::max(r.hi[a], index(std::ceil(q[a]) + 2));
     }
   }
   return r;

@@ -13,7 +13,9 @@ namespace icepd {
 
 using Ijk = std::array<int32_t, 3>;
 
-// A lattice index as one 64-bit key (21 bits an axis, offset by 2^20), for hash maps and sets.
+// A lattice index as one 64-bit key (21 bits an axis, offset by 2^20), for hash maps and sets:
+// unique for indices in [-2^20, 2^20) (kLatticeKeyHalf), which IceLattice::generate enforces.
+constexpr int32_t kLatticeKeyHalf = 1 << 20;
 inline uint64_t lattice_key(const Ijk &p) {
   return ((uint64_t)(uint32_t)(p[0] + (1 << 20)) << 42) | ((uint64_t)(uint32_t)(p[1] + (1 << 20)) << 21) |
          (uint64_t)(uint32_t)(p[2] + (1 << 20));

@@ -282,15 +282,30 @@ PetscErrorCode IceLattice::generate(MPI_Comm comm, std::vector<Ijk> &pts, const 
       cells *= std::max(0.0, std::ceil((b.hi[a] - b.lo[a]) / dx) + 1);
     n_est += cells;
   }
+  // Every index, with a horizon's margin for the ghosts, within the lattice keys' range.
+  const IjkRange u = index_range();
+  const int margin = (int)std::ceil(m) + 2;
+  for (int a = 0; a < 3; ++a)
+    PetscCheck(u.lo[a] >= -kLatticeKeyHalf + margin && u.hi[a] <= kLatticeKeyHalf - margin, comm, PETSC_ERR_USER_INPUT,
+               "-pd_dx %g m: the ice regions span lattice indices %d to %d along %c (from -pd_lattice_origin); allowed: %d to %d "
+               "(a lattice key holds 21 bits an axis), so at most about %.4g m from the origin: use a larger -pd_dx or move the "
+               "origin",
+               dx, (int)u.lo[a], (int)u.hi[a], "xyz"[a], -kLatticeKeyHalf + margin, kLatticeKeyHalf - margin,
+               (kLatticeKeyHalf - margin) * dx);
   const double family = 4.0 / 3.0 * M_PI * m * m * m;         // bonds of an interior point
   const double bytes = n_est * (5.0 * family / 2 + 12 + 400); // bond rows, the lattice list, fields and work
   const double node_bytes = distributed ? bytes * node_size / size : bytes;
   const double phys = (double)sysconf(_SC_PHYS_PAGES) * (double)sysconf(_SC_PAGESIZE);
-  PetscCheck(n_est < 2e9 && (phys <= 0 || node_bytes < 0.8 * phys), comm, PETSC_ERR_USER_INPUT,
+  // PETSc's index (PetscInt, 32 bits in Debian's petsc-dev) counts the solution vector's 6 values a point.
+  const double n_max = (double)PETSC_MAX_INT / 6;
+  PetscCheck(n_est < n_max && (phys <= 0 || node_bytes < 0.8 * phys), comm, PETSC_ERR_USER_INPUT,
              "-pd_dx %g m: the ice regions would hold about %.3g points, about %.3g GB (%.0f B a point at -pd_horizon_factor %g), "
              "%.3g GB for this machine's %d rank(s), and this machine has %.3g GB: use a larger -pd_dx or smaller regions%s",
              dx, n_est, bytes / 1e9, bytes / std::max(n_est, 1.0), m, node_bytes / 1e9, distributed ? node_size : 1, phys / 1e9,
-             n_est >= 2e9 ? " (PETSc's 32-bit indices hold fewer than 2^31 points)" : "");
+             n_est >= n_max ? (sizeof(PetscInt) == 4 ? " (PETSc's 32-bit indices count at most 357,913,941 points, 6 values each; a PETSc "
+                                                    "with 64-bit indices lifts that: cmake -DICEPD_PETSC64=ON, README)"
+                                                  : " (more than PETSc's 64-bit indices count)")
+                            : "");
   pts.clear();
   std::vector<uint64_t> held(regions.size());
   for (size_t r = 0; r < regions.size(); ++r) {

@@ -21,12 +21,19 @@
 namespace icepd {
 
 // A restart's per-point state, over all points in lattice-key order (app/checkpoint.cpp reads it).
+// A restart's points.  As read from the checkpoint, each rank holds a block of its rows (sorted by
+// key, the blocks in rank order: no rank holds them all); Model::set_up trades them so that each
+// rank then holds the rows of its own points, sorted by key (own = true).
 struct PointRestart {
   std::vector<uint64_t> key;            // sorted
   std::vector<double> uv;               // 6 a point: displacement (m), velocity (m/s)
   std::vector<uint32_t> bmask;          // words a point: the broken-bond bits
   std::vector<double> brokenvol, damage; // m^3, Eq. 8
+  std::vector<double> accel;            // 3 a point if has_accel: the right-hand side the next step starts from (m/s^2)
   int words = 0;
+  bool has_accel = false;
+  bool own = false;
+  unsigned long long total = 0; // points in the checkpoint
 };
 
 struct Model {
@@ -56,7 +63,7 @@ struct Model {
   // Points, decomposition, conditions, bonds, contact and repulsion stiffness, the stable limit.
   // scene: its name, for the set-up line.  restart (if given): the points' state is put back by
   // lattice key before the bonds are built, and the stable step is left to the checkpoint.
-  PetscErrorCode set_up(const char *scene, const PointRestart *restart = nullptr);
+  PetscErrorCode set_up(const char *scene, PointRestart *restart = nullptr);
   PetscErrorCode destroy();
 
   // First-order form of Eq. 1: g = (v, a(u)), a = (bond + contact + repulsion + body forces) / (S rho V).
@@ -99,7 +106,8 @@ private:
   PetscErrorCode warn_one_layer(const std::vector<Ijk> &pts) const;
   PetscErrorCode warn_mass_scale() const;
   PetscErrorCode cut_precracks(bool after_build);
-  PetscErrorCode restore_points(const PointRestart &r, bool after_build);
+  PetscErrorCode restore_points(PointRestart &r, bool after_build);
+  PetscErrorCode fetch_restart_rows(PointRestart &r) const;
   PetscErrorCode make_work_arrays(double *vmax);
   PetscErrorCode set_springs_and_step(double vmax, bool estimate);
   PetscErrorCode estimate_step();

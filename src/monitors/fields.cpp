@@ -82,7 +82,7 @@ public:
     PetscCall(file_.open(d, m_.lat.dx, m_.bonds.delta, dir));
     opened_ = true;
     if (resume_) // a restart: the snapshots the first run wrote, from the checkpoint
-      PetscCall(file_.restore(resume_->file(), resume_times_));
+      PetscCall(file_.restore(*resume_, resume_times_));
     PetscFunctionReturn(0);
   }
   PetscErrorCode observe(TS, PetscInt, PetscReal t, Vec X) override {
@@ -110,7 +110,7 @@ public:
     std::vector<double> written;
     PetscFunctionBeginUser;
     if (opened_)
-      PetscCall(file_.save(w.file(), written));
+      PetscCall(file_.save(w, written));
     w.put((at + "/times").c_str(), written);
     w.attr((at + ":next").c_str(), (long long)next_);
     PetscFunctionReturn(0);

@@ -170,7 +170,7 @@ if h5py:
     with h5py.File(d("version.h5"), "r+") as f:
         f.attrs.modify("format_version", 7)
     cases += [("a corrupted dataset", [], d("corrupt.h5"), "points/uv is missing, unreadable or fails its checksum"),
-              ("an unknown format version", [], d("version.h5"), "format version 7; this IcePD reads version 1 only")]
+              ("an unknown format version", [], d("version.h5"), "format version 7; this IcePD reads version 2 only")]
 os.makedirs(d("untouched"))
 open(d("untouched") + "/load.csv", "w").write("an earlier run's file\n")
 for what, extra, f, msg in cases:
