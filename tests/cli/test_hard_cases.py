@@ -1,5 +1,6 @@
 """Hard cases (issue 12): a rigid sphere fired through an ice plate at 10, 50 and 200 m/s; the same
-plate with a penalty 40 times stiffer; a sphere that starts overlapping the ice; a one-layer sheet.
+plate with a penalty 40 times stiffer; a sphere that starts overlapping the ice; a one-layer sheet;
+a sharp-edged punch; SUBOFF's thin stern fin cutting up through the sheet.
 
 The impacts:
 
@@ -143,6 +144,68 @@ err = [l for l in p.stderr.splitlines() if l.strip()]
 check("the same punch on a penalty 250 times softer: stopped by the penetration guard in one line naming the remedy",
       p.returncode == 1 and len(err) == 1 and "penetration guard tripped at step" in err[0] and "-contact_stiffness_factor" in err[0]
       and not os.path.exists(d + "/energy.csv"), err[0][:200] if err else "no message")
+
+# SUBOFF's top stern fin cutting up through the sheet: a thin wing section (NACA, about 3 dx thick
+# at dx = 0.01 m) whose leading and trailing edges and tip corners are sharp, so the normal that
+# pushes a point out jumps there.  The whole scene's ice and two-layer sheet over the fin only (x
+# 4.5 to 5.0 m, the fin's tip chord from 4.677 to 4.829 m in the plane y = 0.75 m), the long edges
+# fixed, real inertia, repulsion on, the fin tip 1 cm below the ice at t = 0 and rising at 0.25 m/s
+# (3.75 cm by 0.15 s: through the 2 cm sheet).  Checked: bounded, every point kept and finite, no
+# energy created (the balance only falls, by what broken bonds take), the sheet cut along the fin,
+# and no point through the fin: at 30 snapshots (the fin rises 1.25 mm between two) none is deeper
+# than dx/2 inside it, by the fin's shape computed here from the reference geometry (with a penalty
+# 1e5 times softer and the penetration guard off, 42 points are: the check can fail).  The fastest
+# point's speed is printed (measured: 1.9 m/s).
+FT = 0.3048
+
+
+def inside_fin(q, t, dx):
+    """Points deeper than dx/2 inside the top stern fin at time t, from ../shared/reference/suboff-
+    geometry.md, not from IcePD's code: the chord c(r) = -0.466308 r + 0.88859 ft, the NACA section's
+    half-thickness c h(x/c), the trailing edge 13.146284 ft from the bow, the tip at r = 0.8333 ft;
+    the bow at (0.82195, 0.75, -0.264 + 0.25 t) m, the fin in the plane y = 0.75 m above the axis."""
+    s = (q[:, 2] - (-0.264 + 0.25 * t)) / FT
+    c = -0.466308 * np.clip(s, 0, 0.8333333) + 0.88859
+    xle, xb = 13.146284 - c, (q[:, 0] - 0.82195) / FT
+    u = np.clip((xb - xle) / c, 0, 1)
+    h = np.maximum(0, 0.2969 * np.sqrt(u) - 0.1260 * u - 0.3516 * u**2 + 0.2852 * u**3 - 0.1045 * u**4)
+    d = np.maximum.reduce([np.abs(q[:, 1] - 0.75) / FT - c * h, s - 0.8333333, xle - xb, xb - 13.146284]) * FT
+    return d < -dx / 2
+
+
+d = outdir("fin")
+T_FIN = 0.15
+snaps = ",".join("%.6g" % (T_FIN * k / 30) for k in range(1, 31))
+p = run("-scene", "submarine_surfacing_strip", "-region_0_box", "4.5,0.45,0,5.0,1.05,0.02", "-bc_0_box", "4.5,0.45,0,5.0,0.49,0.02",
+        "-bc_1_box", "4.5,1.01,0,5.0,1.05,0.02", "-body_0_center", "0.82195,0.75,-0.264", "-pd_mass_scale", "1", "-pd_repulsion",
+        "-ts_max_time", T_FIN, "-snapshot_times", snaps, "-monitor_energy_every", "10", "-monitor_progress", "0", "-output_dir", d,
+        expect_ok=False)
+if p.returncode != 0:
+    check("SUBOFF's stern fin through the sheet: bounded", False, (p.stdout + p.stderr).strip().splitlines()[-1][:200])
+else:
+    E = read_csv(d + "/energy.csv")
+    with h5py.File(d + "/fields.h5") as f:
+        X0, x = f["reference_position"][...], f["reference_position"][...] + f["displacement"][...]
+        v, dmg = f["velocity"][...], f["damage"][...]
+    made = int([l.split(":")[1] for l in open(d + "/summary.txt") if l.startswith("points:")][0])
+    check("stern fin: every point kept and finite", len(x) == made and bool(np.isfinite(x).all() and np.isfinite(v).all()),
+          "%d of %d points" % (len(x), made))
+    check("stern fin: no energy created (balance <= 1e-3 of the work)", max(E["balance_J"]) <= 1e-3 * E["external_work_J"][-1],
+          "largest balance %.3g J of %.3g J of work" % (max(E["balance_J"]), E["external_work_J"][-1]))
+    # cut along the fin: a point beside the cut loses the bonds across it, about half its family
+    # (measured: 0.419 to 0.602 on the 60 points within 1 dx of the fin's plane along its chord)
+    beside = (np.abs(X0[:, 1] - 0.75) < 0.01) & (X0[:, 0] > 4.68) & (X0[:, 0] < 4.83)
+    check("stern fin: the sheet is cut along the fin (damage >= 0.3 beside its plane)", beside.any() and dmg[beside].min() >= 0.3,
+          "%d points, least damage %.3f" % (beside.sum(), dmg[beside].min() if beside.any() else -1))
+    deepest = 0
+    with h5py.File(d + "/snapshots.h5") as f:
+        for k in range(30):
+            g = f["snap_%03d" % k]
+            deepest = max(deepest, int(inside_fin(g["position"][...], g.attrs["time"], 0.01).sum()))
+    check("stern fin: no point deeper than dx/2 inside the fin at any of 30 snapshots", deepest == 0,
+          "%d points inside" % deepest)
+    print("stern fin: fastest point %.3g m/s at the end, %d bonds broken, balance %.3g J of %.3g J of work" %
+          (np.linalg.norm(v, axis=1).max(), E["broken_bonds"][-1], E["balance_J"][-1], E["external_work_J"][-1]))
 
 # one layer through the thickness
 for dx, warn in ((0.02, True), (0.01, False)):
