@@ -109,6 +109,19 @@ FamilyStats build_bond_family(const Stencil &st, size_t n_own, const std::vector
   return stats;
 }
 
+void bond_inverse_lengths(BondCSR &g, size_t n_own, const Ijk *ijk, const LatticeFrame &f) {
+  g.ixb.assign(g.nbr.size(), 0.0);
+  for (size_t i = 0; i < n_own; ++i) {
+    double xi[3], xj[3];
+    f.position(ijk[i], xi);
+    for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b) {
+      f.position(ijk[g.nbr[b]], xj);
+      const double dx = xj[0] - xi[0], dy = xj[1] - xi[1], dz = xj[2] - xi[2];
+      g.ixb[b] = 1.0 / std::sqrt(dx * dx + dy * dy + dz * dz); // as the kernels form r: s = 0 exactly at rest
+    }
+  }
+}
+
 size_t commit_broken_bonds(const Stencil &st, size_t n_own, const Ijk *ijk, const double *vol, std::vector<BondRef> &over,
                            BondCSR &g, uint32_t *mask, double *broken_vol) {
   const int W = st.words();
@@ -130,6 +143,7 @@ size_t commit_broken_bonds(const Stencil &st, size_t n_own, const Ijk *ijk, cons
     std::rotate(g.nbr.begin() + b, g.nbr.begin() + b + 1, g.nbr.begin() + last + 1);
     std::rotate(g.cls.begin() + b, g.cls.begin() + b + 1, g.cls.begin() + last + 1);
     if (!g.corr.empty()) std::rotate(g.corr.begin() + b, g.corr.begin() + b + 1, g.corr.begin() + last + 1);
+    if (!g.ixb.empty()) std::rotate(g.ixb.begin() + b, g.ixb.begin() + b + 1, g.ixb.begin() + last + 1);
     g.count[i]--;
   }
   const size_t n = over.size();

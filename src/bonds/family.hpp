@@ -32,6 +32,11 @@ FamilyStats build_bond_family(const Stencil &st, size_t n_own, const std::vector
 // Commit the bonds in `over` (from one evaluation, in the order the kernel found them):
 // mark both ends' masks, add to both ends' broken volume, and swap the bond out of its row.
 // Returns the number of pairs broken.
+// On a perturbed lattice (LatticeFrame::perturbed) each stored bond's own 1/|xi| from its ends'
+// positions (g.ixb; ijk: the local points, ghosts included); the kernels then use it instead of
+// the bond class's.
+void bond_inverse_lengths(BondCSR &g, size_t n_own, const Ijk *ijk, const LatticeFrame &f);
+
 size_t commit_broken_bonds(const Stencil &st, size_t n_own, const Ijk *ijk, const double *vol, std::vector<BondRef> &over,
                            BondCSR &g, uint32_t *mask, double *broken_vol);
 

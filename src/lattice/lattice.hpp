@@ -37,20 +37,40 @@ inline bool box_contains(const Box &b, const double p[3], double dx) {
   return true;
 }
 
-// Where the lattice sits: x = origin + R (ijk + 1/2) dx, R the turn by angle a about z
-// (c = cos a, s = sin a).  The regions, structures and boundaries stay in world coordinates, so
+// A point's offset from its lattice site, in [-1, 1)^3: three 21-bit fields of a SplitMix64 hash
+// of its lattice key and a seed, so it is the same on any rank count and in any order.
+inline void lattice_jitter(uint64_t key, uint64_t seed, double e[3]) {
+  uint64_t z = key + seed * 0x9e3779b97f4a7c15ull + 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  z ^= z >> 31;
+  for (int a = 0; a < 3; ++a)
+    e[a] = (double)((z >> (21 * a)) & 0x1fffff) / (double)(1 << 20) - 1.0;
+}
+
+// Where the lattice sits: x = origin + R (ijk + 1/2 + p e(ijk)) dx, R the turn by angle a about z
+// (c = cos a, s = sin a), p e the perturbation (p = perturb, e from lattice_jitter; 0 by default:
+// the regular lattice).  The regions, structures and boundaries stay in world coordinates, so
 // turning the lattice turns the grid under a fixed plate.
 struct LatticeFrame {
   double dx = 1, origin[3] = {0, 0, 0};
   double c = 1, s = 0;
+  double perturb = 0;     // the largest offset from a site along each axis, in dx
+  uint64_t perturb_seed = 0;
   bool turned() const { return s != 0 || c != 1; }
+  bool perturbed() const { return perturb != 0; }
   void position(const Ijk &q, double x[3]) const {
-    const double a = (q[0] + 0.5) * dx, b = (q[1] + 0.5) * dx;
+    double e[3] = {0, 0, 0};
+    if (perturb != 0) {
+      lattice_jitter(lattice_key(q), perturb_seed, e);
+      for (int k = 0; k < 3; ++k) e[k] *= perturb;
+    }
+    const double a = (q[0] + 0.5 + e[0]) * dx, b = (q[1] + 0.5 + e[1]) * dx;
     x[0] = origin[0] + c * a - s * b;
     x[1] = origin[1] + s * a + c * b;
-    x[2] = origin[2] + (q[2] + 0.5) * dx;
+    x[2] = origin[2] + (q[2] + 0.5 + e[2]) * dx;
   }
-  void vector(const Ijk &d, double v[3]) const { // dx R d: a bond's reference vector
+  void vector(const Ijk &d, double v[3]) const { // dx R d: a bond's reference vector on the regular lattice
     v[0] = dx * (c * d[0] - s * d[1]);
     v[1] = dx * (s * d[0] + c * d[1]);
     v[2] = dx * d[2];

@@ -42,6 +42,7 @@ PetscErrorCode BondSystem::set_from_options(MPI_Comm comm) {
 
 void BondSystem::set_constants(const Material &mat, const IceLattice &lat) {
   delta = lat.delta();
+  frame_ = lat.frame();
   // Eq. 3, with -pd_section_fill's factor on E; not on s0 (Eq. 7): the fracture energy per lattice
   // area scales as E does, so s0 stays the material's
   c = pmb_micromodulus(mat.section * mat.E, mat.nu, delta);
@@ -82,6 +83,8 @@ PetscErrorCode BondSystem::build(const PointSet &pts, const Decomposition &dec, 
   }
   PetscCheck(!fs.too_many, PETSC_COMM_SELF, PETSC_ERR_SUP,
              "more than 2^32 - 1 bonds on one rank (the bond rows' 32-bit starts): use more ranks or a larger -pd_dx");
+  if (frame_.perturbed())
+    bond_inverse_lengths(g_, n_own, dec.ijk().data(), frame_);
   corr_max = 1;
   if (surface_correction == SurfaceCorrection::directional) {
     double gmin;
@@ -163,9 +166,9 @@ PetscErrorCode BondSystem::choose_kernel(MPI_Comm comm, const Decomposition &dec
   const LatticeFrame frame = lat.frame();
   PetscFunctionBeginUser;
   const std::string why =
-      kernel == BondKernel::csr
-          ? std::string("-pd_bond_kernel csr")
-          : lattice_sweep_unsuitable(dec.n_local(), dec.ijk(), vol.data(), surface_correction != SurfaceCorrection::none, 4.0);
+      kernel == BondKernel::csr ? std::string("-pd_bond_kernel csr")
+      : frame.perturbed()       ? std::string("-pd_lattice_perturb: every bond its own length")
+                                : lattice_sweep_unsuitable(dec.n_local(), dec.ijk(), vol.data(), surface_correction != SurfaceCorrection::none, 4.0);
   int ok = why.empty(), all = ok;
   PetscCallMPI(MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, comm)); // one kernel on every rank
   use_sweep = all;

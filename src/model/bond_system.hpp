@@ -82,6 +82,7 @@ public:
 private:
   PetscErrorCode report(MPI_Comm comm, const FamilyStats &fs, const Decomposition &dec);
   BondCSR g_;
+  LatticeFrame frame_;        // where the points sit (a perturbed lattice: every bond its own |xi|)
   LatticeSweep sweep_;
   std::vector<BondRef> over_; // scratch of the last evaluation
   size_t n_local_ = 0;        // owned points and ghosts

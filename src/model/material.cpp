@@ -125,6 +125,13 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
                  "Lattice turned about z by this angle under the ice regions, structures and boundaries, which stay put: "
                  "cracks that turn with it follow the grid; 0 <= a < 90 (degrees)",
                  &angle_deg, NULL);
+  ICEPD_OPT_REAL("-pd_lattice_perturb",
+                 "Each point moved off its lattice site by a random offset of up to this fraction of dx along each axis "
+                 "(uniform, the same on any rank count; volumes dx^3 kept, bonds as on the lattice, each with its own |xi|): "
+                 "cracks that stay on the sites' lines follow the grid; 0 <= p <= 0.25 (dx)",
+                 &perturb, NULL);
+  ICEPD_OPT_INT("-pd_lattice_perturb_seed", "Seed of -pd_lattice_perturb's offsets (another seed, another lattice); >= 0", &perturb_seed,
+                NULL);
   for (int kind = 0; kind < 2; ++kind) // -region_N_*: the ice is their union; -notch_N_*: cut out of it
     for (int r = 0; r < kMaxNumbered; ++r) {
       char pre[64];
@@ -194,6 +201,9 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
   ICEPD_CHECK_RANGE(dx > 0, "-pd_dx", dx, "> 0 m");
   ICEPD_CHECK_RANGE(m >= 1 && m <= 15, "-pd_horizon_factor", m, "1 <= m <= 15");
   ICEPD_CHECK_RANGE(angle_deg >= 0 && angle_deg < 90, "-pd_lattice_angle", angle_deg, "0 <= a < 90 degrees (the lattice repeats every 90)");
+  ICEPD_CHECK_RANGE(perturb >= 0 && perturb <= 0.25, "-pd_lattice_perturb", perturb,
+                    "0 <= p <= 0.25 (dx: two points stay at least half a spacing apart)");
+  ICEPD_CHECK_RANGE(perturb_seed >= 0, "-pd_lattice_perturb_seed", (double)perturb_seed, ">= 0");
   if (has_sheet) {
     Box b = sheet;
     if (sheet_edges == SheetEdges::fixed)
@@ -367,6 +377,8 @@ LatticeFrame IceLattice::frame() const {
   f.dx = dx;
   for (int a = 0; a < 3; ++a) f.origin[a] = origin[a];
   if (angle_deg != 0) f.c = std::cos(angle_deg * M_PI / 180), f.s = std::sin(angle_deg * M_PI / 180);
+  f.perturb = perturb;
+  f.perturb_seed = (uint64_t)perturb_seed;
   return f;
 }
 

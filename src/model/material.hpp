@@ -46,6 +46,8 @@ struct IceLattice {
   double origin[3] = {0, 0, 0};
   bool origin_set = false; // -pd_lattice_origin given
   double angle_deg = 0; // the lattice turned about z under the world-fixed regions (degrees)
+  double perturb = 0;   // each point moved off its site by up to this many dx along each axis (LatticeFrame)
+  PetscInt perturb_seed = 1;
   // A box's extent is a whole number of cells only when dx divides it: -pd_dx_fill changes dx to
   // the nearest spacing that fills region 0's extent along an axis (a beam's height exact) and
   // centres the cells in region 0 (unless -pd_lattice_origin is given), and

@@ -27,6 +27,16 @@ PetscErrorCode Model::set_from_options() {
   PetscCall(structures.set_from_options(comm));
   PetscCall(repulsion.set_from_options(comm));
   PetscCall(step.set_from_options(comm));
+  // a perturbed lattice's bonds have their own lengths: the directional correction's factors and
+  // the lattice's stable-step bound are the regular lattice's
+  PetscCheck(lat.perturb == 0 || bonds.surface_correction == SurfaceCorrection::none, comm, PETSC_ERR_USER_INPUT,
+             "-pd_lattice_perturb %g with -pd_surface_correction directional: the correction is the regular lattice's; allowed: "
+             "one or the other",
+             lat.perturb);
+  PetscCheck(lat.perturb == 0 || step.limit_rule == DtLimit::lanczos, comm, PETSC_ERR_USER_INPUT,
+             "-pd_lattice_perturb %g with -pd_dt_limit %s: that bound is the regular lattice's; allowed: lanczos (the model's own "
+             "operator, perturbed or not)",
+             lat.perturb, kDtLimitNames[(int)step.limit_rule]);
   PetscCall(ledger.set_from_options(comm));
   PetscCall(dec.set_from_options(comm));
   conditions.add_fixed(lat.clamped_bands());

@@ -30,7 +30,12 @@ size_t BondCSR::intact() const {
   return s;
 }
 
-template <bool kCorr>
+// 1/|xi| of bond b: its own on a perturbed lattice, its class's on the regular one.
+static inline double inv_len(const BondCSR &g, const PMBKernelParams &p, size_t b) {
+  return g.ixb.empty() ? p.inv_xi[g.cls[b]] : g.ixb[b];
+}
+
+template <bool kCorr, bool kXi>
 static void bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *__restrict y4, double *__restrict f4,
                         std::vector<BondRef> *over) {
   const float *__restrict corr = g.corr.data();
@@ -49,6 +54,7 @@ static void bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, co
     const uint32_t *__restrict rnbr = nbr + b0;
     const uint8_t *__restrict rcls = cls + b0;
     const float *__restrict rcorr = kCorr ? corr + b0 : nullptr;
+    const double *__restrict rixb = kXi ? g.ixb.data() + b0 : nullptr;
     if ((int)broke.size() < nb) broke.resize(nb);
     uint8_t *__restrict rbroke = broke.data();
     // A row's partners are distinct, so its bonds are independent: the loop vectorises
@@ -58,7 +64,7 @@ static void bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, co
       const int j4 = 4 * (int)rnbr[b]; // signed: lets the compiler gather (set-up checks 4 n_local < 2^31)
       const double dx = y4[j4] - xi, dy = y4[j4 + 1] - yi, dz = y4[j4 + 2] - zi;
       const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double ix = inv_xi[rcls[b]];
+      const double ix = kXi ? rixb[b] : inv_xi[rcls[b]];
       const double s = r * ix - 1.0;                                        // Eq. 4
       const bool intact = s < s0;                                           // Eq. 6: no force once s reaches s0
       double t = intact ? p.cb[rcls[b]] * Vi * y4[j4 + 3] * (ix - 1.0 / r) : 0.0; // Eq. 2 times V_i V_j, over |eta + xi|
@@ -83,8 +89,11 @@ static void bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, co
 
 void pmb_bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4, double *f4,
                      std::vector<BondRef> *over) {
-  if (g.corr.empty()) bond_forces<false>(n, g, p, y4, f4, over);
-  else bond_forces<true>(n, g, p, y4, f4, over);
+  if (!g.ixb.empty()) {
+    if (g.corr.empty()) bond_forces<false, true>(n, g, p, y4, f4, over);
+    else bond_forces<true, true>(n, g, p, y4, f4, over);
+  } else if (g.corr.empty()) bond_forces<false, false>(n, g, p, y4, f4, over);
+  else bond_forces<true, false>(n, g, p, y4, f4, over);
 }
 
 double pmb_strain_energy(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4) {
@@ -96,10 +105,11 @@ double pmb_strain_energy(size_t n, const BondCSR &g, const PMBKernelParams &p, c
       const uint32_t j = g.nbr[b];
       const double dx = y4[4 * j] - y4[4 * i], dy = y4[4 * j + 1] - y4[4 * i + 1], dz = y4[4 * j + 2] - y4[4 * i + 2];
       const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double s = r * p.inv_xi[g.cls[b]] - 1.0;
+      const double ix = inv_len(g, p, b), s = r * ix - 1.0;
       // Eq. 3; a pair with a ghost is also counted by the ghost's owner, so each rank takes half
       if (s < p.s0)
-        wi += (j < n ? 1.0 : 0.5) * p.cb[g.cls[b]] * s * s * p.xi[g.cls[b]] * y4[4 * j + 3] * (g.corr.empty() ? 1.0 : g.corr[b]);
+        wi += (j < n ? 1.0 : 0.5) * p.cb[g.cls[b]] * s * s * (g.ixb.empty() ? p.xi[g.cls[b]] : 1.0 / ix) * y4[4 * j + 3] *
+              (g.corr.empty() ? 1.0 : g.corr[b]);
     }
     w += 0.5 * Vi * wi;
   }
@@ -112,7 +122,7 @@ double pmb_max_stretch(size_t n, const BondCSR &g, const PMBKernelParams &p, con
     for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b) {
       const uint32_t j = g.nbr[b];
       const double dx = y4[4 * j] - y4[4 * i], dy = y4[4 * j + 1] - y4[4 * i + 1], dz = y4[4 * j + 2] - y4[4 * i + 2];
-      const double s = std::sqrt(dx * dx + dy * dy + dz * dz) * p.inv_xi[g.cls[b]] - 1.0;
+      const double s = std::sqrt(dx * dx + dy * dy + dz * dz) * inv_len(g, p, b) - 1.0;
       if (s > smax && s < below) smax = s;
     }
   return smax;
@@ -123,7 +133,7 @@ void pmb_stiffness_sum(size_t n, const BondCSR &g, const PMBKernelParams &p, con
   for (size_t i = 0; i < n; ++i)
     for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b) {
       const uint32_t j = g.nbr[b];
-      const double k = p.cb[g.cls[b]] * p.inv_xi[g.cls[b]] * (g.corr.empty() ? 1.0 : g.corr[b]);
+      const double k = p.cb[g.cls[b]] * inv_len(g, p, b) * (g.corr.empty() ? 1.0 : g.corr[b]);
       sum[i] += k * vol[j];
       if (j < n) sum[j] += k * vol[i]; // a ghost partner's own sum is its owner's business
     }

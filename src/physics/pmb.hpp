@@ -23,6 +23,7 @@ struct BondCSR {
   std::vector<uint32_t> nbr;   // partner's local index (owned or ghost)
   std::vector<uint8_t> cls;    // |xi|^2 / dx^2, an integer on the lattice: indexes PMBKernelParams::inv_xi
   std::vector<float> corr;     // per-bond stiffness factor (surface correction), empty when off
+  std::vector<double> ixb;     // per-bond 1/|xi| (1/m) on a perturbed lattice; empty on the regular one (then by class)
   size_t intact() const;
 };
 
