@@ -40,16 +40,17 @@ for c in "$@"; do
     cyl050_float)  run $c -scene cylinder_penetration_dx050 -sheet_edges free -sheet_foundation 1.005e4 ;;
     cyl033_float)  run $c -scene cylinder_penetration_dx033 -sheet_edges free -sheet_foundation 1.005e4 ;;
     # the lattice's points moved off their sites (issue 13): do the cracks still follow the grid's
-    # lines?  The CSR kernel in double (the sweep needs the regular lattice), so the references run
-    # on it too; the cylinder seated (moved down until the nearest point is at the contact radius),
-    # since a perturbed bottom layer would otherwise start pressed.
-    cyl050_csr_turn0)    run $c -scene cylinder_penetration_dx050 -pd_bond_kernel csr -pd_bond_precision double -body_0_seat 0,0,1 ;;
-    cyl050_csr_turn22)   run $c -scene cylinder_penetration_dx050 -pd_bond_kernel csr -pd_bond_precision double -body_0_seat 0,0,1 -pd_lattice_angle 22.5 ;;
-    cyl050_p10_turn0)    run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -body_0_seat 0,0,1 -pd_lattice_perturb 0.1 ;;
-    cyl050_p05_turn22)   run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.05 ;;
-    cyl050_p05s2_turn22) run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.05 -pd_lattice_perturb_seed 2 ;;
-    cyl050_p10_turn22)   run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.1 ;;
-    cyl050_p20_turn22)   run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.2 ;;
+    # lines?  The CSR kernel in double (the sweep needs the regular lattice) and no repulsion (its
+    # contact distance is the regular lattice's), so the references run so too; the cylinder
+    # seated (moved down until the nearest point is at the contact radius), since a perturbed
+    # bottom layer would otherwise start pressed.
+    cyl050_csr_turn0)    run $c -scene cylinder_penetration_dx050 -pd_bond_kernel csr -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 ;;
+    cyl050_csr_turn22)   run $c -scene cylinder_penetration_dx050 -pd_bond_kernel csr -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_angle 22.5 ;;
+    cyl050_p10_turn0)    run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_perturb 0.1 ;;
+    cyl050_p05_turn22)   run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.05 ;;
+    cyl050_p05s2_turn22) run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.05 -pd_lattice_perturb_seed 2 ;;
+    cyl050_p10_turn22)   run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.1 ;;
+    cyl050_p20_turn22)   run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.2 ;;
     cyl033_turn0)  run $c -scene cylinder_penetration_dx033 ;;
     cyl033_turn22) run $c -scene cylinder_penetration_dx033 -pd_lattice_angle 22.5 ;;
     cyl033_t1)    run $c -scene cylinder_penetration_dx033 ;;

@@ -13,21 +13,20 @@
 
 namespace icepd {
 
-// The checksum of a dataset is a root attribute ("a/b" -> "a:b.fnv1a").
-static std::string sum_name(const char *name) {
+// The checksum of a dataset is a root attribute ("a/b" -> "a:b.fnv1a" for a whole dataset's
+// FNV-1a, "a:b.rows_sum" for per-point rows' h5::rows_sum).
+static std::string checksum_name(const char *name, const char *kind) {
   std::string s(name);
   for (char &c : s)
     if (c == '/')
       c = ':';
-  return s + ".fnv1a";
+  return s + kind;
 }
-
+static std::string sum_name(const char *name) {
+  return checksum_name(name, ".fnv1a");
+}
 static std::string rows_sum_name(const char *name) {
-  std::string s(name);
-  for (char &c : s)
-    if (c == '/')
-      c = ':';
-  return s + ".rows_sum";
+  return checksum_name(name, ".rows_sum");
 }
 
 PetscErrorCode CheckpointWriter::create(MPI_Comm comm, const std::string &path) {

@@ -37,6 +37,11 @@ PetscErrorCode Model::set_from_options() {
              "-pd_lattice_perturb %g with -pd_dt_limit %s: that bound is the regular lattice's; allowed: lanczos (the model's own "
              "operator, perturbed or not)",
              lat.perturb, kDtLimitNames[(int)step.limit_rule]);
+  PetscCheck(lat.perturb == 0 || !repulsion.on, comm, PETSC_ERR_USER_INPUT,
+             "-pd_lattice_perturb %g with -pd_repulsion: the repulsion pushes apart unbonded pairs closer than dx, the regular "
+             "lattice's spacing, and a broken pair of a perturbed lattice can rest closer (measured: energy created as cracks "
+             "open); allowed: -pd_repulsion 0",
+             lat.perturb);
   PetscCall(ledger.set_from_options(comm));
   PetscCall(dec.set_from_options(comm));
   conditions.add_fixed(lat.clamped_bands());

@@ -13,7 +13,9 @@ each axis, every bond with its own |xi|; issue 13's test of which cracks follow 
   same count of broken bonds at the end.
 * Refused, one line naming the option and what is allowed, exit 1, nothing written: p past
   0.25; with -pd_surface_correction directional and with -pd_dt_limit lattice (both the regular
-  lattice's).
+  lattice's); with -pd_repulsion, whose contact distance dx is the regular lattice's spacing (a
+  broken pair of a perturbed lattice resting closer is pushed apart: the perturbed cylinder sheet
+  with repulsion created energy as its cracks opened, stopped by the guard at 0.16 to 0.18 s).
 """
 import os, subprocess, h5py, numpy as np
 from icepd_test import *
@@ -66,7 +68,9 @@ for what, extra, words in (("p past 0.25", ["-pd_lattice_perturb", "0.3"], ["-pd
                             ["-pd_lattice_perturb", "0.05", "-pd_surface_correction", "directional"],
                             ["-pd_lattice_perturb", "-pd_surface_correction directional", "allowed"]),
                            ("with the lattice's stable-step bound", ["-pd_lattice_perturb", "0.05", "-pd_dt_limit", "lattice"],
-                            ["-pd_lattice_perturb", "-pd_dt_limit lattice", "allowed: lanczos"])):
+                            ["-pd_lattice_perturb", "-pd_dt_limit lattice", "allowed: lanczos"]),
+                           ("with repulsion", ["-pd_lattice_perturb", "0.05", "-pd_repulsion"],
+                            ["-pd_lattice_perturb", "-pd_repulsion", "allowed: -pd_repulsion 0"])):
     d = os.path.join(outdir("perturb-bad"), "out")
     p = run(*BLOCK, "-ts_max_steps", "1", "-output_dir", d, *extra, expect_ok=False)
     err = [l for l in p.stderr.splitlines() if l.strip()]
