@@ -50,6 +50,14 @@ for c in "$@"; do
     cyl050_p05_turn22)   run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.05 ;;
     cyl050_p05s2_turn22) run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.05 -pd_lattice_perturb_seed 2 ;;
     cyl050_p10_turn22)   run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.1 ;;
+    cyl050_p10s2_turn0)  run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_perturb 0.1 -pd_lattice_perturb_seed 2 ;;
+    cyl050_p10s3_turn0)  run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_perturb 0.1 -pd_lattice_perturb_seed 3 ;;
+    cyl050_p10s2_turn22) run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.1 -pd_lattice_perturb_seed 2 ;;
+    cyl050_p10s3_turn22) run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.1 -pd_lattice_perturb_seed 3 ;;
+    cyl050_p20s2_turn22) run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.2 -pd_lattice_perturb_seed 2 ;;
+    cyl050_p20s3_turn22) run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.2 -pd_lattice_perturb_seed 3 ;;
+    cyl050_p20_turn0)    run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_perturb 0.2 ;;
+    cyl050_p20s2_turn0)  run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_perturb 0.2 -pd_lattice_perturb_seed 2 ;;
     cyl050_p20_turn22)   run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.2 ;;
     cyl033_turn0)  run $c -scene cylinder_penetration_dx033 ;;
     cyl033_turn22) run $c -scene cylinder_penetration_dx033 -pd_lattice_angle 22.5 ;;

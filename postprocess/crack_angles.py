@@ -3,7 +3,7 @@
 follow the plate or the lattice.  No physics here: it reads the damage field.
 
     postprocess/crack_angles.py [--center X,Y] [--radii R1,R2,...] [--threshold D] [--time T]
-                                [--sheet X0,Y0,X1,Y1] RUN_DIR [RUN_DIR ...]
+                                [--sheet X0,Y0,X1,Y1] [--means R1,R2,...] RUN_DIR [RUN_DIR ...]
 
 For each run: the damage (seed Eq. 8) of fields.h5 (the end), or of the snapshot of snapshots.h5
 nearest --time T (s); on each ring (radius R, one spacing wide, centred on --center, default the
@@ -17,6 +17,10 @@ lattice turns follows the plate; one that stays put in the lattice column follow
 With --sheet (the clamped sheet's extent in x and y, m), also the cracks along its clamped edges,
 which no ring inside the sheet crosses: for each edge, the fraction of its length whose strip of
 points within one spacing inside the edge is damaged at or above D.
+With --means (rings, m), also per run the crossings of those rings and their mean angle from the
+nearest lattice axis (random directions: 22.5 degrees), from the nearest lattice axis or
+diagonal (11.25), and from the sheet's diagonals (22.5), with the lattice's perturbation
+(lattice_perturb of summary.txt, in dx).
 Also writes RUN_DIR/crack_angles.md.
 """
 import math, os, sys
@@ -98,7 +102,7 @@ def fold(a_deg):
 
 def main():
     args = sys.argv[1:]
-    c, radii, thr, t, sheet = (2.0, 2.0), [0.3, 0.5, 0.7], 0.35, None, None
+    c, radii, thr, t, sheet, means = (2.0, 2.0), [0.3, 0.5, 0.7], 0.35, None, None, None
     dirs = []
     while args:
         a = args.pop(0)
@@ -112,6 +116,8 @@ def main():
             t = float(args.pop(0))
         elif a == "--sheet":
             sheet = [float(v) for v in args.pop(0).split(",")]
+        elif a == "--means":
+            means = [float(v) for v in args.pop(0).split(",")]
         elif a.startswith("-"):
             sys.exit(__doc__)
         else:
@@ -140,6 +146,25 @@ def main():
             e = edge_fractions(X, dmg, sheet, float(S["dx_m"]), thr)
             lines.append("| %s | %s | %s |" % (os.path.basename(os.path.normpath(d)), "end" if ts is None else "%.3f" % ts,
                                                " | ".join("%.2f" % v for v in e)))
+    if means:
+        lines += ["", "| run | lattice angle (deg) | perturbation (dx) | crossings of the rings %s m | mean from the nearest lattice "
+                  "axis (deg) | from the nearest lattice axis or diagonal | from the sheet's diagonals |" % ", ".join("%g" % r for r in means),
+                  "|---|---|---|---|---|---|---|"]
+        for d in dirs:
+            S = summary(d)
+            dx, ang = float(S["dx_m"]), float(S.get("lattice_angle_deg", "0"))
+            X, dmg, ts = damage_of(d, t)
+            w, l = [], []
+            for r in means:
+                runs, _ = cracks_on_ring(X, dmg, c, r, dx, thr)
+                w += [fold(math.degrees(a)) for a in runs]
+                l += [fold(math.degrees(a) - ang) for a in runs]
+            axis = [min(v, 90 - v) for v in l]
+            axdiag = [min(v, abs(v - 45), 90 - v) for v in l]
+            sheetdiag = [abs(v - 45) for v in w]
+            mean = lambda v: "%.1f" % (sum(v) / len(v)) if v else "-"
+            lines.append("| %s | %g | %s | %d | %s | %s | %s |" % (os.path.basename(os.path.normpath(d)), ang, S.get("lattice_perturb", "0"),
+                                                              len(l), mean(axis), mean(axdiag), mean(sheetdiag)))
     print("\n".join(lines))
     for d in dirs:
         own = [l for l in lines if l.startswith("| %s |" % os.path.basename(os.path.normpath(d)))]

@@ -229,8 +229,9 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
                  kDtLimitNames[(int)m.step.limit_rule], m.step.lz.done ? m.step.lz.dt : 0.0, m.step.lz.iterations, m.step.sharp.dt,
                  m.step.dt_sa, 1e3 * wall / std::max<PetscInt>(steps, 1),
                  wall / std::max(t_end, 1e-300), pairs * steps / std::max(wall, 1e-9));
-    std::fprintf(f, "dx_m: %g\nhorizon_factor: %g\nlattice_angle_deg: %g\nbond_precision: %s\ns0: %.6e\nmass_scale: %g\nbroken_bonds: %zu\n",
-                 m.lat.dx, m.lat.m, m.lat.angle_deg, m.bonds.use_sweep && m.bonds.precision == BondPrecision::single ? "single" : "double",
+    std::fprintf(f, "dx_m: %g\nhorizon_factor: %g\nlattice_angle_deg: %g\nlattice_perturb: %g\nbond_precision: %s\ns0: %.6e\nmass_scale: %g\n"
+                 "broken_bonds: %zu\n",
+                 m.lat.dx, m.lat.m, m.lat.angle_deg, m.lat.perturb, m.bonds.use_sweep && m.bonds.precision == BondPrecision::single ? "single" : "double",
                  m.bonds.s0, m.mat.mass_scale, broken);
     for (const Monitor *mon : s.monitors)
       mon->summary(f);

@@ -58,8 +58,12 @@ PetscErrorCode write_fields_h5(const PointData &p, double t, double dx, double d
   h5::quiet();
   const hid_t f = h5::create_parallel(p.comm, tmp); // collective: the same outcome on every rank
   bool mine = f >= 0;
-  if (f >= 0)
-    PetscCall(reserve(p.comm, tmp, need, false, path));
+  if (f >= 0) {
+    PetscErrorCode ierr = reserve(p.comm, tmp, need, false, path); // the space went since the probe: close, then fail
+    if (ierr)
+      H5Fclose(f);
+    PetscCall(ierr);
+  }
   if (f >= 0) { // every rank makes every call (h5_util.hpp), whatever an earlier one returned
     PetscCall(put_field(f, "reference_position", plan, p.X0, 3, 0, 3, mine));
     PetscCall(put_field(f, "displacement", plan, p.uv, 6, 0, 3, mine));
