@@ -59,6 +59,8 @@ for c in "$@"; do
     cyl050_p20_turn0)    run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_perturb 0.2 ;;
     cyl050_p20s2_turn0)  run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_perturb 0.2 -pd_lattice_perturb_seed 2 ;;
     cyl050_p20_turn22)   run $c -scene cylinder_penetration_dx050 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_angle 22.5 -pd_lattice_perturb 0.2 ;;
+    cyl033_csr_turn0)    run $c -scene cylinder_penetration_dx033 -pd_bond_kernel csr -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 ;;
+    cyl033_p10_turn0)    run $c -scene cylinder_penetration_dx033 -pd_bond_precision double -pd_repulsion 0 -body_0_seat 0,0,1 -pd_lattice_perturb 0.1 ;;
     cyl033_turn0)  run $c -scene cylinder_penetration_dx033 ;;
     cyl033_turn22) run $c -scene cylinder_penetration_dx033 -pd_lattice_angle 22.5 ;;
     cyl033_t1)    run $c -scene cylinder_penetration_dx033 ;;
