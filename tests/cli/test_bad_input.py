@@ -61,6 +61,13 @@ CASES = [
      ["-scene", "four_point_bending", "-pd_mass_scale", "1", "-ts_dt", "5e-5"],
      ["-ts_dt 5e-05 s is above the stable limit", "-pd_mass_scale", "-pd_allow_unstable_dt"], None),
     ("non-positive end time", ["-ts_max_time", "-1"], ["-ts_max_time -1", "allowed: > 0 s"], None),
+    # 64-bit audit: a lattice past the keys' 21 bits an axis would collide keys; more points than
+    # PETSc's index counts (6 values a point) would wrap its vector sizes (the message names the
+    # 32-bit limit in a 32-bit build; both builds also refuse it for this machine's memory)
+    ("a lattice too far from its origin for the lattice keys", ["-pd_lattice_origin", "20000,0,0"],
+     ["-pd_dx", "along x", "allowed: -1048570 to 1048570"], None),
+    ("more points than PETSc's index counts (and this machine's memory)", ["-pd_dx", "0.0001"],
+     ["-pd_dx 0.0001", "6.01e+09 points", "use a larger -pd_dx"], None),
     ("implicit TS type", ["-ts_type", "beuler"], ["-ts_type beuler", "allowed: pdverlet"], None),
     ("unwritable output folder", ["-output_dir", "/proc/icepd-test/out"], ["-output_dir /proc/icepd-test/out", "cannot create"], None),
     ("output folder under a file", ["-output_dir", notdir + "/out"], ["-output_dir", "is not a folder"], None),
