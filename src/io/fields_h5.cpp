@@ -10,7 +10,6 @@
 
 namespace icepd {
 
-using h5::put;
 using h5::attr;
 
 // One dataset of ncol columns of a (a[stride i + first + c]): this rank's block of it, then the

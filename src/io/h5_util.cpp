@@ -28,28 +28,6 @@ uint64_t fnv1a(const void *data, size_t bytes, uint64_t h) {
   return h;
 }
 
-bool put(int64_t loc, const char *name, int64_t file_type, int64_t mem_type, const void *data, unsigned long long rows,
-         unsigned long long ncol) {
-  hsize_t dims[2] = {rows, ncol};
-  bool ok = false;
-  const hid_t sp = H5Screate_simple(ncol > 1 ? 2 : 1, dims, NULL);
-  if (sp < 0)
-    return false;
-  const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
-  H5Pset_create_intermediate_group(lcpl, 1);
-  const hid_t ds = H5Dcreate2(loc, name, file_type, sp, lcpl, H5P_DEFAULT, H5P_DEFAULT);
-  if (ds >= 0) {
-    ok = rows * ncol == 0 || H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0;
-    ok = H5Dclose(ds) >= 0 && ok;
-  }
-  H5Pclose(lcpl);
-  return H5Sclose(sp) >= 0 && ok;
-}
-
-bool put(int64_t loc, const char *name, const std::vector<double> &v, unsigned long long ncol) {
-  return put(loc, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size() / ncol, ncol);
-}
-
 static bool attr_raw(hid_t loc, const char *name, hid_t file_type, hid_t mem_type, const void *value) {
   bool ok = false;
   const hid_t sp = H5Screate(H5S_SCALAR);

@@ -15,9 +15,6 @@ namespace h5 {
 // HDF5's handles are int64_t (hid_t), so this header needs no HDF5 include (the layers above io
 // do not see HDF5's headers).
 void quiet();
-bool put(int64_t loc, const char *name, int64_t file_type, int64_t mem_type, const void *data, unsigned long long rows,
-         unsigned long long ncol);
-bool put(int64_t loc, const char *name, const std::vector<double> &v, unsigned long long ncol);
 bool attr(int64_t loc, const char *name, double value);
 bool attr(int64_t loc, const char *name, long long value);
 bool attr(int64_t loc, const char *name, const std::string &value);
