@@ -9,7 +9,7 @@
 //  * -pd_partition rcb from the ranks' own slabs (generation_range, place): each rank ends with
 //    exactly the points rcb_partition gives its rank from the whole list, on lattices whose
 //    shapes make the cuts fall across each axis, with a hole and with empty slabs.
-#include "../unit/check.hpp"
+#include "check_mpi.hpp"
 #include "bonds/family.hpp"
 #include "model/decomposition.hpp"
 #include "lattice/partition.hpp"
@@ -174,12 +174,7 @@ int main(int argc, char **argv) {
   PetscCall(check_rcb(40, 9, 3, -5, false));
   PetscCall(check_rcb(6, 30, 4, 3, true));
   PetscCall(check_rcb(5, 6, 24, 1, false));
-  int f = g_failures, all = 0;
-  MPI_Allreduce(&f, &all, 1, MPI_INT, MPI_SUM, PETSC_COMM_WORLD);
-  int rank;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  if (rank == 0)
-    std::printf("test_decomposition: %d failure(s)\n", all);
+  const int all = failures_over_ranks(PETSC_COMM_WORLD, "test_decomposition");
   PetscCall(PetscFinalize());
   return all ? 1 : 0;
 }

@@ -6,7 +6,7 @@
 //  * The values travel with their keys: a third column, a function of the key, arrives beside it.
 //  * Cases: keys spread over the whole 64-bit range and unevenly over the ranks (one rank with
 //    none), fewer keys than ranks, no keys at all, and no keys given (rank order, no exchange).
-#include "../unit/check.hpp"
+#include "check_mpi.hpp"
 #include "io/h5_util.hpp"
 
 #include <petscsys.h>
@@ -141,12 +141,7 @@ int main(int argc, char **argv) {
   PetscCall(check_case("two keys in all", two_in_all, 1000));
   PetscCall(check_case("no keys at all", none, 1000));
   PetscCall(check_rank_order());
-  int f = g_failures, all = 0;
-  MPI_Allreduce(&f, &all, 1, MPI_INT, MPI_SUM, PETSC_COMM_WORLD);
-  int rank;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  if (rank == 0)
-    std::printf("test_rows: %d failure(s)\n", all);
+  const int all = failures_over_ranks(PETSC_COMM_WORLD, "test_rows");
   PetscCall(PetscFinalize());
   return all ? 1 : 0;
 }
