@@ -7,7 +7,7 @@ log-log, one curve per knob, the Pareto front circled and the noise floor drawn.
     python3 bench/work_precision.py --scene four_point_bending_calibrated_dx040
         [--fractions 0.9,0.75,0.6,0.45,0.3] [--precisions double,single] [--ref 0.1]
         [--experiment-peak 6.286] [--bodies 0,1] [--out output/work_precision] [--figure docs/figures/wp_SCENE.png]
-        [--reuse] [-- extra icepd options]
+        [--fracture 0.9/0.6,0.9/0.45] [--reuse] [-- extra icepd options]
 
 Two runs at a time (this machine has 2 cores), one rank each.  What is measured per run:
 - a scene with structures (load.csv): the L1 difference of |F(t)| from the reference over the
@@ -19,6 +19,10 @@ Two runs at a time (this machine has 2 cores), one rank each.  What is measured 
   displacement histories from the reference's, relative to the reference's L2 norm; and the
   run's own largest |energy balance| relative to its largest kinetic + strain energy (zero for an
   exact integrator: no reference needed).
+--fracture Q/F,...: the fracture-aware step as a third curve, in the first of --precisions: Q of
+the limit while no bond breaks (-pd_dt_safety Q), F from a step that breaks one until
+-pd_dt_fracture_hold steps have broken none (-pd_dt_fracture F; the hold is icepd's default unless
+given after --).
 The noise floor: the default-step run (0.6, in the first of --precisions) against itself with s0 x (1 + 1e-4): a
 difference from the reference below it says nothing about the knob (an elastic scene has none:
 its bonds are far from s0).  Wall times are one rank's on a shared
@@ -133,8 +137,15 @@ def main():
     ap.add_argument("--bodies", default="0", help="the structures whose loads are summed (the beam: 0,1, its loading supports)")
     ap.add_argument("--out", default=os.path.join(ROOT, "output", "work_precision"))
     ap.add_argument("--figure", default=None)
+    ap.add_argument("--fracture", default="", help="Q/F,...: fracture-aware steps, Q of the limit while no bond breaks, F while bonds break")
     ap.add_argument("--reuse", action="store_true", help="keep the runs whose summary.txt exists in --out")
     a = ap.parse_args(argv)
+    try:
+        fa = [tuple(float(v) for v in x.split("/")) for x in a.fracture.split(",") if x]
+    except ValueError:
+        sys.exit("--fracture %s: Q/F pairs of fractions of the limit, comma-separated (0.9/0.6)" % a.fracture)
+    if any(len(q) != 2 or not (0 < q[1] < q[0] <= 1) for q in fa):
+        sys.exit("--fracture %s: each Q/F with 0 < F < Q <= 1" % a.fracture)
     BODIES[:] = [int(b) for b in a.bodies.split(",")]
     fr = sorted((float(x) for x in a.fractions.split(",")), reverse=True)
     precs = a.precisions.split(",")
@@ -145,6 +156,7 @@ def main():
     base = ["-scene", a.scene] + extra
     ref = os.path.join(out, "ref_%.3f" % a.ref)
     dirs = {(p, f): os.path.join(out, "%s_%.3f" % (p, f)) for p in precs for f in fr}
+    fdirs = {q: os.path.join(out, "%s_fracture_%.3f_%.3f" % (precs[0], q[0], q[1])) for q in fa}
     noise = os.path.join(out, "noise_s0_1e-4")
     # the noise floor's run: 0.6 of the limit in the first listed precision, s0 x (1 + 1e-4); s0 from
     # a one-step run of the scene as given (the extra options may set it)
@@ -156,6 +168,8 @@ def main():
     jobs = [(ref, base + ["-pd_dt_safety", str(a.ref), "-pd_bond_precision", "double"])]
     jobs += [(dirs[(p, f)], base + ["-pd_dt_safety", str(f), "-pd_bond_precision", p])
              for f in sorted(fr) for p in precs]
+    jobs += [(fdirs[q], base + ["-pd_dt_safety", str(q[0]), "-pd_dt_fracture", str(q[1]), "-pd_bond_precision", precs[0]])
+             for q in fa]
     jobs.insert(2, (noise, base + ["-pd_dt_safety", "0.6", "-pd_bond_precision", npr, "-pd_s0", "%.12g" % (s0 * (1 + 1e-4))]))
     load0 = os.getloadavg()
     t0 = time.time()
@@ -205,6 +219,7 @@ def main():
         head = "| run | dt (s) | steps | wall (s) | pair-bond updates/s | L2 probe error | energy balance error |"
     errors = against(ref)
     res = {k: errors(d) for k, d in dirs.items()}
+    fres = {q: errors(d) for q, d in fdirs.items()}
     res_ref, res_noise = errors(ref), errors(noise)
     # the noise floor: the perturbed run against the same step unperturbed (not against the reference)
     base06 = dirs.get((npr, 0.6))
@@ -231,6 +246,10 @@ def main():
     for p in precs:
         for f in fr:
             print(line("%g, %s" % (f, p), res[(p, f)]))
+    for q in fa:
+        st = fres[q]["s"]
+        print(line("%g while quiet, %g while bonds break (%s of %s steps), %s" % (q[0], q[1], st.get("steps_at_dt_fracture", "?"),
+                                                                                 st["steps"], precs[0]), fres[q]))
     print(line("noise: 0.6, %s, s0 x (1 + 1e-4)" % npr, res_noise))
     if floor:
         print("\nnoise floor: the 0.6 %s run against itself with s0 x (1 + 1e-4): %s %.2e%s" % (
@@ -245,16 +264,26 @@ def main():
             e = np.array([res[(p, f)][key] for f in fr])
             front = [fr[i] for i in range(len(fr)) if not any(w[j] <= w[i] and e[j] < e[i] for j in range(len(fr)) if j != i)]
             print("Pareto front, %s, %s: fractions %s" % (p, name, ", ".join("%g" % f for f in front)))
+    if fa:
+        for key, name in panels:
+            runs = [("%g" % f, res[(precs[0], f)]) for f in fr] + [("%g/%g" % q, fres[q]) for q in fa]
+            w = np.array([float(r["s"]["wall_s"]) for _, r in runs])
+            st = np.array([float(r["s"]["steps"]) for _, r in runs])
+            e = np.array([r[key] for _, r in runs])
+            front = [runs[i][0] for i in range(len(runs)) if not any(st[j] <= st[i] and e[j] < e[i] for j in range(len(runs)) if j != i)]
+            print("Pareto front in steps, %s with the fracture-aware steps, %s: %s" % (precs[0], name, ", ".join(front)))
 
     if a.figure:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         fig, axs = plt.subplots(1, len(panels), figsize=(5 * len(panels), 4.2))
-        allw = [(float(res[k]["s"]["wall_s"]), k) for k in res]
+        allres = dict(res)
+        allres.update({("fracture", q): fres[q] for q in fa})
+        allw = [(float(allres[k]["s"]["wall_s"]), k) for k in allres]
         for ax, (key, name) in zip(axs, panels):
             W = np.array([w for w, _ in allw])
-            E = np.array([max(res[k][key], 1e-9) for _, k in allw])
+            E = np.array([max(allres[k][key], 1e-9) for _, k in allw])
             front = [i for i in range(len(W)) if not any(W[j] <= W[i] and E[j] < E[i] for j in range(len(W)) if j != i)]
             for p, mk in zip(precs, "os"):
                 w = np.array([float(res[(p, f)]["s"]["wall_s"]) for f in fr])
@@ -262,7 +291,13 @@ def main():
                 ax.loglog(w, e, mk + "-", label="%s precision" % p)
                 for f, x, y in zip(fr, w, e):
                     ax.annotate("%g" % f, (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
-            ax.loglog(W[front], E[front], "o", mfc="none", ms=14, mec="k", label="Pareto front (both curves)")
+            if fa:
+                w = np.array([float(fres[q]["s"]["wall_s"]) for q in fa])
+                e = np.array([max(fres[q][key], 1e-9) for q in fa])
+                ax.loglog(w, e, "^", color="C3", ms=8, label="fracture-aware step, %s (quiet/breaking)" % precs[0])
+                for q, x, y in zip(fa, w, e):
+                    ax.annotate("%g/%g" % q, (x, y), textcoords="offset points", xytext=(4, -10), fontsize=8, color="C3")
+            ax.loglog(W[front], E[front], "o", mfc="none", ms=14, mec="k", label="Pareto front (all runs)")
             if floor and floor.get(key) and floor[key] > 0:
                 fl = floor[key]
                 ax.axhline(fl, color="gray", ls="--", lw=1)

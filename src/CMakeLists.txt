@@ -10,7 +10,7 @@
 #     metrics      crack counting on rings
 #   PETSc plumbing:
 #     base         errors, profiling events, option reading, whole-file output     (lattice)
-#     integrate    TSPDVERLET, velocity Verlet as a PETSc TS type
+#     integrate    TSPDVERLET, velocity Verlet as a PETSc TS type; TSADAPTPDFRACTURE, the fracture-aware step
 #     io           point fields to HDF5
 #     model        the components: points, decomposition, bonds, structures, ... (kernels, base)
 #     monitors     TS monitors, one context each                                  (model, metrics, io)
@@ -66,7 +66,7 @@ target_link_libraries(icepd_kernels INTERFACE icepd_lattice icepd_physics icepd_
 # PETSc plumbing
 icepd_layer(base SOURCES base/errors.cpp base/events.cpp base/files.cpp base/option_read.cpp base/signals.cpp DEPENDS lattice
             LINK PkgConfig::PETSC MPI::MPI_CXX)
-icepd_layer(integrate SOURCES integrate/pdverlet.cpp LINK PkgConfig::PETSC MPI::MPI_CXX)
+icepd_layer(integrate SOURCES integrate/pdverlet.cpp integrate/fracture_adapt.cpp LINK PkgConfig::PETSC MPI::MPI_CXX)
 icepd_layer(io SOURCES io/fields_h5.cpp io/h5_util.cpp io/checkpoint_h5.cpp LINK PkgConfig::PETSC MPI::MPI_CXX ${HDF5_C_LIBRARIES})
 target_include_directories(icepd_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 icepd_layer(model

@@ -4,6 +4,7 @@
 #include "base/errors.hpp"
 #include "base/events.hpp"
 #include "base/signals.hpp"
+#include "integrate/fracture_adapt.hpp"
 #include "integrate/pdverlet.hpp"
 
 #include <cstdio>
@@ -20,6 +21,7 @@ static PetscErrorCode run(int argc, char **argv, bool *interrupted) {
   s.args.assign(argv, argv + argc);
   PetscCall(icepd::register_log_events());
   PetscCall(icepd::register_pdverlet());
+  PetscCall(icepd::register_fracture_adapt());
   PetscCall(icepd::load_scene_preset(PETSC_COMM_WORLD, argc, argv, s.opt.scene));
   PetscErrorCode ierr = icepd::sim_setup(s);
   if (!ierr) ierr = icepd::sim_run(s);

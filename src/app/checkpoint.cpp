@@ -3,6 +3,7 @@
 #include "base/events.hpp"
 #include "base/option_read.hpp"
 #include "base/signals.hpp"
+#include "integrate/fracture_adapt.hpp"
 #include "integrate/pdverlet.hpp"
 #include "io/h5_util.hpp"
 
@@ -272,7 +273,19 @@ PetscErrorCode Checkpointer::restore_ts(TS ts, Model &m) {
   PetscCall(TSSetTime(ts, t));
   PetscCall(TSSetStepNumber(ts, (PetscInt)step));
   PetscCall(TSSetTimeStep(ts, dt));
-  m.step.dt = dt;
+  if (m.step.dt_fracture > 0) { // the step in effect is either one; m.step.dt stays the quiet one
+    long long quiet = -1, nf = 0;
+    if (in_.has_attr("dt_fracture_quiet_steps")) {
+      PetscCall(in_.attr("dt_fracture_quiet_steps", &quiet));
+      PetscCall(in_.attr("dt_fracture_steps", &nf));
+    }
+    TSAdapt adapt;
+    PetscCall(TSGetAdapt(ts, &adapt));
+    PetscCall(fracture_adapt_set_state(adapt, quiet < 0 ? PETSC_MAX_INT : (PetscInt)quiet, (PetscInt)nf));
+    if (quiet < 0) // the run before had one fixed step: go on from the quiet one
+      PetscCall(TSSetTimeStep(ts, m.step.dt));
+  } else
+    m.step.dt = dt;
   first_step = (PetscInt)step;
   next_t_ = every > 0 ? every * (std::floor(t / every * (1 + 1e-12)) + 1) : 0;
   Vec G;
@@ -380,6 +393,16 @@ PetscErrorCode Checkpointer::write(TS ts, Model &m, const std::vector<Monitor *>
   w.attr("time", t);
   w.attr("step", (long long)step);
   w.attr("ts_dt", (double)dt);
+  {
+    PetscInt quiet = -1, nf = 0; // -1: a fixed step
+    if (m.step.dt_fracture > 0) {
+      TSAdapt adapt;
+      PetscCall(TSGetAdapt(ts, &adapt));
+      PetscCall(fracture_adapt_get_state(adapt, &quiet, &nf));
+    }
+    w.attr("dt_fracture_quiet_steps", (long long)quiet);
+    w.attr("dt_fracture_steps", (long long)nf);
+  }
   w.attr("mask_words", (long long)m.bonds.st.words());
   w.attr("points", (long long)m.bonds.n_global);
   w.attr("pairs_t0", (long long)m.bonds.pairs_global);

@@ -3,6 +3,7 @@
 #include "base/events.hpp"
 #include "base/files.hpp"
 #include "base/option_read.hpp"
+#include "integrate/fracture_adapt.hpp"
 #include "integrate/pdverlet.hpp"
 
 #include <algorithm>
@@ -49,6 +50,36 @@ static PetscErrorCode post_step(TS ts) {
   PetscCall(PetscLogEventEnd(g_ev.post_step, 0, 0, 0, 0));
   PetscCall(VecRestoreArrayRead(X, &x));
   PetscCall(s->ckpt.poll(ts, step));
+  PetscFunctionReturn(0);
+}
+
+// The fracture-aware step's indicator (integrate/fracture_adapt.hpp): did the last evaluation take
+// a bond to s0 on any rank?
+static PetscErrorCode breaking(void *ctx, PetscBool *any) {
+  const Model &m = static_cast<Simulation *>(ctx)->model;
+  int b = m.bonds.over().empty() ? 0 : 1;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &b, 1, MPI_INT, MPI_MAX, m.comm));
+  *any = b ? PETSC_TRUE : PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
+// -pd_dt_fracture: the step's adaptor, after TSSetFromOptions (which would otherwise reset it).
+static PetscErrorCode setup_fracture_step(Simulation &s) {
+  const TimeStep &st = s.model.step;
+  TSAdapt adapt;
+  TSAdaptType type;
+  PetscFunctionBeginUser;
+  PetscCall(TSGetAdapt(s.ts, &adapt));
+  PetscCall(TSAdaptGetType(adapt, &type));
+  if (st.dt_fracture <= 0)
+    PetscFunctionReturn(0);
+  PetscCheck(!std::strcmp(type, TSADAPTNONE), s.model.comm, PETSC_ERR_USER_INPUT,
+             "-pd_dt_fracture %g with -ts_adapt_type %s: two step controls; allowed: one of them (-ts_adapt_type none with "
+             "-pd_dt_fracture)",
+             st.fracture, type);
+  PetscCall(TSAdaptSetType(adapt, TSADAPTPDFRACTURE));
+  PetscCall(fracture_adapt_set(adapt, st.dt, st.dt_fracture, st.fracture_hold, breaking, &s));
   PetscFunctionReturn(0);
 }
 
@@ -103,7 +134,8 @@ static PetscErrorCode setup_ts(Simulation &s) {
   PetscCall(monitors_attach(s.ts, s.monitors)); // before TSSetFromOptions, as PETSc's tutorials do
   PetscCall(TSSetFromOptions(s.ts));
   PetscCall(m.step.check(s.ts, m.lat.dx, m.mat.mass_scale, m.bonds.surface_correction == SurfaceCorrection::directional));
-  m.structures.set_step(m.step.dt); // the friction cap (structures/contact.hpp)
+  PetscCall(setup_fracture_step(s));
+  m.structures.set_step(m.step.dt); // the friction cap (structures/contact.hpp); with -pd_dt_fracture the larger step's, stable at both
   PetscCall(m.structures.check_speed(m.comm, m.step.dt, m.lat.dx));
   for (Monitor *mon : s.monitors)
     PetscCall(mon->prepare(s.ts));
@@ -233,6 +265,13 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
                  "broken_bonds: %zu\n",
                  m.lat.dx, m.lat.m, m.lat.angle_deg, m.lat.perturb, m.bonds.use_sweep && m.bonds.precision == BondPrecision::single ? "single" : "double",
                  m.bonds.s0, m.mat.mass_scale, broken);
+    if (m.step.dt_fracture > 0) {
+      TSAdapt adapt;
+      PetscInt quiet, nf;
+      PetscCall(TSGetAdapt(s.ts, &adapt));
+      PetscCall(fracture_adapt_get_state(adapt, &quiet, &nf));
+      std::fprintf(f, "dt_fracture_s: %.6e\nsteps_at_dt_fracture: %d\n", m.step.dt_fracture, (int)nf);
+    }
     for (const Monitor *mon : s.monitors)
       mon->summary(f);
   }

@@ -225,6 +225,10 @@ bool CheckpointReader::has(const char *name) const {
   return fid_ >= 0 && H5Lexists(fid_, name, H5P_DEFAULT) > 0;
 }
 
+bool CheckpointReader::has_attr(const char *name) const {
+  return fid_ >= 0 && H5Aexists(fid_, name) > 0;
+}
+
 static bool read_attr(hid_t f, const char *name, hid_t mtype, void *v) {
   if (H5Aexists(f, name) <= 0)
     return false;

@@ -56,7 +56,8 @@ class CheckpointReader {
 public:
   // Every rank: opens path and checks the format tag and version.  Collective.
   PetscErrorCode open(MPI_Comm comm, const std::string &path, const char *format, long long version);
-  bool has(const char *name) const;
+  bool has(const char *name) const;      // a dataset
+  bool has_attr(const char *name) const; // an attribute of the file
   PetscErrorCode attr(const char *name, double *v) const;
   PetscErrorCode attr(const char *name, long long *v) const;
   PetscErrorCode attr(const char *name, std::string *v) const;

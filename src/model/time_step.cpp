@@ -26,9 +26,19 @@ PetscErrorCode TimeStep::set_from_options(MPI_Comm comm) {
   ICEPD_OPT_REAL("-pd_lanczos_rtol", "Lanczos stops when the top Ritz pair's residual is below this fraction of it (1)",
                  &lanczos_rtol, NULL);
   ICEPD_OPT_REAL("-pd_dt_safety", "Default time step as a fraction of the stable limit; 0.6: at 0.9 of the Lanczos limit the calibrated beam peaks 27 % high, from 0.225 to 0.75 within 1.6 % (1)", &safety, NULL);
+  ICEPD_OPT_REAL("-pd_dt_fracture",
+                 "Fracture-aware step: from a step in which a bond reaches s0 until -pd_dt_fracture_hold steps in a row "
+                 "have broken none, the step is this fraction of the stable limit, otherwise -pd_dt_safety's (or -ts_dt); 0: "
+                 "one fixed step. docs/design.md, \"A step for fracture\" (1)",
+                 &fracture, NULL);
+  ICEPD_OPT_INT("-pd_dt_fracture_hold", "Steps without a newly broken bond before -pd_dt_fracture gives way to the quiet step (1)",
+                &fracture_hold, NULL);
   ICEPD_OPT_BOOL("-pd_allow_unstable_dt", "Accept a -ts_dt above the stable limit (stability studies)", &allow_unstable, NULL);
   PetscOptionsEnd();
   ICEPD_CHECK_RANGE(safety > 0 && safety <= 1, "-pd_dt_safety", safety, "0 < safety <= 1");
+  ICEPD_CHECK_RANGE(fracture >= 0 && fracture <= 1, "-pd_dt_fracture", fracture, "0 (off) or 0 < fraction <= 1");
+  ICEPD_CHECK_RANGE(fracture_hold >= 1 && fracture_hold <= 100000000, "-pd_dt_fracture_hold", (double)fracture_hold,
+                    "1 to 1e8 steps");
   ICEPD_CHECK_RANGE(lanczos_max_it >= 10 && lanczos_max_it <= 10000, "-pd_lanczos_max_it", (double)lanczos_max_it, "10 to 10000");
   ICEPD_CHECK_RANGE(lanczos_rtol > 0 && lanczos_rtol < 0.1, "-pd_lanczos_rtol", lanczos_rtol, "0 < rtol < 0.1");
   PetscFunctionReturn(0);
@@ -259,6 +269,13 @@ PetscErrorCode TimeStep::check(TS ts, double dx, double mass_scale, bool correct
                           type, (double)tstep, rho, std::pow(rho, steps), steps));
   }
   dt = tstep;
+  dt_fracture = fracture > 0 ? fracture * dt_crit : 0;
+  PetscBool dt_given;
+  PetscCall(PetscOptionsHasName(NULL, NULL, "-ts_dt", &dt_given));
+  PetscCheck(dt_fracture < dt, comm, PETSC_ERR_USER_INPUT,
+             "-pd_dt_fracture %g gives %.4g s, not below the quiet step %.4g s (%s); allowed: 0 (off) or 0 < -pd_dt_fracture < "
+             "%.4f",
+             fracture, dt_fracture, (double)tstep, dt_given ? "-ts_dt" : "-pd_dt_safety", tstep / dt_crit);
   if (lz.done)
     PetscCall(PetscPrintf(comm,
                           "IcePD stable limit %.4g s (Lanczos on the model at t = 0, rho x %g: %d steps, top Ritz value %.5g "
@@ -279,6 +296,11 @@ PetscErrorCode TimeStep::check(TS ts, double dx, double mass_scale, bool correct
                         "IcePD time step: stable limit %.4g s (-pd_dt_limit %s), using %.4g s (%.3f of it) with TS %s "
                         "(its stable step %.4f of velocity Verlet's, from one step of an undamped mode); end time %g s\n",
                         dt_crit, kDtLimitNames[(int)limit_rule], (double)tstep, tstep / dt_crit, type, method, (double)tmax));
+  if (dt_fracture > 0)
+    PetscCall(PetscPrintf(comm,
+                          "IcePD fracture-aware step: %.4g s (%.3f of the limit) from a step that breaks a bond until %d steps "
+                          "without one (-pd_dt_fracture, -pd_dt_fracture_hold)\n",
+                          dt_fracture, fracture, (int)fracture_hold));
   PetscFunctionReturn(0);
 }
 

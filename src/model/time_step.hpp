@@ -34,6 +34,8 @@ public:
   double lanczos_rtol = 1e-4;    // stop when the top Ritz pair's residual is below this fraction of it (1)
   double safety = 0.6; // the default step as a fraction of the limit (1): docs/design.md, "The step and fracture"
   PetscBool allow_unstable = PETSC_FALSE;
+  double fracture = 0;          // the step while bonds break, as a fraction of the limit (1); 0: one fixed step
+  PetscInt fracture_hold = 200; // steps without a broken bond before the quiet step again
   PetscErrorCode set_from_options(MPI_Comm comm);
 
   PetscErrorCode compute(MPI_Comm comm, const StepBoundInput &in);
@@ -56,7 +58,8 @@ public:
   } lz;
   double dt_sa = 0;   // Silling-Askari bound (s)
   double dt_crit = 0; // the limit in use (s)
-  double dt = 0;      // the step (s)
+  double dt = 0;      // the step (s); with -pd_dt_fracture, the quiet one
+  double dt_fracture = 0; // the step while bonds break (s; 0: none)
   double method = 1;  // the TS method's stable step over velocity Verlet's (check(); 0: no stable interval)
 };
 

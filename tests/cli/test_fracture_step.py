@@ -1,0 +1,80 @@
+"""The fracture-aware step (-pd_dt_fracture F, -pd_dt_fracture_hold H; integrate/fracture_adapt.hpp).
+
+bar_tension at 0.9 of the stable limit while no bond breaks and 0.3 while bonds break, H = 30,
+an energy row every step, so that every step's length and every step's new broken bonds are seen:
+* before the first broken bond every step is the quiet one (0.9 of the limit), to round-off of
+  the time sums (1e-9 of a step);
+* after it, a step is the fracture step (0.3 of the limit) exactly when a bond broke in one of
+  the H steps before it, and the quiet one otherwise (the rule, step by step; the run's last
+  step is cut to land on the end time and is left out);
+* summary.txt's steps_at_dt_fracture is that count of steps, and the run ends on -ts_max_time;
+* a run stopped at a step that broke a bond, and resumed from its checkpoint writes energy.csv byte for
+  byte as the uninterrupted run (the adaptor's state is in the checkpoint);
+* refused, one line naming the option and what is allowed, exit 1, nothing written: F past 1;
+  F not below the quiet step; a hold of 0 steps; with -ts_adapt_type basic (two step controls).
+"""
+import os
+from icepd_test import *
+
+Q, F, H = 0.9, 0.3, 30
+ARGS = ["-scene", "bar_tension", "-pd_dt_safety", Q, "-pd_dt_fracture", F, "-pd_dt_fracture_hold", H, "-monitor_energy_every", "1",
+        "-monitor_progress", "0"]
+
+d = outdir("fracture-step")
+run(*ARGS, "-output_dir", d)
+E = read_csv(d + "/energy.csv")
+S = dict(l.split(": ", 1) for l in open(d + "/summary.txt").read().splitlines() if ": " in l)
+crit = float(S["dt_crit_s"])
+dq, df = float(S["dt_s"]), float(S["dt_fracture_s"])
+close("the quiet step is 0.9 of the limit", dq, Q * crit, 1e-6, "-pd_dt_safety 0.9 of the limit, printed to 7 digits")
+close("the fracture step is 0.3 of the limit", df, F * crit, 1e-6, "-pd_dt_fracture 0.3, printed to 7 digits")
+t, nb = E["time_s"], E["broken_bonds"]
+check("an energy row every step", [int(s) for s in E["step"]] == list(range(len(t))), "%d rows" % len(t))
+h = [t[k] - t[k - 1] for k in range(1, len(t))]  # h[k - 1]: step k's length
+first = next(k for k in range(len(nb)) if nb[k] > 0)
+check("a bond breaks, and before that the run has quiet steps", 20 < first < len(t) - 20, "first broken at step %d" % first)
+tol = 1e-9 * dq
+check("before the first broken bond every step is the quiet one", all(abs(x - dq) <= tol for x in h[:first]),
+      "largest difference %.3g s" % max(abs(x - dq) for x in h[:first]))
+broke = [k for k in range(1, len(nb)) if nb[k] > nb[k - 1]]  # steps that broke a bond
+bad, nfrac, nquiet = [], 0, 0
+for k in range(first + 1, len(t) - 2):  # step k; the last two (spread to land on the end time) left out
+    want = df if any(k - H <= j <= k - 1 for j in broke) else dq
+    nfrac += want == df
+    nquiet += want == dq
+    if abs(h[k - 1] - want) > tol:
+        bad.append(k)
+check("after it, the fracture step exactly when a bond broke in the %d steps before" % H, not bad,
+      "%d steps differ, the first %s" % (len(bad), bad[:5]))
+check("both steps occur after the first break (the rule is exercised both ways)", nfrac > 50 and nquiet > 0,
+      "%d fracture steps, %d quiet ones after the first break" % (nfrac, nquiet))
+last = sum(any(k - H <= j <= k - 1 for j in broke) for k in (len(t) - 2, len(t) - 1))
+check("steps_at_dt_fracture counts them", int(S["steps_at_dt_fracture"]) == nfrac + last,
+      "summary %s, counted %d (+%d of the last two steps)" % (S["steps_at_dt_fracture"], nfrac, last))
+close("the run ends on -ts_max_time", t[-1], 2.0e-3, 1e-12, "the last step is cut to land on it")
+
+# stopped during fracture (a step that broke a bond, so the next is the fracture step), resumed: byte for byte
+stop = next(j for j in broke if j > first + 20)
+dr = outdir("fracture-step-resume")
+p = run(*ARGS, "-output_dir", dr, "-checkpoint_test_stop_step", stop, expect_ok=False)
+check("stopped at step %d, during fracture (exit 75)" % stop, p.returncode == 75, p.stderr[-300:])
+run(*ARGS, "-output_dir", dr, "-restart", dr + "/checkpoint.h5")
+check("resumed: energy.csv byte for byte the uninterrupted run's",
+      open(dr + "/energy.csv").read() == open(d + "/energy.csv").read())
+R = dict(l.split(": ", 1) for l in open(dr + "/summary.txt").read().splitlines() if ": " in l)
+check("resumed: the same count of fracture steps", R.get("steps_at_dt_fracture") == S["steps_at_dt_fracture"],
+      "%s vs %s" % (R.get("steps_at_dt_fracture"), S["steps_at_dt_fracture"]))
+
+for what, extra, words in (("F past 1", ["-pd_dt_fracture", "1.5"], ["-pd_dt_fracture 1.5", "0 < fraction <= 1"]),
+                           ("F not below the quiet step", ["-pd_dt_fracture", "0.7"], ["-pd_dt_fracture 0.7", "-pd_dt_safety",
+                                                                                       "allowed: 0 (off) or 0 < -pd_dt_fracture < 0.6"]),
+                           ("a hold of 0 steps", ["-pd_dt_fracture", "0.3", "-pd_dt_fracture_hold", "0"],
+                            ["-pd_dt_fracture_hold 0", "1 to 1e8"]),
+                           ("with -ts_adapt_type basic", ["-pd_dt_fracture", "0.3", "-ts_adapt_type", "basic"],
+                            ["-pd_dt_fracture 0.3", "-ts_adapt_type basic", "allowed"])):
+    o = os.path.join(outdir("fracture-step-bad"), "out")
+    p = run("-scene", "bar_tension", "-ts_max_steps", "2", "-output_dir", o, *extra, expect_ok=False)
+    err = [l for l in p.stderr.splitlines() if l.strip()]
+    check("refused, %s: exit 1, one line naming it, nothing written" % what,
+          p.returncode == 1 and len(err) == 1 and all(w in err[0] for w in words) and not os.path.exists(o), err[:2])
+finish()
