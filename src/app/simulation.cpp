@@ -54,13 +54,15 @@ static PetscErrorCode post_step(TS ts) {
 }
 
 // The fracture-aware step's indicator (integrate/fracture_adapt.hpp): did the last evaluation take
-// a bond to s0 on any rank?
+// a bond to s0 on any rank, or (-pd_dt_fracture_onset) did the last energy row find a bond near it?
 static PetscErrorCode breaking(void *ctx, PetscBool *any) {
   const Model &m = static_cast<Simulation *>(ctx)->model;
   int b = m.bonds.over().empty() ? 0 : 1;
+  PetscInt at;
+  const double smax = m.last_max_stretch(&at); // already the same on every rank
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &b, 1, MPI_INT, MPI_MAX, m.comm));
-  *any = b ? PETSC_TRUE : PETSC_FALSE;
+  *any = b || (m.step.fracture_onset < 1 && at >= 0 && smax >= m.step.fracture_onset * m.bonds.s0) ? PETSC_TRUE : PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 

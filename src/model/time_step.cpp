@@ -33,12 +33,19 @@ PetscErrorCode TimeStep::set_from_options(MPI_Comm comm) {
                  &fracture, NULL);
   ICEPD_OPT_INT("-pd_dt_fracture_hold", "Steps without a newly broken bond before -pd_dt_fracture gives way to the quiet step (1)",
                 &fracture_hold, NULL);
+  ICEPD_OPT_REAL("-pd_dt_fracture_onset",
+                 "With -pd_dt_fracture: also take the fracture step from an energy row (-monitor_energy_every) whose largest "
+                 "stretch of an intact bond is at least this fraction of s0, until -pd_dt_fracture_hold steps without either; "
+                 "1: only a broken bond (1)",
+                 &fracture_onset, NULL);
   ICEPD_OPT_BOOL("-pd_allow_unstable_dt", "Accept a -ts_dt above the stable limit (stability studies)", &allow_unstable, NULL);
   PetscOptionsEnd();
   ICEPD_CHECK_RANGE(safety > 0 && safety <= 1, "-pd_dt_safety", safety, "0 < safety <= 1");
   ICEPD_CHECK_RANGE(fracture >= 0 && fracture <= 1, "-pd_dt_fracture", fracture, "0 (off) or 0 < fraction <= 1");
   ICEPD_CHECK_RANGE(fracture_hold >= 1 && fracture_hold <= 100000000, "-pd_dt_fracture_hold", (double)fracture_hold,
                     "1 to 1e8 steps");
+  ICEPD_CHECK_RANGE(fracture_onset > 0 && fracture_onset <= 1, "-pd_dt_fracture_onset", fracture_onset,
+                    "0 < fraction of s0 <= 1");
   ICEPD_CHECK_RANGE(lanczos_max_it >= 10 && lanczos_max_it <= 10000, "-pd_lanczos_max_it", (double)lanczos_max_it, "10 to 10000");
   ICEPD_CHECK_RANGE(lanczos_rtol > 0 && lanczos_rtol < 0.1, "-pd_lanczos_rtol", lanczos_rtol, "0 < rtol < 0.1");
   PetscFunctionReturn(0);
@@ -298,9 +305,10 @@ PetscErrorCode TimeStep::check(TS ts, double dx, double mass_scale, bool correct
                         dt_crit, kDtLimitNames[(int)limit_rule], (double)tstep, tstep / dt_crit, type, method, (double)tmax));
   if (dt_fracture > 0)
     PetscCall(PetscPrintf(comm,
-                          "IcePD fracture-aware step: %.4g s (%.3f of the limit) from a step that breaks a bond until %d steps "
+                          "IcePD fracture-aware step: %.4g s (%.3f of the limit) from a step that breaks a bond%s until %d steps "
                           "without one (-pd_dt_fracture, -pd_dt_fracture_hold)\n",
-                          dt_fracture, fracture, (int)fracture_hold));
+                          dt_fracture, fracture, fracture_onset < 1 ? " or an energy row with a bond at -pd_dt_fracture_onset x s0" : "",
+                          (int)fracture_hold));
   PetscFunctionReturn(0);
 }
 

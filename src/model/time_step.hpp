@@ -36,6 +36,7 @@ public:
   PetscBool allow_unstable = PETSC_FALSE;
   double fracture = 0;          // the step while bonds break, as a fraction of the limit (1); 0: one fixed step
   PetscInt fracture_hold = 200; // steps without a broken bond before the quiet step again
+  double fracture_onset = 1;    // ... and from an energy row whose largest intact stretch is this fraction of s0 (1: only broken bonds)
   PetscErrorCode set_from_options(MPI_Comm comm);
 
   PetscErrorCode compute(MPI_Comm comm, const StepBoundInput &in);

@@ -8,6 +8,9 @@ an energy row every step, so that every step's length and every step's new broke
   the H steps before it, and the quiet one otherwise (the rule, step by step; the run's last
   step is cut to land on the end time and is left out);
 * summary.txt's steps_at_dt_fracture is that count of steps, and the run ends on -ts_max_time;
+* with -pd_dt_fracture_onset 0.5, the fracture step also from the step after an energy row whose
+  largest intact stretch (energy.csv's max_stretch) is 0.5 s0 or more (the adaptor sees the last
+  row, the step before its own), before the first broken bond, and the same rule step by step;
 * a run stopped at a step that broke a bond, and resumed from its checkpoint writes energy.csv byte for
   byte as the uninterrupted run (the adaptor's state is in the checkpoint);
 * refused, one line naming the option and what is allowed, exit 1, nothing written: F past 1;
@@ -52,6 +55,24 @@ last = sum(any(k - H <= j <= k - 1 for j in broke) for k in (len(t) - 2, len(t) 
 check("steps_at_dt_fracture counts them", int(S["steps_at_dt_fracture"]) == nfrac + last,
       "summary %s, counted %d (+%d of the last two steps)" % (S["steps_at_dt_fracture"], nfrac, last))
 close("the run ends on -ts_max_time", t[-1], 2.0e-3, 1e-12, "the last step is cut to land on it")
+
+# the onset: the fracture step from a row with a bond near s0
+A = 0.5
+do = outdir("fracture-step-onset")
+run(*ARGS, "-pd_dt_fracture_onset", A, "-output_dir", do)
+Eo = read_csv(do + "/energy.csv")
+s0 = float(dict(l.split(": ", 1) for l in open(do + "/summary.txt").read().splitlines() if ": " in l)["s0"])
+to, nbo, smo = Eo["time_s"], Eo["broken_bonds"], Eo["max_stretch"]
+ho = [to[k] - to[k - 1] for k in range(1, len(to))]
+ind = [False] + [nbo[j] > nbo[j - 1] or smo[j - 1] >= A * s0 for j in range(1, len(nbo))]  # what the adaptor saw at step j
+near = next(j for j in range(len(smo)) if smo[j] >= A * s0)
+firsto = next(k for k in range(len(nbo)) if nbo[k] > 0)
+check("onset: a bond reaches 0.5 s0 before the first broken bond", near < firsto, "row %d, first break at step %d" % (near, firsto))
+bad = [k for k in range(1, len(to) - 2) if abs(ho[k - 1] - (df if any(ind[j] for j in range(max(k - H, 0), k)) else dq)) > tol]
+check("onset: the fracture step exactly when a bond broke or a row reached 0.5 s0 in the %d steps before" % H, not bad,
+      "%d steps differ, the first %s" % (len(bad), bad[:5]))
+check("onset: the first fracture step comes two steps after the row (seen at the next step's end)",
+      abs(ho[near + 1] - df) <= tol and abs(ho[near] - dq) <= tol, "step %d: %.4g s, step %d: %.4g s" % (near + 1, ho[near], near + 2, ho[near + 1]))
 
 # stopped during fracture (a step that broke a bond, so the next is the fracture step), resumed: byte for byte
 stop = next(j for j in broke if j > first + 20)
