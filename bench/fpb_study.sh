@@ -51,6 +51,9 @@ for c in $cases; do
     # the first-break calibrated presets (s0 = 6.286 kN / first-break load x the s0 that gave it), to their end
     fb040)         run $c -scene four_point_bending_calibrated_dx040 -monitor_energy_every 10 ;;
     fb020)         run $c -scene four_point_bending_calibrated -monitor_energy_every 10 ;;
+    # the presets' fracture-aware step against the fixed 0.6 of the limit they had before (docs/design.md, "A step for fracture")
+    fb040_fixed06) run $c -scene four_point_bending_calibrated_dx040 -monitor_energy_every 10 -pd_dt_safety 0.6 -pd_dt_fracture 0 ;;
+    fb020_fixed06) run $c -scene four_point_bending_calibrated -monitor_energy_every 10 -pd_dt_safety 0.6 -pd_dt_fracture 0 ;;
     d040_table1)   run $c -scene four_point_bending_dx040 -pd_mass_scale 100 -ts_max_time 6 ;;
     d040_s150)     run $c -scene four_point_bending_dx040 -pd_s0 1.5e-4 -pd_mass_scale 4 -ts_max_time 0.6 ;;
     d040_cal)      S0_CAL_040=$(calibrated d040_s150); echo "calibrated s0 at dx = 0.04: $S0_CAL_040" | tee $OUT/s0_cal_dx040.txt
