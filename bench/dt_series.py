@@ -59,7 +59,7 @@ def main():
     for k in range(0, len(order), 2):
         procs = []
         for f in order[k:k + 2]:
-            cmd = [ICEPD, "-scene", a.scene, "-pd_dt_safety", str(f), "-output_dir", dirs[f], "-monitor_progress", "0"] + extra
+            cmd = [ICEPD, "-scene", a.scene, "-pd_dt_safety", str(f), "-pd_dt_fracture", "0", "-output_dir", dirs[f], "-monitor_progress", "0"] + extra
             procs.append((f, subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)))
         for f, p in procs:
             text = p.communicate()[0]
@@ -81,7 +81,7 @@ def main():
             noise[name] = d
             if a.reuse and os.path.exists(os.path.join(d, "summary.txt")):
                 continue
-            cmd = launcher + [ICEPD, "-scene", a.scene, "-pd_dt_safety", str(f), "-output_dir", d, "-monitor_progress", "0"] + opt + extra
+            cmd = launcher + [ICEPD, "-scene", a.scene, "-pd_dt_safety", str(f), "-pd_dt_fracture", "0", "-output_dir", d, "-monitor_progress", "0"] + opt + extra
             procs.append(subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True))
             if launcher:  # 2 ranks take both cores: run it alone
                 procs[-1].communicate()

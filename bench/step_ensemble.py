@@ -63,11 +63,10 @@ def main():
     for v in settings:
         for k in range(a.members):
             d = os.path.join(out, "%s_m%d" % (name(v).replace("/", "_"), k))
-            opts = base + ["-pd_dt_safety", str(v[0]), "-pd_s0", "%.12g" % (s0 * (1 + k * a.eps))]
-            if len(v) >= 2:
-                opts += ["-pd_dt_fracture", str(v[1])]
-            if len(v) == 3:
-                opts += ["-pd_dt_fracture_onset", str(v[2])]
+            # every setting says all three, so that a preset's own fracture-aware step does not leak in
+            opts = base + ["-pd_dt_safety", str(v[0]), "-pd_s0", "%.12g" % (s0 * (1 + k * a.eps)),
+                           "-pd_dt_fracture", str(v[1]) if len(v) >= 2 else "0",
+                           "-pd_dt_fracture_onset", str(v[2]) if len(v) == 3 else "1"]
             jobs.append((d, opts))
             where[(v, k)] = d
     load0, t0 = os.getloadavg(), time.time()

@@ -165,12 +165,13 @@ def main():
     run_all([(probe_dir, base + ["-ts_max_steps", "1"])], a.reuse)
     s0 = float(summary(probe_dir)["s0"])
     # the reference first, the expensive (small) steps next, so that the pool ends together
-    jobs = [(ref, base + ["-pd_dt_safety", str(a.ref), "-pd_bond_precision", "double"])]
-    jobs += [(dirs[(p, f)], base + ["-pd_dt_safety", str(f), "-pd_bond_precision", p])
+    fixed = ["-pd_dt_fracture", "0"]  # a fixed step, whatever the scene's preset takes
+    jobs = [(ref, base + ["-pd_dt_safety", str(a.ref), "-pd_bond_precision", "double"] + fixed)]
+    jobs += [(dirs[(p, f)], base + ["-pd_dt_safety", str(f), "-pd_bond_precision", p] + fixed)
              for f in sorted(fr) for p in precs]
-    jobs += [(fdirs[q], base + ["-pd_dt_safety", str(q[0]), "-pd_dt_fracture", str(q[1]), "-pd_bond_precision", precs[0]])
-             for q in fa]
-    jobs.insert(2, (noise, base + ["-pd_dt_safety", "0.6", "-pd_bond_precision", npr, "-pd_s0", "%.12g" % (s0 * (1 + 1e-4))]))
+    jobs += [(fdirs[q], base + ["-pd_dt_safety", str(q[0]), "-pd_dt_fracture", str(q[1]), "-pd_dt_fracture_onset", "1",
+                                "-pd_bond_precision", precs[0]]) for q in fa]
+    jobs.insert(2, (noise, base + ["-pd_dt_safety", "0.6", "-pd_bond_precision", npr, "-pd_s0", "%.12g" % (s0 * (1 + 1e-4))] + fixed))
     load0 = os.getloadavg()
     t0 = time.time()
     run_all(jobs, a.reuse)

@@ -25,8 +25,11 @@ from plot_damage import top_view  # noqa: E402
 # loads, its Figs. 6 and 9 no numbers in the text).
 CYLINDER = [(0.08, "2 radial cracks"), (0.26, "4 radial cracks"), (0.40, "8 radial cracks; the load peaks"),
             (0.90, "circumferential crack, conical damage; the load drops sharply")]
-SUBOFF = [("(a)", "the sail cuts a crack following its outline"), ("(b)", "local damage only while the sail passes"),
-          ("(c)", "local damage only while the sail passes"), ("(d)", "a slender crack along the hull"),
+# SUBOFF's panels in the order of the preset's snapshots (0.05, 0.3, 0.9, 1.0, 1.1, 1.3 s; the seed
+# gives no times for its stages)
+SUBOFF = [("(a)", "the sail cuts a crack following its outline (under way)"),
+          ("(a)", "the sail cuts a crack following its outline"),
+          ("(b), (c)", "local damage only while the sail passes"), ("(d)", "a slender crack along the hull"),
           ("(e)", "crossed radial cracks at the tail fin"), ("(f)", "overall fracture of the sheet")]
 
 

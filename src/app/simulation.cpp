@@ -74,6 +74,10 @@ static PetscErrorCode setup_fracture_step(Simulation &s) {
   PetscFunctionBeginUser;
   PetscCall(TSGetAdapt(s.ts, &adapt));
   PetscCall(TSAdaptGetType(adapt, &type));
+  PetscCheck(st.dt_fracture > 0 || std::strcmp(type, TSADAPTPDFRACTURE), s.model.comm, PETSC_ERR_USER_INPUT,
+             "-ts_adapt_type %s: set by -pd_dt_fracture, not by itself; allowed: -pd_dt_fracture F (0 < F below the quiet "
+             "step's fraction) instead",
+             type);
   if (st.dt_fracture <= 0)
     PetscFunctionReturn(0);
   PetscCheck(!std::strcmp(type, TSADAPTNONE), s.model.comm, PETSC_ERR_USER_INPUT,

@@ -14,7 +14,8 @@ an energy row every step, so that every step's length and every step's new broke
 * a run stopped at a step that broke a bond, and resumed from its checkpoint writes energy.csv byte for
   byte as the uninterrupted run (the adaptor's state is in the checkpoint);
 * refused, one line naming the option and what is allowed, exit 1, nothing written: F past 1;
-  F not below the quiet step; a hold of 0 steps; with -ts_adapt_type basic (two step controls).
+  F not below the quiet step; a hold of 0 steps; with -ts_adapt_type basic (two step controls);
+  -ts_adapt_type pdfracture without -pd_dt_fracture (it has no indicator then).
 """
 import os
 from icepd_test import *
@@ -92,7 +93,9 @@ for what, extra, words in (("F past 1", ["-pd_dt_fracture", "1.5"], ["-pd_dt_fra
                            ("a hold of 0 steps", ["-pd_dt_fracture", "0.3", "-pd_dt_fracture_hold", "0"],
                             ["-pd_dt_fracture_hold 0", "1 to 1e8"]),
                            ("with -ts_adapt_type basic", ["-pd_dt_fracture", "0.3", "-ts_adapt_type", "basic"],
-                            ["-pd_dt_fracture 0.3", "-ts_adapt_type basic", "allowed"])):
+                            ["-pd_dt_fracture 0.3", "-ts_adapt_type basic", "allowed"]),
+                           ("-ts_adapt_type pdfracture alone", ["-ts_adapt_type", "pdfracture"],
+                            ["-ts_adapt_type pdfracture", "allowed: -pd_dt_fracture"])):
     o = os.path.join(outdir("fracture-step-bad"), "out")
     p = run("-scene", "bar_tension", "-ts_max_steps", "2", "-output_dir", o, *extra, expect_ok=False)
     err = [l for l in p.stderr.splitlines() if l.strip()]
