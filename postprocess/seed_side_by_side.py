@@ -119,7 +119,7 @@ def main():
     cols = 2 if scene == "suboff" else 4
     prow = math.ceil(n / cols)
     aspect = (np.ptp(X0[:, 0]) + dx) / (np.ptp(X0[:, 1]) + dx)
-    ph = 3.6 if scene == "cylinder" else 7.0 / aspect + 1.2
+    ph = 3.6 if scene == "cylinder" else 7.0 / aspect + 0.6
     fig = plt.figure(figsize=(16 if scene == "cylinder" else 14, ph * prow + 3.2))
     gs = fig.add_gridspec(prow + 1, cols, height_ratios=[ph] * prow + [3.0])
     for k, ((tt, dmg), title) in enumerate(panels):
