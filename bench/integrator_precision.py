@@ -82,11 +82,7 @@ def main():
     keys = list(res)
     front = [k for k in keys if not any(res[j]["evals"] <= res[k]["evals"] and res[j]["err"] < res[k]["err"] for j in keys if j != k)]
     lines += ["", "Pareto front in bond-force evaluations: " + ", ".join("%s at %g" % k for k in sorted(front, key=lambda k: res[k]["evals"]))]
-    text = "\n".join(lines)
-    print(text)
-    os.makedirs(out, exist_ok=True)
-    with open(os.path.join(out, "integrator_precision.md"), "w") as fh:
-        fh.write(text + "\n")
+    wp.write_table(lines, out, "integrator_precision.md")
     if a.figure:
         import matplotlib
         matplotlib.use("Agg")
@@ -107,10 +103,7 @@ def main():
             ax.set_ylabel("L2 error of the probe histories\nagainst rk 4 at 0.05 of its limit")
             ax.legend(fontsize=7)
         fig.suptitle("%s: each method at fractions of its own stable step (labels), solver error only" % a.scene, fontsize=10)
-        fig.tight_layout()
-        os.makedirs(os.path.dirname(os.path.abspath(a.figure)), exist_ok=True)
-        fig.savefig(a.figure, dpi=120)
-        print("figure:", a.figure)
+        wp.save_figure(fig, a.figure)
 
 
 if __name__ == "__main__":

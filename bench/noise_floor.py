@@ -36,9 +36,7 @@ def main():
     wp.BODIES[:] = [int(b) for b in a.bodies.split(",")]
     out = os.path.join(a.out, a.scene)
     base = ["-scene", a.scene] + extra
-    probe = os.path.join(out, "s0_probe")
-    wp.run_all([(probe, base + ["-ts_max_steps", "1"])], a.reuse)
-    s0 = float(wp.summary(probe)["s0"])
+    s0 = wp.s0_of(out, base, a.reuse)
     members = [("as given", os.path.join(out, "m0"), base)]
     for k in range(1, a.members - 1):
         members.append(("s0 x (1 + %de-6)" % k, os.path.join(out, "s0_%d" % k), base + ["-pd_s0", "%.15g" % (s0 * (1 + k * 1e-6))]))

@@ -55,9 +55,7 @@ def main():
     wp.BODIES[:] = [int(b) for b in a.bodies.split(",")]
     out = os.path.join(a.out, a.scene)
     base = ["-scene", a.scene] + extra
-    probe = os.path.join(out, "s0_probe")
-    wp.run_all([(probe, base + ["-ts_max_steps", "1"])], a.reuse)
-    s0 = float(wp.summary(probe)["s0"])
+    s0 = wp.s0_of(out, base, a.reuse)
     name = lambda v: "/".join("%g" % x for x in v[:2]) + ("@%g" % v[2] if len(v) == 3 else "")
     jobs, where = [], {}
     for v in settings:
@@ -95,11 +93,7 @@ def main():
         lines.append("| %s | %d | %.1f | %.3f, %.3f to %.3f | %.0f, %.0f to %.0f | %d of %d |" % (
             name(v), int(np.median(S)), np.mean(W), np.median(P), min(P), max(P), np.median(N), min(N), max(N),
             sum(n < 0.75 * allN for n in N), len(N)))
-    text = "\n".join(lines)
-    print(text)
-    os.makedirs(out, exist_ok=True)
-    with open(os.path.join(out, "ensemble.md"), "w") as f:
-        f.write(text + "\n")
+    wp.write_table(lines, out, "ensemble.md")
     if a.figure:
         import matplotlib
         matplotlib.use("Agg")
@@ -131,10 +125,7 @@ def main():
         ax.set_ylabel("peak load (kN)")
         ax.set_title("%s: %d members a setting" % (a.scene, a.members), fontsize=10)
         ax.legend(fontsize=7)
-        fig.tight_layout()
-        os.makedirs(os.path.dirname(os.path.abspath(a.figure)), exist_ok=True)
-        fig.savefig(a.figure, dpi=120)
-        print("figure:", a.figure)
+        wp.save_figure(fig, a.figure)
 
 
 if __name__ == "__main__":

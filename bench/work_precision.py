@@ -119,6 +119,29 @@ def broken(d):
     return np.array([float(x["time_s"]) for x in r]), np.array([float(x["broken_bonds"]) for x in r])
 
 
+def s0_of(out, base, reuse):
+    """s0 of the scene as given (the extra options may set it), from a one-step run in out/s0_probe."""
+    probe = os.path.join(out, "s0_probe")
+    run_all([(probe, base + ["-ts_max_steps", "1"])], reuse)
+    return float(summary(probe)["s0"])
+
+
+def write_table(lines, out, name):
+    """Print a markdown table and write it to out/name."""
+    text = "\n".join(lines)
+    print(text)
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, name), "w") as f:
+        f.write(text + "\n")
+
+
+def save_figure(fig, path):
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fig.savefig(path, dpi=120)
+    print("figure:", path)
+
+
 def split_extra(argv):
     """The bench's own arguments, and the icepd options after a lone --."""
     if "--" in argv:
@@ -161,9 +184,7 @@ def main():
     # the noise floor's run: 0.6 of the limit in the first listed precision, s0 x (1 + 1e-4); s0 from
     # a one-step run of the scene as given (the extra options may set it)
     npr = precs[0]
-    probe_dir = os.path.join(out, "s0_probe")
-    run_all([(probe_dir, base + ["-ts_max_steps", "1"])], a.reuse)
-    s0 = float(summary(probe_dir)["s0"])
+    s0 = s0_of(out, base, a.reuse)
     # the reference first, the expensive (small) steps next, so that the pool ends together
     fixed = ["-pd_dt_fracture", "0"]  # a fixed step, whatever the scene's preset takes
     jobs = [(ref, base + ["-pd_dt_safety", str(a.ref), "-pd_bond_precision", "double"] + fixed)]

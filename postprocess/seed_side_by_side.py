@@ -9,7 +9,7 @@ here: it reads snapshots.h5, cracks.csv, load.csv and summary.txt.
 
 Also writes FIGURE.md: the table of the seed's statements against the run's numbers.
 """
-import csv, math, os, sys, textwrap
+import math, os, sys, textwrap
 
 import h5py
 import matplotlib
@@ -19,7 +19,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fpb_primary import rows  # noqa: E402
 from plot_damage import top_view  # noqa: E402
+from sheet_report import summary  # noqa: E402
 
 # What the seed's text says of its figures (seed, section on each scene; its Figs. 5 and 8 give no
 # loads, its Figs. 6 and 9 no numbers in the text).
@@ -31,19 +33,6 @@ SUBOFF = [("(a)", "the sail cuts a crack following its outline (under way)"),
           ("(a)", "the sail cuts a crack following its outline"),
           ("(b), (c)", "local damage only while the sail passes"), ("(d)", "a slender crack along the hull"),
           ("(e)", "crossed radial cracks at the tail fin"), ("(f)", "overall fracture of the sheet")]
-
-
-def rows(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
-
-
-def summary(d):
-    out = {}
-    for line in open(os.path.join(d, "summary.txt")):
-        k, _, v = line.partition(":")
-        out[k.strip()] = v.strip()
-    return out
 
 
 def load_history(d):
