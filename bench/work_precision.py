@@ -12,7 +12,8 @@ log-log, one curve per knob, the Pareto front circled and the noise floor drawn.
 Two runs at a time (this machine has 2 cores), one rank each.  What is measured per run:
 - a scene with structures (load.csv): the L1 difference of |F(t)| from the reference over the
   reference's loading phase (up to the time its load falls below a quarter of its peak), relative
-  to the reference's impulse there; the peak and its relative difference; the load when the
+  to the reference's impulse there, and the same over the elastic phase alone (up to 1 ms before
+  either run's first broken bond); the peak and its relative difference; the load when the
   first bond breaks; with --experiment-peak, the model error of the peak as well (against the
   experiment, not the reference: no step can remove it).
 - a scene with probes and no structures (probe.csv): the L2 difference of the probes'
@@ -220,8 +221,14 @@ def main():
                 b = broken(d)
                 if bR is not None and b is not None and np.trapz(bR[1], bR[0]) > 0:
                     eb = np.trapz(np.abs(np.interp(bR[0], b[0], b[1]) - bR[1]), bR[0]) / np.trapz(bR[1], bR[0])
+                # the elastic phase alone: the L1 difference up to 1 ms before either run's first broken bond
+                tbR = first_break(base)
+                ends = [x for x in (tb, tbR) if x is not None]
+                w = tR < (min(ends) - 1e-3 if ends else tR[-1] + 1)
+                el = (np.trapz(np.abs(np.interp(tR[w], t, F) - FR[w]), tR[w]) / np.trapz(FR[w], tR[w])
+                      if w.sum() > 2 and np.trapz(FR[w], tR[w]) > 0 else None)
                 return dict(e1=l1, e2=abs(F.max() - pR) / pR, peak=F.max(), tpeak=t[int(np.argmax(F))], fb=fb, eb=eb,
-                            nb=float(s["broken_bonds"]), s=s)
+                            nb=float(s["broken_bonds"]), el=el, s=s)
         else:
             tR, UR = probes(base)
             nR = np.sqrt(np.trapz((UR ** 2).sum(axis=1), tR))
@@ -234,7 +241,7 @@ def main():
 
     if has_load:
         names = ("L1 error of the load history", "error of the peak load")
-        head = "| run | dt (s) | steps | wall (s) | pair-bond updates/s | L1 load error | peak (kN) | at (s) | peak error | load at the first broken bond (kN) | broken bonds at the end | L1 error of broken bonds over time |" + (
+        head = "| run | dt (s) | steps | wall (s) | pair-bond updates/s | L1 load error | L1 load error before the first broken bond | peak (kN) | at (s) | peak error | load at the first broken bond (kN) | broken bonds at the end | L1 error of broken bonds over time |" + (
             " peak against the experiment |" if a.experiment_peak else "")
     else:
         names = ("L2 error of the probe histories", "largest |energy balance| / energy")
@@ -253,7 +260,8 @@ def main():
         s = r["s"]
         cells = [label, "%.3e" % float(s["dt_s"]), s["steps"], "%.1f" % float(s["wall_s"]), "%.3g" % float(s["pair_bond_updates_per_s"])]
         if has_load:
-            cells += ["ref" if is_ref else "%.2e" % r["e1"], "%.3f" % (r["peak"] / 1e3), "%.4f" % r["tpeak"],
+            cells += ["ref" if is_ref else "%.2e" % r["e1"], "ref" if is_ref else ("-" if r["el"] is None else "%.2e" % r["el"]),
+                      "%.3f" % (r["peak"] / 1e3), "%.4f" % r["tpeak"],
                       "ref" if is_ref else "%.2e" % r["e2"], "-" if r["fb"] is None else "%.3f" % (r["fb"] / 1e3), "%.0f" % r["nb"],
                       "ref" if is_ref else ("-" if r["eb"] is None else "%.2e" % r["eb"])]
             if a.experiment_peak:
