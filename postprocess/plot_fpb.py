@@ -95,13 +95,15 @@ def main():
         a.set_xlabel("time (s)")
         a.set_ylabel("force on the lower supports (kN)")
         a.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    # below the panels: the labels are sentences, wider than a panel
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=8, loc="lower center", ncol=1, frameon=False)
     if az:
         az.plot([EXP_T], [EXP_F / 1e3], "k*", ms=12)
         az.set_xlim(0, zoom[0])
         az.set_ylim(0, zoom[1])
         az.set_title("the first %g s, up to %g kN" % (zoom[0], zoom[1]), fontsize=9)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.06 + 0.035 * len(labels), 1, 1))
     fig.savefig(out + ".partial.png", dpi=110)
     os.replace(out + ".partial.png", out)
     lines = ["| run | dx (m) | s0 | mass scale | peak force (kN) | time of peak (s) | error vs experiment | "
