@@ -53,16 +53,10 @@ static PetscErrorCode post_step(TS ts) {
   PetscFunctionReturn(0);
 }
 
-// The fracture-aware step's indicator (integrate/fracture_adapt.hpp): did the last evaluation take
-// a bond to s0 on any rank, or (-pd_dt_fracture_onset) did the last energy row find a bond near it?
+// The fracture-aware step's indicator (integrate/fracture_adapt.hpp), the model's.
 static PetscErrorCode breaking(void *ctx, PetscBool *any) {
-  const Model &m = static_cast<Simulation *>(ctx)->model;
-  int b = m.bonds.over().empty() ? 0 : 1;
-  PetscInt at;
-  const double smax = m.last_max_stretch(&at); // already the same on every rank
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &b, 1, MPI_INT, MPI_MAX, m.comm));
-  *any = b || (m.step.fracture_onset < 1 && at >= 0 && smax >= m.step.fracture_onset * m.bonds.s0) ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(static_cast<Simulation *>(ctx)->model.breaking(any));
   PetscFunctionReturn(0);
 }
 

@@ -609,6 +609,15 @@ PetscErrorCode Model::strain_energy(const double *x, double *se, PetscInt step) 
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode Model::breaking(PetscBool *any) const {
+  int b = bonds.over().empty() ? 0 : 1;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &b, 1, MPI_INT, MPI_MAX, comm));
+  const bool near = step.fracture_onset < 1 && smax_step_ >= 0 && smax_ >= step.fracture_onset * bonds.s0; // smax_: reduced
+  *any = b || near ? PETSC_TRUE : PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode Model::max_stretch(const double *x, double *smax, PetscInt step) {
   PetscFunctionBeginUser;
   if (step >= 0 && step == smax_step_) {

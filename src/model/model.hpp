@@ -84,12 +84,9 @@ struct Model {
   // or the post-step's own for other methods), so the energy is summed in the force sweep.
   // The largest stretch of the intact bonds over all ranks, kept per step as strain_energy is.
   PetscErrorCode max_stretch(const double *x, double *smax, PetscInt step = -1);
-  // The largest stretch of an intact bond at the last step that summed it (an energy row; every
-  // rank the same value), and that step (-1: none yet).
-  double last_max_stretch(PetscInt *at) const {
-    *at = smax_step_;
-    return smax_step_ >= 0 ? smax_ : 0.0;
-  }
+  // The fracture-aware step's indicator (collective): did the last evaluation take a bond to s0 on
+  // any rank, or (-pd_dt_fracture_onset A) did the last energy row find an intact bond at A s0?
+  PetscErrorCode breaking(PetscBool *any) const;
   void want_energy_every(PetscInt k) {
     energy_every_.push_back(k);
   }
