@@ -20,7 +20,7 @@
 namespace icepd {
 
 static const char *const kFormat = "icepd-checkpoint";
-static const long long kFormatVersion = 2; // 2: per-point rows with row checksums (rows_sum), written in parallel
+static const long long kFormatVersion = 3; // 3: each component's state as its own checksummed record (state/NAME)
 
 PetscErrorCode Checkpointer::set_from_options(MPI_Comm comm, const std::string &output_dir) {
   char buf[PETSC_MAX_PATH_LEN];
@@ -144,6 +144,37 @@ PetscErrorCode Checkpointer::read(MPI_Comm comm) {
                "-restart %s: the checkpoint is of another model or run: -%s is '%s' there and not set here (a restart takes the "
                "same options)",
                restart.c_str(), kv.first.c_str(), kv.second.c_str());
+  { // where the first run was: its end must lie ahead of it
+    StateRecord r;
+    PetscCall(read_record(comm, "run", false, r));
+    PetscCall(r.get(comm, "time", &run_.t));
+    PetscCall(r.get(comm, "step", &run_.step));
+    PetscCall(r.get(comm, "ts_dt", &run_.dt));
+    PetscCall(r.get(comm, "wall_s", &wall_before));
+    PetscCall(r.get(comm, "monitors", &run_.monitors));
+    PetscCheck(run_.step >= 0 && std::isfinite(run_.t) && run_.dt > 0 && std::isfinite(run_.dt), comm, PETSC_ERR_FILE_UNEXPECTED,
+               "-restart %s: its time %g s, step %lld or time step %g s is not a run's (a damaged checkpoint)", restart.c_str(),
+               run_.t, run_.step, run_.dt);
+    double t_attr;
+    long long s_attr;
+    PetscCall(in_.attr("time", &t_attr));
+    PetscCall(in_.attr("step", &s_attr));
+    PetscCheck(t_attr == run_.t && s_attr == run_.step, comm, PETSC_ERR_FILE_UNEXPECTED,
+               "-restart %s: its attributes say t = %.9g s, step %lld, its checksummed record t = %.9g s, step %lld (an edited "
+               "or damaged checkpoint)",
+               restart.c_str(), t_attr, s_attr, run_.t, run_.step);
+    PetscReal tmax;
+    PetscInt smax;
+    PetscBool has_t, has_s;
+    PetscCall(PetscOptionsGetReal(NULL, NULL, "-ts_max_time", &tmax, &has_t));
+    PetscCall(PetscOptionsGetInt(NULL, NULL, "-ts_max_steps", &smax, &has_s));
+    PetscCheck(!has_t || tmax > run_.t * (1 + 1e-12), comm, PETSC_ERR_USER_INPUT,
+               "-ts_max_time %g: the checkpoint %s is at t = %.9g s already; allowed: a later end, > %.9g s", (double)tmax,
+               restart.c_str(), run_.t, run_.t);
+    PetscCheck(!has_s || smax > run_.step, comm, PETSC_ERR_USER_INPUT,
+               "-ts_max_steps %d: the checkpoint %s is at step %lld already; allowed: more steps, > %lld", (int)smax,
+               restart.c_str(), run_.step, run_.step);
+  }
   long long words;
   PetscCall(in_.attr("mask_words", &words));
   pts_.words = (int)words;
@@ -190,13 +221,28 @@ PetscErrorCode Checkpointer::read(MPI_Comm comm) {
   PetscFunctionReturn(0);
 }
 
-static uint64_t local_keys_sum(const Model &m) {
-  uint64_t h = 1469598103934665603ull;
-  for (const Ijk &p : m.dec.ijk()) {
-    const uint64_t k = lattice_key(p);
-    h = h5::fnv1a(&k, sizeof(k), h);
+// A record's dataset: state/NAME for a shared one (rank 0's), rank_R/state_NAME per rank.
+static std::string record_name(const char *name, bool per_rank, int rank) {
+  return per_rank ? "rank_" + std::to_string(rank) + "/state_" + name : std::string("state/") + name;
+}
+
+PetscErrorCode Checkpointer::read_record(MPI_Comm comm, const char *name, bool per_rank, StateRecord &r) const {
+  PetscMPIInt rank, size;
+  std::string bytes;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  const std::string ds = record_name(name, per_rank, rank);
+  const std::string where = "-restart " + restart + ": " + ds;
+  if (per_rank && (size != ranks_before_ || !in_.has(ds.c_str()))) { // another decomposition: the component starts afresh
+    PetscCall(r.parse(comm, "", where));
+    PetscFunctionReturn(0);
   }
-  return h;
+  PetscCheck(in_.has(ds.c_str()), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+             "-restart %s: %s is missing (a checkpoint of another version, or a damaged one)", restart.c_str(), ds.c_str());
+  PetscCall(in_.get(ds.c_str(), bytes));
+  PetscCall(r.parse(comm, bytes, where));
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode Checkpointer::restore_model(Model &m) {
@@ -204,55 +250,24 @@ PetscErrorCode Checkpointer::restore_model(Model &m) {
   PetscCheck(m.bonds.n_global == pts_.total, m.comm, PETSC_ERR_USER_INPUT,
              "-restart %s: the checkpoint has %llu points, this model %zu: a checkpoint of another model", restart.c_str(),
              pts_.total, m.bonds.n_global);
-  long long done, it, pairs;
-  PetscCall(in_.attr("pairs_t0", &pairs)); // the bonds at set-up (a restart builds only the intact ones)
-  m.bonds.pairs_global = (size_t)pairs;
-  TimeStep &s = m.step;
-  PetscCall(in_.attr("dt_crit", &s.dt_crit));
-  PetscCall(in_.attr("lanczos_done", &done));
-  PetscCall(in_.attr("lanczos_iterations", &it));
-  s.lz.done = done, s.lz.iterations = (int)it;
-  PetscCall(in_.attr("lanczos_theta", &s.lz.theta));
-  PetscCall(in_.attr("lanczos_residual", &s.lz.residual));
-  PetscCall(in_.attr("lanczos_lambda", &s.lz.lambda));
-  PetscCall(in_.attr("lanczos_zeta_mode", &s.lz.zeta_mode));
-  PetscCall(in_.attr("lanczos_damping", &s.lz.damping));
-  PetscCall(in_.attr("lanczos_dt", &s.lz.dt));
-  EnergyLedger &L = m.ledger;
-  PetscCall(in_.attr("ledger_ke0", &L.ke0));
-  PetscCall(in_.attr("ledger_se0", &L.se0));
-  PetscCall(in_.attr("ledger_ue0", &L.ue0));
-  PetscCall(in_.attr("ledger_W_ext", &L.W_ext));
-  PetscCall(in_.attr("ledger_D", &L.D));
-  PetscCall(in_.attr("ledger_P_prev", &L.P_prev));
-  PetscCall(in_.attr("ledger_Q_prev", &L.Q_prev));
-  PetscCall(in_.attr("ledger_t_prev", &L.t_prev));
-  PetscCall(in_.attr("wall_s", &wall_before));
-  // the repulsion list: taken back where this rank's points are the first run's, else rebuilt
-  PetscMPIInt size, rank;
-  PetscCallMPI(MPI_Comm_size(m.comm, &size));
-  PetscCallMPI(MPI_Comm_rank(m.comm, &rank));
-  int taken = 0;
-  if (m.repulsion.on && size == ranks_before_) {
-    std::string bytes;
-    const std::string name = "rank_" + std::to_string(rank) + "/repulsion";
-    PetscCall(in_.get(name.c_str(), bytes));
-    taken = m.repulsion.import_state(bytes, m.n_own(), local_keys_sum(m));
+  for (const auto &c : m.components()) { // each component takes back its own state
+    StateRecord r;
+    PetscCall(read_record(m.comm, c.first, c.second->per_rank(), r));
+    PetscCall(c.second->load_state(m.comm, r));
   }
-  int all = taken;
-  PetscCallMPI(MPI_Allreduce(&taken, &all, 1, MPI_INT, MPI_MIN, m.comm));
   if (m.repulsion.on)
-    PetscCall(PetscPrintf(m.comm, "IcePD restart: the repulsion list %s\n",
-                          all ? "taken back (the same decomposition: the same forces, bit for bit)"
-                              : "rebuilt at the first step (another decomposition, or a checkpoint of an older version: the same forces to round-off)"));
+    PetscCall(PetscPrintf(m.comm, "IcePD restart: the repulsion list and far ghosts %s\n",
+                          m.repulsion.taken_back
+                              ? "taken back (the same decomposition: the same forces, bit for bit)"
+                              : "rebuilt at the first step (another decomposition: the same forces to round-off, the order of "
+                                "their sums may differ)"));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode Checkpointer::restore_monitors(const std::vector<Monitor *> &mons) {
   long long n, step;
   PetscFunctionBeginUser;
-  PetscCall(in_.attr("monitors", &n));
-  PetscCall(in_.attr("step", &step));
+  n = run_.monitors, step = run_.step;
   PetscCheck((size_t)n == mons.size(), PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
              "-restart %s: the checkpoint has %lld monitors, this run %zu: a checkpoint of another run", restart.c_str(), n,
              mons.size());
@@ -264,28 +279,25 @@ PetscErrorCode Checkpointer::restore_monitors(const std::vector<Monitor *> &mons
 }
 
 PetscErrorCode Checkpointer::restore_ts(TS ts, Model &m) {
-  double t, dt;
-  long long step;
+  double t = run_.t, dt = run_.dt;
+  const long long step = run_.step;
   PetscFunctionBeginUser;
-  PetscCall(in_.attr("time", &t));
-  PetscCall(in_.attr("step", &step));
-  PetscCall(in_.attr("ts_dt", &dt));
   PetscCall(TSSetTime(ts, t));
   PetscCall(TSSetStepNumber(ts, (PetscInt)step));
+  // The step the run goes on with is the one its step control would choose, not the TS's step at
+  // the checkpoint: that one is cut short when the checkpoint's step is the second-to-last of the
+  // first run's end time, and a restart with a later end would keep it.
+  TSAdapt adapt;
+  TSAdaptType atype;
+  PetscCall(TSGetAdapt(ts, &adapt));
+  PetscCall(TSAdaptGetType(adapt, &atype));
+  if (m.step.dt_fracture > 0) {
+    StateRecord r;
+    PetscCall(read_record(m.comm, "fracture_step", false, r));
+    PetscCall(fracture_adapt_load_state(adapt, m.comm, r, &dt));
+  } else if (!std::strcmp(atype, TSADAPTNONE))
+    dt = m.step.dt;
   PetscCall(TSSetTimeStep(ts, dt));
-  if (m.step.dt_fracture > 0) { // the step in effect is either one; m.step.dt stays the quiet one
-    long long quiet = -1, nf = 0;
-    if (in_.has_attr("dt_fracture_quiet_steps")) {
-      PetscCall(in_.attr("dt_fracture_quiet_steps", &quiet));
-      PetscCall(in_.attr("dt_fracture_steps", &nf));
-    }
-    TSAdapt adapt;
-    PetscCall(TSGetAdapt(ts, &adapt));
-    PetscCall(fracture_adapt_set_state(adapt, quiet < 0 ? PETSC_MAX_INT : (PetscInt)quiet, (PetscInt)nf));
-    if (quiet < 0) // the run before had one fixed step: go on from the quiet one
-      PetscCall(TSSetTimeStep(ts, m.step.dt));
-  } else
-    m.step.dt = dt;
   first_step = (PetscInt)step;
   next_t_ = every > 0 ? every * (std::floor(t / every * (1 + 1e-12)) + 1) : 0;
   Vec G;
@@ -390,43 +402,40 @@ PetscErrorCode Checkpointer::write(TS ts, Model &m, const std::vector<Monitor *>
   w.attr("code_version", std::string(ICEPD_VERSION));
   w.attr("model_options", model_options_text());
   w.attr("ranks", (long long)size);
-  w.attr("time", t);
+  w.attr("time", t); // for people and scripts; a restart reads the run's record, checksummed, and checks these against it
   w.attr("step", (long long)step);
-  w.attr("ts_dt", (double)dt);
-  {
-    PetscInt quiet = -1, nf = 0; // -1: a fixed step
-    if (m.step.dt_fracture > 0) {
-      TSAdapt adapt;
-      PetscCall(TSGetAdapt(ts, &adapt));
-      PetscCall(fracture_adapt_get_state(adapt, &quiet, &nf));
-    }
-    w.attr("dt_fracture_quiet_steps", (long long)quiet);
-    w.attr("dt_fracture_steps", (long long)nf);
-  }
   w.attr("mask_words", (long long)m.bonds.st.words());
   w.attr("points", (long long)m.bonds.n_global);
-  w.attr("pairs_t0", (long long)m.bonds.pairs_global);
   w.attr("dx_m", m.lat.dx);
-  w.attr("dt_crit", m.step.dt_crit);
-  w.attr("lanczos_done", (long long)m.step.lz.done);
-  w.attr("lanczos_iterations", (long long)m.step.lz.iterations);
-  w.attr("lanczos_theta", m.step.lz.theta);
-  w.attr("lanczos_residual", m.step.lz.residual);
-  w.attr("lanczos_lambda", m.step.lz.lambda);
-  w.attr("lanczos_zeta_mode", m.step.lz.zeta_mode);
-  w.attr("lanczos_damping", m.step.lz.damping);
-  w.attr("lanczos_dt", m.step.lz.dt);
-  const EnergyLedger &L = m.ledger;
-  w.attr("ledger_ke0", L.ke0);
-  w.attr("ledger_se0", L.se0);
-  w.attr("ledger_ue0", L.ue0);
-  w.attr("ledger_W_ext", L.W_ext);
-  w.attr("ledger_D", L.D);
-  w.attr("ledger_P_prev", L.P_prev);
-  w.attr("ledger_Q_prev", L.Q_prev);
-  w.attr("ledger_t_prev", L.t_prev);
-  w.attr("wall_s", wall_before + (now - wall0));
-  w.attr("monitors", (long long)mons.size());
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(m.comm, &rank));
+  auto put_record = [&](const char *name, bool per_rank, const StateRecord &r) {
+    if (per_rank)
+      w.put_each((std::string("state_") + name).c_str(), r.bytes());
+    else
+      w.put(record_name(name, false, rank).c_str(), r.bytes());
+  };
+  { // the run's own: where it is, and the wall time spent so far
+    StateRecord r;
+    r.set("time", t);
+    r.set("step", (long long)step);
+    r.set("ts_dt", (double)dt);
+    r.set("wall_s", wall_before + (now - wall0));
+    r.set("monitors", (long long)mons.size());
+    put_record("run", false, r);
+  }
+  if (m.step.dt_fracture > 0) {
+    TSAdapt adapt;
+    StateRecord r;
+    PetscCall(TSGetAdapt(ts, &adapt));
+    PetscCall(fracture_adapt_save_state(adapt, r));
+    put_record("fracture_step", false, r);
+  }
+  for (const auto &c : m.components()) { // each component's own state
+    StateRecord r;
+    PetscCall(c.second->save_state(m.comm, r));
+    put_record(c.first, c.second->per_rank(), r);
+  }
   // per point, in lattice-key order: each rank writes its block of the rows (io/h5_util.hpp)
   const size_t n = m.n_own();
   const int W = m.bonds.st.words();
@@ -478,8 +487,6 @@ PetscErrorCode Checkpointer::write(TS ts, Model &m, const std::vector<Monitor *>
     PetscCall(h5::to_block(plan, dmg.data(), 1, 0, 1, block));
     w.put_rows("points/damage", plan, block, 1);
   }
-  // per rank: the repulsion list, as bytes (rank_R/repulsion)
-  w.put_each("repulsion", m.repulsion.on ? m.repulsion.export_state(local_keys_sum(m)) : std::string());
   for (size_t k = 0; k < mons.size(); ++k)
     PetscCall(mons[k]->save(w, "monitor_" + std::to_string(k)));
   PetscCall(w.commit());

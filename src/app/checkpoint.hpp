@@ -67,6 +67,12 @@ public:
 
 private:
   friend class CheckpointMonitor;
+  // A component's record (base/state_record.hpp); per rank on another rank count: empty.
+  PetscErrorCode read_record(MPI_Comm comm, const char *name, bool per_rank, StateRecord &r) const;
+  struct Run {
+    double t = 0, dt = 0;
+    long long step = 0, monitors = 0;
+  } run_; // the checkpoint's own record
   CheckpointReader in_;
   PointRestart pts_;
   double next_t_ = 0;             // the next simulated time due

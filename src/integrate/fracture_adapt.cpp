@@ -104,6 +104,29 @@ PetscErrorCode fracture_adapt_set_state(TSAdapt adapt, PetscInt quiet, PetscInt 
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode fracture_adapt_save_state(TSAdapt adapt, StateRecord &r) {
+  Fracture *f = nullptr;
+  PetscFunctionBegin;
+  PetscCall(data(adapt, &f));
+  r.set("quiet_steps", (long long)f->quiet);
+  r.set("fracture_steps", (long long)f->fracture_steps);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode fracture_adapt_load_state(TSAdapt adapt, MPI_Comm comm, const StateRecord &r, double *next_dt) {
+  Fracture *f = nullptr;
+  long long q, nf;
+  PetscFunctionBegin;
+  PetscCall(data(adapt, &f));
+  PetscCall(r.get(comm, "quiet_steps", &q));
+  PetscCall(r.get(comm, "fracture_steps", &nf));
+  PetscCheck(q >= 0 && q <= PETSC_MAX_INT && nf >= 0 && nf <= PETSC_MAX_INT, comm, PETSC_ERR_FILE_UNEXPECTED,
+             "%s: %lld quiet steps, %lld at the fracture step: not an adaptor's state", r.where().c_str(), q, nf);
+  f->quiet = (PetscInt)q, f->fracture_steps = (PetscInt)nf;
+  *next_dt = f->quiet < f->hold ? f->dt_fracture : f->dt_quiet; // as choose() left it
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode register_fracture_adapt() {
   PetscFunctionBegin;
   PetscCall(TSAdaptRegister(TSADAPTPDFRACTURE, create));

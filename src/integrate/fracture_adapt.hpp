@@ -6,6 +6,8 @@
 // for fracture".  The adaptor reads only an indicator the model gives it (did the last
 // evaluation take a bond to s0, on any rank?), so it knows nothing of bonds.
 #pragma once
+#include "base/state_record.hpp"
+
 #include <petscts.h>
 
 #define TSADAPTPDFRACTURE "pdfracture"
@@ -20,4 +22,7 @@ PetscErrorCode fracture_adapt_set(TSAdapt adapt, double dt_quiet, double dt_frac
 // The state a checkpoint keeps: steps since the last broken bond, and steps taken at dt_fracture.
 PetscErrorCode fracture_adapt_get_state(TSAdapt adapt, PetscInt *quiet, PetscInt *fracture_steps);
 PetscErrorCode fracture_adapt_set_state(TSAdapt adapt, PetscInt quiet, PetscInt fracture_steps);
+// The same as a restart record; load gives the step the adaptor takes next (*next_dt, s).
+PetscErrorCode fracture_adapt_save_state(TSAdapt adapt, StateRecord &r);
+PetscErrorCode fracture_adapt_load_state(TSAdapt adapt, MPI_Comm comm, const StateRecord &r, double *next_dt);
 } // namespace icepd

@@ -287,4 +287,19 @@ double BondSystem::intact_pairs(size_t n_own) const {
   return pairs;
 }
 
+PetscErrorCode BondSystem::save_state(MPI_Comm, StateRecord &r) const {
+  PetscFunctionBeginUser;
+  r.set("pairs_t0", (long long)pairs_global);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BondSystem::load_state(MPI_Comm comm, const StateRecord &r) {
+  long long p;
+  PetscFunctionBeginUser;
+  PetscCall(r.get(comm, "pairs_t0", &p));
+  PetscCheck(p >= 0, comm, PETSC_ERR_FILE_UNEXPECTED, "%s: %lld bonds at set-up", r.where().c_str(), p);
+  pairs_global = (size_t)p;
+  PetscFunctionReturn(0);
+}
+
 } // namespace icepd

@@ -2,6 +2,7 @@
 // bonds are intact, and the lattice-offset sweep as a second view of it), the force kernel
 // choice, and the once-a-step commit of broken bonds with the damage index (Eqs. 6, 8).
 #pragma once
+#include "base/state_record.hpp"
 #include "bonds/family.hpp"
 #include "bonds/sweep.hpp"
 #include "model/decomposition.hpp"
@@ -22,7 +23,7 @@ extern const char *const kBondPrecisionNames[];
 
 class RepulsionSet;
 
-class BondSystem {
+class BondSystem : public Stateful {
 public:
   // options
   SurfaceCorrection surface_correction = SurfaceCorrection::none;
@@ -75,6 +76,10 @@ public:
   // global counts (set by build)
   size_t n_global = 0, pairs_global = 0;
   bool use_sweep = false;
+  // The restart state: the bond count at set-up (a restart builds only the intact bonds; the broken
+  // ones are in the points' masks, which the checkpoint keeps per point).
+  PetscErrorCode save_state(MPI_Comm comm, StateRecord &r) const override;
+  PetscErrorCode load_state(MPI_Comm comm, const StateRecord &r) override;
   const BondCSR &csr() const {
     return g_;
   }

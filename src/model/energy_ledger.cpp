@@ -39,4 +39,23 @@ double EnergyLedger::budget() const {
   return ke0 + se0 + std::fabs(W_ext);
 }
 
+// the budget's parts and the running integrals, by name
+#define ICEPD_LEDGER_FIELDS(X) X(ke0) X(se0) X(ue0) X(W_ext) X(D) X(P_prev) X(Q_prev) X(t_prev)
+
+PetscErrorCode EnergyLedger::save_state(MPI_Comm, StateRecord &r) const {
+  PetscFunctionBeginUser;
+#define X(f) r.set(#f, f);
+  ICEPD_LEDGER_FIELDS(X)
+#undef X
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode EnergyLedger::load_state(MPI_Comm comm, const StateRecord &r) {
+  PetscFunctionBeginUser;
+#define X(f) PetscCall(r.get(comm, #f, &f));
+  ICEPD_LEDGER_FIELDS(X)
+#undef X
+  PetscFunctionReturn(0);
+}
+
 } // namespace icepd

@@ -2,11 +2,13 @@
 // and the energy contact damping and friction dissipate (trapezoid rule over their powers, once a
 // step), and the divergence guard built on them.
 #pragma once
+#include "base/state_record.hpp"
+
 #include <petscsys.h>
 
 namespace icepd {
 
-class EnergyLedger {
+class EnergyLedger : public Stateful {
 public:
   double guard = 10.0;         // stop when the kinetic energy exceeds this factor times the budget (1)
   double created_guard = 0.1;  // stop when the balance exceeds this fraction of the budget: energy created (1)
@@ -46,6 +48,8 @@ public:
   }
 
   double ke0 = 0, se0 = 0, ue0 = 0, W_ext = 0, D = 0, P_prev = 0, Q_prev = 0, t_prev = 0;
+  PetscErrorCode save_state(MPI_Comm comm, StateRecord &r) const override;
+  PetscErrorCode load_state(MPI_Comm comm, const StateRecord &r) override;
 };
 
 } // namespace icepd

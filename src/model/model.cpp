@@ -376,6 +376,15 @@ PetscErrorCode Model::set_springs_and_step(double vmax, bool estimate) {
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &kmax, 1, MPI_DOUBLE, MPI_MAX, comm));
   structures.set_stiffness(kmax);
   repulsion.set_up(bonds.c, vmax, lat.dx);
+  { // the local points as the repulsion's restart state knows them: a checksum (FNV-1a) of their keys
+    uint64_t h = 1469598103934665603ull;
+    for (const Ijk &p : dec.ijk()) {
+      const uint64_t k = lattice_key(p);
+      for (int b = 0; b < 8; ++b)
+        h = (h ^ (k >> 8 * b & 0xff)) * 1099511628211ull;
+    }
+    repulsion.set_local_points(n, h);
+  }
   PetscCall(structures.report(comm));
   if (repulsion.on)
     PetscCall(PetscPrintf(comm, "IcePD repulsion: points closer than %g m without an intact bond push apart, %.4g N/m per pair\n",
@@ -516,8 +525,8 @@ PetscErrorCode Model::rhs(double t, const double *x, double *gv) {
   const size_t n = n_own();
   PetscCall(pack_positions(x));
   PetscCall(PetscLogEventBegin(g_ev.force, 0, 0, 0, 0)); // writes f4 of the owned points: no zeroing
-  rhs_energy_ok_ = energy_step_ >= 0; // an evaluation at the state of the step the schedule foresaw (or a later stage's)
-  bonds.forces(n, y4.data(), f4.data(), rhs_energy_ok_ ? &rhs_energy_ : nullptr, rhs_energy_ok_ ? &rhs_smax_ : nullptr);
+  rows_.rhs_ok = rows_.step >= 0; // an evaluation at the state of the step the schedule foresaw (or a later stage's)
+  bonds.forces(n, y4.data(), f4.data(), rows_.rhs_ok ? &rows_.rhs_energy : nullptr, rows_.rhs_ok ? &rows_.rhs_smax : nullptr);
   PetscCall(PetscLogEventEnd(g_ev.force, 0, 0, 0, 0));
   PetscCall(PetscLogFlops(30.0 * (double)bonds.csr().nbr.size()));
   if (!structures.empty()) {
@@ -594,8 +603,8 @@ PetscErrorCode Model::kinetic_energy(const double *x, double *ke, PetscInt *imax
 
 PetscErrorCode Model::strain_energy(const double *x, double *se, PetscInt step) {
   PetscFunctionBeginUser;
-  if (step >= 0 && step == se_step_) { // y4 still holds this state: nothing moves between the post-step and the monitors
-    *se = se_;
+  if (step >= 0 && step == rows_.se_step) { // y4 still holds this state: nothing moves between the post-step and the monitors
+    *se = rows_.se;
     PetscFunctionReturn(0);
   }
 
@@ -604,7 +613,7 @@ PetscErrorCode Model::strain_energy(const double *x, double *se, PetscInt step) 
   double w = bonds.strain_energy(n_own(), y4.data());
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &w, 1, MPI_DOUBLE, MPI_SUM, comm));
   *se = w;
-  se_step_ = step, se_ = w;
+  rows_.se_step = step, rows_.se = w;
   PetscCall(PetscLogEventEnd(g_ev.energy, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
@@ -613,22 +622,22 @@ PetscErrorCode Model::breaking(PetscBool *any) const {
   int b = bonds.over().empty() ? 0 : 1;
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &b, 1, MPI_INT, MPI_MAX, comm));
-  const bool near = step.fracture_onset < 1 && smax_step_ >= 0 && smax_ >= step.fracture_onset * bonds.s0; // smax_: reduced
+  const bool near = step.fracture_onset < 1 && rows_.smax_step >= 0 && rows_.smax >= step.fracture_onset * bonds.s0; // smax: reduced
   *any = b || near ? PETSC_TRUE : PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode Model::max_stretch(const double *x, double *smax, PetscInt step) {
   PetscFunctionBeginUser;
-  if (step >= 0 && step == smax_step_) {
-    *smax = smax_;
+  if (step >= 0 && step == rows_.smax_step) {
+    *smax = rows_.smax;
     PetscFunctionReturn(0);
   }
   PetscCall(pack_positions(x));
   double s = bonds.max_stretch(n_own(), y4.data());
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &s, 1, MPI_DOUBLE, MPI_MAX, comm));
   *smax = s;
-  smax_step_ = step, smax_ = s;
+  rows_.smax_step = step, rows_.smax = s;
   PetscFunctionReturn(0);
 }
 
@@ -667,20 +676,40 @@ double Model::reference_speed() {
   return v_ref_ = c;
 }
 
+PetscErrorCode EnergyRows::save_state(MPI_Comm, StateRecord &r) const {
+  PetscFunctionBeginUser;
+  r.set("se_step", (long long)se_step);
+  r.set("se", se);
+  r.set("smax_step", (long long)smax_step);
+  r.set("smax", smax);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode EnergyRows::load_state(MPI_Comm comm, const StateRecord &r) {
+  long long a, b;
+  PetscFunctionBeginUser;
+  PetscCall(r.get(comm, "se_step", &a));
+  PetscCall(r.get(comm, "se", &se));
+  PetscCall(r.get(comm, "smax_step", &b));
+  PetscCall(r.get(comm, "smax", &smax));
+  se_step = (PetscInt)a, smax_step = (PetscInt)b;
+  PetscFunctionReturn(0);
+}
+
 void Model::schedule_energy(PetscInt next_step) {
-  energy_step_ = -1;
-  for (PetscInt k : energy_every_)
+  rows_.step = -1;
+  for (PetscInt k : rows_.every)
     if (k > 0 && next_step % k == 0)
-      energy_step_ = next_step;
+      rows_.step = next_step;
 }
 
 PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
   PetscFunctionBeginUser;
-  if (stepno == energy_step_ && rhs_energy_ok_) { // the last evaluation, at this state, summed the strain energy
-    double w = rhs_energy_, sm = rhs_smax_;
+  if (stepno == rows_.step && rows_.rhs_ok) { // the last evaluation, at this state, summed the strain energy
+    double w = rows_.rhs_energy, sm = rows_.rhs_smax;
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &w, 1, MPI_DOUBLE, MPI_SUM, comm));
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &sm, 1, MPI_DOUBLE, MPI_MAX, comm));
-    se_step_ = stepno, se_ = w, smax_step_ = stepno, smax_ = sm;
+    rows_.se_step = stepno, rows_.se = w, rows_.smax_step = stepno, rows_.smax = sm;
   }
   schedule_energy(stepno + 1);
   PetscCall(bonds.commit(points, dec, vol, &repulsion));

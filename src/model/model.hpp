@@ -36,6 +36,22 @@ struct PointRestart {
   unsigned long long total = 0; // points in the checkpoint
 };
 
+// The schedule of strain-energy rows and what the last ones found: the energy and the largest
+// intact stretch of the step they were summed at (the fracture-aware step's onset reads the
+// stretch until the next row, so a restart must have it).
+struct EnergyRows : public Stateful {
+  std::vector<PetscInt> every; // each user's period (steps)
+  PetscInt step = -1;          // the step the right-hand side sums the energy for (-1: none)
+  bool rhs_ok = false;         // the last evaluation summed it; this rank's share:
+  double rhs_energy = 0, rhs_smax = 0;
+  PetscInt se_step = -1; // the step whose strain energy se is (-1: none)
+  double se = 0;
+  PetscInt smax_step = -1; // ... and whose largest intact stretch smax is
+  double smax = 0;
+  PetscErrorCode save_state(MPI_Comm comm, StateRecord &r) const override;
+  PetscErrorCode load_state(MPI_Comm comm, const StateRecord &r) override;
+};
+
 struct Model {
   MPI_Comm comm = PETSC_COMM_WORLD;
   Material mat;
@@ -88,7 +104,7 @@ struct Model {
   // any rank, or (-pd_dt_fracture_onset A) did the last energy row find an intact bond at A s0?
   PetscErrorCode breaking(PetscBool *any) const;
   void want_energy_every(PetscInt k) {
-    energy_every_.push_back(k);
+    rows_.every.push_back(k);
   }
   void schedule_energy(PetscInt next_step);
   // External power P (W) and the power Q that contact damping and friction dissipate (W), summed
@@ -103,6 +119,11 @@ struct Model {
   size_t n_own() const {
     return dec.n_own();
   }
+  // Every component with restart state, by the name its record has in a checkpoint.
+  std::vector<std::pair<const char *, Stateful *>> components() {
+    return {{"time_step", &step},  {"energy_ledger", &ledger}, {"bonds", &bonds},
+            {"structures", &structures}, {"repulsion", &repulsion}, {"energy_rows", &rows_}};
+  }
 
 private:
   PetscErrorCode make_points(const char *scene);
@@ -116,14 +137,7 @@ private:
   PetscErrorCode estimate_step();
   double reference_speed(); // the speed guard's reference (m/s)
   double v_ref_ = 0;
-  PetscInt se_step_ = -1; // the step whose strain energy se_ is (-1: none)
-  double se_ = 0;
-  std::vector<PetscInt> energy_every_;
-  PetscInt energy_step_ = -1; // the step the right-hand side sums the energy for (-1: none)
-  bool rhs_energy_ok_ = false; // the last evaluation summed it; this rank's share:
-  double rhs_energy_ = 0, rhs_smax_ = 0;
-  PetscInt smax_step_ = -1;
-  double smax_ = 0;
+  EnergyRows rows_;
 };
 
 } // namespace icepd

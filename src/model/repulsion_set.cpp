@@ -124,8 +124,7 @@ PetscErrorCode RepulsionSet::exchange_far(MPI_Comm comm, size_t n_own, size_t n_
   recv.resize(total);
   PetscCallMPI(MPI_Alltoallv(send.data(), sc.data(), sd.data(), MPI_UINT64_T, recv.data(), rc.data(), rd.data(), MPI_UINT64_T,
                              comm));
-  std::vector<PetscSFNode> leaves; // three a far ghost: its x, y, z from the owner's y4
-  std::vector<PetscInt> ilocal;
+  far_leaves_.clear();
   n_far_ = 0;
   for (PetscMPIInt q = 0; q < size; ++q)
     for (int k = rd[q]; k < rd[q] + rc[q]; k += R) {
@@ -133,21 +132,11 @@ PetscErrorCode RepulsionSet::exchange_far(MPI_Comm comm, size_t n_own, size_t n_
       std::memcpy(y, &recv[k + 2], sizeof(y));
       if (local_keys_.count(recv[k]) || !repulsion_near_owned(list_, n_own, y, grow))
         continue;
-      for (int a = 0; a < 3; ++a) {
-        leaves.push_back({(PetscInt)q, (PetscInt)(4 * recv[k + 1] + a)});
-        ilocal.push_back((PetscInt)(4 * n_far_ + a));
-      }
+      for (int a = 0; a < 3; ++a)
+        far_leaves_.push_back({(PetscInt)q, (PetscInt)(4 * recv[k + 1] + a)});
       ++n_far_;
     }
-  far_y4_.assign(4 * n_far_, 0.0);
-  unsigned long all = n_far_; // with none anywhere the steps skip the broadcast
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &all, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
-  far_total_ = all;
-  PetscCall(PetscSFDestroy(&far_sf_));
-  PetscCall(PetscSFCreate(comm, &far_sf_));
-  PetscCall(PetscSFSetGraph(far_sf_, (PetscInt)(4 * n_own), (PetscInt)leaves.size(), ilocal.data(), PETSC_COPY_VALUES,
-                            leaves.data(), PETSC_COPY_VALUES));
-  PetscCall(PetscSFSetUp(far_sf_));
+  PetscCall(make_far_sf(comm));
   // Each owned point's slack: how far it may move before the choice must be made again.  A pair
   // not chosen was at least max(cut, L_i, L_j) apart (L: the distance to the nearest other rank's
   // box of owned points, j lies in its rank's box), so with slack s = far skin / 2 + max(0, L - cut) / 2
@@ -180,6 +169,24 @@ PetscErrorCode RepulsionSet::exchange_far(MPI_Comm comm, size_t n_own, size_t n_
   replace_far_ = true; // once their positions have arrived
   ++exchanges_;
   chosen_ = true;
+  PetscFunctionReturn(0);
+}
+
+// The far ghosts' star forest from far_leaves_ (collective); far_y4_ sized, far_total_ counted.
+PetscErrorCode RepulsionSet::make_far_sf(MPI_Comm comm) {
+  PetscFunctionBeginUser;
+  std::vector<PetscInt> ilocal(far_leaves_.size());
+  for (size_t k = 0; k < ilocal.size(); ++k)
+    ilocal[k] = (PetscInt)(4 * (k / 3) + k % 3);
+  far_y4_.assign(4 * n_far_, 0.0);
+  unsigned long all = n_far_; // with none anywhere the steps skip the broadcast
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &all, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+  far_total_ = all;
+  PetscCall(PetscSFDestroy(&far_sf_));
+  PetscCall(PetscSFCreate(comm, &far_sf_));
+  PetscCall(PetscSFSetGraph(far_sf_, (PetscInt)(4 * n_own_), (PetscInt)far_leaves_.size(), ilocal.data(), PETSC_COPY_VALUES,
+                            far_leaves_.data(), PETSC_COPY_VALUES));
+  PetscCall(PetscSFSetUp(far_sf_));
   PetscFunctionReturn(0);
 }
 
@@ -245,9 +252,10 @@ PetscErrorCode RepulsionSet::forces(MPI_Comm comm, size_t n_own, size_t n_local,
 }
 
 // Bytes: a header {local_keys, pairs, 3 n_local, builds, searches}, then per active point its
-// index, its row's length and its row (uint32), then the reference positions (double).
-std::string RepulsionSet::export_state(uint64_t local_keys) const {
-  const uint64_t head[5] = {local_keys, list_.pairs(), list_.y_build.size(), list_.builds, list_.searches};
+// index, its row's length and its row (uint32), then the reference positions (double), then the
+// spatial hash of them: {bits, buckets, points}, the cell size, and its arrays.
+std::string RepulsionSet::export_list() const {
+  const uint64_t head[5] = {keys_sum_, list_.pairs(), list_.y_build.size(), list_.builds, list_.searches};
   std::string b((const char *)head, sizeof(head));
   const uint64_t na = list_.active.size();
   b.append((const char *)&na, sizeof(na));
@@ -258,17 +266,33 @@ std::string RepulsionSet::export_state(uint64_t local_keys) const {
     b.append((const char *)list_.rows[i].data(), len * sizeof(uint32_t));
   }
   b.append((const char *)list_.y_build.data(), list_.y_build.size() * sizeof(double));
+  // the hash as it is, not as a build would make it: points moved between its buckets since the
+  // build sit in another order, and that order is the order a refresh finds candidates in
+  const SpatialHash &g = list_.grid;
+  const int64_t gh[3] = {(int64_t)g.bits, (int64_t)g.head.size(), (int64_t)g.next.size()};
+  b.append((const char *)gh, sizeof(gh));
+  b.append((const char *)&list_.cell_size, sizeof(double));
+  b.append((const char *)g.head.data(), g.head.size() * sizeof(int32_t));
+  b.append((const char *)g.next.data(), g.next.size() * sizeof(int32_t));
+  b.append((const char *)g.prev.data(), g.prev.size() * sizeof(int32_t));
+  b.append((const char *)g.cell.data(), g.cell.size() * sizeof(uint64_t));
   return b;
 }
 
-bool RepulsionSet::import_state(const std::string &b, size_t n_own, uint64_t local_keys) {
+bool RepulsionSet::import_list(const std::string &b) {
+  const size_t n_own = n_own_;
   uint64_t head[5], na;
   if (b.size() < sizeof(head) + sizeof(na))
     return false;
   std::memcpy(head, b.data(), sizeof(head));
   std::memcpy(&na, b.data() + sizeof(head), sizeof(na));
-  const size_t want = sizeof(head) + sizeof(na) + na * 2 * sizeof(uint32_t) + head[1] * sizeof(uint32_t) + head[2] * sizeof(double);
-  if (head[0] != local_keys || b.size() != want || head[2] % 3)
+  const size_t lists = sizeof(head) + sizeof(na) + na * 2 * sizeof(uint32_t) + head[1] * sizeof(uint32_t) + head[2] * sizeof(double);
+  int64_t gh[3];
+  if (head[0] != keys_sum_ || b.size() < lists + sizeof(gh) + sizeof(double) || head[2] % 3)
+    return false;
+  std::memcpy(gh, b.data() + lists, sizeof(gh));
+  if (gh[1] < 0 || gh[2] != (int64_t)(head[2] / 3) ||
+      b.size() != lists + sizeof(gh) + sizeof(double) + (size_t)gh[1] * 4 + (size_t)gh[2] * (4 + 4 + 8))
     return false;
   const size_t n_local = head[2] / 3;
   RepulsionList L;
@@ -292,14 +316,133 @@ bool RepulsionSet::import_state(const std::string &b, size_t n_own, uint64_t loc
     L.listed[i] = 1;
     L.active.push_back(i);
   }
-  // the hash of the reference positions: rebuilt from them, as repulsion_build would
   L.y_build.resize(head[2]);
   std::memcpy(L.y_build.data(), p, head[2] * sizeof(double));
-  repulsion_hash_references(L, rp);
+  p += head[2] * sizeof(double) + sizeof(gh);
+  std::memcpy(&L.cell_size, p, sizeof(double));
+  p += sizeof(double);
+  SpatialHash &g = L.grid;
+  g.bits = (int)gh[0];
+  g.head.resize((size_t)gh[1]), g.next.resize((size_t)gh[2]), g.prev.resize((size_t)gh[2]), g.cell.resize((size_t)gh[2]);
+  std::memcpy(g.head.data(), p, g.head.size() * 4), p += g.head.size() * 4;
+  std::memcpy(g.next.data(), p, g.next.size() * 4), p += g.next.size() * 4;
+  std::memcpy(g.prev.data(), p, g.prev.size() * 4), p += g.prev.size() * 4;
+  std::memcpy(g.cell.data(), p, g.cell.size() * 8);
   L.builds = head[3];
   L.searches = head[4];
   list_ = std::move(L);
   return true;
+}
+
+// The far ghosts' choice as bytes: counts, then the leaves (owner, offset: two int64 each), the
+// owned points' positions at the choice and at the last check, their slacks, and the far ghosts'
+// positions as last received.
+std::string RepulsionSet::export_far() const {
+  const int64_t head[9] = {(int64_t)n_far_, (int64_t)n_own_, (int64_t)far_total_, (int64_t)exchanges_, (int64_t)late_,
+                           (int64_t)far_sent_, countdown_, since_check_, (int64_t)chosen_ | (int64_t)replace_far_ << 1};
+  std::string b((const char *)head, sizeof(head));
+  for (const PetscSFNode &l : far_leaves_) {
+    const int64_t v[2] = {(int64_t)l.rank, (int64_t)l.index};
+    b.append((const char *)v, sizeof(v));
+  }
+  auto put = [&](const std::vector<double> &v, size_t want) {
+    const int64_t len = v.size() == want ? (int64_t)want : -1; // -1: not there (before the first choice)
+    b.append((const char *)&len, sizeof(len));
+    if (len > 0)
+      b.append((const char *)v.data(), want * sizeof(double));
+  };
+  put(y_exch_, 3 * n_own_);
+  put(y_check_, 3 * n_own_);
+  put(slack_, n_own_);
+  put(far_y4_, 4 * n_far_);
+  return b;
+}
+
+bool RepulsionSet::import_far(const std::string &b) {
+  int64_t head[9];
+  if (b.size() < sizeof(head))
+    return false;
+  std::memcpy(head, b.data(), sizeof(head));
+  if (head[0] < 0 || head[1] != (int64_t)n_own_ || b.size() < sizeof(head) + (size_t)head[0] * 6 * sizeof(int64_t))
+    return false;
+  size_t p = sizeof(head);
+  std::vector<PetscSFNode> leaves(3 * (size_t)head[0]);
+  for (PetscSFNode &l : leaves) {
+    int64_t v[2];
+    std::memcpy(v, b.data() + p, sizeof(v));
+    p += sizeof(v);
+    l.rank = (PetscInt)v[0], l.index = (PetscInt)v[1];
+  }
+  auto get = [&](std::vector<double> &v, size_t want) {
+    int64_t len;
+    if (p + sizeof(len) > b.size())
+      return false;
+    std::memcpy(&len, b.data() + p, sizeof(len));
+    p += sizeof(len);
+    if (len < 0) {
+      v.clear();
+      return true;
+    }
+    if ((size_t)len != want || p + want * sizeof(double) > b.size())
+      return false;
+    v.resize(want);
+    std::memcpy(v.data(), b.data() + p, want * sizeof(double));
+    p += want * sizeof(double);
+    return true;
+  };
+  std::vector<double> ye, yc, sl, yf;
+  if (!get(ye, 3 * n_own_) || !get(yc, 3 * n_own_) || !get(sl, n_own_) || !get(yf, 4 * (size_t)head[0]) || p != b.size())
+    return false;
+  n_far_ = (size_t)head[0], far_total_ = (size_t)head[2], exchanges_ = (size_t)head[3], late_ = (size_t)head[4];
+  far_sent_ = (size_t)head[5], countdown_ = (int)head[6], since_check_ = (int)head[7];
+  chosen_ = head[8] & 1, replace_far_ = head[8] >> 1 & 1;
+  far_leaves_ = std::move(leaves);
+  y_exch_ = std::move(ye), y_check_ = std::move(yc), slack_ = std::move(sl);
+  far_y4_ = std::move(yf);
+  return true;
+}
+
+PetscErrorCode RepulsionSet::save_state(MPI_Comm, StateRecord &r) const {
+  PetscFunctionBeginUser;
+  if (on) {
+    r.set_bytes("list", export_list());
+    r.set_bytes("far", export_far());
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode RepulsionSet::load_state(MPI_Comm comm, const StateRecord &r) {
+  PetscFunctionBeginUser;
+  taken_back = false;
+  if (!on)
+    PetscFunctionReturn(0);
+  int ok = r.has("list") && r.has("far");
+  std::string list, far;
+  if (ok) {
+    PetscCall(r.get_bytes(comm, "list", &list));
+    PetscCall(r.get_bytes(comm, "far", &far));
+  }
+  // first check both on every rank, then take back on every rank or on none
+  RepulsionSet trial; // the parts that import touches, tried on a copy
+  trial.on = on, trial.rp = rp, trial.n_own_ = n_own_, trial.keys_sum_ = keys_sum_;
+  trial.list_.skin = list_.skin;
+  ok = ok && trial.import_list(list) && trial.import_far(far);
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ok, 1, MPI_INT, MPI_MIN, comm));
+  if (!ok)
+    PetscFunctionReturn(0);
+  list_ = std::move(trial.list_);
+  n_far_ = trial.n_far_, exchanges_ = trial.exchanges_, late_ = trial.late_, far_sent_ = trial.far_sent_;
+  countdown_ = trial.countdown_, since_check_ = trial.since_check_, chosen_ = trial.chosen_, replace_far_ = trial.replace_far_;
+  far_leaves_ = std::move(trial.far_leaves_);
+  y_exch_ = std::move(trial.y_exch_), y_check_ = std::move(trial.y_check_), slack_ = std::move(trial.slack_);
+  std::vector<double> yf = std::move(trial.far_y4_);
+  PetscMPIInt size;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  if (size > 1 && chosen_)
+    PetscCall(make_far_sf(comm));
+  far_y4_ = std::move(yf);
+  taken_back = true;
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode RepulsionSet::report(MPI_Comm comm, long steps) const {

@@ -1,6 +1,7 @@
 // Short-range repulsion between points that no intact bond joins (options -pd_repulsion*): the
 // springs of physics/repulsion.hpp with their Verlet list, on this rank's points and ghosts.
 #pragma once
+#include "base/state_record.hpp"
 #include "lattice/lattice.hpp"
 #include "physics/repulsion.hpp"
 
@@ -13,7 +14,7 @@
 
 namespace icepd {
 
-class RepulsionSet {
+class RepulsionSet : public Stateful {
 public:
   // options
   PetscBool on = PETSC_FALSE;
@@ -38,22 +39,39 @@ public:
       list_.add_broken(i, j, n_own, rp.d + list_.skin);
   }
   PetscErrorCode report(MPI_Comm comm, long steps) const;
-  // The candidate list as bytes, for a checkpoint: it is a cache, but its order is the order the
-  // forces are summed in, so a restart on the same decomposition takes it back (import: whether it
-  // fitted; if not, the list is rebuilt at the first step, the same forces to round-off).
-  // local_keys: a checksum of the local points' lattice indices (owned, then ghosts).
-  std::string export_state(uint64_t local_keys) const;
-  bool import_state(const std::string &bytes, size_t n_own, uint64_t local_keys);
+  // The restart state, per rank: the candidate list (a cache, but its order is the order the forces
+  // are summed in) and the far ghosts' choice with what decides the next one.  A restart on the
+  // same decomposition (the same rank count and, on every rank, the same local points: keys, a
+  // checksum of their lattice indices, owned then ghosts) takes it back and sums the same forces
+  // bit for bit; on another, the list is rebuilt and the far ghosts chosen at the first step (the
+  // same forces to round-off).  load_state is collective: taken back on every rank or on none.
+  void set_local_points(size_t n_own, uint64_t keys) {
+    n_own_ = n_own, keys_sum_ = keys;
+  }
+  bool per_rank() const override {
+    return true;
+  }
+  PetscErrorCode save_state(MPI_Comm comm, StateRecord &r) const override;
+  PetscErrorCode load_state(MPI_Comm comm, const StateRecord &r) override;
+  bool taken_back = false; // the last load_state's outcome (the same on every rank)
 
   RepulsionParams rp;
   double energy = 0; // the springs' energy in the last evaluation, this rank's share (J)
 
 private:
+  std::string export_list() const;
+  bool import_list(const std::string &bytes);
+  std::string export_far() const;
+  bool import_far(const std::string &bytes);
+  PetscErrorCode make_far_sf(MPI_Comm comm);
+  size_t n_own_ = 0;
+  uint64_t keys_sum_ = 0;
   PetscErrorCode exchange_far(MPI_Comm comm, size_t n_own, size_t n_local, const double *y4, const Ijk *ijk);
   RepulsionList list_;
   // far ghosts: their positions (4 a point), the SF from their owners' y4, and what decides a new choice
   std::vector<double> far_y4_, y_exch_; // y_exch_: owned positions at the last choice (3 a point)
   PetscSF far_sf_ = nullptr;
+  std::vector<PetscSFNode> far_leaves_; // three a far ghost: its owner and the offset of its x, y, z in the owner's y4
   std::unordered_set<uint64_t> local_keys_;
   size_t n_far_ = 0, exchanges_ = 0, late_ = 0, far_total_ = 0; // far_total_: over all ranks
   size_t far_sent_ = 0;                                           // points sent to other ranks, all choices

@@ -526,4 +526,26 @@ size_t StructureSet::reach(size_t n, const double *X0, double t_end, std::vector
   }
   return count;
 }
+PetscErrorCode StructureSet::save_state(MPI_Comm comm, StateRecord &r) const {
+  PetscFunctionBeginUser;
+  unsigned long c[2] = {sliding_steps, capped_steps};
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, c, 2, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+  r.set("k_contact", cp.k);
+  r.set("sliding_steps", (long long)c[0]);
+  r.set("capped_steps", (long long)c[1]);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode StructureSet::load_state(MPI_Comm comm, const StateRecord &r) {
+  long long a, b;
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCall(r.get(comm, "k_contact", &cp.k));
+  PetscCall(r.get(comm, "sliding_steps", &a));
+  PetscCall(r.get(comm, "capped_steps", &b));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  sliding_steps = rank ? 0 : (unsigned long)a, capped_steps = rank ? 0 : (unsigned long)b;
+  PetscFunctionReturn(0);
+}
+
 } // namespace icepd

@@ -1,6 +1,7 @@
 // The rigid structures: their shapes and motions (options -body_N_*), the penalty contact with
 // the ice (options -contact_*), and the ice load on each, action equals reaction.
 #pragma once
+#include "base/state_record.hpp"
 #include "lattice/lattice.hpp"
 #include "structures/contact.hpp"
 
@@ -38,7 +39,7 @@ struct BodySpec {
   double seat_dir[3] = {0, 0, 0}; // from the structure towards the ice (1)
 };
 
-class StructureSet {
+class StructureSet : public Stateful {
 public:
   // options
   std::vector<BodySpec> specs;
@@ -104,10 +105,16 @@ public:
     sliding_steps += tally.sliding, capped_steps += tally.capped;
   }
   // Collective: the fraction to summary (if given: rank 0's), and with warn a warning when the
-  // cap held more than 1 % of them (since a restart: the counts are not checkpointed).
+  // cap held more than 1 % of them.
   PetscErrorCode report_friction(MPI_Comm comm, FILE *summary, bool warn) const;
   // the distance cull's memo (contact_forces): which points cannot touch yet; it changes no force
   std::vector<ContactCache> cache_;
+  // The restart state: the penalty stiffness (from the stiffest point's bonds at t = 0, which a
+  // restart, building only the intact bonds, can sum to another last bit), the friction counts over
+  // all ranks, put back on rank 0 (their sum is what is reported, on any rank count); the cull's memo is a cache that changes no force, so a restart
+  // starts it afresh.
+  PetscErrorCode save_state(MPI_Comm comm, StateRecord &r) const override;
+  PetscErrorCode load_state(MPI_Comm comm, const StateRecord &r) override;
 };
 
 } // namespace icepd

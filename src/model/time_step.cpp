@@ -51,6 +51,38 @@ PetscErrorCode TimeStep::set_from_options(MPI_Comm comm) {
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode TimeStep::save_state(MPI_Comm, StateRecord &r) const {
+  PetscFunctionBeginUser;
+  r.set("dt_crit", dt_crit);
+  r.set("lanczos_done", (long long)lz.done);
+  r.set("lanczos_iterations", (long long)lz.iterations);
+  r.set("lanczos_theta", lz.theta);
+  r.set("lanczos_residual", lz.residual);
+  r.set("lanczos_lambda", lz.lambda);
+  r.set("lanczos_zeta_mode", lz.zeta_mode);
+  r.set("lanczos_damping", lz.damping);
+  r.set("lanczos_dt", lz.dt);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode TimeStep::load_state(MPI_Comm comm, const StateRecord &r) {
+  long long done, it;
+  PetscFunctionBeginUser;
+  PetscCall(r.get(comm, "dt_crit", &dt_crit));
+  PetscCall(r.get(comm, "lanczos_done", &done));
+  PetscCall(r.get(comm, "lanczos_iterations", &it));
+  lz.done = done, lz.iterations = (int)it;
+  PetscCall(r.get(comm, "lanczos_theta", &lz.theta));
+  PetscCall(r.get(comm, "lanczos_residual", &lz.residual));
+  PetscCall(r.get(comm, "lanczos_lambda", &lz.lambda));
+  PetscCall(r.get(comm, "lanczos_zeta_mode", &lz.zeta_mode));
+  PetscCall(r.get(comm, "lanczos_damping", &lz.damping));
+  PetscCall(r.get(comm, "lanczos_dt", &lz.dt));
+  PetscCheck(dt_crit > 0 && std::isfinite(dt_crit), comm, PETSC_ERR_FILE_UNEXPECTED, "%s: its stable limit %g s is not > 0",
+             r.where().c_str(), dt_crit);
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode TimeStep::compute(MPI_Comm comm, const StepBoundInput &in) {
   PetscFunctionBeginUser;
   // Silling-Askari (2005): dt_i = sqrt(2 rho / sum_j V_j c / |xi_j|), with the inertia actually used;

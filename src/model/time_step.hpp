@@ -2,6 +2,7 @@
 // the lattice's dynamical matrix plus the contact and repulsion springs, or the Silling-Askari
 // bound), the default step (-pd_dt_safety of the limit), and the check of a step the user gives.
 #pragma once
+#include "base/state_record.hpp"
 #include "lattice/lattice.hpp"
 #include "physics/stability.hpp"
 
@@ -26,7 +27,7 @@ struct StepBoundInput { // what the limit depends on; every rank passes its own 
   double k_contact = 0, zeta = 0, k_repulsion = 0;
 };
 
-class TimeStep {
+class TimeStep : public Stateful {
 public:
   // options
   DtLimit limit_rule = DtLimit::lanczos;
@@ -62,6 +63,11 @@ public:
   double dt = 0;      // the step (s); with -pd_dt_fracture, the quiet one
   double dt_fracture = 0; // the step while bonds break (s; 0: none)
   double method = 1;  // the TS method's stable step over velocity Verlet's (check(); 0: no stable interval)
+
+  // The restart state: the limit and its Lanczos estimate (a restart does not estimate it again, so
+  // it steps with the first run's step to the last bit).
+  PetscErrorCode save_state(MPI_Comm comm, StateRecord &r) const override;
+  PetscErrorCode load_state(MPI_Comm comm, const StateRecord &r) override;
 };
 
 } // namespace icepd

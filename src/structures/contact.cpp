@@ -35,7 +35,10 @@ size_t contact_forces(size_t n, const double *y4, const double *uv, const double
         const double dp = std::sqrt((p[0] - p0[0]) * (p[0] - p0[0]) + (p[1] - p0[1]) * (p[1] - p0[1]) + (p[2] - p0[2]) * (p[2] - p0[2]));
         const double dof = std::sqrt((off[0] - o0[0]) * (off[0] - o0[0]) + (off[1] - o0[1]) * (off[1] - o0[1]) +
                                      (off[2] - o0[2]) * (off[2] - o0[2]));
-        if (C->d0[i] - C->lipschitz * (dp + dof) > cp.radius) {
+        // the margin (1e-9 of the radius, far above the distances' rounding) makes the skip exact:
+        // without it a point touching by a rounding error (a force of 1e-12 N) could be skipped,
+        // and a restart, which starts the memo afresh, would then differ in the last bit
+        if (C->d0[i] - C->lipschitz * (dp + dof) > cp.radius * (1 + 1e-9)) {
           ++C->skipped;
           continue;
         }

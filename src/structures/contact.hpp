@@ -50,7 +50,8 @@ struct ContactTally {
 // at most L times how far the point and the structure have moved since it was last evaluated (a
 // distance is 1-Lipschitz; L = 2 leaves room for SUBOFF's normalised section distances), so while
 // d0 - L (|p - p0| + |o - o0|) > r the point cannot touch and its distance query is skipped.  It
-// only skips queries whose answer is "no contact": the forces are the same with or without it.
+// only skips queries whose answer is "no contact" (with a margin of 1e-9 of the radius over the
+// distances' rounding): the forces are the same with or without it, to the last bit.
 struct ContactCache {
   std::vector<double> d0, p0, o0; // per point: distance, position and structure offset at the last query
   double lipschitz = 2;

@@ -15,6 +15,8 @@ running state all matter.  Checked:
 * a real SIGTERM at an arbitrary moment: exit status 75, the resume command printed, and the
   resumed run's files identical to the uninterrupted run's; a second signal: killed at once;
 * a periodic checkpoint (-checkpoint_every) resumed: identical files;
+* the paper's cylinder preset at dx = 0.05 m on 2 ranks (far ghosts chosen again and again), stopped
+  late and resumed: load, energy and cracks byte for byte;
 * a stop one step before an energy row (step 3999) resumed: identical files (a SIGTERM that landed
   there once failed the test);
 * refusals, each one line naming what does not fit, exit 1, the output folder untouched: a
@@ -118,6 +120,32 @@ for m in (1, 3):
     icepd(m, "-output_dir", d("stop2to%d" % m), "-restart", d("stop2to%d" % m) + "/checkpoint.h5", "-ts_max_steps", "4200")
     close_to("2-rank checkpoint resumed on %d rank(s), to step 4200" % m, d("full2"), d("stop2to%d" % m), 1e-4)
 
+# the paper's cylinder preset at dx = 0.05 m on 2 ranks (repulsion with far ghosts, single precision,
+# the preset's step), cut to 0.7 s and stopped at step 14,000, well after the far ghosts have been
+# chosen again many times (the last choices near the stop, 2 far ghosts at the end): byte for byte.
+# Before the far ghosts' choice, the repulsion hash's bucket order and the penalty stiffness were
+# kept, this resume departed within 50 steps.
+SHEET = ["-scene", "cylinder_penetration_dx050", "-ts_max_time", "0.7", "-monitor_progress", "0"]
+
+
+def sheet(n, *args, expect=0):
+    cmd = MPI + [str(n), ICEPD] + SHEET + [str(a) for a in args]
+    p = subprocess.run(cmd, text=True, capture_output=True, timeout=300)
+    if p.returncode != expect:
+        print("unexpected exit %d (want %d): %s\n%s" % (p.returncode, expect, " ".join(cmd), p.stderr[-1500:]))
+        sys.exit(1)
+    return p
+
+
+sheet(2, "-output_dir", d("sheet_full"))
+sheet(2, "-output_dir", d("sheet_stop"), "-checkpoint_test_stop_step", "14000", expect=75)
+p = sheet(2, "-output_dir", d("sheet_stop"), "-restart", d("sheet_stop") + "/checkpoint.h5")
+check("the cylinder preset at dx = 0.05 m, 2 ranks: the restart takes the repulsion list and far ghosts back",
+      "far ghosts taken back" in p.stdout)
+same = [f for f in ("load.csv", "energy.csv", "cracks.csv") if open(d("sheet_full/" + f)).read() == open(d("sheet_stop/" + f)).read()]
+check("the cylinder preset at dx = 0.05 m, 2 ranks, stopped at step 14000 and resumed: load.csv, energy.csv, cracks.csv "
+      "byte for byte", len(same) == 3, "identical: %s" % same)
+
 # the periodic checkpoint of the 1-rank run (t = 0.16 s), resumed elsewhere
 icepd(1, "-output_dir", d("periodic"), "-restart", d("full1") + "/checkpoint.h5")
 identical("periodic checkpoint at 0.16 s resumed", d("full1"), d("periodic"))
@@ -170,7 +198,7 @@ if h5py:
     with h5py.File(d("version.h5"), "r+") as f:
         f.attrs.modify("format_version", 7)
     cases += [("a corrupted dataset", [], d("corrupt.h5"), "points/uv is missing, unreadable or fails its checksum"),
-              ("an unknown format version", [], d("version.h5"), "format version 7; this IcePD reads version 2 only")]
+              ("an unknown format version", [], d("version.h5"), "format version 7; this IcePD reads version 3 only")]
 os.makedirs(d("untouched"))
 open(d("untouched") + "/load.csv", "w").write("an earlier run's file\n")
 for what, extra, f, msg in cases:

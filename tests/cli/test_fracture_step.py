@@ -13,11 +13,22 @@ an energy row every step, so that every step's length and every step's new broke
   row, the step before its own), before the first broken bond, and the same rule step by step;
 * a run stopped at a step that broke a bond, and resumed from its checkpoint writes energy.csv byte for
   byte as the uninterrupted run (the adaptor's state is in the checkpoint);
+* with the onset at 0.5 s0 and an energy row every 100 steps (as the beam presets have it; the bar
+  pulled at 0.1 m/s so that a row finds a bond near s0 before any breaks), stopped and resumed
+  at steps in each state the adaptor can be in, read from the checkpoint's own records: quiet,
+  onset-triggered (the fracture step from a row, no bond broken yet), fracture (the step broke a
+  bond) and holding (the fracture step, no bond broken in this step): energy.csv and
+  reactions.csv byte for byte the uninterrupted run's at every stop (the last row's largest
+  stretch is in the checkpoint: without it the onset is forgotten until the next row);
+* stopped at the second-to-last step (whose TS step is cut to land on the end time) and resumed
+  to a later end time: byte for byte a run made to that end time at once (the restart takes the
+  step the step control chooses, not the cut one);
 * refused, one line naming the option and what is allowed, exit 1, nothing written: F past 1;
   F not below the quiet step; a hold of 0 steps; with -ts_adapt_type basic (two step controls);
   -ts_adapt_type pdfracture without -pd_dt_fracture (it has no indicator then).
 """
 import os
+import numpy as np
 from icepd_test import *
 
 Q, F, H = 0.9, 0.3, 30
@@ -86,6 +97,96 @@ check("resumed: energy.csv byte for byte the uninterrupted run's",
 R = dict(l.split(": ", 1) for l in open(dr + "/summary.txt").read().splitlines() if ": " in l)
 check("resumed: the same count of fracture steps", R.get("steps_at_dt_fracture") == S["steps_at_dt_fracture"],
       "%s vs %s" % (R.get("steps_at_dt_fracture"), S["steps_at_dt_fracture"]))
+
+# every state of the adaptor, the onset below 1, rows every 100 steps
+try:
+    import h5py
+except ImportError:
+    h5py = None
+
+
+def record(ck, name):
+    """A component's state record in a checkpoint (base/state_record.hpp): its numbers by key."""
+    with h5py.File(ck, "r") as f:
+        text = bytes(f["state/" + name][()]).decode("latin-1")
+    out = {}
+    for line in text.splitlines():
+        parts = line.split(" ")
+        if len(parts) == 3 and parts[0] == "n":
+            out[parts[1]] = float.fromhex(parts[2]) if "0x" in parts[2] else float(parts[2])
+    return out
+
+
+BASE = ["-scene", "bar_tension", "-pd_dt_safety", Q, "-monitor_energy_every", "100", "-monitor_progress", "0", "-bc_0_value",
+        "-0.1,0,0", "-bc_1_value", "0.1,0,0"]
+T_END = 6e-3
+
+
+def steps_taken(out):
+    """The step each adaptor line of -ts_adapt_monitor says comes next: [(step, dt)]."""
+    r = []
+    for line in out.splitlines():
+        w = line.split()
+        if "TSAdapt" in w and "step" in w and w[-1].startswith("dt="):
+            r.append((int(w[w.index("step") + 1]), float(w[-1][3:])))
+    return r
+
+
+def stops_and_resumes(args, stops, label):
+    """Stop at each step, read the adaptor's state from the checkpoint, resume, compare the files."""
+    ref = outdir("fracture-step-ref")
+    run(*args, "-ts_max_time", T_END, "-output_dir", ref)
+    states = set()
+    for stop in stops:
+        dr = outdir("fracture-step-state")
+        p = run(*args, "-ts_max_time", T_END, "-output_dir", dr, "-checkpoint_test_stop_step", stop, expect_ok=False)
+        check("%s: stopped at step %d (exit 75)" % (label, stop), p.returncode == 75, p.stderr[-300:])
+        ck = dr + "/checkpoint.h5"
+        fs, rows = record(ck, "fracture_step"), record(ck, "energy_rows")
+        with h5py.File(ck, "r") as f:
+            broken = int(np.count_nonzero(np.unpackbits(f["points/bmask"][()].view(np.uint8))))
+        quiet, near = int(fs["quiet_steps"]), rows["smax_step"] >= 0 and rows["smax"] >= onset * s0
+        state = ("quiet" if quiet >= H else "onset" if broken == 0 else "fracture" if quiet == 0 else "holding")
+        states.add(state)
+        run(*args, "-ts_max_time", T_END, "-output_dir", dr, "-restart", ck)
+        same = all(open(dr + "/" + f).read() == open(ref + "/" + f).read() for f in ("energy.csv", "reactions.csv"))
+        check("%s: stopped at step %d (adaptor %s: %d quiet steps, %d broken bond ends, last row %.4g s0) and resumed: "
+              "energy.csv and reactions.csv byte for byte" % (label, stop, state, quiet, broken, rows["smax"] / s0), same)
+    return states
+
+
+seen = set()
+if h5py is not None:
+    # onset 0.5: a row finds a bond at 0.5 s0 before any breaks (quiet, then onset-triggered)
+    onset = 0.5
+    args = BASE + ["-pd_dt_fracture", F, "-pd_dt_fracture_hold", H, "-pd_dt_fracture_onset", onset]
+    seq = steps_taken(run(*args, "-ts_max_time", T_END, "-output_dir", outdir("fracture-step-mon"), "-ts_adapt_monitor").stdout)
+    first = next(k for k, h in seq if h < 0.5 * (Q + F) * crit)  # the first step the fracture step is chosen after
+    seen |= stops_and_resumes(args, (first // 2, first + 1), "onset %g" % onset)
+    # onset 0.999: rows rarely see a bond that near, so the hold counts down after each break (fracture, holding, quiet)
+    onset = 0.999
+    args = BASE + ["-pd_dt_fracture", F, "-pd_dt_fracture_hold", H, "-pd_dt_fracture_onset", onset]
+    seq = steps_taken(run(*args, "-ts_max_time", T_END, "-output_dir", outdir("fracture-step-mon"), "-ts_adapt_monitor").stdout)
+    small = [h < 0.5 * (Q + F) * crit for k, h in seq]
+    first = small.index(True)  # the adaptor line of step k (from 0) chooses the step after step k + 1 (from 1)
+    back = first + small[first:].index(False)  # the first quiet step after the first break
+    seen |= stops_and_resumes(args, (first + 1, first + 1 + H // 2, back + 2), "onset %g" % onset)
+    check("the stops cover every state of the adaptor", seen == {"quiet", "onset", "fracture", "holding"}, "seen %s" % sorted(seen))
+
+    # the second-to-last step: its TS step is the one cut to land on the end time; a restart to a
+    # later end goes on at the step -pd_dt_safety gives (one fixed step: TSAdapt none)
+    T2 = 9e-3
+    dr = outdir("fracture-step-penultimate")
+    run(*BASE, "-ts_max_time", T_END, "-output_dir", dr)
+    n_steps = int(dict(l.split(": ", 1) for l in open(dr + "/summary.txt").read().splitlines() if ": " in l)["steps"])
+    p = run(*BASE, "-ts_max_time", T_END, "-output_dir", dr, "-checkpoint_test_stop_step", n_steps - 1, expect_ok=False)
+    check("stopped at the second-to-last step %d (exit 75)" % (n_steps - 1), p.returncode == 75, p.stderr[-300:])
+    run(*BASE, "-ts_max_time", T2, "-output_dir", dr, "-restart", dr + "/checkpoint.h5")
+    Er = read_csv(dr + "/energy.csv")
+    after = [k for k in range(1, len(Er["step"])) if Er["step"][k - 1] >= n_steps and Er["step"][k] - Er["step"][k - 1] == 100]
+    gaps = [(Er["time_s"][k] - Er["time_s"][k - 1]) / 100 for k in after]
+    check("resumed from the second-to-last step to a later end: every step after it is the fixed step %.4g s (not the cut one)" % dq,
+          len(gaps) >= 2 and all(abs(g - dq) <= 1e-6 * dq for g in gaps), "steps %s" % ["%.4g" % g for g in gaps])
 
 for what, extra, words in (("F past 1", ["-pd_dt_fracture", "1.5"], ["-pd_dt_fracture 1.5", "0 < fraction <= 1"]),
                            ("F not below the quiet step", ["-pd_dt_fracture", "0.7"], ["-pd_dt_fracture 0.7", "-pd_dt_safety",
