@@ -135,7 +135,9 @@ static PetscErrorCode setup_ts(Simulation &s) {
   PetscCall(TSSetFromOptions(s.ts));
   PetscCall(m.step.check(s.ts, m.lat.dx, m.mat.mass_scale, m.bonds.surface_correction == SurfaceCorrection::directional));
   PetscCall(setup_fracture_step(s));
-  m.structures.set_step(m.step.dt); // the friction cap (structures/contact.hpp); with -pd_dt_fracture the larger step's, stable at both
+  // the friction cap (structures/contact.hpp): with -pd_dt_fracture the larger step's, stable at both;
+  // another method's limit is its factor times Verlet's, so the fraction is of that
+  m.structures.set_step(m.step.dt, m.step.dt_crit * (m.step.method > 0 ? m.step.method : 1.0));
   PetscCall(m.structures.check_speed(m.comm, m.step.dt, m.lat.dx));
   for (Monitor *mon : s.monitors)
     PetscCall(mon->prepare(s.ts));

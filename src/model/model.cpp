@@ -403,6 +403,7 @@ PetscErrorCode Model::set_springs_and_step(double vmax, bool estimate) {
   in.k_contact = structures.cp.k;
   in.zeta = structures.cp.zeta;
   in.k_repulsion = repulsion.rp.k;
+  in.repulsion_factor = repulsion.on ? repulsion.stiffness : 0.0;
   PetscCall(step.compute(comm, in));
   if (step.limit_rule == DtLimit::lanczos && estimate) // a restart takes the first run's (app/checkpoint.cpp)
     PetscCall(estimate_step());

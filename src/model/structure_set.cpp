@@ -444,12 +444,15 @@ PetscErrorCode StructureSet::report_friction(MPI_Comm comm, FILE *summary, bool 
   const double frac = (double)sc[1] / (double)sc[0];
   if (summary) // rank 0's
     std::fprintf(summary, "friction_capped_fraction: %.4g\n", frac);
+  if (summary)
+    std::fprintf(summary, "friction_cap_share: %.4g\n", cp.cap);
   if (warn && frac > 0.01)
     PetscCall(PetscPrintf(comm,
                           "IcePD warning: friction: on %.1f %% of the sliding contacts (point-steps) the explicit step's cap "
-                          "m s / dt (s the slip speed) held the friction below mu fn, so the tangential load is low there; a "
-                          "smaller -pd_dt_safety raises the cap as 1/dt\n",
-                          100 * frac));
+                          "%.3g m s / dt (s the slip speed; the share that keeps this step, %.3g of the stable limit, stable: "
+                          "structures/contact.hpp) held the friction below mu fn, so the tangential load is low there; a smaller "
+                          "-pd_dt_safety raises the cap (the share is 1 at 0.67 of the limit and below, and m s / dt grows as 1/dt)\n",
+                          100 * frac, cp.cap, cp.fraction));
   PetscFunctionReturn(0);
 }
 

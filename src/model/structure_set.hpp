@@ -65,10 +65,13 @@ public:
   PetscErrorCode clear_initial_volume(MPI_Comm comm, std::vector<Ijk> &pts, const LatticeFrame &frame);
   size_t pressed_at_start = 0; // points within the contact radius of a structure at t = 0 (all ranks)
   // One penalty stiffness for every point, contact_factor times the stiffest point's bond
-  // stiffness (kmax, N/m); the friction cap needs the step (set_step).
+  // stiffness (kmax, N/m); the friction cap needs the step and the stable limit (set_step: the
+  // largest step the run takes, s).
   void set_stiffness(double kmax);
-  void set_step(double dt) {
+  void set_step(double dt, double dt_crit) {
     cp.dt = dt;
+    cp.fraction = dt_crit > 0 ? dt / dt_crit : 1.0;
+    cp.cap = friction_cap_share(cp.fraction);
   }
   // A structure must not move more than dx/4 in one step (contact could not resolve it: a point
   // would pass through a thin part unseen); refused with the speed and the step.

@@ -62,6 +62,7 @@ PetscErrorCode TimeStep::save_state(MPI_Comm, StateRecord &r) const {
   r.set("lanczos_zeta_mode", lz.zeta_mode);
   r.set("lanczos_damping", lz.damping);
   r.set("lanczos_dt", lz.dt);
+  r.set("lanczos_repulsion_excess", lz.repulsion_excess);
   PetscFunctionReturn(0);
 }
 
@@ -78,6 +79,7 @@ PetscErrorCode TimeStep::load_state(MPI_Comm comm, const StateRecord &r) {
   PetscCall(r.get(comm, "lanczos_zeta_mode", &lz.zeta_mode));
   PetscCall(r.get(comm, "lanczos_damping", &lz.damping));
   PetscCall(r.get(comm, "lanczos_dt", &lz.dt));
+  PetscCall(r.get(comm, "lanczos_repulsion_excess", &lz.repulsion_excess));
   PetscCheck(dt_crit > 0 && std::isfinite(dt_crit), comm, PETSC_ERR_FILE_UNEXPECTED, "%s: its stable limit %g s is not > 0",
              r.where().c_str(), dt_crit);
   PetscFunctionReturn(0);
@@ -119,6 +121,7 @@ PetscErrorCode TimeStep::compute(MPI_Comm comm, const StepBoundInput &in) {
   li.k_repulsion = in.k_repulsion;
   li.mass = in.rho_inertia * vmin;
   sharp = verlet_step_limit(li);
+  repulsion_factor_ = in.repulsion_factor;
   dt_crit = limit_rule == DtLimit::silling_askari ? dt_sa : sharp.dt; // lanczos: refine() lowers it
   PetscFunctionReturn(0);
 }
@@ -148,7 +151,12 @@ PetscErrorCode TimeStep::refine(MPI_Comm comm, size_t n3, const double *v0, cons
   lz.theta = top.theta;
   lz.residual = top.residual;
   const double weyl = sharp.lambda_bonds + sharp.lambda_contact + sharp.lambda_repulsion;
-  lz.lambda = std::min(top.theta + top.residual, weyl);
+  // The repulsion acts only between points no intact bond joins: at t = 0 there are none, and a
+  // crack face that closes again has lost the bonds whose place it takes, one nearest-neighbour
+  // bond's stiffness per pair at -pd_repulsion_stiffness 1.  A stiffer repulsion adds what exceeds
+  // them: (S - 1) / S of the lattice bound's repulsion term, by Weyl's inequality.
+  lz.repulsion_excess = repulsion_factor_ > 1 ? sharp.lambda_repulsion * (1.0 - 1.0 / repulsion_factor_) : 0.0;
+  lz.lambda = std::min(top.theta + top.residual + lz.repulsion_excess, weyl);
   lz.zeta_mode = lz.lambda > 0 ? std::min(1.0, sharp.zeta_mode * std::sqrt(weyl / lz.lambda)) : 0.0; // zeta sqrt(l_c / l)
   lz.damping = damped_stability_factor(lz.zeta_mode);
   lz.dt = round_down_4(2.0 / std::sqrt(lz.lambda) * lz.damping);
@@ -318,9 +326,11 @@ PetscErrorCode TimeStep::check(TS ts, double dx, double mass_scale, bool correct
   if (lz.done)
     PetscCall(PetscPrintf(comm,
                           "IcePD stable limit %.4g s (Lanczos on the model at t = 0, rho x %g: %d steps, top Ritz value %.5g "
-                          "+ residual %.3g = %.5g 1/s^2, contact damping factor %.4f); lattice bound %.4g s (%.3f of it: "
+                          "+ residual %.3g%s = %.5g 1/s^2, contact damping factor %.4f); lattice bound %.4g s (%.3f of it: "
                           "lambda bonds %.4g%s + contact %.4g + repulsion %.4g 1/s^2); Silling-Askari bound %.4g s (%.3f of it)\n",
-                          lz.dt, mass_scale, lz.iterations, lz.theta, lz.residual, lz.lambda, lz.damping, sharp.dt,
+                          lz.dt, mass_scale, lz.iterations, lz.theta, lz.residual,
+                          lz.repulsion_excess > 0 ? (" + repulsion above the bonds' " + fmt_num(lz.repulsion_excess)).c_str() : "",
+                          lz.lambda, lz.damping, sharp.dt,
                           sharp.dt / lz.dt, sharp.lambda_bonds, corrected ? " (x the largest correction factor)" : "",
                           sharp.lambda_contact, sharp.lambda_repulsion, dt_sa, dt_sa / lz.dt));
   else

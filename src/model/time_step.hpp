@@ -25,6 +25,7 @@ struct StepBoundInput { // what the limit depends on; every rank passes its own 
   const double *cb = nullptr, *inv_xi = nullptr; // by bond class (BondSystem)
   double corr_max = 1;                           // largest surface-correction factor
   double k_contact = 0, zeta = 0, k_repulsion = 0;
+  double repulsion_factor = 0; // -pd_repulsion_stiffness S (0: no repulsion)
 };
 
 class TimeStep : public Stateful {
@@ -57,7 +58,9 @@ public:
     int iterations = 0;
     double theta = 0, residual = 0, lambda = 0; // 1/s^2: top Ritz value, its residual, the estimate used
     double zeta_mode = 0, damping = 1, dt = 0;  // the contact damper on that mode, and the step (s)
+    double repulsion_excess = 0; // 1/s^2: the repulsion stiffer than the bonds it replaces (Weyl), added
   } lz;
+  double repulsion_factor_ = 0; // from compute()'s input
   double dt_sa = 0;   // Silling-Askari bound (s)
   double dt_crit = 0; // the limit in use (s)
   double dt = 0;      // the step (s); with -pd_dt_fracture, the quiet one

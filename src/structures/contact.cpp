@@ -1,8 +1,13 @@
 #include "structures/contact.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace icepd {
+
+double friction_cap_share(double f) {
+  return std::clamp(1.8 * (1.0 - f * f), 0.0, 1.0);
+}
 
 size_t contact_forces(size_t n, const double *y4, const double *uv, const double *m, double t,
                       const std::vector<RigidBody> &bodies, const ContactParams &cp, double *f4, double *load,
@@ -72,8 +77,8 @@ size_t contact_forces(size_t n, const double *y4, const double *uv, const double
         if (s > 0) {
           double ft = B.friction * fn * std::min(1.0, s / cp.v_slip);
           ++sliding;
-          if (cp.dt > 0 && ft > m[i] * s / cp.dt) // stability cap, see contact.hpp
-            ft = m[i] * s / cp.dt, ++capped;
+          if (cp.dt > 0 && ft > cp.cap * m[i] * s / cp.dt) // stability cap, see contact.hpp
+            ft = cp.cap * m[i] * s / cp.dt, ++capped;
           f -= ft * (vt / s);
           dissipation += ft * s;
         }

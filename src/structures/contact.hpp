@@ -24,8 +24,19 @@ struct ContactParams {
   double radius = 0; // contact radius of a point (m)
   double v_slip = 0; // friction regularisation speed (m/s), from -contact_friction_slip: full Coulomb above it (0: at any slip)
   double zeta = 0;   // normal damping as a fraction of critical for one point on the penalty spring (1)
-  double dt = 0;     // time step (s): friction below v_slip is a viscous term, capped at m/dt (0: no cap)
+  double dt = 0;     // time step (s): friction below v_slip is a viscous term, capped at cap m/dt (0: no cap)
+  double cap = 1;      // the cap's share of m/dt (1), friction_cap_share(fraction)
+  double fraction = 0; // the step over the stable limit (1), for the report
 };
+
+// Friction evaluated at the half-step velocity is a lagged viscous force -gamma v.  For a point on
+// a spring of frequency omega, velocity Verlet with it is stable only while (omega dt)^2 + 2 gamma dt
+// <= 4 (the 3 x 3 step matrix's spectral radius; at gamma dt = 1, the plain cap m/dt, only to
+// omega dt = sqrt 2, 0.71 of the undamped limit).  With omega dt = 2 f at the step's fraction f of
+// the stable limit, gamma dt <= 2 (1 - f^2) keeps it stable; the share is 0.9 of that (a margin for
+// the limit's own estimate), and at most 1 (friction stops a point's sliding in one step, never
+// reverses it): 1 up to f = 0.67, 0.34 at 0.9, 0.07 at 0.98.
+double friction_cap_share(double f);
 
 // Adds contact forces at time t to f4 (4 per point) for points [0, n) with deformed positions y4
 // (4 per point), state uv (6 per point: u, v) and masses m (kg).  load[3 b + a] = force on body b (N).

@@ -11,6 +11,14 @@
   half is then two thirds of Coulomb's (measured 0.199 against 0.3; 0.152 by the end), below 0.25. The run must say so (a warning naming -pd_dt_safety, and friction_capped_fraction
   in summary.txt above 1 %), not print a low load quietly; its balance still closes (the cap is
   what keeps the explicit friction stable).
+* At 0.98 of the limit it runs: friction at the half-step velocity is a lagged viscous term, stable
+  only while (w dt)^2 + 2 g dt <= 4, so the cap's share of m s / dt falls with the step (0.071
+  here; structures/contact.hpp).  With the plain cap m s / dt this box created 8 J at step 300
+  and the guard stopped it.  The balance closes to 1e-3 of the work.
+* Friction 0.3 at 0.9 of the limit on a sheet (cylinder_penetration_smoke, 0.5 s, bonds breaking
+  under the cylinder) and on the calibrated beam's four supports (its preset's quiet step, to
+  0.42 s, past the first break): both run to the end and create no energy (the balance at most
+  1e-3 of the work above zero).  With the plain cap the sheet created 54 J by step 1,700.
 * A slip regularisation 1000 times stiffer (-contact_friction_slip 1e-6 m/s, a viscous term of
   mu fn / 1e-6 per m/s, far above the 2 m / dt an explicit step bears) stays bounded: exit 0, the
   balance within 1e-3 of the work.
@@ -49,6 +57,23 @@ check("default step: the cap holds the load below Coulomb, and the run says so",
       "tangential/normal %.4f against mu 0.3, capped on %.1f %% of the sliding point-steps, warning printed: %s" % (
           ratio, 100 * capped, warned))
 check("default step: the balance closes to 1e-3 of the work", bal < 1e-3, "largest |balance| %.2e of the work" % bal)
+
+p, ratio, bal, capped, en = case("limit098", "-pd_dt_safety", "0.98")
+check("0.98 of the limit: runs, the balance within 1e-3 of the work", p.returncode == 0 and bal < 1e-3,
+      "largest |balance| %.2e of the work, the cap held on %.1f %% of the sliding point-steps" % (bal, 100 * capped))
+
+for what, args in (("a sheet (cylinder_penetration_smoke)", ["-scene", "cylinder_penetration_smoke", "-body_0_friction", "0.3",
+                                                             "-pd_dt_safety", "0.9"]),
+                   ("the calibrated beam's supports", ["-scene", "four_point_bending_calibrated_dx040", "-ts_max_time", "0.42"] +
+                    sum((["-body_%d_friction" % b, "0.3"] for b in range(4)), []))):
+    out = os.path.join(d, what.split()[1])
+    p = run(*args, "-monitor_progress", "0", "-write_fields", "0", "-output_dir", out, expect_ok=False)
+    en = read_csv(out + "/energy.csv") if p.returncode == 0 else None
+    created = max(en["balance_J"]) / max(abs(w) for w in en["external_work_J"]) if en else float("nan")
+    nb = en["broken_bonds"][-1] if en else 0
+    check("friction 0.3 at 0.9 of the limit on %s: runs to the end, no energy created" % what,
+          p.returncode == 0 and created < 1e-3 and nb > 0,
+          "exit %d, largest balance %.2e of the work, %d bonds broken %s" % (p.returncode, created, nb, p.stderr[-200:]))
 
 p, ratio, bal, capped, en = case("stiff_slip", "-contact_friction_slip", "1e-6")
 check("a slip regularisation of 1e-6 m/s: bounded, the balance within 1e-3 of the work", bal < 1e-3,

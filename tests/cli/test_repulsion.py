@@ -11,6 +11,12 @@
   across) the blocks bounce as on one: the far ghosts carry each block's points to the other
   rank.  Both probe histories equal one rank's to 1e-9 of the 5 m/s (round-off; each rank's sums
   are its own block's, so measured equal).  Before the far ghosts, both passed through at 5 m/s.
+* A repulsion 100 times a bond's (-pd_repulsion_stiffness 100) is in the stable limit (what exceeds
+  the bonds it replaces, (S - 1) / S of the lattice bound's repulsion term, added to the Lanczos
+  value): the limit falls to about a tenth of stiffness 1's (0.104 = the square root of the bonds' 5.4e9
+  over 5.0e11 1/s^2 with the repulsion's excess; below 0.12 asserted), and at 0.9 of it the blocks
+  bounce with no energy created.  Before, the limit was
+  stiffness 1's and the divergence guard stopped the run at step 623.
 """
 import os, subprocess
 import h5py, numpy as np
@@ -55,4 +61,20 @@ for part in ("metis", "rcb"):
     check("2 ranks (%s): A bounces back" % part, two["p0_vx_m/s"][-1] < -1.0, "mean vx of A %.3f m/s" % two["p0_vx_m/s"][-1])
     check("2 ranks (%s): the probe histories equal one rank's" % part,
           len(two["time_s"]) == len(one["time_s"]) and worst <= 1e-9 * 5.0, "largest difference %.3g" % worst)
+# a stiff repulsion: in the limit
+lim = {}
+for S in ("1", "100"):
+    d = outdir("rep-stiff" + S)
+    p = run(*common, "-pd_repulsion", "-pd_repulsion_stiffness", S, "-pd_dt_safety", "0.9", "-output_dir", d, expect_ok=False)
+    summ = dict(l.split(": ", 1) for l in open(d + "/summary.txt").read().splitlines() if ": " in l) if p.returncode == 0 else {}
+    lim[S] = float(summ.get("dt_crit_s", "nan"))
+    if S == "100":
+        P, E = read_csv(d + "/probe.csv"), read_csv(d + "/energy.csv")
+        created = max(E["balance_J"]) / max(abs(x) for x in E["kinetic_J"])
+        check("repulsion stiffness 100 at 0.9 of its limit: runs, A bounces back, no energy created",
+              p.returncode == 0 and P["p0_vx_m/s"][-1] < -1.0 and created < 1e-3,
+              "exit %d, mean vx of A %.3f m/s, largest balance %.2e of the initial kinetic energy %s" % (
+                  p.returncode, P["p0_vx_m/s"][-1], created, p.stderr[-200:]))
+check("repulsion stiffness 100: its stable limit is below 0.12 of stiffness 1's", lim["100"] < 0.12 * lim["1"],
+      "%.4g s against %.4g s" % (lim["100"], lim["1"]))
 finish()

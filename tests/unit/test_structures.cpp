@@ -64,5 +64,54 @@ int main() {
   check_below("contact: load on the structure = minus the forces on the ice",
               std::fabs(load[0] + sum[0]) + std::fabs(load[1] + sum[1]) + std::fabs(load[2] + sum[2]), 1e-9, "same numbers");
   check_true("contact: the clear point feels nothing", f4[0] == 0 && f4[1] == 0 && f4[2] == 0);
+  // The friction cap's share (structures/contact.hpp): velocity Verlet on x'' = -w^2 x - g v, g
+  // evaluated at the half-step velocity (the contact's lagged friction), as a 3 x 3 step matrix on
+  // (x, h v, h^2 a).  At the share's g h = friction_cap_share(f) and w h = 2 f (the top mode at the
+  // fraction f of the undamped limit) its spectral radius is at most 1 for every f up to 1; at the
+  // plain cap g h = 1 it exceeds 1 above f = 1 / sqrt 2.
+  auto growth = [](double W, double G) {
+    double M[3][3];
+    for (int j = 0; j < 3; ++j) {
+      double s[3] = {0, 0, 0};
+      s[j] = 1;
+      const double vh = s[1] + 0.5 * s[2], x1 = s[0] + vh, a1 = -W * W * x1 - G * vh, v1 = vh + 0.5 * a1;
+      M[0][j] = x1, M[1][j] = v1, M[2][j] = a1;
+    }
+    // the spectral radius by the power of the matrix: |M^k|^(1/k) for k = 2^12
+    double P[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        P[i][j] = M[i][j];
+    double logscale = 0;
+    for (int it = 0; it < 12; ++it) {
+      double Q[3][3] = {};
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          for (int k = 0; k < 3; ++k)
+            Q[i][j] += P[i][k] * P[k][j];
+      double nrm = 0;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          nrm = std::max(nrm, std::fabs(Q[i][j]));
+      logscale = 2 * logscale + std::log(nrm);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          P[i][j] = Q[i][j] / nrm;
+    }
+    return std::exp(logscale / 4096.0);
+  };
+  double worst = 0, worst_f = 0;
+  for (double f = 0.05; f <= 0.99 + 1e-12; f += 0.01) { // at 1 the undamped step itself is marginal (a Jordan block)
+    const double r = growth(2 * f, friction_cap_share(f));
+    if (r > worst)
+      worst = r, worst_f = f;
+  }
+  std::printf("     friction cap: the largest growth a step %.6f, at %.2f of the limit\n", worst, worst_f);
+  check_below("friction cap share: no growth at any fraction of the limit to 0.99", worst, 1 + 1e-3,
+              "|M^4096|^(1/4096) of a neutral mode is 1 to 1e-3 (a Jordan block's polynomial factor)");
+  check_true("friction cap share: 1 to 0.67 of the limit, 0.342 at 0.9, 0.0713 at 0.98",
+             friction_cap_share(0.6) == 1 && std::fabs(friction_cap_share(0.9) - 0.342) < 1e-12 &&
+                 std::fabs(friction_cap_share(0.98) - 0.07128) < 1e-12);
+  check_true("the plain cap m/dt grows at 0.75 of the limit (why the share)", growth(1.5, 1.0) > 1.01);
   return finish("test_structures");
 }
