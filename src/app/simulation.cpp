@@ -267,6 +267,9 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
                  "broken_bonds: %zu\n",
                  m.lat.dx, m.lat.m, m.lat.angle_deg, m.lat.perturb, m.bonds.use_sweep && m.bonds.precision == BondPrecision::single ? "single" : "double",
                  m.bonds.s0, m.mat.mass_scale, broken);
+    if (m.bonds.float_sweep()) // the bound on the float sweep's rounding of a stretch, the largest over the run
+      std::fprintf(f, "float_stretch_error_max: %.3e\nfloat_stretch_error_over_s0: %.3e\n", m.bonds.stretch_error_max,
+                   m.bonds.stretch_error_max / m.bonds.s0);
     if (m.step.dt_fracture > 0) {
       TSAdapt adapt;
       PetscInt quiet, nf;

@@ -477,9 +477,11 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
     float *__restrict U0 = sw.U[0].data() + sw.pad, *__restrict U1 = sw.U[1].data() + sw.pad, *__restrict U2 = sw.U[2].data() + sw.pad;
     const double *__restrict R0 = sw.Xref[0].data() + sw.pad, *__restrict R1 = sw.Xref[1].data() + sw.pad,
                              *__restrict R2 = sw.Xref[2].data() + sw.pad;
+    const double b0 = sw.uref[0], b1 = sw.uref[1], b2 = sw.uref[2];
     for (size_t i = 0; i < n_local; ++i) {
       const int64_t c = cell[i];
-      U0[c] = (float)(y4[4 * i] - R0[c]), U1[c] = (float)(y4[4 * i + 1] - R1[c]), U2[c] = (float)(y4[4 * i + 2] - R2[c]);
+      U0[c] = (float)((y4[4 * i] - R0[c]) - b0), U1[c] = (float)((y4[4 * i + 1] - R1[c]) - b1),
+      U2[c] = (float)((y4[4 * i + 2] - R2[c]) - b2);
     }
   } else {
     double *__restrict X0 = sw.X[0].data() + sw.pad, *__restrict X1 = sw.X[1].data() + sw.pad, *__restrict X2 = sw.X[2].data() + sw.pad;

@@ -90,6 +90,10 @@ struct LatticeSweep {
   SweepArray<float> U[3], tmpf[3];    // displacements, pair forces of one offset
   SweepArray<float> Ff[3];            // forces (summed in float)
   std::vector<float> xif[3], xilen;   // per forward offset: xi (m), |xi| (m)
+  // The float displacements are rebased, U = (float)((y - X) - uref): a bond's eta = U_j - U_i
+  // then rounds to 2^-24 |u - uref| at each end, not to 2^-24 |u|, so a body that travels far
+  // (uref: its mean displacement, the same on every rank, BondSystem) keeps its stretches.
+  double uref[3] = {0, 0, 0}; // (m)
   int64_t at(int64_t c) const { return c + pad; }
   int64_t cell(const Ijk &q) const;
   int forward_index(const Ijk &d) const; // -1 if d is not a forward stencil offset

@@ -287,9 +287,43 @@ double BondSystem::intact_pairs(size_t n_own) const {
   return pairs;
 }
 
+PetscErrorCode BondSystem::rebase(MPI_Comm comm, size_t n_own, const double *x, double t, double *stretch_error) {
+  PetscFunctionBeginUser;
+  *stretch_error = 0;
+  if (!float_sweep())
+    PetscFunctionReturn(0);
+  double sum[7] = {0, 0, 0, 0, 0, 0, (double)n_own}, far = 0;
+  for (size_t i = 0; i < n_own; ++i) {
+    double e2 = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double u = x[6 * i + a];
+      sum[a] += u, sum[3 + a] += x[6 * i + 3 + a];
+      e2 += (u - sweep_.uref[a]) * (u - sweep_.uref[a]);
+    }
+    far = std::max(far, e2);
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sum, 7, MPI_DOUBLE, MPI_SUM, comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &far, 1, MPI_DOUBLE, MPI_MAX, comm));
+  double xi_min = HUGE_VAL;
+  for (size_t k = 0; k < xi_tab.size(); ++k)
+    if (xi_tab[k] > 0)
+      xi_min = std::min(xi_min, xi_tab[k]);
+  *stretch_error = std::ldexp(std::sqrt(far), -23) / xi_min; // both ends rounded to 2^-24 |u - uref|
+  stretch_error_max = std::max(stretch_error_max, *stretch_error);
+  const double h = t - t_rebase; // the next step: as long as this one, most likely
+  t_rebase = t;
+  for (int a = 0; a < 3; ++a) // where the mean will be at the next step's evaluation, h on
+    sweep_.uref[a] = sum[6] > 0 ? (sum[a] + h * sum[3 + a]) / sum[6] : 0.0;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode BondSystem::save_state(MPI_Comm, StateRecord &r) const {
   PetscFunctionBeginUser;
   r.set("pairs_t0", (long long)pairs_global);
+  for (int a = 0; a < 3; ++a)
+    r.set("uref_" + std::to_string(a), sweep_.uref[a]);
+  r.set("stretch_error_max", stretch_error_max);
+  r.set("t_rebase", t_rebase);
   PetscFunctionReturn(0);
 }
 
@@ -297,6 +331,10 @@ PetscErrorCode BondSystem::load_state(MPI_Comm comm, const StateRecord &r) {
   long long p;
   PetscFunctionBeginUser;
   PetscCall(r.get(comm, "pairs_t0", &p));
+  for (int a = 0; a < 3; ++a)
+    PetscCall(r.get(comm, ("uref_" + std::to_string(a)).c_str(), &sweep_.uref[a]));
+  PetscCall(r.get(comm, "stretch_error_max", &stretch_error_max));
+  PetscCall(r.get(comm, "t_rebase", &t_rebase));
   PetscCheck(p >= 0, comm, PETSC_ERR_FILE_UNEXPECTED, "%s: %lld bonds at set-up", r.where().c_str(), p);
   pairs_global = (size_t)p;
   PetscFunctionReturn(0);

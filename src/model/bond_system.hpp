@@ -76,6 +76,17 @@ public:
   // global counts (set by build)
   size_t n_global = 0, pairs_global = 0;
   bool use_sweep = false;
+  // Single precision only (the float sweep): the rebase of its displacements, sweep.hpp.  Once a
+  // step (collective): the largest |u - uref| of the step just taken gives the rounding's bound on
+  // a stretch, 2^-23 |u - uref| / |xi|min; uref becomes the points' mean displacement h ahead (at
+  // their mean velocity: where the next evaluation finds them, h the step just taken; x: the
+  // state at time t, 6 a point).  Returns that bound (0 in double).
+  PetscErrorCode rebase(MPI_Comm comm, size_t n_own, const double *x, double t, double *stretch_error);
+  bool float_sweep() const {
+    return use_sweep && precision == BondPrecision::single;
+  }
+  double stretch_error_max = 0; // the largest bound over the run (1)
+  double t_rebase = 0;          // the time of the last rebase (s)
   // The restart state: the bond count at set-up (a restart builds only the intact bonds; the broken
   // ones are in the points' masks, which the checkpoint keeps per point).
   PetscErrorCode save_state(MPI_Comm comm, StateRecord &r) const override;

@@ -137,6 +137,7 @@ private:
   PetscErrorCode estimate_step();
   double reference_speed(); // the speed guard's reference (m/s)
   double v_ref_ = 0;
+  bool warned_float_ = false;
   EnergyRows rows_;
 };
 
