@@ -1,5 +1,6 @@
 // icepd: bond-based peridynamics (PMB) for ice broken by rigid structures.
 // Run `icepd -help` for every option with its unit and default; `icepd -scene NAME` runs a preset.
+#include "app/options.hpp"
 #include "app/simulation.hpp"
 #include "base/errors.hpp"
 #include "base/events.hpp"
@@ -10,6 +11,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <sstream>
+#include <string>
+#include <vector>
 
 static const char help[] = "IcePD: bond-based peridynamics for ice broken by rigid structures.\n"
                            "  icepd -scene NAME [options]   (scene presets live in options/NAME.opts)\n"
@@ -32,17 +36,23 @@ static PetscErrorCode run(int argc, char **argv, bool *interrupted) {
 }
 
 int main(int argc, char **argv) {
-  // PETSc reads -options_file inside PetscInitialize and answers a bad file with a traceback;
-  // check it first so the user gets one line.
-  for (int k = 1; k < argc; ++k)
-    if (!std::strcmp(argv[k], "-options_file")) {
-      const std::string problem = k + 1 < argc ? icepd::options_file_problem(argv[k + 1]) : "missing value (a file path)";
-      if (!problem.empty()) {
-        const char *r = std::getenv("OMPI_COMM_WORLD_RANK");
-        if (!r || !std::strcmp(r, "0")) std::fprintf(stderr, "icepd: error: -options_file: %s\n", problem.c_str());
-        return 1;
-      }
+  // PETSc reads -options_file (from the command line or PETSC_OPTIONS) inside PetscInitialize and
+  // answers a bad file with a traceback, and it ignores a word that is no option's value; check
+  // both first so the user gets one line.
+  std::string problem = icepd::arguments_problem(std::vector<std::string>(argv + 1, argv + argc), "");
+  if (problem.empty())
+    if (const char *env = std::getenv("PETSC_OPTIONS")) {
+      std::istringstream in(env);
+      std::vector<std::string> words;
+      for (std::string w; in >> w;)
+        words.push_back(w);
+      problem = icepd::arguments_problem(words, " in PETSC_OPTIONS");
     }
+  if (!problem.empty()) {
+    const char *r = std::getenv("OMPI_COMM_WORLD_RANK");
+    if (!r || !std::strcmp(r, "0")) std::fprintf(stderr, "icepd: error: %s\n", problem.c_str());
+    return 1;
+  }
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) return 1;
   icepd::push_error_handler();

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <map>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace icepd {
@@ -59,6 +60,13 @@ PetscErrorCode Checkpointer::set_from_options(MPI_Comm comm, const std::string &
 
 PetscErrorCode Checkpointer::check_folder(MPI_Comm comm, const std::string &output_dir) const {
   PetscFunctionBeginUser;
+  {
+    struct stat st;
+    int dir = stat(file.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+    PetscCallMPI(MPI_Bcast(&dir, 1, MPI_INT, 0, comm));
+    PetscCheck(!dir, comm, PETSC_ERR_USER_INPUT, "-checkpoint_file %s: a folder; allowed: a file path (a folder's file: %s/checkpoint.h5)",
+               file.c_str(), file.c_str());
+  }
   const size_t slash = file.rfind('/');
   const std::string dir = slash == std::string::npos ? "." : file.substr(0, std::max<size_t>(slash, 1));
   if (dir == output_dir)
@@ -67,6 +75,14 @@ PetscErrorCode Checkpointer::check_folder(MPI_Comm comm, const std::string &outp
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
   PetscCheck(ok, comm, PETSC_ERR_USER_INPUT, "-checkpoint_file %s: its folder %s is not a writable folder", file.c_str(),
              dir.c_str());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Checkpointer::check_interval(MPI_Comm comm, double dt) const {
+  PetscFunctionBeginUser;
+  PetscCheck(every == 0 || every >= dt, comm, PETSC_ERR_USER_INPUT,
+             "-checkpoint_every %g s: shorter than the time step %g s; allowed: 0 (none) or at least one step, >= %g s", every, dt,
+             dt);
   PetscFunctionReturn(0);
 }
 
@@ -125,6 +141,13 @@ PetscErrorCode Checkpointer::read(MPI_Comm comm) {
   std::string opts, version;
   long long ranks;
   PetscFunctionBeginUser;
+  {
+    struct stat st;
+    int kind = stat(restart.c_str(), &st) != 0 ? 0 : S_ISREG(st.st_mode) ? 1 : 2;
+    PetscCallMPI(MPI_Bcast(&kind, 1, MPI_INT, 0, comm));
+    PetscCheck(kind != 2, comm, PETSC_ERR_USER_INPUT,
+               "-restart %s: not a regular file (a folder, a pipe or a device); allowed: a checkpoint file", restart.c_str());
+  }
   PetscCall(in_.open(comm, restart, kFormat, kFormatVersion));
   PetscCall(in_.attr("model_options", &opts));
   PetscCall(in_.attr("code_version", &version));
@@ -491,9 +514,8 @@ PetscErrorCode Checkpointer::write(TS ts, Model &m, const std::vector<Monitor *>
     PetscCall(mons[k]->save(w, "monitor_" + std::to_string(k)));
   PetscCall(w.commit());
   PetscCall(PetscTime(&last_wall_));
-  if (every > 0)
-    while (next_t_ <= t * (1 + 1e-12))
-      next_t_ += every;
+  if (every > 0) // the first multiple of every after t (a loop would not end where every is below t's rounding)
+    next_t_ = every * (std::floor(t / every * (1 + 1e-12)) + 1);
   PetscCall(PetscLogEventEnd(g_ev.output, 0, 0, 0, 0));
   PetscCall(PetscPrintf(m.comm, "IcePD checkpoint: step %d, t = %.9g s, %s (%.2f s)\n", (int)step, t, file.c_str(),
                         last_wall_ - now));

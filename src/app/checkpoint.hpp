@@ -34,6 +34,9 @@ public:
   // Before anything is written: the checkpoint's folder (unless it is the output folder, which the
   // run creates) must be writable, since a signal can ask for a checkpoint at any step.
   PetscErrorCode check_folder(MPI_Comm comm, const std::string &output_dir) const;
+  // After the step is known: a checkpoint interval shorter than a step is refused (it would ask for
+  // one every step while never catching up).
+  PetscErrorCode check_interval(MPI_Comm comm, double dt) const;
 
   // A restart, before the model is set up: opens the file, checks its format, version and model
   // options against this run's (one error naming the first that differs), reads the points.

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <sys/stat.h>
+#include <unistd.h>
 
 namespace icepd {
 
@@ -32,6 +33,10 @@ static std::string join(const std::vector<std::string> &v) {
     s += (i ? ", " : "") + v[i];
   return s;
 }
+
+// The longest option value PETSc's buffers hold whole (PETSC_MAX_PATH_LEN, with its terminator):
+// a longer one would be cut before it is checked.
+static const size_t kMaxValue = 4096;
 
 static std::string file_problem(const std::string &path, std::vector<std::string> &chain) {
   struct stat st;
@@ -65,6 +70,9 @@ static std::string file_problem(const std::string &path, std::vector<std::string
       tok.push_back(t);
     if (tok.size() > 2 || (tok.size() == 2 && tok[1].size() > 1 && tok[1][0] == '-' && std::isalpha((unsigned char)tok[1][1])))
       return where + "two options on one line ('" + line + "'): one '-option [value]' a line";
+    if (tok.size() == 2 && tok[1].size() >= kMaxValue)
+      return where + tok[0] + ": a value of " + std::to_string(tok[1].size()) + " characters; allowed: at most " +
+             std::to_string(kMaxValue - 1) + " (PETSc's option buffer)";
     if (++options > 500)
       return path + ": more than 500 options in one file (PETSc's options table holds 512)";
     if (tok[0] == "-options_file") {
@@ -82,6 +90,46 @@ static std::string file_problem(const std::string &path, std::vector<std::string
 std::string options_file_problem(const std::string &path) {
   std::vector<std::string> chain;
   return file_problem(path, chain);
+}
+
+// A word that is an option's name: a dash and a letter (a negative number is a value).
+static bool is_option_name(const std::string &t) {
+  return t.size() > 1 && t[0] == '-' && std::isalpha((unsigned char)t[1]);
+}
+
+std::string arguments_problem(const std::vector<std::string> &args, const std::string &source) {
+  bool after_name = false; // the previous word was an option's name: this one may be its value
+  for (size_t k = 0; k < args.size(); ++k) {
+    const std::string &t = args[k];
+    if (is_option_name(t)) {
+      after_name = true;
+      if (t == "-options_file") {
+        if (k + 1 >= args.size())
+          return "-options_file" + source + ": missing value (a file path)";
+        const std::string p = options_file_problem(args[k + 1]);
+        if (!p.empty())
+          return "-options_file" + source + ": " + p;
+      }
+      if (t == "-log_view" && k + 1 < args.size() && args[k + 1].size() > 1 && args[k + 1][0] == ':') {
+        // PETSc writes the profile at the very end: a folder that is not there fails after the run
+        const std::string v = args[k + 1], file = v.substr(1, v.find(':', 1) == std::string::npos ? std::string::npos : v.find(':', 1) - 1);
+        const size_t slash = file.rfind('/');
+        const std::string dir = slash == std::string::npos ? "." : file.substr(0, std::max<size_t>(slash, 1));
+        struct stat st;
+        if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) || access(dir.c_str(), W_OK) != 0)
+          return "-log_view " + v + source + ": its folder " + dir + " is not a writable folder; allowed: a file in one";
+      }
+      continue;
+    }
+    if (!after_name)
+      return "'" + t + "'" + source + ": a word with no option before it (options start with a dash: -" + t +
+             "?); allowed: -option [value] pairs";
+    if (t.size() >= kMaxValue)
+      return args[k - 1] + source + ": a value of " + std::to_string(t.size()) + " characters; allowed: at most " +
+             std::to_string(kMaxValue - 1) + " (PETSc's option buffer)";
+    after_name = false;
+  }
+  return "";
 }
 
 // The preset's own base (a line "-scene_base NAME"), or "".

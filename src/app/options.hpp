@@ -25,6 +25,11 @@ PetscErrorCode load_scene_preset(MPI_Comm comm, int argc, char **argv, std::stri
 
 // "" when an options file is lines of "-option [value]" and # comments, else what is wrong (file:line).
 std::string options_file_problem(const std::string &path);
+// "" when a list of words (the command line, or PETSC_OPTIONS split at blanks; source names it
+// in the message, e.g. " in PETSC_OPTIONS") is -option [value] pairs with every -options_file
+// readable, else what is wrong: a stray word (an option's value is one word), a value longer than
+// PETSc's buffers hold, a bad options file.
+std::string arguments_problem(const std::vector<std::string> &args, const std::string &source);
 
 // Names of the scene presets found in the options folder.
 std::vector<std::string> available_scenes(); // options_dir() is in base/files.hpp

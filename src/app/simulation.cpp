@@ -72,8 +72,23 @@ static PetscErrorCode setup_fracture_step(Simulation &s) {
              "-ts_adapt_type %s: set by -pd_dt_fracture, not by itself; allowed: -pd_dt_fracture F (0 < F below the quiet "
              "step's fraction) instead",
              type);
-  if (st.dt_fracture <= 0)
+  if (st.dt_fracture <= 0) {
+    PetscBool verlet;
+    PetscCall(PetscObjectTypeCompare((PetscObject)s.ts, TSPDVERLET, &verlet));
+    PetscCheck(!verlet || !std::strcmp(type, TSADAPTNONE), s.model.comm, PETSC_ERR_USER_INPUT,
+               "-ts_adapt_type %s with -ts_type pdverlet: velocity Verlet has no error estimate for an adaptor to read (it "
+               "would keep the first step); allowed: none, or -pd_dt_fracture for a step that follows fracture, or an "
+               "adaptive -ts_type such as rk",
+               type);
+    if (std::strcmp(type, TSADAPTNONE)) { // an error-controlled method: its adaptor must not grow the step past the limit
+      const double limit = st.method * st.dt_crit;
+      PetscCall(TSAdaptSetStepLimits(adapt, PETSC_DEFAULT, limit));
+      PetscCall(PetscPrintf(s.model.comm, "IcePD step control: -ts_adapt_type %s, the step held at most %.4g s (the stable limit of "
+                                          "this method)\n",
+                            type, limit));
+    }
     PetscFunctionReturn(0);
+  }
   PetscCheck(!std::strcmp(type, TSADAPTNONE), s.model.comm, PETSC_ERR_USER_INPUT,
              "-pd_dt_fracture %g with -ts_adapt_type %s: two step controls; allowed: one of them (-ts_adapt_type none with "
              "-pd_dt_fracture)",
@@ -139,6 +154,8 @@ static PetscErrorCode setup_ts(Simulation &s) {
   // another method's limit is its factor times Verlet's, so the fraction is of that
   m.structures.set_step(m.step.dt, m.step.dt_crit * (m.step.method > 0 ? m.step.method : 1.0));
   PetscCall(m.structures.check_speed(m.comm, m.step.dt, m.lat.dx));
+  PetscCall(m.conditions.check_speed(m.comm, m.step.dt, m.lat.dx));
+  PetscCall(s.ckpt.check_interval(m.comm, m.step.dt_fracture > 0 ? m.step.dt_fracture : m.step.dt));
   for (Monitor *mon : s.monitors)
     PetscCall(mon->prepare(s.ts));
   if (s.ckpt.restarting())

@@ -167,4 +167,14 @@ bool on_command_line(const char *name) {
   return std::find(g_command_line.begin(), g_command_line.end(), std::string(name)) != g_command_line.end();
 }
 
+PetscErrorCode check_needs(MPI_Comm comm, const char *name, bool main_on, const char *main) {
+  PetscBool set;
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsHasName(NULL, NULL, name, &set));
+  set = set && on_command_line(name) ? PETSC_TRUE : PETSC_FALSE; // a preset's own refinement, switched off by the user, is not theirs
+  PetscCheck(!set || main_on, comm, PETSC_ERR_USER_INPUT, "%s: does nothing without %s; allowed: with %s, or not at all", name, main,
+             main);
+  PetscFunctionReturn(0);
+}
+
 } // namespace icepd

@@ -38,6 +38,10 @@ PetscErrorCode read_vec3_option(PetscOptionItems *PetscOptionsObject, MPI_Comm c
 
 // The command line as the user typed it (option names), recorded before any preset is merged.
 void record_command_line(int argc, char **argv);
+// An option that only refines another: typed on the command line while the other is off, it would
+// do nothing.  Refused naming both (main_on: whether the main option is in effect; main: how to
+// turn it on).  A preset's refinement of an option the user turns off is not refused.
+PetscErrorCode check_needs(MPI_Comm comm, const char *name, bool main_on, const char *main);
 // Whether the user typed this option (e.g. "-snapshot_times") on the command line, not in a preset.
 bool on_command_line(const char *name);
 

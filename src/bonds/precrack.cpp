@@ -74,7 +74,8 @@ bool cut_crosses(const Cut &k, const double a[3], const double b[3]) {
 }
 
 size_t cut_bonds(size_t n_own, size_t n_local, const Ijk *ijk, const Stencil &st, const LatticeFrame &f,
-                 const std::vector<Cut> &cuts, uint32_t *mask) {
+                 const std::vector<Cut> &cuts, uint32_t *mask, std::vector<unsigned long> *per_cut) {
+  if (per_cut) per_cut->assign(cuts.size(), 0);
   if (cuts.empty()) return 0;
   std::unordered_map<uint64_t, size_t> where;
   for (size_t i = 0; i < n_local; ++i) where[lattice_key(ijk[i])] = i;
@@ -87,11 +88,13 @@ size_t cut_bonds(size_t n_own, size_t n_local, const Ijk *ijk, const Stencil &st
       if (!where.count(lattice_key(q))) continue;
       double a[3], b[3];
       forward(d) ? (f.position(ijk[i], a), f.position(q, b)) : (f.position(q, a), f.position(ijk[i], b)); // lattice order
-      for (const Cut &k : cuts)
-        if (cut_crosses(k, a, b)) {
-          mask[i * W + s / 32] |= 1u << (s % 32);
-          ++set;
-          break;
+      bool cut = false;
+      for (size_t c = 0; c < cuts.size(); ++c)
+        if (cut_crosses(cuts[c], a, b)) {
+          if (!cut) mask[i * W + s / 32] |= 1u << (s % 32), ++set;
+          cut = true;
+          if (!per_cut) break;
+          ++(*per_cut)[c];
         }
     }
   return set;

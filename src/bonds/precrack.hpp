@@ -29,8 +29,9 @@ bool cut_crosses(const Cut &k, const double a[3], const double b[3]);
 
 // Sets the broken-bond bit (mask: W words a point over the stencil) of every bond of an owned point
 // [0, n_own) whose partner is among the local points (ijk: n_local lattice indices, owned first)
-// and which crosses a cut.  Returns the bits set.
+// and which crosses a cut.  Returns the bits set.  per_cut (if given, one per cut): the bits each
+// cut crosses (a bond two cuts cross counts for both).
 size_t cut_bonds(size_t n_own, size_t n_local, const Ijk *ijk, const Stencil &st, const LatticeFrame &f,
-                 const std::vector<Cut> &cuts, uint32_t *mask);
+                 const std::vector<Cut> &cuts, uint32_t *mask, std::vector<unsigned long> *per_cut = nullptr);
 
 } // namespace icepd

@@ -163,12 +163,13 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
   for (size_t i = 0; i < n_own; ++i)
     sw.own[sw.at(sw.cell_of[i])] = 1;
   // vacant cells sit at their lattice position, so no masked lane divides by zero
+  const int64_t n1 = std::max<int64_t>(sw.n[1], 1), n2 = std::max<int64_t>(sw.n[2], 1); // a rank with no points: an empty grid
   for (int64_t c = 0; c < tot; ++c) {
     int64_t r = c - sw.pad;
-    const int64_t q2 = ((r % sw.n[2]) + sw.n[2]) % sw.n[2];
-    r = (r - q2) / sw.n[2];
-    const int64_t q1 = ((r % sw.n[1]) + sw.n[1]) % sw.n[1];
-    const int64_t q0 = (r - q1) / sw.n[1];
+    const int64_t q2 = ((r % n2) + n2) % n2;
+    r = (r - q2) / n2;
+    const int64_t q1 = ((r % n1) + n1) % n1;
+    const int64_t q0 = (r - q1) / n1;
     sw.X[sw.perm[0]][c] = (double)q0;
     sw.X[sw.perm[1]][c] = (double)q1;
     sw.X[sw.perm[2]][c] = (double)q2;

@@ -187,4 +187,18 @@ PetscErrorCode Conditions::reactions(MPI_Comm comm, std::vector<double> &R) cons
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode Conditions::check_speed(MPI_Comm comm, double dt, double dx) const {
+  PetscFunctionBeginUser;
+  for (size_t k = 0; k < bcs.size(); ++k) {
+    if (bcs[k].type != BCType::velocity)
+      continue;
+    const double *v = bcs[k].value, speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    PetscCheck(speed * dt <= 0.25 * dx, comm, PETSC_ERR_USER_INPUT,
+               "-bc_%zu_value: %g m/s moves the region's points %g m a step (dt %g s), more than dx/4 = %g m; allowed: at most "
+               "%g m/s at this step (or a smaller -ts_dt)",
+               k, speed, speed * dt, dt, 0.25 * dx, 0.25 * dx / dt);
+  }
+  PetscFunctionReturn(0);
+}
+
 } // namespace icepd

@@ -42,6 +42,11 @@ public:
   // Prescribed velocities, initial velocities and body forces on the owned points (rho: the real
   // density, for the weight).  Every boundary region must hold a point.
   PetscErrorCode apply(const PointSet &pts, double dx, double rho);
+  // A prescribed-velocity region (-bc_N_type velocity) must not move its points more than dx/4 in
+  // one step (the ice beside it would be torn a quarter of a cell a step); refused naming the
+  // region's value and the allowed speed at this step.  Initial velocities are not limited: a
+  // body moving as a whole strains nothing.
+  PetscErrorCode check_speed(MPI_Comm comm, double dt, double dx) const;
   // Power of the prescribed-velocity regions (their reaction is minus the internal force on their
   // points) and of the body forces (W), this rank's share; x: the TS state (u, v per point).
   double power(const double *x) const;

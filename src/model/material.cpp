@@ -97,8 +97,10 @@ PetscErrorCode Material::set_from_options(MPI_Comm comm) {
   PetscOptionsEnd();
   // upper ends beyond any solid (diamond: E = 1.2e12 Pa; osmium: rho = 2.26e4 kg/m^3), so a slip of
   // the exponent is refused rather than run to absurd energies
-  ICEPD_CHECK_RANGE(E > 0 && E <= 1e13, "-pd_E", E, "0 < E <= 1e13 Pa");
-  ICEPD_CHECK_RANGE(rho > 0 && rho <= 1e5, "-pd_rho", rho, "0 < rho <= 1e5 kg/m^3");
+  // bounds far outside any solid, inside what the step's arithmetic carries (c, dt and the bond
+  // constant stay finite and normal in double)
+  ICEPD_CHECK_RANGE(E >= 1 && E <= 1e13, "-pd_E", E, "1 Pa <= E <= 1e13 Pa");
+  ICEPD_CHECK_RANGE(rho >= 1e-3 && rho <= 1e5, "-pd_rho", rho, "1e-3 <= rho <= 1e5 kg/m^3");
   PetscCheck(std::fabs(nu - 0.25) < 1e-12, comm, PETSC_ERR_USER_INPUT,
              "-pd_nu %g: bond-based peridynamics in 3-D fixes Poisson's ratio at 1/4; only 0.25 is allowed", nu);
   ICEPD_CHECK_RANGE(s0 > 0 && s0 < 1, "-pd_s0", s0, "0 < s0 < 1");
@@ -204,6 +206,7 @@ PetscErrorCode IceLattice::set_from_options(MPI_Comm comm) {
   ICEPD_CHECK_RANGE(perturb >= 0 && perturb <= 0.25, "-pd_lattice_perturb", perturb,
                     "0 <= p <= 0.25 (dx: two points stay at least half a spacing apart)");
   ICEPD_CHECK_RANGE(perturb_seed >= 0, "-pd_lattice_perturb_seed", (double)perturb_seed, ">= 0");
+  PetscCall(check_needs(comm, "-pd_lattice_perturb_seed", perturb > 0, "-pd_lattice_perturb P (P > 0)"));
   if (has_sheet) {
     Box b = sheet;
     if (sheet_edges == SheetEdges::fixed)

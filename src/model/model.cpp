@@ -83,8 +83,16 @@ PetscErrorCode Model::cut_precracks(bool after_build) {
   if (!after_build) {
     PointSet::Field<PetscInt> mask;
     PetscCall(points.get("bmask", mask));
-    unsigned long bits = cut_bonds(n, dec.n_local(), dec.ijk().data(), bonds.st, lat.frame(), lat.cuts, (uint32_t *)mask.data());
+    std::vector<unsigned long> each;
+    unsigned long bits =
+        cut_bonds(n, dec.n_local(), dec.ijk().data(), bonds.st, lat.frame(), lat.cuts, (uint32_t *)mask.data(), &each);
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &bits, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, each.data(), (int)each.size(), MPI_UNSIGNED_LONG, MPI_SUM, comm));
+    for (size_t c = 0; c < each.size(); ++c)
+      PetscCheck(each[c] > 0, comm, PETSC_ERR_USER_INPUT,
+                 "-precrack_%zu_*: the cut crosses no bond of the ice (it lies outside it, or along a face between two "
+                 "layers of points); allowed: a cut through the ice",
+                 c);
     PetscCall(PetscPrintf(comm, "IcePD pre-cracks: %zu cut(s), %lu bonds start broken\n", lat.cuts.size(), bits / 2));
     PetscFunctionReturn(0);
   }
@@ -767,16 +775,20 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
                "above %g x the P-wave speed (or the fastest prescribed speed) %.4g m/s (-pd_speed_guard). The time step %.4g s vs stable limit %.4g s: reduce "
                "-ts_dt, or the contact or repulsion stiffness",
                (int)stepno, (double)t, p[0], p[1], p[2], std::sqrt(fast.v), ledger.speed_guard, c_p, step.dt, step.dt_crit);
+    // points that started pressed into a structure are flung by their springs in the first steps:
+    // that, not the step, is then the cause to name first
+    const bool pressed = structures.pressed_at_start > 0;
     SETERRQ(comm, PETSC_ERR_NOT_CONVERGED,
             "divergence guard tripped at step %d, t = %.6g s: kinetic energy %.4g J %s (limit %g x (initial energy + "
-            "|external work|) = %.4g J); fastest point at (%.4g, %.4g, %.4g) m. The time step %.4g s vs stable limit "
-            "%.4g s: reduce -ts_dt to at most the stable limit%s",
+            "|external work|) = %.4g J); fastest point at (%.4g, %.4g, %.4g) m. %s The time step %.4g s vs stable limit "
+            "%.4g s%s",
             (int)stepno, (double)t, ke, std::isfinite(ke) && fast.v != HUGE_VAL ? "is too large" : "is not finite", ledger.guard,
-            ledger.guard * ledger.budget(), p[0], p[1], p[2], step.dt, step.dt_crit,
-            structures.pressed_at_start
-                ? "; or, since points started pressed into a structure (the set-up's warning), move it by at least dx/2 from "
-                  "the ice: their penalty springs' energy is not in the budget"
-                : "");
+            ledger.guard * ledger.budget(), p[0], p[1], p[2],
+            pressed ? "Points started pressed into a structure (the set-up's warning) and their penalty springs fling them: "
+                      "move the structure by at least dx/2 from the ice (its -body_N_center), or place it touching with "
+                      "-body_N_seat."
+                    : "",
+            step.dt, step.dt_crit, pressed ? "" : ": reduce -ts_dt to at most the stable limit");
   }
   // The penetration guard: a point deeper than depth_guard dx inside a structure is past what the
   // penalty holds (its force grows only linearly) and, inside a solid, its nearest face, and so the

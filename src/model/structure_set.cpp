@@ -112,6 +112,8 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
     PetscCheck(err.empty(), comm, PETSC_ERR_USER_INPUT, "%s %s: %s", fl.c_str(), found.c_str(), err.c_str());
     auto shells = std::make_shared<std::vector<TriMesh>>();
     err = check_closed_solid(m, shells.get());
+    for (size_t k = 0; k < shells->size() && err.empty(); ++k)
+      err = shell_self_intersection((*shells)[k]);
     PetscCheck(err.empty(), comm, PETSC_ERR_USER_INPUT, "%s %s: %s", fl.c_str(), found.c_str(), err.c_str());
     for (TriMesh &s : *shells)
       for (Vec3 &v : s.v)

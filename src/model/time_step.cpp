@@ -46,6 +46,8 @@ PetscErrorCode TimeStep::set_from_options(MPI_Comm comm) {
                     "1 to 1e8 steps");
   ICEPD_CHECK_RANGE(fracture_onset > 0 && fracture_onset <= 1, "-pd_dt_fracture_onset", fracture_onset,
                     "0 < fraction of s0 <= 1");
+  PetscCall(check_needs(comm, "-pd_dt_fracture_onset", fracture > 0, "-pd_dt_fracture F (F > 0)"));
+  PetscCall(check_needs(comm, "-pd_dt_fracture_hold", fracture > 0, "-pd_dt_fracture F (F > 0)"));
   ICEPD_CHECK_RANGE(lanczos_max_it >= 10 && lanczos_max_it <= 10000, "-pd_lanczos_max_it", (double)lanczos_max_it, "10 to 10000");
   ICEPD_CHECK_RANGE(lanczos_rtol > 0 && lanczos_rtol < 0.1, "-pd_lanczos_rtol", lanczos_rtol, "0 < rtol < 0.1");
   PetscFunctionReturn(0);
@@ -277,8 +279,12 @@ PetscErrorCode TimeStep::check(TS ts, double dx, double mass_scale, bool correct
   PetscCall(TSGetTimeStep(ts, &tstep));
   PetscCall(TSGetMaxTime(ts, &tmax));
   PetscCall(TSGetMaxSteps(ts, &smax));
-  PetscCheck(tstep > 0, comm, PETSC_ERR_USER_INPUT, "-ts_dt %.6g: out of range; allowed: 0 < dt <= %.6g s (stable limit)",
-             (double)tstep, dt_crit);
+  PetscCheck(std::isfinite(dt_crit) && dt_crit > 0, comm, PETSC_ERR_USER_INPUT,
+             "the stable limit is %g s: not a step (-pd_E, -pd_rho, -pd_mass_scale and -pd_dx give no finite wave speed and "
+             "spacing together)",
+             dt_crit);
+  PetscCheck(tstep > 0 && std::isfinite((double)tstep), comm, PETSC_ERR_USER_INPUT,
+             "-ts_dt %.6g: out of range; allowed: 0 < dt <= %.6g s (stable limit)", (double)tstep, dt_crit);
   PetscCheck(tmax > 0, comm, PETSC_ERR_USER_INPUT, "-ts_max_time %.6g: out of range; allowed: > 0 s", (double)tmax);
   PetscCheck(smax > 0, comm, PETSC_ERR_USER_INPUT, "-ts_max_steps %d: out of range; allowed: >= 1", (int)smax);
   TSType type;
@@ -309,12 +315,31 @@ PetscErrorCode TimeStep::check(TS ts, double dx, double mass_scale, bool correct
     double rho = 1;
     PetscCall(step_growth(ts, 2 * f, &rho));
     const double steps = std::min((double)smax, std::ceil(tmax / tstep));
+    // The top mode starts at rounding (1e-16 of the solution): grown by 1e6 over the run it is 1e-10
+    // of it, past which the answer is the instability's (cli.ts_types: ssp rks2 grown 101 times
+    // still gives the wave's arrival to 2.5e-3): refused above that, warned below it
+    PetscCheck(allow_unstable || std::pow(rho, steps) <= 1e6, comm, PETSC_ERR_USER_INPUT,
+               "-ts_type %s: no stable step for undamped vibration (no stable interval on the imaginary axis): at dt = %.4g s "
+               "the top mode grows by %.6g a step, %.3g over the run's %.0f steps; allowed: a growth of at most 1e6 over the "
+               "run, which takes rounding to 1e-10 of the solution (a smaller step or a shorter run), a stable method (pdverlet, rk 3rd order and up, ssp rks3), or "
+               "-pd_allow_unstable_dt to run anyway",
+               type, (double)tstep, rho, std::pow(rho, steps), steps);
     PetscCall(PetscPrintf(comm,
                           "IcePD warning: -ts_type %s has no stable step for undamped vibration (no stable interval on the "
                           "imaginary axis): at dt = %.4g s the top mode grows by %.6g a step, %.3g over the run's %.0f steps; "
                           "pdverlet, rk (3rd order and up) or ssp rks3 are stable below their limits\n",
                           type, (double)tstep, rho, std::pow(rho, steps), steps));
   }
+  // The limit is the Lanczos estimate from above (a Ritz value plus its residual), measured at 0.97
+  // to 1.00 of the empirical limit where only bonds act and below it with contact (docs/design.md,
+  // "The stable step"): within 5 % of it the margin is the estimate's own error.
+  const double frac = tstep / (method > 0 ? method * dt_crit : dt_crit);
+  if (frac > 0.95 && !allow_unstable)
+    PetscCall(PetscPrintf(comm,
+                          "IcePD warning: the step is %.3f of the stable limit: the limit is an estimate (measured at 0.97 to "
+                          "1.00 of the empirical one where only bonds act), so above 0.95 of it the margin is the estimate's "
+                          "own error and a long run may grow; -pd_dt_safety 0.95 or less keeps a margin\n",
+                          frac));
   dt = tstep;
   dt_fracture = fracture > 0 ? fracture * dt_crit : 0;
   PetscBool dt_given;

@@ -3,7 +3,10 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
 #include <map>
@@ -17,6 +20,29 @@ using Pt = K::Point_3;
 using It = std::vector<Tri>::const_iterator;
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, It>>>;
 } // namespace
+
+std::string shell_self_intersection(const TriMesh &shell) {
+  using EK = CGAL::Exact_predicates_inexact_constructions_kernel; // the crossing test is a predicate: exact
+  using Mesh = CGAL::Surface_mesh<EK::Point_3>;
+  Mesh sm;
+  std::vector<Mesh::Vertex_index> vi;
+  vi.reserve(shell.v.size());
+  for (const auto &p : shell.v)
+    vi.push_back(sm.add_vertex(EK::Point_3(p[0], p[1], p[2])));
+  std::vector<Mesh::Face_index> fi;
+  for (const auto &f : shell.f) {
+    const Mesh::Face_index g = sm.add_face(vi[f[0]], vi[f[1]], vi[f[2]]);
+    if (g == Mesh::null_face())
+      return "triangle " + std::to_string(fi.size()) + " does not fit the others as a manifold surface";
+    fi.push_back(g);
+  }
+  std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
+  CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(pairs));
+  if (pairs.empty())
+    return "";
+  return "self-intersecting: triangles " + std::to_string((size_t)pairs[0].first) + " and " + std::to_string((size_t)pairs[0].second) +
+         " cross (" + std::to_string(pairs.size()) + " crossing pairs in all); a closed solid's surface must not pass through itself";
+}
 
 struct MeshShape::Impl {
   TriMesh m;

@@ -13,6 +13,11 @@
 
 namespace icepd {
 
+// "" when no two triangles of a closed shell (check_closed_solid's) cross each other, else which two
+// do (CGAL's Polygon_mesh_processing::self_intersections, exact predicates): a shell that passes
+// through itself has no inside, and the pseudo-normal's sign is then wrong near the crossing.
+std::string shell_self_intersection(const TriMesh &shell);
+
 class MeshShape : public Shape {
 public:
   // shell: a closed, outward-oriented shell (check_closed_solid), in the world frame at t = 0 (m)

@@ -1,5 +1,8 @@
 #include "structures/trimesh.hpp"
 
+#include <cerrno>
+#include <cstdlib>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -117,13 +120,17 @@ static std::string read_obj(const std::string &path, TriMesh &m) {
       std::vector<int> idx;
       std::string tok;
       while (s >> tok) {
-        const int k = std::atoi(tok.c_str()); // "k", "k/t", "k/t/n", "k//n": the vertex is the first number
-        if (k == 0) return "line " + std::to_string(lineno) + ": face index '" + tok + "' is not a vertex number";
-        const int i = k > 0 ? k - 1 : (int)m.v.size() + k; // negative: counted back from the last vertex
-        if (i < 0 || i >= (int)m.v.size())
+        // "k", "k/t", "k/t/n", "k//n": the vertex is the first number, read whole (no wrap past 32 bits)
+        errno = 0;
+        char *end = nullptr;
+        const long long k = std::strtoll(tok.c_str(), &end, 10);
+        if (end == tok.c_str() || (*end && *end != '/') || errno == ERANGE || k == 0)
+          return "line " + std::to_string(lineno) + ": face index '" + tok + "' is not a vertex number";
+        const long long i = k > 0 ? k - 1 : (long long)m.v.size() + k; // negative: counted back from the last vertex
+        if (i < 0 || i >= (long long)m.v.size())
           return "line " + std::to_string(lineno) + ": face index " + std::to_string(k) + " names no vertex (" +
                  std::to_string(m.v.size()) + " so far)";
-        idx.push_back(i);
+        idx.push_back((int)i);
       }
       if (idx.size() < 3) return "line " + std::to_string(lineno) + ": a face needs at least 3 vertices";
       for (size_t k = 1; k + 1 < idx.size(); ++k) m.f.push_back({idx[0], idx[k], idx[k + 1]}); // a fan

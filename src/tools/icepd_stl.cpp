@@ -5,6 +5,7 @@
 //   icepd_stl cone FILE cx,cy,cz RADIUS HEIGHT SEGMENTS   (apex up)
 //   icepd_stl suboff FILE [AROUND STATIONS]   the SUBOFF body in its frame (bow tip at 0, z to the sail)
 #include "structures/suboff.hpp"
+#include "structures/mesh_shape.hpp"
 #include "structures/trimesh.hpp"
 
 #include <cstdio>
@@ -52,6 +53,7 @@ int main(int argc, char **argv) {
     std::string err = read_mesh(file, m);
     std::vector<TriMesh> shells;
     if (err.empty()) err = check_closed_solid(m, &shells);
+    for (size_t k = 0; k < shells.size() && err.empty(); ++k) err = shell_self_intersection(shells[k]);
     if (!err.empty()) {
       std::fprintf(stderr, "icepd_stl: %s: %s\n", file.c_str(), err.c_str());
       return 1;
