@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <sys/resource.h>
 
@@ -334,11 +335,16 @@ static PetscErrorCode stopped(Simulation &s) {
     cmd += (cmd.empty() ? "" : " ") + s.args[k];
   }
   cmd += " -restart " + s.ckpt.file;
+  // several ranks need their launcher again (any count will do); under mpiexec (OpenMPI) a Ctrl-C
+  // reaches the ranks as SIGTERM, so that is all a rank can tell
+  const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
+  if (size > 1 || launched)
+    cmd = "mpiexec -n " + std::to_string(size) + " " + cmd;
+  const char *sig = s.ckpt.stopped_by == SIGINT ? "SIGINT" : launched ? "SIGTERM (mpiexec passes a Ctrl-C on as SIGTERM)" : "SIGTERM";
   PetscCall(PetscPrintf(s.model.comm,
                         "IcePD stopped by %s after step %d, t = %.9g s: checkpoint %s written; the output so far is in %s as "
                         "NAME.partial. Resume with (on %d rank(s), or any other count):\n  %s\n",
-                        s.ckpt.stopped_by == SIGINT ? "SIGINT" : "SIGTERM", (int)step, (double)t, s.ckpt.file.c_str(),
-                        s.opt.output_dir.c_str(), (int)size, cmd.c_str()));
+                        sig, (int)step, (double)t, s.ckpt.file.c_str(), s.opt.output_dir.c_str(), (int)size, cmd.c_str()));
   s.interrupted = true;
   PetscFunctionReturn(0);
 }

@@ -97,7 +97,9 @@ icepd(2, "-output_dir", d("full2"))
 # same rank count: stop after step 4000 (the signal path), resume
 for n in (1, 2):
     p = icepd(n, "-output_dir", d("stop%d" % n), "-checkpoint_test_stop_step", "4000", expect=75)
-    check("%d rank(s): the stop prints the resume command" % n, "-restart " + d("stop%d" % n) + "/checkpoint.h5" in p.stdout)
+    resume = [l.strip() for l in p.stdout.splitlines() if "-restart " + d("stop%d" % n) + "/checkpoint.h5" in l]
+    check("%d rank(s): the stop prints the resume command%s" % (n, ", with mpiexec -n 2 before it" if n == 2 else ""),
+          len(resume) == 1 and (n == 1 or resume[0].startswith("mpiexec -n 2 ")), resume[:1])
     check("%d rank(s): the stopped run leaves only .partial files and the checkpoint" % n,
           sorted(os.listdir(d("stop%d" % n))) == sorted(["checkpoint.h5", "cracks.csv.partial", "energy.csv.partial",
                                                          "load.csv.partial", "reactions.csv.partial", "snapshots.h5.partial"]),
