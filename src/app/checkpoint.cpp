@@ -497,13 +497,13 @@ PetscErrorCode Checkpointer::write(TS ts, Model &m, const std::vector<Monitor *>
     w.put_rows("points/accel", plan, block, 3);
   }
   {
-    PointSet::Field<PetscInt> mask;
+    PointSet::Field<uint32_t> mask;
     PointSet::Field<PetscReal> brk, dmg;
     PetscCall(m.points.get("bmask", mask));
     PetscCall(m.points.get("brokenvol", brk));
     PetscCall(m.points.get("damage", dmg));
     std::vector<uint32_t> bits;
-    PetscCall(h5::to_block(plan, (const uint32_t *)mask.data(), W, 0, W, bits));
+    PetscCall(h5::to_block(plan, mask.data(), W, 0, W, bits));
     w.put_rows("points/bmask", plan, bits, W);
     PetscCall(h5::to_block(plan, brk.data(), 1, 0, 1, block));
     w.put_rows("points/brokenvol", plan, block, 1);

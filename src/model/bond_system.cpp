@@ -75,11 +75,11 @@ PetscErrorCode BondSystem::build(const PointSet &pts, const Decomposition &dec, 
   FamilyStats fs;
   {
     PointSet::Field<PetscReal> fam, brk;
-    PointSet::Field<PetscInt> mask;
+    PointSet::Field<uint32_t> mask;
     PetscCall(pts.get("famvol", fam));
     PetscCall(pts.get("brokenvol", brk));
     PetscCall(pts.get("bmask", mask));
-    fs = build_bond_family(st, n_own, dec.ijk(), vol.data(), (const uint32_t *)mask.data(), g_, fam.data(), brk.data());
+    fs = build_bond_family(st, n_own, dec.ijk(), vol.data(), mask.data(), g_, fam.data(), brk.data());
   }
   PetscCheck(!fs.too_many, PETSC_COMM_SELF, PETSC_ERR_SUP,
              "more than 2^32 - 1 bonds on one rank (the bond rows' 32-bit starts): use more ranks or a larger -pd_dx");
@@ -209,7 +209,7 @@ PetscErrorCode BondSystem::commit(const PointSet &pts, const Decomposition &dec,
   PetscCall(PetscLogEventBegin(g_ev.commit, 0, 0, 0, 0));
   {
     PointSet::Field<PetscReal> dmg, fam, brk;
-    PointSet::Field<PetscInt> mask;
+    PointSet::Field<uint32_t> mask;
     PetscCall(pts.get("damage", dmg));
     PetscCall(pts.get("famvol", fam));
     PetscCall(pts.get("brokenvol", brk));
@@ -230,7 +230,7 @@ PetscErrorCode BondSystem::commit(const PointSet &pts, const Decomposition &dec,
     for (const BondRef &r : over_)
       cross += g_.nbr[r.b] >= n_own;
     broken_halves_ += 2 * (over_.size() - cross) + cross; // a pair with a ghost is broken on both ranks
-    commit_broken_bonds(st, n_own, dec.ijk().data(), vol.data(), over_, g_, (uint32_t *)mask.data(), brk.data());
+    commit_broken_bonds(st, n_own, dec.ijk().data(), vol.data(), over_, g_, mask.data(), brk.data());
     for (uint32_t i : touched) {
       dmg[i] = fam[i] > 0 ? brk[i] / fam[i] : 0.0; // Eq. 8
       max_damage_ = std::max(max_damage_, (double)dmg[i]);
@@ -242,11 +242,11 @@ PetscErrorCode BondSystem::commit(const PointSet &pts, const Decomposition &dec,
 
 PetscErrorCode BondSystem::restore_totals(const PointSet &pts, size_t n_own) {
   PetscFunctionBeginUser;
-  PointSet::Field<PetscInt> mask;
+  PointSet::Field<uint32_t> mask;
   PointSet::Field<PetscReal> dmg;
   PetscCall(pts.get("bmask", mask));
   PetscCall(pts.get("damage", dmg));
-  const uint32_t *m = (const uint32_t *)mask.data();
+  const uint32_t *m = mask.data();
   const int W = st.words();
   broken_halves_ = 0;
   max_damage_ = 0;

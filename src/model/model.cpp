@@ -81,11 +81,11 @@ PetscErrorCode Model::cut_precracks(bool after_build) {
     PetscFunctionReturn(0);
   const size_t n = n_own();
   if (!after_build) {
-    PointSet::Field<PetscInt> mask;
+    PointSet::Field<uint32_t> mask;
     PetscCall(points.get("bmask", mask));
     std::vector<unsigned long> each;
     unsigned long bits =
-        cut_bonds(n, dec.n_local(), dec.ijk().data(), bonds.st, lat.frame(), lat.cuts, (uint32_t *)mask.data(), &each);
+        cut_bonds(n, dec.n_local(), dec.ijk().data(), bonds.st, lat.frame(), lat.cuts, mask.data(), &each);
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &bits, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, each.data(), (int)each.size(), MPI_UNSIGNED_LONG, MPI_SUM, comm));
     for (size_t c = 0; c < each.size(); ++c)
@@ -141,10 +141,10 @@ PetscErrorCode Model::restore_points(PointRestart &r, bool after_build) {
              missing, first[0], first[1], first[2]);
   if (!after_build) {
     PointSet::Field<PetscReal> uv;
-    PointSet::Field<PetscInt> mask;
+    PointSet::Field<uint32_t> mask;
     PetscCall(points.get("uv", uv));
     PetscCall(points.get("bmask", mask));
-    uint32_t *m = (uint32_t *)mask.data();
+    uint32_t *m = mask.data();
     for (size_t i = 0; i < n; ++i) {
       for (int a = 0; a < 6; ++a)
         uv[6 * i + a] = r.uv[6 * row[i] + a];
@@ -544,10 +544,10 @@ PetscErrorCode Model::rhs(double t, const double *x, double *gv) {
     PetscCall(PetscLogEventEnd(g_ev.contact, 0, 0, 0, 0));
   }
   if (repulsion.on) {
-    PointSet::Field<PetscInt> mask;
+    PointSet::Field<uint32_t> mask;
     PetscCall(points.get("bmask", mask));
     PetscCall(
-        repulsion.forces(comm, n, dec.n_local(), y4.data(), dec.ijk().data(), bonds.st, (const uint32_t *)mask.data(), f4.data()));
+        repulsion.forces(comm, n, dec.n_local(), y4.data(), dec.ijk().data(), bonds.st, mask.data(), f4.data()));
   }
   PetscCall(PetscLogEventBegin(g_ev.accel, 0, 0, 0, 0));
   // a = f / m, zero on constrained points (accel_scale: 1 / m, or 0 there); no branch a point

@@ -16,6 +16,14 @@ PetscErrorCode PointSet::create(MPI_Comm comm, const std::vector<Ijk> &pts, cons
   PetscCall(DMSetType(sw_, DMSWARM));
   PetscCall(DMSetDimension(sw_, 3));
   PetscCall(DMSwarmSetType(sw_, DMSWARM_BASIC));
+  {
+    size_t mask_bytes;
+    PetscCall(PetscDataTypeGetSize(kMaskType, &mask_bytes));
+    PetscCheck(mask_bytes == sizeof(uint32_t), comm, PETSC_ERR_SUP,
+               "the broken-bond mask field's type has %zu bytes a word here, the code reads 4: this PETSc's PETSC_ENUM is not "
+               "32 bits",
+               mask_bytes);
+  }
   PetscCall(DMSwarmInitializeFieldRegister(sw_));
   for (const PointField &f : kPointFields)
     PetscCall(DMSwarmRegisterPetscDatatypeField(sw_, f.name, f.bs ? f.bs : words_, f.type));
@@ -26,7 +34,8 @@ PetscErrorCode PointSet::create(MPI_Comm comm, const std::vector<Ijk> &pts, cons
   PetscCall(DMSwarmSetLocalSizes(sw_, n, 0));
   {
     Field<PetscReal> X0, uv, vol, dmg, fam, brk;
-    Field<PetscInt> ijk, mask;
+    Field<PetscInt> ijk;
+    Field<uint32_t> mask;
     PetscCall(get("X0", X0));
     PetscCall(get("uv", uv));
     PetscCall(get("vol", vol));

@@ -14,6 +14,11 @@ namespace icepd {
 static_assert(std::is_same<PetscReal, double>::value && std::is_same<PetscScalar, double>::value,
               "IcePD needs PETSc built with real double-precision scalars (the kernels and MPI buffers are double)");
 
+// The broken-bond masks are words of 32 bits (uint32_t) whatever PetscInt is: PETSc 3.18 has no
+// PETSC_INT32, and PETSC_ENUM is the 4-byte integer type its own code uses in its place
+// (petscsystypes.h).  PointSet::create checks the size, so a build where it differs stops there.
+inline constexpr PetscDataType kMaskType = PETSC_ENUM;
+
 // Every per-point DMSwarm field, in one place: registration and the code that moves whole point
 // records (re-ordering after migration) use this table, so none can be forgotten.
 struct PointField {
@@ -26,7 +31,7 @@ inline constexpr PointField kPointFields[] = {
     {"X0", 3, PETSC_REAL, "reference position (m)"},  {"uv", 6, PETSC_REAL, "displacement (m), velocity (m/s): the TS state"},
     {"vol", 1, PETSC_REAL, "volume (m^3)"},           {"damage", 1, PETSC_REAL, "damage, Eq. 8"},
     {"famvol", 1, PETSC_REAL, "family volume (m^3)"}, {"brokenvol", 1, PETSC_REAL, "broken part of it (m^3)"},
-    {"ijk", 3, PETSC_INT, "lattice index"},           {"bmask", 0, PETSC_INT, "broken-bond bits over the stencil"},
+    {"ijk", 3, PETSC_INT, "lattice index"},           {"bmask", 0, kMaskType, "broken-bond bits over the stencil"},
 };
 
 class PointSet {

@@ -43,7 +43,34 @@ static PetscErrorCode run() {
   PointSet pts;
   Decomposition dec;
   PetscCall(pts.create(PETSC_COMM_WORLD, all, frame, st.words()));
+  // broken-bond masks set before the points move (they are zero then in a run; a restart or a
+  // future use may not keep them so): every word a pattern of the point's lattice index, so a
+  // field whose words are not 32 bits (PETSC_INT in a 64-bit build) arrives garbled
+  const int W = st.words();
+  auto pattern = [&](const Ijk &q, int w) { return (uint32_t)(0x9e3779b9u * (uint32_t)(q[0] + 31 * q[1] + 977 * q[2]) + 0x85ebca6bu * w); };
+  {
+    PointSet::Field<PetscInt> ijk;
+    PointSet::Field<uint32_t> mask;
+    PetscCall(pts.get("ijk", ijk));
+    PetscCall(pts.get("bmask", mask));
+    for (size_t i = 0; i < pts.n_own(); ++i)
+      for (int w = 0; w < W; ++w)
+        mask[i * W + w] = pattern({(int32_t)ijk[3 * i], (int32_t)ijk[3 * i + 1], (int32_t)ijk[3 * i + 2]}, w);
+  }
   PetscCall(dec.distribute(pts, st));
+  {
+    PointSet::Field<PetscInt> ijk;
+    PointSet::Field<uint32_t> mask;
+    PetscCall(pts.get("ijk", ijk));
+    PetscCall(pts.get("bmask", mask));
+    long bad = 0;
+    for (size_t i = 0; i < pts.n_own(); ++i)
+      for (int w = 0; w < W; ++w)
+        bad += mask[i * W + w] != pattern({(int32_t)ijk[3 * i], (int32_t)ijk[3 * i + 1], (int32_t)ijk[3 * i + 2]}, w);
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &bad, 1, MPI_LONG, MPI_SUM, PETSC_COMM_WORLD));
+    if (rank == 0)
+      check_true("the broken-bond masks move with their points word for word (32-bit words in any PETSc build)", bad == 0);
+  }
   PetscCall(dec.build_halo(pts, st));
 
   // each point owned once
