@@ -201,7 +201,40 @@ PetscErrorCode load_scene_preset(MPI_Comm comm, int argc, char **argv, std::stri
   std::string path;
   PetscCall(scene_path(comm, name, path, scene));
   PetscCall(insert_preset(comm, name, chain));
+  // a structure's shape typed on the command line: the preset's own geometry options of that part
+  // (what its shape reads) are not the user's, and another shape would read some of them with
+  // another meaning or not at all: they are dropped where the shape changes
+  std::vector<std::pair<std::string, std::string>> shapes; // (prefix, the preset's shape)
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a.size() > 12 && a.compare(0, 6, "-body_") == 0 && a.compare(a.size() - 6, 6, "_shape") == 0) {
+      char was[64] = "";
+      PetscBool had;
+      PetscCall(PetscOptionsGetString(NULL, NULL, a.c_str(), was, sizeof(was), &had));
+      if (had)
+        shapes.push_back({a.substr(0, a.size() - 5), was});
+    }
+  }
   PetscCall(PetscOptionsInsertArgs(NULL, argc, argv)); // the command line overrides the preset
+  for (const auto &ps : shapes) {
+    char now[64] = "";
+    PetscCall(PetscOptionsGetString(NULL, NULL, (ps.first + "shape").c_str(), now, sizeof(now), NULL));
+    if (ps.second == now)
+      continue;
+    std::string dropped;
+    for (const char *g : {"center", "axis", "up", "normal", "radius", "length", "box", "file", "scale"}) {
+      const std::string o = ps.first + g;
+      PetscBool has;
+      PetscCall(PetscOptionsHasName(NULL, NULL, o.c_str(), &has));
+      if (has && !on_command_line(o.c_str())) {
+        PetscCall(PetscOptionsClearValue(NULL, o.c_str()));
+        dropped += (dropped.empty() ? "" : ", ") + o;
+      }
+    }
+    if (!dropped.empty())
+      PetscCall(PetscPrintf(comm, "IcePD: %sshape %s replaces the preset's %s; the preset's %s dropped with it\n", ps.first.c_str(),
+                            now, ps.second.c_str(), dropped.c_str()));
+  }
   // s0 and G0 are two ways to give one number: the one typed on the command line replaces the preset's
   if (on_command_line("-pd_G0") && !on_command_line("-pd_s0"))
     PetscCall(PetscOptionsClearValue(NULL, "-pd_s0"));

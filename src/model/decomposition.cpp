@@ -14,16 +14,27 @@
 
 namespace icepd {
 
-static const char *const kPartitionerNames[] = {"metis", "rcb", "Partitioner", "PART_", nullptr};
+static const char *const kPartitionerNames[] = {"metis", "rcb", "auto", "Partitioner", "PART_", nullptr};
 
 PetscErrorCode Decomposition::set_from_options(MPI_Comm comm) {
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, NULL, "IcePD decomposition over MPI ranks", NULL);
   ICEPD_OPT_ENUM("-pd_partition",
-                 "How the points are shared among ranks: metis (the bond graph, few bonds cut, ragged cuts) or rcb (recursive "
-                 "coordinate bisection of the lattice indices: plane cuts, equal points; a box-shaped sheet gives each rank a box)",
+                 "How the points are shared among ranks: metis (the bond graph, few bonds cut, ragged cuts; rank 0 holds "
+                 "the whole problem at set-up), rcb (recursive coordinate bisection of the lattice indices: plane cuts, equal "
+                 "points, no rank holds more than its share; a box-shaped sheet gives each rank a box) or auto (metis on 1 "
+                 "and 2 ranks, rcb from 3)",
                  kPartitionerNames, partitioner, NULL);
   PetscOptionsEnd();
+  if (partitioner == Partitioner::automatic) {
+    PetscMPIInt size;
+    PetscCallMPI(MPI_Comm_size(comm, &size));
+    partitioner = size <= 2 ? Partitioner::metis : Partitioner::rcb;
+    if (size > 1)
+      PetscCall(PetscPrintf(comm, "IcePD decomposition: -pd_partition auto on %d ranks: %s\n", (int)size,
+                            size <= 2 ? "metis (few bonds cut; rank 0 holds the whole problem at set-up, twice its share)"
+                                      : "rcb (METIS's rank 0 would hold the whole problem at set-up, more than twice its share)"));
+  }
   PetscFunctionReturn(0);
 }
 

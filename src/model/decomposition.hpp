@@ -15,12 +15,14 @@
 
 namespace icepd {
 
-enum class Partitioner { metis, rcb };
+enum class Partitioner { metis, rcb, automatic };
 
 class Decomposition {
 public:
-  // -pd_partition metis | rcb
-  Partitioner partitioner = Partitioner::metis;
+  // -pd_partition auto | metis | rcb; auto is resolved at set_from_options (never left as automatic):
+  // METIS on 1 and 2 ranks, coordinate bisection from 3 (METIS's rank 0 holds the whole problem at
+  // set-up: on 4 ranks the dx = 0.02 beam's rank 0 peaked at 403 MB against 69 MB on the others)
+  Partitioner partitioner = Partitioner::automatic;
   PetscErrorCode set_from_options(MPI_Comm comm);
   // Rank 0 holds every point on entry, unless place() kept each rank's own (rcb: then this moves
   // nothing).  Partitions the points by METIS (vertex weight = family size, so each rank gets

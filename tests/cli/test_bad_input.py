@@ -203,5 +203,13 @@ check("-ts_type rk (3bs) with -ts_adapt_type basic: every step the adaptor choos
       "would choose more (the largest is the limit)",
       p.returncode == 0 and steps and limit * (1 - 1e-3) <= max(steps) <= limit * (1 + 1e-3),
       "%d steps, the largest %.4g s against %.4g s (printed to 4 digits: 1e-3)" % (len(steps), max(steps) if steps else 0, limit))
+# a preset's structure given another shape on the command line: the preset's geometry of the old
+# shape is dropped (it was refused as "-body_0_axis: unknown option", an option the user never typed)
+out = os.path.join(tmp, "reshaped")
+p = run("-scene", "four_point_bending_dx040", "-body_0_shape", "box", "-body_0_box", "0.1,0,-0.1,0.2,0.4,0", "-ts_max_steps", "3",
+        "-output_dir", out, expect_ok=False)
+check("a preset's cylinder given as a box on the command line: runs, and says which preset options it dropped",
+      p.returncode == 0 and "the preset's -body_0_center, -body_0_axis, -body_0_radius, -body_0_length dropped" in p.stdout,
+      "exit %d %s" % (p.returncode, p.stderr[-200:]))
 shutil.rmtree(tmp, ignore_errors=True)
 finish()
