@@ -48,13 +48,13 @@ PetscErrorCode Checkpointer::set_from_options(MPI_Comm comm, const std::string &
                  "Continue the run of this checkpoint (the same options; only -ts_max_time, -ts_max_steps, -output_dir, "
                  "-checkpoint_*, -monitor_progress* and -pd_partition may change)",
                  "", restart));
-  ICEPD_OPT_INT("-checkpoint_test_stop_step",
-                "For tests: after this step behave as if SIGTERM had arrived (checkpoint, exit status 75) (step; -1: never)",
-                &stop_at_step, NULL);
   PetscOptionsEnd();
+  // a test hook, not in -help (the -test_ prefix): after this step behave as if SIGTERM had arrived
+  PetscCall(check_option_value(comm, "-test_stop_step", "", OptKind::integer));
+  PetscCall(PetscOptionsGetInt(NULL, NULL, "-test_stop_step", &stop_at_step, NULL));
   ICEPD_CHECK_RANGE(every >= 0, "-checkpoint_every", every, ">= 0 s (0: none)");
   ICEPD_CHECK_RANGE(wall >= 0, "-checkpoint_wall", wall, ">= 0 s (0: none)");
-  ICEPD_CHECK_RANGE(stop_at_step >= -1, "-checkpoint_test_stop_step", stop_at_step, ">= 1 step, or -1 (never)");
+  ICEPD_CHECK_RANGE(stop_at_step >= -1, "-test_stop_step", stop_at_step, ">= 1 step, or -1 (never)");
   PetscFunctionReturn(0);
 }
 
@@ -88,7 +88,7 @@ PetscErrorCode Checkpointer::check_interval(MPI_Comm comm, double dt) const {
 
 // Options that steer a run without changing what it computes.
 static bool run_control(const std::string &name) {
-  static const char *const prefix[] = {"restart", "checkpoint_", "ts_max_time", "ts_max_steps", "output_dir", "monitor_progress",
+  static const char *const prefix[] = {"restart", "checkpoint_", "test_", "ts_max_time", "ts_max_steps", "output_dir", "monitor_progress",
                                        "pd_partition", // like the rank count: which rank holds a point, the same model
                                        "allow_unused_options", "log", "options_", "malloc", "on_error", "no_signal_handler",
                                        "fp_trap", "mpi_", "viewer", "check_pointer", "history", "debugger", "help", "info",

@@ -328,7 +328,7 @@ static PetscErrorCode stopped(Simulation &s) {
   PetscCallMPI(MPI_Comm_size(s.model.comm, &size));
   std::string cmd;
   for (size_t k = 0; k < s.args.size(); ++k) {
-    if (s.args[k] == "-restart" || s.args[k] == "-checkpoint_test_stop_step") {
+    if (s.args[k] == "-restart" || s.args[k] == "-test_stop_step") {
       ++k; // replaced below, or a test's
       continue;
     }

@@ -503,9 +503,9 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
   // - thin grid (shortest axis slowest): a few rows of one slab, about 2048 cells, clipped along
   //   both slower axes (measured with kernel_bench on 208 x 104 x 5 and 308 x 166 x 2, a sheet
   //   rank's part: 1024 to 4096 cells best, tiles over 2 or all slabs 0.6 to 0.9 of it).
-  // ICEPD_SWEEP_TILE (cells) overrides the size, for tuning.
+  // sw.tile (cells; the hidden option -test_sweep_tile) overrides the size, for tuning.
   const int64_t slab = sw.n[1] * sw.n[2];
-  static const int64_t tile_env = getenv("ICEPD_SWEEP_TILE") ? atoll(getenv("ICEPD_SWEEP_TILE")) : 0;
+  const int64_t tile_env = sw.tile;
   std::vector<std::pair<int64_t, int>> hits; // (cell, forward offset) of bonds past s0
   double w = 0, sm = -1e300;
   auto sweep = [&](size_t k, int64_t c0, int64_t c1) {

@@ -94,6 +94,7 @@ struct LatticeSweep {
   // then rounds to 2^-24 |u - uref| at each end, not to 2^-24 |u|, so a body that travels far
   // (uref: its mean displacement, the same on every rank, BondSystem) keeps its stretches.
   double uref[3] = {0, 0, 0}; // (m)
+  int64_t tile = 0;           // cells a tile, for tuning (0: the sizes lattice_sweep_forces chooses)
   int64_t at(int64_t c) const { return c + pad; }
   int64_t cell(const Ijk &q) const;
   int forward_index(const Ijk &d) const; // -1 if d is not a forward stencil offset

@@ -38,7 +38,7 @@ with open(wrap, "w") as f:
     f.write("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 4294967298\n")
 # a checkpoint of bar_tension at step 50, and a copy whose time attribute was edited
 ck_run = os.path.join(tmp, "ck_run")
-run("-scene", "bar_tension", "-output_dir", ck_run, "-monitor_progress", "0", "-checkpoint_test_stop_step", "50", expect_ok=False)
+run("-scene", "bar_tension", "-output_dir", ck_run, "-monitor_progress", "0", "-test_stop_step", "50", expect_ok=False)
 ck = os.path.join(ck_run, "checkpoint.h5")
 ck_edited = os.path.join(tmp, "edited.h5")
 shutil.copy(ck, ck_edited)

@@ -96,7 +96,7 @@ icepd(2, "-output_dir", d("full2"))
 
 # same rank count: stop after step 4000 (the signal path), resume
 for n in (1, 2):
-    p = icepd(n, "-output_dir", d("stop%d" % n), "-checkpoint_test_stop_step", "4000", expect=75)
+    p = icepd(n, "-output_dir", d("stop%d" % n), "-test_stop_step", "4000", expect=75)
     resume = [l.strip() for l in p.stdout.splitlines() if "-restart " + d("stop%d" % n) + "/checkpoint.h5" in l]
     check("%d rank(s): the stop prints the resume command%s" % (n, ", with mpiexec -n 2 before it" if n == 2 else ""),
           len(resume) == 1 and (n == 1 or resume[0].startswith("mpiexec -n 2 ")), resume[:1])
@@ -113,7 +113,7 @@ for n in (1, 2):
 # a stop one step before an energy row (rows every 100 steps): the resumed run must sum that row's
 # strain energy in the step's own sweep as the uninterrupted run does (before the fix, the row at
 # step 4000 differed in its last digits: the restart had scheduled no energy for its first step)
-icepd(1, "-output_dir", d("stop3999"), "-checkpoint_test_stop_step", "3999", expect=75)
+icepd(1, "-output_dir", d("stop3999"), "-test_stop_step", "3999", expect=75)
 icepd(1, "-output_dir", d("stop3999"), "-restart", d("stop3999") + "/checkpoint.h5")
 identical("1 rank, stopped at step 3999 (before an energy row) and resumed", d("full1"), d("stop3999"))
 
@@ -140,7 +140,7 @@ def sheet(n, *args, expect=0):
 
 
 sheet(2, "-output_dir", d("sheet_full"))
-sheet(2, "-output_dir", d("sheet_stop"), "-checkpoint_test_stop_step", "14000", expect=75)
+sheet(2, "-output_dir", d("sheet_stop"), "-test_stop_step", "14000", expect=75)
 p = sheet(2, "-output_dir", d("sheet_stop"), "-restart", d("sheet_stop") + "/checkpoint.h5")
 check("the cylinder preset at dx = 0.05 m, 2 ranks: the restart takes the repulsion list and far ghosts back",
       "far ghosts taken back" in p.stdout)

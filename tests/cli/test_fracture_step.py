@@ -89,7 +89,7 @@ check("onset: the first fracture step comes two steps after the row (seen at the
 # stopped during fracture (a step that broke a bond, so the next is the fracture step), resumed: byte for byte
 stop = next(j for j in broke if j > first + 20)
 dr = outdir("fracture-step-resume")
-p = run(*ARGS, "-output_dir", dr, "-checkpoint_test_stop_step", stop, expect_ok=False)
+p = run(*ARGS, "-output_dir", dr, "-test_stop_step", stop, expect_ok=False)
 check("stopped at step %d, during fracture (exit 75)" % stop, p.returncode == 75, p.stderr[-300:])
 run(*ARGS, "-output_dir", dr, "-restart", dr + "/checkpoint.h5")
 check("resumed: energy.csv byte for byte the uninterrupted run's",
@@ -139,7 +139,7 @@ def stops_and_resumes(args, stops, label):
     states = set()
     for stop in stops:
         dr = outdir("fracture-step-state")
-        p = run(*args, "-ts_max_time", T_END, "-output_dir", dr, "-checkpoint_test_stop_step", stop, expect_ok=False)
+        p = run(*args, "-ts_max_time", T_END, "-output_dir", dr, "-test_stop_step", stop, expect_ok=False)
         check("%s: stopped at step %d (exit 75)" % (label, stop), p.returncode == 75, p.stderr[-300:])
         ck = dr + "/checkpoint.h5"
         fs, rows = record(ck, "fracture_step"), record(ck, "energy_rows")
@@ -179,7 +179,7 @@ if h5py is not None:
     dr = outdir("fracture-step-penultimate")
     run(*BASE, "-ts_max_time", T_END, "-output_dir", dr)
     n_steps = int(dict(l.split(": ", 1) for l in open(dr + "/summary.txt").read().splitlines() if ": " in l)["steps"])
-    p = run(*BASE, "-ts_max_time", T_END, "-output_dir", dr, "-checkpoint_test_stop_step", n_steps - 1, expect_ok=False)
+    p = run(*BASE, "-ts_max_time", T_END, "-output_dir", dr, "-test_stop_step", n_steps - 1, expect_ok=False)
     check("stopped at the second-to-last step %d (exit 75)" % (n_steps - 1), p.returncode == 75, p.stderr[-300:])
     run(*BASE, "-ts_max_time", T2, "-output_dir", dr, "-restart", dr + "/checkpoint.h5")
     Er = read_csv(dr + "/energy.csv")
