@@ -50,6 +50,10 @@ static PetscErrorCode post_step(TS ts) {
   PetscCall(s->model.post_step(t, step, x));
   PetscCall(PetscLogEventEnd(g_ev.post_step, 0, 0, 0, 0));
   PetscCall(VecRestoreArrayRead(X, &x));
+  if (!s->model.stopped().empty()) { // a guard tripped: the TS ends here, and sim_run reports it after the output
+    PetscCall(TSSetConvergedReason(ts, TS_DIVERGED_STEP_REJECTED));
+    PetscFunctionReturn(0);
+  }
   PetscCall(s->ckpt.poll(ts, step));
   PetscFunctionReturn(0);
 }
@@ -297,6 +301,9 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
     }
     for (const Monitor *mon : s.monitors)
       mon->summary(f);
+    // how the run ended: "end" (the end time or step count), or the guard that stopped it
+    const std::string &g = m.stopped();
+    std::fprintf(f, "ended_by: %s\n", g.empty() ? "end" : g.substr(0, g.find(" tripped")).c_str());
   }
   PetscCall(m.structures.report_friction(m.comm, sum.fp(), false)); // every rank: it reduces
   // Peak resident memory of each rank (getrusage), the output written at the end included.
@@ -400,7 +407,8 @@ PetscErrorCode sim_run(Simulation &s) {
   PetscCall(TSGetConvergedReason(s.ts, &reason));
   if (reason == TS_CONVERGED_USER && s.ckpt.stopped_by)
     PetscFunctionReturn(stopped(s));
-  PetscCheck(reason == TS_CONVERGED_TIME || reason == TS_CONVERGED_ITS, m.comm, PETSC_ERR_NOT_CONVERGED,
+  const bool guard = !m.stopped().empty();
+  PetscCheck(guard || reason == TS_CONVERGED_TIME || reason == TS_CONVERGED_ITS, m.comm, PETSC_ERR_NOT_CONVERGED,
              "the run stopped before -ts_max_time or -ts_max_steps: %s", TSConvergedReasons[reason]);
   PetscLogDouble t1;
   PetscInt steps;
@@ -427,6 +435,9 @@ PetscErrorCode sim_run(Simulation &s) {
   PetscCall(m.bonds.totals(m.comm, &broken, &dmax));
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
+  // a guard stopped the run: its output is written up to the step that tripped it; the run fails
+  PetscCheck(!guard, m.comm, PETSC_ERR_NOT_CONVERGED, "%s (the output up to this step is in %s)", m.stopped().c_str(),
+             s.opt.output_dir.c_str());
   PetscCall(PetscPrintf(m.comm,
                         "IcePD done: %d steps in %.3f s wall (%.1f ms/step), %.3g pair-bond updates/s, %lu bonds broken, "
                         "max damage %.3f, peak RSS %.0f B/point; output in %s\n",

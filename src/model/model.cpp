@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstdarg>
+#include <cstdio>
 #include <cmath>
 #include <unordered_set>
 
@@ -770,16 +772,15 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
           p[a] = X0[3 * imax + a];
     }
     PetscCallMPI(MPI_Bcast(p, 3, MPI_DOUBLE, fast.r, comm));
-    PetscCheck(!too_fast || !std::isfinite(ke) || ledger.trips(ke, floor_J), comm, PETSC_ERR_NOT_CONVERGED,
-               "speed guard tripped at step %d, t = %.6g s: the point that started at (%.4g, %.4g, %.4g) m moves at %.4g m/s, "
+    if (too_fast && std::isfinite(ke) && !ledger.trips(ke, floor_J))
+      PetscFunctionReturn(stop_run("speed guard tripped at step %d, t = %.6g s: the point that started at (%.4g, %.4g, %.4g) m moves at %.4g m/s, "
                "above %g x the P-wave speed (or the fastest prescribed speed) %.4g m/s (-pd_speed_guard). The time step %.4g s vs stable limit %.4g s: reduce "
                "-ts_dt, or the contact or repulsion stiffness",
-               (int)stepno, (double)t, p[0], p[1], p[2], std::sqrt(fast.v), ledger.speed_guard, c_p, step.dt, step.dt_crit);
+               (int)stepno, (double)t, p[0], p[1], p[2], std::sqrt(fast.v), ledger.speed_guard, c_p, step.dt, step.dt_crit));
     // points that started pressed into a structure are flung by their springs in the first steps:
     // that, not the step, is then the cause to name first
     const bool pressed = structures.pressed_at_start > 0;
-    SETERRQ(comm, PETSC_ERR_NOT_CONVERGED,
-            "divergence guard tripped at step %d, t = %.6g s: kinetic energy %.4g J %s (limit %g x (initial energy + "
+    PetscFunctionReturn(stop_run("divergence guard tripped at step %d, t = %.6g s: kinetic energy %.4g J %s (limit %g x (initial energy + "
             "|external work|) = %.4g J); fastest point at (%.4g, %.4g, %.4g) m. %s The time step %.4g s vs stable limit "
             "%.4g s%s",
             (int)stepno, (double)t, ke, std::isfinite(ke) && fast.v != HUGE_VAL ? "is too large" : "is not finite", ledger.guard,
@@ -788,7 +789,7 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
                       "move the structure by at least dx/2 from the ice (its -body_N_center), or place it touching with "
                       "-body_N_seat."
                     : "",
-            step.dt, step.dt_crit, pressed ? "" : ": reduce -ts_dt to at most the stable limit");
+            step.dt, step.dt_crit, pressed ? "" : ": reduce -ts_dt to at most the stable limit"));
   }
   // The penetration guard: a point deeper than depth_guard dx inside a structure is past what the
   // penalty holds (its force grows only linearly) and, inside a solid, its nearest face, and so the
@@ -814,12 +815,11 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
         p[3] = structures.tally.deep_body;
       }
       PetscCallMPI(MPI_Bcast(p, 4, MPI_DOUBLE, deep.r, comm));
-      SETERRQ(comm, PETSC_ERR_NOT_CONVERGED,
-              "penetration guard tripped at step %d, t = %.6g s: the point that started at (%.4g, %.4g, %.4g) m is %.4g m "
+      PetscFunctionReturn(stop_run("penetration guard tripped at step %d, t = %.6g s: the point that started at (%.4g, %.4g, %.4g) m is %.4g m "
               "inside structure %d, more than %g dx = %.4g m (-pd_depth_guard): the contact penalty cannot hold the ice "
               "pressed against it; a stiffer -contact_stiffness_factor (a smaller stable step), a slower structure, or "
               "-pd_depth_guard 0 to go on regardless",
-              (int)stepno, (double)t, p[0], p[1], p[2], deep.d, (int)p[3], ledger.depth_guard, ledger.depth_guard * lat.dx);
+              (int)stepno, (double)t, p[0], p[1], p[2], deep.d, (int)p[3], ledger.depth_guard, ledger.depth_guard * lat.dx));
     }
   }
   if (ledger.created_guard > 0 && stepno % ledger.check_every == 0) {
@@ -827,13 +827,23 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
     PetscCall(strain_energy(x, &se, stepno));
     PetscCall(spring_energy(&ue));
     const double bal = ledger.balance(ke, se, ue);
-    PetscCheck(!ledger.creates(bal, floor_J), comm, PETSC_ERR_NOT_CONVERGED,
-               "created-energy guard tripped at step %d, t = %.6g s: the energy balance is %+.4g J, above %g x (initial "
+    if (ledger.creates(bal, floor_J))
+      PetscFunctionReturn(stop_run("created-energy guard tripped at step %d, t = %.6g s: the energy balance is %+.4g J, above %g x (initial "
                "energy + |external work|) = %.4g J (-pd_energy_created_guard): the step creates energy. The time step %.4g s "
                "vs stable limit %.4g s: reduce -ts_dt to at most the stable limit",
-               (int)stepno, (double)t, bal, ledger.created_guard, ledger.created_guard * ledger.budget(), step.dt, step.dt_crit);
+               (int)stepno, (double)t, bal, ledger.created_guard, ledger.created_guard * ledger.budget(), step.dt, step.dt_crit));
   }
   PetscFunctionReturn(0);
+}
+
+PetscErrorCode Model::stop_run(const char *fmt, ...) {
+  char buf[2048];
+  va_list ap;
+  va_start(ap, fmt);
+  std::vsnprintf(buf, sizeof(buf), fmt, ap);
+  va_end(ap);
+  stop_message_ = buf;
+  return 0;
 }
 
 } // namespace icepd

@@ -16,6 +16,7 @@
 
 #include <petscvec.h>
 
+#include <string>
 #include <vector>
 
 namespace icepd {
@@ -114,8 +115,13 @@ struct Model {
   PetscErrorCode spring_energy(double *ue) const;
   // Once per accepted step, after the scratch outputs are those of the end-of-step state: commit
   // broken bonds (Eq. 6 is irreversible), update damage (Eq. 8), account the external work, and
-  // stop a diverging run with the guard.
+  // stop a diverging run with the guards: a guard that trips leaves its one-line message in
+  // stopped() (the same on every rank) and returns no error, so the run can end through the TS
+  // (its output written up to this step) before it reports it.
   PetscErrorCode post_step(double t, PetscInt step, const double *x);
+  const std::string &stopped() const {
+    return stop_message_;
+  }
   size_t n_own() const {
     return dec.n_own();
   }
@@ -138,6 +144,8 @@ private:
   double reference_speed(); // the speed guard's reference (m/s)
   double v_ref_ = 0;
   bool warned_float_ = false;
+  std::string stop_message_; // a guard's, once it tripped
+  PetscErrorCode stop_run(const char *fmt, ...) __attribute__((format(printf, 2, 3)));
   EnergyRows rows_;
 };
 

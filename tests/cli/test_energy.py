@@ -16,8 +16,8 @@ block_vibration: 1,000 free points with a smooth initial velocity field, 10,000 
   measured).
 * At 1.05 times the Lanczos limit (above the empirical limit, which bench/dt_limit.py brackets
   in 1.000 to 1.008 times it) with -pd_allow_unstable_dt, the guard stops the run: non-zero exit,
-  one error line naming the step, and no energy.csv passed off as a result (only
-  energy.csv.partial).  So the prediction is within 5 % of the real limit, from below.
+  one error line naming the step; the history up to that step is written and summary.txt's
+  ended_by names the guard, so nothing is passed off as a finished run.  So the prediction is within 5 % of the real limit, from below.
 * A long run, 100,000 steps at the default step (0.6 of the Lanczos limit): the energy stays within
   1e-2 of its initial value (measured 8.5e-3; the O((omega dt)^2) scaling from 2.9e-3 at 0.8 of
   Silling-Askari, 0.38 of this limit, predicts 7.2e-3) and does not drift (the last tenth's mean
@@ -77,8 +77,8 @@ print("stderr:", err)
 check("unstable dt: non-zero exit", p.returncode != 0)
 check("unstable dt: one error line from the divergence guard",
       len(err) == 1 and err[0].startswith("icepd: error: divergence guard tripped at step"))
-check("unstable dt: no energy.csv, only energy.csv.partial",
-      not os.path.exists(d + "/energy.csv") and os.path.exists(d + "/energy.csv.partial"))
+check("unstable dt: the history up to the trip written, and summary.txt says the divergence guard ended the run",
+      (os.path.exists(d + "/energy.csv") and "ended_by: divergence guard\n" in open(d + "/summary.txt").read()))
 
 d = outdir("speed")
 p = run("-scene", "block_vibration", "-output_dir", d, "-monitor_progress", "0", "-pd_speed_guard", "1e-6", expect_ok=False)

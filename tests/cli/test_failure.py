@@ -10,7 +10,7 @@ bar_tension (60 x 10 x 10 points, both ends pulled at 0.5 m/s, s0 = 0.0015), ene
   takes the energy with it, so the kinetic guard never trips (at 1.2e-5 s, 1.15 x the limit, the
   run used to finish with 2.9 times the bonds broken and +1.9 J created of 5.2 J of work).  The
   created-energy guard must stop it: non-zero exit, one error line naming the step and the
-  balance, and no energy.csv passed off as a result.
+  balance; the history up to that step written, summary.txt's ended_by naming the guard.
 * The count then climbs past one full cut of the cross-section: 186 bonds cross a plane per
   lattice cell at m = 4, so 18,600 for the 10 x 10 section.  (The first few breaks come at the
   corners where the grips end and arrest; the through-crack follows some 50 steps later.)
@@ -61,6 +61,6 @@ print("unstable step:", err)
 check("unstable step: non-zero exit", p.returncode != 0)
 check("unstable step: one error line from the created-energy guard",
       len(err) == 1 and err[0].startswith("icepd: error: created-energy guard tripped at step") and "balance is +" in err[0])
-check("unstable step: no energy.csv, only energy.csv.partial",
-      not os.path.exists(d2 + "/energy.csv") and os.path.exists(d2 + "/energy.csv.partial"))
+check("unstable step: the history up to the trip written, and summary.txt says the created-energy guard ended the run",
+      (os.path.exists(d2 + "/energy.csv") and "ended_by: created-energy guard\n" in open(d2 + "/summary.txt").read()))
 finish()

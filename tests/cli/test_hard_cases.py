@@ -105,7 +105,8 @@ else:
     check("overlap at t = 0: stopped by the guard in one line naming the step and the overlap",
           p.returncode == 1 and len(err) == 1 and "guard tripped at step" in err[0] and "started pressed into a structure" in err[0],
           err[0][:160] if err else "no message")
-    check("overlap at t = 0: nothing passed off as a result", not os.path.exists(d + "/energy.csv"))
+    check("overlap at t = 0: nothing passed off as a finished result (summary.txt names the guard that ended it)",
+          "ended_by: divergence guard\n" in open(d + "/summary.txt").read())
 
 # a very large mass scale: the loading is no longer quasi-static, and the run says so with the
 # largest scale that is (the smoke cylinder: 3.4 m of ice with its clamped band, 0.5 s; at S = 1e6 a
@@ -143,7 +144,7 @@ p = run(*punch, "-contact_stiffness_factor", "0.001", "-output_dir", d, expect_o
 err = [l for l in p.stderr.splitlines() if l.strip()]
 check("the same punch on a penalty 250 times softer: stopped by the penetration guard in one line naming the remedy",
       p.returncode == 1 and len(err) == 1 and "penetration guard tripped at step" in err[0] and "-contact_stiffness_factor" in err[0]
-      and not os.path.exists(d + "/energy.csv"), err[0][:200] if err else "no message")
+      and "ended_by: penetration guard\n" in open(d + "/summary.txt").read(), err[0][:200] if err else "no message")
 
 # SUBOFF's top stern fin cutting up through the sheet: a thin wing section (NACA, about 3 dx thick
 # at dx = 0.01 m) whose leading and trailing edges and tip corners are sharp, so the normal that
