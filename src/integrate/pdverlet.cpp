@@ -40,6 +40,14 @@ PetscErrorCode step(TS ts) {
   PetscCall(VecRestoreArray(X, &x));
   // the step's one force evaluation, at the new positions
   PetscCall(TSComputeRHSFunction(ts, t + h, X, vv->G));
+  {
+    PetscBool in_domain = PETSC_TRUE; // TSSetFunctionDomainError's test, if the application set one
+    PetscCall(TSFunctionDomainError(ts, t + h, X, &in_domain));
+    if (!in_domain) {
+      ts->reason = TS_DIVERGED_STEP_REJECTED; // no rollback: the run ends at this step
+      PetscFunctionReturn(0);
+    }
+  }
   PetscCall(VecGetArray(X, &x));
   PetscCall(VecGetArrayRead(vv->G, &g));
   for (PetscInt b = 0; b < n; b += bs)
@@ -53,6 +61,10 @@ PetscErrorCode step(TS ts) {
   PetscBool accept = PETSC_TRUE;
   PetscInt next_sc;
   PetscCall(TSAdaptChoose(ts->adapt, ts, h, &next_sc, &next, &accept)); // the next step lands on -ts_max_time exactly
+  PetscCheck(accept, PetscObjectComm((PetscObject)ts), PETSC_ERR_SUP,
+             "TS pdverlet: the step adaptor %s rejected a step, which velocity Verlet here cannot take back; allowed: an adaptor "
+             "that accepts every step (none, or IcePD's pdfracture)",
+             ((PetscObject)ts->adapt)->type_name);
   ts->ptime += h;
   // t + (t_max - t) can miss t_max by one ulp; land on it so TS sees the end time reached
   if (ts->exact_final_time == TS_EXACTFINALTIME_MATCHSTEP && PetscAbsReal(ts->max_time - ts->ptime) < 1e-12 * PetscAbsReal(ts->max_time))
@@ -81,8 +93,27 @@ PetscErrorCode reset(TS ts) {
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode get_rhs_impl(TS ts, Vec *G) {
+  PetscFunctionBegin;
+  PDVerlet *vv = (PDVerlet *)ts->data;
+  *G = vv && vv->sol ? vv->G : nullptr;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode set_rhs_impl(TS ts, Vec G) {
+  PDVerlet *vv = (PDVerlet *)ts->data;
+  PetscFunctionBegin;
+  PetscCheck(vv && vv->G, PetscObjectComm((PetscObject)ts), PETSC_ERR_ORDER, "pdverlet_set_rhs: the TS is not set up yet");
+  PetscCall(VecCopy(G, vv->G));
+  vv->sol = ts->vec_sol;
+  PetscCall(PetscObjectStateGet((PetscObject)ts->vec_sol, &vv->state));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode destroy(TS ts) {
   PetscFunctionBegin;
+  PetscCall(PetscObjectComposeFunction((PetscObject)ts, "TSPDVerletGetRHS_C", NULL));
+  PetscCall(PetscObjectComposeFunction((PetscObject)ts, "TSPDVerletSetRHS_C", NULL));
   PetscCall(reset(ts));
   PetscCall(PetscFree(ts->data));
   PetscFunctionReturn(0);
@@ -108,29 +139,24 @@ PetscErrorCode create(TS ts) {
   ts->usessnes = PETSC_FALSE;
   PetscCall(PetscNew(&vv));
   ts->data = (void *)vv;
+  // the accessors, as PETSc's own types expose theirs (reached by name, so a TS of another type
+  // simply has none)
+  PetscCall(PetscObjectComposeFunction((PetscObject)ts, "TSPDVerletGetRHS_C", get_rhs_impl));
+  PetscCall(PetscObjectComposeFunction((PetscObject)ts, "TSPDVerletSetRHS_C", set_rhs_impl));
   PetscFunctionReturn(0);
 }
 } // namespace
 
 PetscErrorCode pdverlet_get_rhs(TS ts, Vec *G) {
-  PetscBool is;
   PetscFunctionBegin;
   *G = nullptr;
-  PetscCall(PetscObjectTypeCompare((PetscObject)ts, TSPDVERLET, &is));
-  if (is && ts->data && ((PDVerlet *)ts->data)->sol) *G = ((PDVerlet *)ts->data)->G;
+  PetscTryMethod(ts, "TSPDVerletGetRHS_C", (TS, Vec *), (ts, G));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode pdverlet_set_rhs(TS ts, Vec G) {
-  PetscBool is;
   PetscFunctionBegin;
-  PetscCall(PetscObjectTypeCompare((PetscObject)ts, TSPDVERLET, &is));
-  PetscCheck(is && ts->data && ((PDVerlet *)ts->data)->G, PetscObjectComm((PetscObject)ts), PETSC_ERR_ORDER,
-             "pdverlet_set_rhs: the TS is not a set-up TSPDVERLET");
-  PDVerlet *vv = (PDVerlet *)ts->data;
-  PetscCall(VecCopy(G, vv->G));
-  vv->sol = ts->vec_sol;
-  PetscCall(PetscObjectStateGet((PetscObject)ts->vec_sol, &vv->state));
+  PetscUseMethod(ts, "TSPDVerletSetRHS_C", (TS, Vec), (ts, G));
   PetscFunctionReturn(0);
 }
 

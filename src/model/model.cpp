@@ -737,12 +737,37 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
     }
   }
   double P, Q, ke, v2max;
-  PetscInt imax = -1;
   PetscCall(external_power(x, t, &P, &Q));
   ledger.add_power(t, P, Q);
   structures.count_friction();
   PetscCall(kinetic_energy(x, &ke, nullptr, &v2max)); // the point itself only if a guard trips
 
+  PetscCall(check_guards(t, stepno, x, ke, v2max));
+  PetscFunctionReturn(0);
+}
+
+// The point owned as local index i by rank owner: where it started (X0, m), on every rank.
+PetscErrorCode Model::locate_point(int owner, PetscInt i, double p[3]) const {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  p[0] = p[1] = p[2] = 0;
+  if (rank == owner && i >= 0) {
+    PointSet::Field<PetscReal> X0;
+    PetscCall(points.get("X0", X0));
+    for (int a = 0; a < 3; ++a)
+      p[a] = X0[3 * i + a];
+  }
+  PetscCallMPI(MPI_Bcast(p, 3, MPI_DOUBLE, owner, comm));
+  PetscFunctionReturn(0);
+}
+
+// The guards, after the step's accounting: the kinetic energy against the budget, the fastest
+// point against the P-wave speed, the deepest point inside a structure, the energy balance.  A
+// guard that trips records its message (stop_run) for the TS to end the run with.
+PetscErrorCode Model::check_guards(double t, PetscInt stepno, const double *x, double ke, double v2max) {
+  PetscInt imax = -1;
+  PetscFunctionBeginUser;
   // The guard's floor: 1e-3 of the strain energy the whole body would hold in a uniform
   // dilatation at s0, 9/2 k s0^2 V (start-up energy the budget does not count, such as penalty
   // springs touching at t = 0).
@@ -759,19 +784,9 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
   const double c_p = reference_speed();
   const bool too_fast = ledger.speed_guard > 0 && fast.v != HUGE_VAL && fast.v > std::pow(ledger.speed_guard * c_p, 2);
   if (!std::isfinite(ke) || fast.v == HUGE_VAL || ledger.trips(ke, floor_J) || too_fast) {
-    double ke2, v2;
+    double ke2, v2, p[3];
     PetscCall(kinetic_energy(x, &ke2, &imax, &v2));
-    double p[3] = {0, 0, 0};
-    PetscMPIInt rank;
-    PetscCallMPI(MPI_Comm_rank(comm, &rank));
-    {
-      PointSet::Field<PetscReal> X0;
-      PetscCall(points.get("X0", X0));
-      if (rank == fast.r && imax >= 0)
-        for (int a = 0; a < 3; ++a)
-          p[a] = X0[3 * imax + a];
-    }
-    PetscCallMPI(MPI_Bcast(p, 3, MPI_DOUBLE, fast.r, comm));
+    PetscCall(locate_point(fast.r, imax, p));
     if (too_fast && std::isfinite(ke) && !ledger.trips(ke, floor_J))
       PetscFunctionReturn(stop_run("speed guard tripped at step %d, t = %.6g s: the point that started at (%.4g, %.4g, %.4g) m moves at %.4g m/s, "
                "above %g x the P-wave speed (or the fastest prescribed speed) %.4g m/s (-pd_speed_guard). The time step %.4g s vs stable limit %.4g s: reduce "
@@ -804,22 +819,15 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
     PetscCallMPI(MPI_Comm_rank(comm, &deep.r));
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &deep, 1, MPI_DOUBLE_INT, MPI_MAXLOC, comm));
     if (deep.d > ledger.depth_guard * lat.dx) {
-      PetscMPIInt rank;
-      PetscCallMPI(MPI_Comm_rank(comm, &rank));
-      double p[4] = {0, 0, 0, -1};
-      if (rank == deep.r) {
-        PointSet::Field<PetscReal> X0;
-        PetscCall(points.get("X0", X0));
-        for (int a = 0; a < 3; ++a)
-          p[a] = X0[3 * structures.tally.deep_point + a];
-        p[3] = structures.tally.deep_body;
-      }
-      PetscCallMPI(MPI_Bcast(p, 4, MPI_DOUBLE, deep.r, comm));
+      double p[3];
+      int body = structures.tally.deep_body;
+      PetscCall(locate_point(deep.r, (PetscInt)structures.tally.deep_point, p));
+      PetscCallMPI(MPI_Bcast(&body, 1, MPI_INT, deep.r, comm));
       PetscFunctionReturn(stop_run("penetration guard tripped at step %d, t = %.6g s: the point that started at (%.4g, %.4g, %.4g) m is %.4g m "
               "inside structure %d, more than %g dx = %.4g m (-pd_depth_guard): the contact penalty cannot hold the ice "
               "pressed against it; a stiffer -contact_stiffness_factor (a smaller stable step), a slower structure, or "
               "-pd_depth_guard 0 to go on regardless",
-              (int)stepno, (double)t, p[0], p[1], p[2], deep.d, (int)p[3], ledger.depth_guard, ledger.depth_guard * lat.dx));
+              (int)stepno, (double)t, p[0], p[1], p[2], deep.d, body, ledger.depth_guard, ledger.depth_guard * lat.dx));
     }
   }
   if (ledger.created_guard > 0 && stepno % ledger.check_every == 0) {

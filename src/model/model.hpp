@@ -145,6 +145,8 @@ private:
   double v_ref_ = 0;
   bool warned_float_ = false;
   std::string stop_message_; // a guard's, once it tripped
+  PetscErrorCode check_guards(double t, PetscInt step, const double *x, double ke, double v2max);
+  PetscErrorCode locate_point(int owner, PetscInt i, double p[3]) const;
   PetscErrorCode stop_run(const char *fmt, ...) __attribute__((format(printf, 2, 3)));
   EnergyRows rows_;
 };
