@@ -20,14 +20,14 @@ an energy row every step, so that every step's length and every step's new broke
   bond) and holding (the fracture step, no bond broken in this step): energy.csv and
   reactions.csv byte for byte the uninterrupted run's at every stop (the last row's largest
   stretch is in the checkpoint: without it the onset is forgotten until the next row);
-* stopped at the second-to-last step (whose TS step is cut to land on the end time) and resumed
-  to a later end time: byte for byte a run made to that end time at once (the restart takes the
-  step the step control chooses, not the cut one);
+* stopped at the second-to-last step (whose TS step is cut to land on the end time): resumed to the
+  same end, byte for byte the uninterrupted run; resumed to a later end, every step after it is
+  the fixed step, not the cut one (the restart takes the step the step control chooses);
 * refused, one line naming the option and what is allowed, exit 1, nothing written: F past 1;
   F not below the quiet step; a hold of 0 steps; with -ts_adapt_type basic (two step controls);
   -ts_adapt_type pdfracture without -pd_dt_fracture (it has no indicator then).
 """
-import os
+import os, shutil
 import numpy as np
 from icepd_test import *
 
@@ -176,11 +176,17 @@ if h5py is not None:
     # the second-to-last step: its TS step is the one cut to land on the end time; a restart to a
     # later end goes on at the step -pd_dt_safety gives (one fixed step: TSAdapt none)
     T2 = 9e-3
+    ref_penultimate = outdir("fracture-step-penultimate-ref")
+    run(*BASE, "-ts_max_time", T_END, "-output_dir", ref_penultimate)
+    n_steps = int(dict(l.split(": ", 1) for l in open(ref_penultimate + "/summary.txt").read().splitlines() if ": " in l)["steps"])
     dr = outdir("fracture-step-penultimate")
-    run(*BASE, "-ts_max_time", T_END, "-output_dir", dr)
-    n_steps = int(dict(l.split(": ", 1) for l in open(dr + "/summary.txt").read().splitlines() if ": " in l)["steps"])
     p = run(*BASE, "-ts_max_time", T_END, "-output_dir", dr, "-test_stop_step", n_steps - 1, expect_ok=False)
     check("stopped at the second-to-last step %d (exit 75)" % (n_steps - 1), p.returncode == 75, p.stderr[-300:])
+    same_end = outdir("fracture-step-penultimate-same")
+    shutil.copytree(dr, same_end, dirs_exist_ok=True)
+    run(*BASE, "-ts_max_time", T_END, "-output_dir", same_end, "-restart", same_end + "/checkpoint.h5")
+    check("resumed from the second-to-last step to the same end: energy.csv byte for byte the uninterrupted run's",
+          open(same_end + "/energy.csv").read() == open(ref_penultimate + "/energy.csv").read())
     run(*BASE, "-ts_max_time", T2, "-output_dir", dr, "-restart", dr + "/checkpoint.h5")
     Er = read_csv(dr + "/energy.csv")
     after = [k for k in range(1, len(Er["step"])) if Er["step"][k - 1] >= n_steps and Er["step"][k] - Er["step"][k - 1] == 100]
