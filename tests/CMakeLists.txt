@@ -12,7 +12,7 @@ add_test(NAME unit.test_sweep_portable COMMAND test_sweep_portable)
 set_tests_properties(unit.test_sweep_portable PROPERTIES LABELS "unit" TIMEOUT 60)
 
 # Command-line tests: run the icepd executable and check its output files.
-set(cli_env "ICEPD=$<TARGET_FILE:icepd>;ICEPD_STL=$<TARGET_FILE:icepd_stl>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/cli;ICEPD_OPTIONS_DIR=${CMAKE_SOURCE_DIR}/options;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")
+set(cli_env "ICEPD=$<TARGET_FILE:icepd>;ICEPD_STL=$<TARGET_FILE:icepd_stl>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/cli;ICEPD_OPTIONS_DIR=${CMAKE_SOURCE_DIR}/options;OMPI_MCA_rmaps_base_oversubscribe=1")
 foreach(t wave ts_types energy failure bad_input eval_count repulsion options monitors write_failure energy_springs contact_cull checkpoint option_fuzz hard_cases foundation mesh_body precrack step_reach fragment_storm fill friction perturb fracture_step precision)
   add_test(NAME cli.${t} COMMAND ${ICEPD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_${t}.py)
   set_tests_properties(cli.${t} PROPERTIES ENVIRONMENT "${cli_env}" LABELS "cli" TIMEOUT 120 SKIP_RETURN_CODE 77)
@@ -46,7 +46,7 @@ foreach(n 1 2 3)
   add_test(NAME unit.test_decomposition_${n} COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${n} --oversubscribe
            $<TARGET_FILE:test_decomposition>)
   set_tests_properties(unit.test_decomposition_${n} PROPERTIES LABELS "unit;mpi" TIMEOUT 60
-                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_mpi_yield_when_idle=1")
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()
 # The rows each rank writes of a point file (io/h5_util.hpp), on 1, 2, 3 and 5 ranks.
 add_executable(test_rows unit_petsc/test_rows.cpp)
@@ -55,7 +55,7 @@ foreach(n 1 2 3 5)
   add_test(NAME unit.test_rows_${n} COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${n} --oversubscribe
            $<TARGET_FILE:test_rows>)
   set_tests_properties(unit.test_rows_${n} PROPERTIES LABELS "unit;mpi" TIMEOUT 60
-                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_mpi_yield_when_idle=1")
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()
 add_executable(test_options unit_petsc/test_options.cpp)
 target_link_libraries(test_options PRIVATE icepd_app)
@@ -65,7 +65,9 @@ set_tests_properties(unit.test_options PROPERTIES LABELS "unit" TIMEOUT 60)
 # Time limits: 8 times each test's cost as measured in a whole-suite run here (ctest -j2, both
 # cores busy, 2026-12-23), at least 60 s.  A suite run on a machine loaded by other work (two
 # extra busy processes on these 2 cores: docs/verification.md) takes up to about 3 times as long;
-# 8 leaves room beyond that, and a hang still ends.  Seconds:
+# 8 leaves room beyond that, and a hang still ends.  (OpenMPI's mpi_yield_when_idle is not set: on
+# these cores with two busy processes beside it, a 2-rank run took 13.0 s with it against 1.6 s
+# without, and 0.76 s unloaded.)  Seconds:
 set(ICEPD_TEST_COST
     cli.option_fuzz 120 cli.mesh_body 105 cli.checkpoint 75 cli.fpb_elastic_directional 50 cli.friction 46
     cli.fracture_step 42 cli.mpi 40 cli.bad_input 50 cli.hard_cases 34 cli.contact_cull 30 cli.energy 24

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <dirent.h>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -201,9 +202,9 @@ PetscErrorCode load_scene_preset(MPI_Comm comm, int argc, char **argv, std::stri
   std::string path;
   PetscCall(scene_path(comm, name, path, scene));
   PetscCall(insert_preset(comm, name, chain));
-  // a structure's shape typed on the command line: the preset's own geometry options of that part
-  // (what its shape reads) are not the user's, and another shape would read some of them with
-  // another meaning or not at all: they are dropped where the shape changes
+  // a structure's shape typed on the command line: the preset's geometry options of that part that
+  // only the old shape reads are dropped where the shape changes (they are not the user's, and the
+  // new shape would refuse them as unknown); those the new shape reads too (a centre, an axis) stay
   std::vector<std::pair<std::string, std::string>> shapes; // (prefix, the preset's shape)
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
@@ -221,8 +222,15 @@ PetscErrorCode load_scene_preset(MPI_Comm comm, int argc, char **argv, std::stri
     PetscCall(PetscOptionsGetString(NULL, NULL, (ps.first + "shape").c_str(), now, sizeof(now), NULL));
     if (ps.second == now)
       continue;
+    // what each shape reads (model/structure_set.cpp, read_part)
+    static const std::map<std::string, std::vector<std::string>> reads = {
+        {"cylinder", {"center", "radius", "axis", "length"}}, {"sphere", {"center", "radius"}}, {"box", {"box"}},
+        {"halfspace", {"center", "normal"}}, {"suboff", {"center", "axis", "up"}}, {"mesh", {"file", "scale", "center", "axis", "up"}}};
+    const auto it = reads.find(now);
     std::string dropped;
     for (const char *g : {"center", "axis", "up", "normal", "radius", "length", "box", "file", "scale"}) {
+      if (it != reads.end() && std::find(it->second.begin(), it->second.end(), g) != it->second.end())
+        continue; // the new shape reads it too
       const std::string o = ps.first + g;
       PetscBool has;
       PetscCall(PetscOptionsHasName(NULL, NULL, o.c_str(), &has));

@@ -345,9 +345,11 @@ static PetscErrorCode stopped(Simulation &s) {
   // several ranks need their launcher again (any count will do); under mpiexec (OpenMPI) a Ctrl-C
   // reaches the ranks as SIGTERM, so that is all a rank can tell
   const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
-  if (size > 1 || launched)
+  if (size > 1)
     cmd = "mpiexec -n " + std::to_string(size) + " " + cmd;
-  const char *sig = s.ckpt.stopped_by == SIGINT ? "SIGINT" : launched ? "SIGTERM (mpiexec passes a Ctrl-C on as SIGTERM)" : "SIGTERM";
+  const char *sig = s.ckpt.stopped_by == SIGINT  ? "SIGINT"
+                    : size > 1 && launched       ? "SIGTERM (mpiexec passes a Ctrl-C on as SIGTERM)"
+                                                 : "SIGTERM";
   PetscCall(PetscPrintf(s.model.comm,
                         "IcePD stopped by %s after step %d, t = %.9g s: checkpoint %s written; the output so far is in %s as "
                         "NAME.partial. Resume with (on %d rank(s), or any other count):\n  %s\n",

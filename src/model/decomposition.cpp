@@ -412,4 +412,81 @@ PetscErrorCode Decomposition::destroy() {
   PetscFunctionReturn(0);
 }
 
+// A restart's rows, from the ranks whose blocks hold them (PointRestart) to the ranks that own
+// their points: each rank asks the holder of each of its keys (the holder's block bounds, one
+// MPI_Allgather of two keys a rank), the holders answer with the rows (two MPI_Alltoallv).  A key
+// that no block holds comes back marked missing (restore_points refuses the checkpoint then).
+PetscErrorCode Decomposition::fetch_restart_rows(MPI_Comm comm, PointRestart &r) const {
+  PetscMPIInt size;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  const size_t n = n_own(), nb = r.key.size();
+  const int W = r.words, A = r.has_accel ? 3 : 0, width = 1 + 6 + 2 + A + W; // found, uv, brokenvol, damage, accel, bits
+  PetscCheck(n < (size_t)INT_MAX / (size_t)width && nb < (size_t)INT_MAX / (size_t)width, PETSC_COMM_SELF, PETSC_ERR_SUP,
+             "-restart: %zu points on one rank are more than an MPI count of their rows holds; use more ranks", std::max(n, nb));
+  uint64_t mine[3] = {nb, nb ? r.key.front() : 0, nb ? r.key.back() : 0};
+  std::vector<uint64_t> bounds(3 * (size_t)size);
+  PetscCallMPI(MPI_Allgather(mine, 3, MPI_UINT64_T, bounds.data(), 3, MPI_UINT64_T, comm));
+  std::vector<int> held; // the ranks whose blocks hold rows, in key order
+  for (int q = 0; q < size; ++q)
+    if (bounds[3 * q])
+      held.push_back(q);
+  // my keys, sorted, each to the block whose bounds enclose it (or the first above, which lacks it)
+  std::vector<uint64_t> want(n);
+  for (size_t i = 0; i < n; ++i)
+    want[i] = lattice_key(ijk()[i]);
+  std::sort(want.begin(), want.end());
+  std::vector<int> sc(size, 0), sd(size, 0), rc(size), rd(size, 0);
+  for (size_t i = 0, h = 0; i < n && !held.empty(); ++i) {
+    while (h + 1 < held.size() && want[i] > bounds[3 * held[h] + 2])
+      ++h;
+    ++sc[held[h]];
+  }
+  PetscCallMPI(MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, comm));
+  for (int q = 1; q < size; ++q)
+    sd[q] = sd[q - 1] + sc[q - 1], rd[q] = rd[q - 1] + rc[q - 1];
+  const size_t nq = (size_t)rd[size - 1] + rc[size - 1];
+  std::vector<uint64_t> asked(nq);
+  PetscCallMPI(MPI_Alltoallv(want.data(), sc.data(), sd.data(), MPI_UINT64_T, asked.data(), rc.data(), rd.data(), MPI_UINT64_T, comm));
+  std::vector<double> answer(nq * width, 0.0); // bits as doubles: exact below 2^53
+  for (size_t k = 0; k < nq; ++k) {
+    const auto it = std::lower_bound(r.key.begin(), r.key.end(), asked[k]);
+    if (it == r.key.end() || *it != asked[k])
+      continue;
+    const size_t j = (size_t)(it - r.key.begin());
+    double *a = &answer[k * width];
+    a[0] = 1;
+    for (int c = 0; c < 6; ++c)
+      a[1 + c] = r.uv[6 * j + c];
+    a[7] = r.brokenvol[j], a[8] = r.damage[j];
+    for (int c = 0; c < A; ++c)
+      a[9 + c] = r.accel[3 * j + c];
+    for (int w = 0; w < W; ++w)
+      a[9 + A + w] = r.bmask[(size_t)W * j + w];
+  }
+  std::vector<double> got(n * width);
+  for (int q = 0; q < size; ++q)
+    sc[q] *= width, sd[q] *= width, rc[q] *= width, rd[q] *= width;
+  PetscCallMPI(MPI_Alltoallv(answer.data(), rc.data(), rd.data(), MPI_DOUBLE, got.data(), sc.data(), sd.data(), MPI_DOUBLE, comm));
+  PointRestart o;
+  o.words = W, o.has_accel = r.has_accel, o.own = true, o.total = r.total;
+  o.uv.resize(6 * n), o.bmask.resize((size_t)W * n), o.brokenvol.resize(n), o.damage.resize(n), o.accel.resize((size_t)A * n);
+  for (size_t i = 0; i < n; ++i) { // a missing key stays out of o.key: restore_points then names it
+    const double *a = &got[i * width];
+    if (a[0] != 1)
+      continue;
+    const size_t j = o.key.size();
+    o.key.push_back(want[i]);
+    for (int c = 0; c < 6; ++c)
+      o.uv[6 * j + c] = a[1 + c];
+    o.brokenvol[j] = a[7], o.damage[j] = a[8];
+    for (int c = 0; c < A; ++c)
+      o.accel[3 * j + c] = a[9 + c];
+    for (int w = 0; w < W; ++w)
+      o.bmask[(size_t)W * j + w] = (uint32_t)a[9 + A + w];
+  }
+  r = std::move(o);
+  PetscFunctionReturn(0);
+}
+
 } // namespace icepd

@@ -15,6 +15,26 @@
 
 namespace icepd {
 
+// A restart's per-point state, over all points in lattice-key order (app/checkpoint.cpp reads it).
+// A restart's points.  As read from the checkpoint, each rank holds a block of its rows (sorted by
+// key, the blocks in rank order: no rank holds them all); Model::set_up trades them so that each
+// rank then holds the rows of its own points, sorted by key (own = true).
+struct PointRestart {
+  std::vector<uint64_t> key;            // sorted
+  std::vector<double> uv;               // 6 a point: displacement (m), velocity (m/s)
+  std::vector<uint32_t> bmask;          // words a point: the broken-bond bits
+  std::vector<double> brokenvol, damage; // m^3, Eq. 8
+  std::vector<double> accel;            // 3 a point if has_accel: the right-hand side the next step starts from (m/s^2)
+  int words = 0;
+  bool has_accel = false;
+  bool own = false;
+  unsigned long long total = 0; // points in the checkpoint
+};
+
+// The schedule of strain-energy rows and what the last ones found: the energy and the largest
+// intact stretch of the step they were summed at (the fracture-aware step's onset reads the
+// stretch until the next row, so a restart must have it).
+
 enum class Partitioner { metis, rcb, automatic };
 
 class Decomposition {
@@ -52,6 +72,9 @@ public:
   PetscErrorCode update(double *a4, bool positions_only) const;
   PetscErrorCode destroy();
 
+  // A restart's rows (PointRestart, each rank a block of them as read) to the ranks that own their
+  // points: each rank asks the holder of each of its keys, the holders answer with the rows.
+  PetscErrorCode fetch_restart_rows(MPI_Comm comm, PointRestart &r) const;
   const std::vector<Ijk> &ijk() const {
     return ijk_;
   } // lattice index, owned then ghosts

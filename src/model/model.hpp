@@ -21,25 +21,6 @@
 
 namespace icepd {
 
-// A restart's per-point state, over all points in lattice-key order (app/checkpoint.cpp reads it).
-// A restart's points.  As read from the checkpoint, each rank holds a block of its rows (sorted by
-// key, the blocks in rank order: no rank holds them all); Model::set_up trades them so that each
-// rank then holds the rows of its own points, sorted by key (own = true).
-struct PointRestart {
-  std::vector<uint64_t> key;            // sorted
-  std::vector<double> uv;               // 6 a point: displacement (m), velocity (m/s)
-  std::vector<uint32_t> bmask;          // words a point: the broken-bond bits
-  std::vector<double> brokenvol, damage; // m^3, Eq. 8
-  std::vector<double> accel;            // 3 a point if has_accel: the right-hand side the next step starts from (m/s^2)
-  int words = 0;
-  bool has_accel = false;
-  bool own = false;
-  unsigned long long total = 0; // points in the checkpoint
-};
-
-// The schedule of strain-energy rows and what the last ones found: the energy and the largest
-// intact stretch of the step they were summed at (the fracture-aware step's onset reads the
-// stretch until the next row, so a restart must have it).
 struct EnergyRows : public Stateful {
   std::vector<PetscInt> every; // each user's period (steps)
   PetscInt step = -1;          // the step the right-hand side sums the energy for (-1: none)
@@ -137,7 +118,6 @@ private:
   PetscErrorCode warn_mass_scale() const;
   PetscErrorCode cut_precracks(bool after_build);
   PetscErrorCode restore_points(PointRestart &r, bool after_build);
-  PetscErrorCode fetch_restart_rows(PointRestart &r) const;
   PetscErrorCode make_work_arrays(double *vmax);
   PetscErrorCode set_springs_and_step(double vmax, bool estimate);
   PetscErrorCode estimate_step();
