@@ -61,28 +61,27 @@ PetscErrorCode StateRecord::parse(MPI_Comm comm, const std::string &b, const std
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode StateRecord::get(MPI_Comm comm, const char *key, double *v) const {
+// A number by key, parsed whole by conv (strtod or strtoll): a missing key or a bad number is an
+// error naming the record.
+template <class T, class Conv> static PetscErrorCode get_number(MPI_Comm comm, const std::map<std::string, std::string> &num,
+                                                                const std::string &where, const char *key, T *v, Conv conv) {
   PetscFunctionBeginUser;
-  const auto it = num_.find(key);
-  PetscCheck(it != num_.end(), comm, PETSC_ERR_FILE_UNEXPECTED, "%s: no '%s' in the state record (a checkpoint of another version?)",
-             where_.c_str(), key);
+  const auto it = num.find(key);
+  PetscCheck(it != num.end(), comm, PETSC_ERR_FILE_UNEXPECTED, "%s: no '%s' in the state record (a checkpoint of another version?)",
+             where.c_str(), key);
   char *end = nullptr;
-  *v = std::strtod(it->second.c_str(), &end);
-  PetscCheck(end && !*end, comm, PETSC_ERR_FILE_UNEXPECTED, "%s: '%s' is '%s', not a number", where_.c_str(), key,
-             it->second.c_str());
+  *v = conv(it->second.c_str(), &end);
+  PetscCheck(end && end != it->second.c_str() && !*end, comm, PETSC_ERR_FILE_UNEXPECTED, "%s: '%s' is '%s', not a number",
+             where.c_str(), key, it->second.c_str());
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode StateRecord::get(MPI_Comm comm, const char *key, double *v) const {
+  return get_number(comm, num_, where_, key, v, [](const char *s, char **e) { return std::strtod(s, e); });
+}
+
 PetscErrorCode StateRecord::get(MPI_Comm comm, const char *key, long long *v) const {
-  PetscFunctionBeginUser;
-  const auto it = num_.find(key);
-  PetscCheck(it != num_.end(), comm, PETSC_ERR_FILE_UNEXPECTED, "%s: no '%s' in the state record (a checkpoint of another version?)",
-             where_.c_str(), key);
-  char *end = nullptr;
-  *v = std::strtoll(it->second.c_str(), &end, 10);
-  PetscCheck(end && !*end, comm, PETSC_ERR_FILE_UNEXPECTED, "%s: '%s' is '%s', not an integer", where_.c_str(), key,
-             it->second.c_str());
-  PetscFunctionReturn(0);
+  return get_number(comm, num_, where_, key, v, [](const char *s, char **e) { return std::strtoll(s, e, 10); });
 }
 
 PetscErrorCode StateRecord::get_bytes(MPI_Comm comm, const char *key, std::string *b) const {

@@ -53,35 +53,31 @@ PetscErrorCode TimeStep::set_from_options(MPI_Comm comm) {
   PetscFunctionReturn(0);
 }
 
+// the limit and its Lanczos estimate, by name (the integers lanczos_done and lanczos_iterations apart)
+#define ICEPD_STEP_FIELDS(X)                                                                                                     \
+  X("dt_crit", dt_crit) X("lanczos_theta", lz.theta) X("lanczos_residual", lz.residual) X("lanczos_lambda", lz.lambda)          \
+      X("lanczos_zeta_mode", lz.zeta_mode) X("lanczos_damping", lz.damping) X("lanczos_dt", lz.dt)                               \
+          X("lanczos_repulsion_excess", lz.repulsion_excess)
+
 PetscErrorCode TimeStep::save_state(MPI_Comm, StateRecord &r) const {
   PetscFunctionBeginUser;
-  r.set("dt_crit", dt_crit);
+#define X(key, f) r.set(key, f);
+  ICEPD_STEP_FIELDS(X)
+#undef X
   r.set("lanczos_done", (long long)lz.done);
   r.set("lanczos_iterations", (long long)lz.iterations);
-  r.set("lanczos_theta", lz.theta);
-  r.set("lanczos_residual", lz.residual);
-  r.set("lanczos_lambda", lz.lambda);
-  r.set("lanczos_zeta_mode", lz.zeta_mode);
-  r.set("lanczos_damping", lz.damping);
-  r.set("lanczos_dt", lz.dt);
-  r.set("lanczos_repulsion_excess", lz.repulsion_excess);
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode TimeStep::load_state(MPI_Comm comm, const StateRecord &r) {
   long long done, it;
   PetscFunctionBeginUser;
-  PetscCall(r.get(comm, "dt_crit", &dt_crit));
+#define X(key, f) PetscCall(r.get(comm, key, &f));
+  ICEPD_STEP_FIELDS(X)
+#undef X
   PetscCall(r.get(comm, "lanczos_done", &done));
   PetscCall(r.get(comm, "lanczos_iterations", &it));
   lz.done = done, lz.iterations = (int)it;
-  PetscCall(r.get(comm, "lanczos_theta", &lz.theta));
-  PetscCall(r.get(comm, "lanczos_residual", &lz.residual));
-  PetscCall(r.get(comm, "lanczos_lambda", &lz.lambda));
-  PetscCall(r.get(comm, "lanczos_zeta_mode", &lz.zeta_mode));
-  PetscCall(r.get(comm, "lanczos_damping", &lz.damping));
-  PetscCall(r.get(comm, "lanczos_dt", &lz.dt));
-  PetscCall(r.get(comm, "lanczos_repulsion_excess", &lz.repulsion_excess));
   PetscCheck(dt_crit > 0 && std::isfinite(dt_crit), comm, PETSC_ERR_FILE_UNEXPECTED, "%s: its stable limit %g s is not > 0",
              r.where().c_str(), dt_crit);
   PetscFunctionReturn(0);
