@@ -25,7 +25,8 @@ PetscErrorCode TimeStep::set_from_options(MPI_Comm comm) {
   ICEPD_OPT_INT("-pd_lanczos_max_it", "Lanczos steps at most for -pd_dt_limit lanczos (1)", &lanczos_max_it, NULL);
   ICEPD_OPT_REAL("-pd_lanczos_rtol", "Lanczos stops when the top Ritz pair's residual is below this fraction of it (1)",
                  &lanczos_rtol, NULL);
-  ICEPD_OPT_REAL("-pd_dt_safety", "Default time step as a fraction of the stable limit; 0.6: at 0.9 of the Lanczos limit 2 of 10 runs of the calibrated beam take another fracture (peak +35 %), at 0.75 to 0.45 none; docs/design.md (1)", &safety, NULL);
+  ICEPD_OPT_REAL("-pd_dt_safety", "Default time step as a fraction of the stable limit, 0 < f <= 1 (above 0.95 warned: the limit is an estimate); "
+                 "0.6: the accuracy of fracture sets it, docs/design.md (1)", &safety, NULL);
   ICEPD_OPT_REAL("-pd_dt_fracture",
                  "Fracture-aware step: from a step in which a bond reaches s0 until -pd_dt_fracture_hold steps in a row "
                  "have broken none, the step is this fraction of the stable limit, otherwise -pd_dt_safety's (or -ts_dt); 0: "
