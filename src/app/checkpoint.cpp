@@ -116,17 +116,16 @@ std::string model_options_text() {
   if (PetscOptionsGetAll(NULL, &all) || !all)
     return "";
   std::istringstream in(all);
-  auto is_name = [](const std::string &t) { return t.size() > 1 && t[0] == '-' && std::isalpha((unsigned char)t[1]); };
   std::vector<std::string> toks;
   for (std::string t; in >> t;)
     toks.push_back(t);
   PetscFree(all);
   for (size_t k = 0; k < toks.size(); ++k) {
-    if (!is_name(toks[k]))
+    if (!is_option_name(toks[k].c_str()))
       continue;
     const std::string name = toks[k].substr(1);
     std::string value;
-    while (k + 1 < toks.size() && !is_name(toks[k + 1]))
+    while (k + 1 < toks.size() && !is_option_name(toks[k + 1].c_str()))
       value += (value.empty() ? "" : " ") + toks[++k];
     if (!run_control(name))
       m[name] = value;

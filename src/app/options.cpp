@@ -63,13 +63,13 @@ static std::string file_problem(const std::string &path, std::vector<std::string
     size_t a = line.find_first_not_of(" \t\r");
     if (a == std::string::npos || line[a] == '#' || line.compare(a, 6, "alias ") == 0)
       continue;
-    if (!(line[a] == '-' && a + 1 < line.size() && std::isalpha((unsigned char)line[a + 1])))
+    if (!is_option_name(line.c_str() + a))
       return where + "malformed line '" + line + "' (expected '-option [value]' or a # comment)";
     std::istringstream ls(line.substr(0, line.find('#')));
     std::vector<std::string> tok;
     for (std::string t; ls >> t;)
       tok.push_back(t);
-    if (tok.size() > 2 || (tok.size() == 2 && tok[1].size() > 1 && tok[1][0] == '-' && std::isalpha((unsigned char)tok[1][1])))
+    if (tok.size() > 2 || (tok.size() == 2 && is_option_name(tok[1].c_str())))
       return where + "two options on one line ('" + line + "'): one '-option [value]' a line";
     if (tok.size() == 2 && tok[1].size() >= kMaxValue)
       return where + tok[0] + ": a value of " + std::to_string(tok[1].size()) + " characters; allowed: at most " +
@@ -93,16 +93,11 @@ std::string options_file_problem(const std::string &path) {
   return file_problem(path, chain);
 }
 
-// A word that is an option's name: a dash and a letter (a negative number is a value).
-static bool is_option_name(const std::string &t) {
-  return t.size() > 1 && t[0] == '-' && std::isalpha((unsigned char)t[1]);
-}
-
 std::string arguments_problem(const std::vector<std::string> &args, const std::string &source) {
   bool after_name = false; // the previous word was an option's name: this one may be its value
   for (size_t k = 0; k < args.size(); ++k) {
     const std::string &t = args[k];
-    if (is_option_name(t)) {
+    if (is_option_name(t.c_str())) {
       after_name = true;
       if (t == "-options_file") {
         if (k + 1 >= args.size())

@@ -159,7 +159,7 @@ static std::vector<std::string> g_command_line; // option names the user typed
 void record_command_line(int argc, char **argv) {
   g_command_line.clear();
   for (int k = 1; k < argc; ++k)
-    if (argv[k][0] == '-' && std::isalpha((unsigned char)argv[k][1]))
+    if (is_option_name(argv[k]))
       g_command_line.push_back(argv[k]);
 }
 

@@ -7,6 +7,8 @@
 
 #include <petscsys.h>
 
+#include <cctype>
+
 #include <string>
 #include <vector>
 
@@ -42,6 +44,10 @@ void record_command_line(int argc, char **argv);
 // do nothing.  Refused naming both (main_on: whether the main option is in effect; main: how to
 // turn it on).  A preset's refinement of an option the user turns off is not refused.
 PetscErrorCode check_needs(MPI_Comm comm, const char *name, bool main_on, const char *main);
+// A word that is an option's name: a dash and a letter (a negative number is a value).
+inline bool is_option_name(const char *t) {
+  return t[0] == '-' && std::isalpha((unsigned char)t[1]);
+}
 // Whether the user typed this option (e.g. "-snapshot_times") on the command line, not in a preset.
 bool on_command_line(const char *name);
 

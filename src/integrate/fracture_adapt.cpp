@@ -96,14 +96,6 @@ PetscErrorCode fracture_adapt_get_state(TSAdapt adapt, PetscInt *quiet, PetscInt
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode fracture_adapt_set_state(TSAdapt adapt, PetscInt quiet, PetscInt fracture_steps) {
-  Fracture *f = nullptr;
-  PetscFunctionBegin;
-  PetscCall(data(adapt, &f));
-  f->quiet = quiet, f->fracture_steps = fracture_steps;
-  PetscFunctionReturn(0);
-}
-
 PetscErrorCode fracture_adapt_save_state(TSAdapt adapt, StateRecord &r) {
   Fracture *f = nullptr;
   PetscFunctionBegin;

@@ -19,9 +19,8 @@ PetscErrorCode register_fracture_adapt();
 // step is taken again.
 PetscErrorCode fracture_adapt_set(TSAdapt adapt, double dt_quiet, double dt_fracture, PetscInt hold, BreakIndicator fn,
                                   void *ctx);
-// The state a checkpoint keeps: steps since the last broken bond, and steps taken at dt_fracture.
+// Its state: steps since the last broken bond, and steps taken at dt_fracture (summary.txt).
 PetscErrorCode fracture_adapt_get_state(TSAdapt adapt, PetscInt *quiet, PetscInt *fracture_steps);
-PetscErrorCode fracture_adapt_set_state(TSAdapt adapt, PetscInt quiet, PetscInt fracture_steps);
 // The same as a restart record; load gives the step the adaptor takes next (*next_dt, s).
 PetscErrorCode fracture_adapt_save_state(TSAdapt adapt, StateRecord &r);
 PetscErrorCode fracture_adapt_load_state(TSAdapt adapt, MPI_Comm comm, const StateRecord &r, double *next_dt);
