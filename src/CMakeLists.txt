@@ -44,11 +44,11 @@ endfunction()
 
 # kernels
 icepd_layer(lattice SOURCES lattice/lattice.cpp lattice/partition.cpp lattice/region.cpp)
-icepd_layer(physics SOURCES physics/pmb.cpp physics/repulsion.cpp physics/stability.cpp DEPENDS lattice LINK Eigen3::Eigen)
+icepd_layer(physics SOURCES physics/pmb.cpp physics/repulsion.cpp physics/stability.cpp physics/strength.cpp DEPENDS lattice LINK Eigen3::Eigen)
 icepd_layer(bonds SOURCES bonds/family.cpp bonds/sweep.cpp bonds/precrack.cpp DEPENDS physics lattice)
 icepd_layer(structures SOURCES structures/shape.cpp structures/suboff.cpp structures/contact.cpp structures/trimesh.cpp
                         structures/mesh_shape.cpp LINK Eigen3::Eigen CGAL::CGAL)
-icepd_layer(metrics SOURCES metrics/crack_rings.cpp)
+icepd_layer(metrics SOURCES metrics/crack_rings.cpp metrics/ensemble_stats.cpp)
 foreach(k lattice physics bonds structures metrics)
   target_compile_options(icepd_${k} PRIVATE ${ICEPD_KERNEL_FLAGS})
 endforeach()
@@ -64,7 +64,7 @@ add_library(icepd_kernels INTERFACE) # every kernel, for the unit tests and kern
 target_link_libraries(icepd_kernels INTERFACE icepd_lattice icepd_physics icepd_bonds icepd_structures icepd_metrics)
 
 # PETSc plumbing
-icepd_layer(base SOURCES base/errors.cpp base/events.cpp base/files.cpp base/option_read.cpp base/signals.cpp base/state_record.cpp DEPENDS lattice
+icepd_layer(base SOURCES base/console.cpp base/errors.cpp base/events.cpp base/files.cpp base/option_read.cpp base/signals.cpp base/state_record.cpp DEPENDS lattice
             LINK PkgConfig::PETSC MPI::MPI_CXX)
 icepd_layer(integrate SOURCES integrate/pdverlet.cpp integrate/fracture_adapt.cpp DEPENDS base LINK PkgConfig::PETSC MPI::MPI_CXX)
 icepd_layer(io SOURCES io/fields_h5.cpp io/h5_util.cpp io/checkpoint_h5.cpp LINK PkgConfig::PETSC MPI::MPI_CXX ${HDF5_C_LIBRARIES})
@@ -75,7 +75,7 @@ icepd_layer(model
             DEPENDS lattice physics bonds structures base LINK ${METIS_LIBRARY})
 target_include_directories(icepd_model SYSTEM PRIVATE ${METIS_INCLUDE_DIR})
 icepd_layer(monitors SOURCES monitors/series.cpp monitors/cracks.cpp monitors/fields.cpp DEPENDS model metrics io base)
-icepd_layer(app SOURCES app/options.cpp app/simulation.cpp app/checkpoint.cpp DEPENDS monitors model integrate base)
+icepd_layer(app SOURCES app/options.cpp app/simulation.cpp app/checkpoint.cpp app/summary.cpp app/ensemble.cpp DEPENDS monitors model integrate base)
 set(ICEPD_GIT_SUFFIX "")
 execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} rev-parse --short HEAD OUTPUT_VARIABLE ICEPD_GIT ERROR_QUIET
                 OUTPUT_STRIP_TRAILING_WHITESPACE)
@@ -83,7 +83,7 @@ if(ICEPD_GIT)
   set(ICEPD_GIT_SUFFIX "-${ICEPD_GIT}")
 endif()
 target_compile_definitions(icepd_base PRIVATE ICEPD_OPTIONS_DIR="${ICEPD_OPTIONS_DIR}")
-target_compile_definitions(icepd_app PRIVATE
+target_compile_definitions(icepd_app PRIVATE ICEPD_POSTPROCESS_DIR="${CMAKE_SOURCE_DIR}/postprocess"
                                              ICEPD_VERSION="${PROJECT_VERSION}${ICEPD_GIT_SUFFIX}")
 
 add_executable(icepd main.cpp)

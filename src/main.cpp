@@ -1,5 +1,6 @@
 // icepd: bond-based peridynamics (PMB) for ice broken by rigid structures.
 // Run `icepd -help` for every option with its unit and default; `icepd -scene NAME` runs a preset.
+#include "app/ensemble.hpp"
 #include "app/options.hpp"
 #include "app/simulation.hpp"
 #include "base/errors.hpp"
@@ -19,17 +20,28 @@ static const char help[] = "IcePD: bond-based peridynamics for ice broken by rig
                            "  icepd -scene NAME [options]   (scene presets live in options/NAME.opts)\n"
                            "  icepd [options]               (a scene from the options alone: ice regions and an end time needed)\n\n";
 
-static PetscErrorCode run(int argc, char **argv, bool *interrupted) {
+// One run, or with -ensemble_size an ensemble of them (app/ensemble.hpp); *code: the exit status
+// when no error is returned.
+static PetscErrorCode run(int argc, char **argv, int *code) {
   icepd::Simulation s;
+  bool ensemble;
+  PetscBool help;
   PetscFunctionBeginUser;
+  *code = 0;
   s.args.assign(argv, argv + argc);
   PetscCall(icepd::register_log_events());
   PetscCall(icepd::register_pdverlet());
   PetscCall(icepd::register_fracture_adapt());
   PetscCall(icepd::load_scene_preset(PETSC_COMM_WORLD, argc, argv, s.opt.scene));
+  PetscCall(icepd::ensemble_requested(&ensemble));
+  PetscCall(PetscOptionsHasName(NULL, NULL, "-help", &help));
+  if (ensemble && !help)
+    PetscFunctionReturn(icepd::ensemble_run(s.args, s.opt.scene, code));
+  if (help)
+    PetscCall(icepd::ensemble_help(PETSC_COMM_WORLD));
   PetscErrorCode ierr = icepd::sim_setup(s);
   if (!ierr) ierr = icepd::sim_run(s);
-  *interrupted = s.interrupted;
+  if (s.interrupted) *code = icepd::kExitInterrupted;
   PetscCall(icepd::sim_destroy(s));
   PetscCall(ierr);
   PetscFunctionReturn(0);
@@ -57,10 +69,10 @@ int main(int argc, char **argv) {
   if (ierr) return 1;
   icepd::push_error_handler();
   icepd::install_stop_signals(); // after PetscInitialize: they replace PETSc's handlers for these two
-  bool interrupted = false;
-  ierr = run(argc, argv, &interrupted);
+  int status = 0;
+  ierr = run(argc, argv, &status);
   const int code = icepd::report_error(PETSC_COMM_WORLD, ierr);
   PetscPopErrorHandler();
   PetscFinalize();
-  return code ? code : interrupted ? icepd::kExitInterrupted : 0;
+  return code ? code : status;
 }

@@ -88,7 +88,7 @@ PetscErrorCode Checkpointer::check_interval(MPI_Comm comm, double dt) const {
 
 // Options that steer a run without changing what it computes.
 static bool run_control(const std::string &name) {
-  static const char *const prefix[] = {"restart", "checkpoint_", "test_", "ts_max_time", "ts_max_steps", "output_dir", "monitor_progress",
+  static const char *const prefix[] = {"restart", "checkpoint_", "test_", "ensemble_", "ts_max_time", "ts_max_steps", "output_dir", "monitor_progress",
                                        "pd_partition", // like the rank count: which rank holds a point, the same model
                                        "allow_unused_options", "log", "options_", "malloc", "on_error", "no_signal_handler",
                                        "fp_trap", "mpi_", "viewer", "check_pointer", "history", "debugger", "help", "info",

@@ -1,5 +1,6 @@
 #include "app/simulation.hpp"
 
+#include "app/summary.hpp"
 #include "base/events.hpp"
 #include "base/files.hpp"
 #include "base/option_read.hpp"
@@ -7,6 +8,8 @@
 #include "integrate/pdverlet.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
@@ -289,6 +292,13 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
                  "broken_bonds: %zu\n",
                  m.lat.dx, m.lat.m, m.lat.angle_deg, m.lat.perturb, m.bonds.use_sweep && m.bonds.precision == BondPrecision::single ? "single" : "double",
                  m.bonds.s0, m.mat.mass_scale, broken);
+    if (m.mat.s0_factor != 1)
+      std::fprintf(f, "s0_factor: %.17g\n", m.mat.s0_factor);
+    if (m.bonds.scatter.on()) // the strength scatter's law and its draw over the pairs intact at set-up
+      std::fprintf(f, "s0_scatter: %g\ns0_scatter_seed: %d\ns0_scatter_weibull_modulus: %.6g\ns0_scatter_mean_factor: %.6f\n"
+                      "s0_scatter_pairs: %llu\ns0_scatter_digest: %016llx\n",
+                   m.bonds.scatter.cov, (int)m.mat.s0_scatter_seed, m.bonds.scatter.modulus, m.bonds.scatter_mean,
+                   m.bonds.scatter_pairs, m.bonds.scatter_digest);
     if (m.bonds.float_sweep()) // the bound on the float sweep's rounding of a stretch, the largest over the run
       std::fprintf(f, "float_stretch_error_max: %.3e\nfloat_stretch_error_over_s0: %.3e\n", m.bonds.stretch_error_max,
                    m.bonds.stretch_error_max / m.bonds.s0);
@@ -318,6 +328,7 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
   if (FILE *f = sum.fp())
     std::fprintf(f, "peak_rss_mb_max_rank: %.1f\npeak_rss_mb_min_rank: %.1f\npeak_rss_mb_rank0: %.1f\n", mb[0], mb[1], mb[2]);
   PetscCall(sum.commit());
+  PetscCall(write_summary_json(m.comm, s.opt.output_dir));
   PetscFunctionReturn(0);
 }
 
@@ -333,6 +344,12 @@ static PetscErrorCode stopped(Simulation &s) {
   // the checkpoint monitor wrote it at TS's last monitor call, after the others had seen the step
   PetscCheck(s.ckpt.wrote_at_stop, s.model.comm, PETSC_ERR_PLIB, "stopped at step %d without its checkpoint", (int)step);
   PetscCallMPI(MPI_Comm_size(s.model.comm, &size));
+  s.interrupted = true;
+  if (s.member) { // the ensemble prints the command that resumes every member
+    PetscCall(PetscPrintf(s.model.comm, "IcePD stopped after step %d, t = %.9g s: checkpoint %s written\n", (int)step, (double)t,
+                          s.ckpt.file.c_str()));
+    PetscFunctionReturn(0);
+  }
   std::string cmd;
   for (size_t k = 0; k < s.args.size(); ++k) {
     if (s.args[k] == "-restart" || s.args[k] == "-test_stop_step") {
@@ -368,7 +385,7 @@ PetscErrorCode sim_run(Simulation &s) {
   // Everything the user asked for has been checked; only now is anything written.
   PetscCall(s.ckpt.check_folder(m.comm, s.opt.output_dir));
   PetscCall(ensure_output_dir(m.comm, s.opt.output_dir));
-  std::vector<std::string> earlier = {"energy.csv", "reactions.csv", "load.csv", "probe.csv", "cracks.csv", "summary.txt",
+  std::vector<std::string> earlier = {"energy.csv", "reactions.csv", "load.csv", "probe.csv", "cracks.csv", "summary.txt", "summary.json",
                                       "fields.h5", "snapshots.h5", "snapshots.xmf"};
   if (!s.ckpt.restarting()) // a restart continues its checkpoint's run; a new run leaves no other run's checkpoint beside it
     earlier.push_back("checkpoint.h5");
@@ -438,8 +455,12 @@ PetscErrorCode sim_run(Simulation &s) {
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   // a guard stopped the run: its output is written up to the step that tripped it; the run fails
-  PetscCheck(!guard, m.comm, PETSC_ERR_NOT_CONVERGED, "%s (the output up to this step is in %s)", m.stopped().c_str(),
+  PetscCheck(!guard || s.member, m.comm, PETSC_ERR_NOT_CONVERGED, "%s (the output up to this step is in %s)", m.stopped().c_str(),
              s.opt.output_dir.c_str());
+  if (guard) { // a member: the ensemble reports it and the others go on
+    PetscCall(PetscPrintf(m.comm, "IcePD stopped: %s (the output up to this step is in %s)\n", m.stopped().c_str(), s.opt.output_dir.c_str()));
+    PetscFunctionReturn(0);
+  }
   PetscCall(PetscPrintf(m.comm,
                         "IcePD done: %d steps in %.3f s wall (%.1f ms/step), %.3g pair-bond updates/s, %lu bonds broken, "
                         "max damage %.3f, peak RSS %.0f B/point; output in %s\n",

@@ -23,6 +23,10 @@ struct Simulation {
   Checkpointer ckpt;
   std::vector<std::string> args; // the command line, for the resume command
   bool interrupted = false;      // stopped by a signal, checkpoint written (exit kExitInterrupted)
+  // An ensemble's member (app/ensemble.hpp): a guard that stops it is reported, not an error (its
+  // output is written, summary.txt says ended_by), and a signal's stop leaves the resume command
+  // to the ensemble.
+  bool member = false;
 };
 
 PetscErrorCode sim_setup(Simulation &s);

@@ -31,6 +31,17 @@ PetscErrorCode push_error_handler() {
   return PetscPushErrorHandler(record, nullptr);
 }
 
+std::string recorded_error() {
+  std::string m = g_err.have ? g_err.msg : "unknown failure";
+  while (!m.empty() && (m.back() == '\n' || m.back() == ' '))
+    m.pop_back();
+  return m;
+}
+
+void forget_error() {
+  g_err = Recorded();
+}
+
 int report_error(MPI_Comm comm, PetscErrorCode ierr) {
   int rank = 0;
   if (!ierr)

@@ -144,6 +144,7 @@ size_t commit_broken_bonds(const Stencil &st, size_t n_own, const Ijk *ijk, cons
     std::rotate(g.cls.begin() + b, g.cls.begin() + b + 1, g.cls.begin() + last + 1);
     if (!g.corr.empty()) std::rotate(g.corr.begin() + b, g.corr.begin() + b + 1, g.corr.begin() + last + 1);
     if (!g.ixb.empty()) std::rotate(g.ixb.begin() + b, g.ixb.begin() + b + 1, g.ixb.begin() + last + 1);
+    if (!g.q.empty()) std::rotate(g.q.begin() + b, g.q.begin() + b + 1, g.q.begin() + last + 1);
     g.count[i]--;
   }
   const size_t n = over.size();

@@ -187,11 +187,13 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
         from = sw.cell_of[j];
       }
       const int k = sw.fidx[st.lookup(d)];
-      sw.active[(size_t)k * tot + sw.at(from)] = 1;
+      sw.active[(size_t)k * tot + sw.at(from)] = g.q.empty() ? 1 : g.q[b]; // a scatter: the bond's strength code
       ++sw.active_count[k];
       ++sw.bonds;
     }
   sw.s0 = p.s0;
+  sw.s0a = p.s0a, sw.s0b = p.s0b;
+  sw.scatter = !g.q.empty();
   sw.single = single;
   const LatticeFrame f = frame ? *frame : LatticeFrame{};
   sw.dx = f.dx;
@@ -278,7 +280,7 @@ template <int W, class Mask, class F> static void in_vectors(int64_t c0, int64_t
 // |xi + eta| = q y.  That replaces a square root and a division, the two slowest instructions of
 // the loop (kernel_bench, docs/performance.md).  Every variant (energy, marks) takes the same
 // arithmetic, so forces and the bonds past s0 do not depend on which monitors run.
-template <bool E, bool FLAG>
+template <bool E, bool FLAG, bool Q>
 static int sweep_offset_avx512(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
   const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
   const uint8_t *act = sw.active.data() + k * (size_t)tot;
@@ -287,6 +289,7 @@ static int sweep_offset_avx512(LatticeSweep &sw, size_t k, int64_t c0, int64_t c
   double *tx = sw.tmp[0].data(), *ty = sw.tmp[1].data(), *tz = sw.tmp[2].data();
   [[maybe_unused]] uint8_t *flag = sw.flag.data();
   const __m512d ix = _mm512_set1_pd(sw.inv_xi[k]), cb = _mm512_set1_pd(sw.cbvv[k]), s0 = _mm512_set1_pd(sw.s0);
+  [[maybe_unused]] const __m512d s0a = _mm512_set1_pd(sw.s0a), s0b = _mm512_set1_pd(sw.s0b);
   const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
   __m512d w = _mm512_setzero_pd(), sm = _mm512_set1_pd(-1e300);
   int nover = 0;
@@ -304,8 +307,11 @@ static int sweep_offset_avx512(LatticeSweep &sw, size_t k, int64_t c0, int64_t c
     r1 = _mm512_fmadd_pd(r1, _mm512_fnmadd_pd(_mm512_mul_pd(hq, r1), r1, half), r1);
     r1 = _mm512_fmadd_pd(r1, _mm512_fnmadd_pd(_mm512_mul_pd(hq, r1), r1, half), r1); // 1 / |xi + eta|
     const __m512d st = _mm512_fmsub_pd(_mm512_mul_pd(q, r1), ix, one);                  // Eq. 4
-    const __mmask8 on = _mm_test_epi8_mask(_mm_loadl_epi64((const __m128i *)(act + c)), _mm_set1_epi8(-1)) & m;
-    const __mmask8 intact = _mm512_cmp_pd_mask(st, s0, _CMP_LT_OQ) & on; // Eq. 6: no force once s reaches s0
+    const __m128i a8 = _mm_loadl_epi64((const __m128i *)(act + c));
+    const __mmask8 on = _mm_test_epi8_mask(a8, _mm_set1_epi8(-1)) & m;
+    __m512d thr = s0; // a scatter: the bond's own s0, fma(q, s0b, s0a) with q its active byte
+    if constexpr (Q) thr = _mm512_fmadd_pd(_mm512_cvtepi32_pd(_mm256_cvtepu8_epi32(a8)), s0b, s0a);
+    const __mmask8 intact = _mm512_cmp_pd_mask(st, thr, _CMP_LT_OQ) & on; // Eq. 6: no force once s reaches s0
     const __mmask8 past = on & (__mmask8)~intact;
     nover += __builtin_popcount((unsigned)past);
     if constexpr (FLAG)
@@ -319,7 +325,7 @@ static int sweep_offset_avx512(LatticeSweep &sw, size_t k, int64_t c0, int64_t c
       const __m512d oi = _mm512_cvtepi32_pd(_mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)(own + c))));
       const __m512d oj = _mm512_cvtepi32_pd(_mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)(own + c + s))));
       w = _mm512_mask_add_pd(w, intact, w, _mm512_mul_pd(_mm512_add_pd(oi, oj), _mm512_mul_pd(st, st)));
-      sm = _mm512_mask_max_pd(sm, intact, sm, st);
+      sm = _mm512_mask_max_pd(sm, intact, sm, Q ? _mm512_mul_pd(st, _mm512_div_pd(s0, thr)) : st);
     }
   };
   in_vectors<8, __mmask8>(c0, c1, lanes);
@@ -331,7 +337,7 @@ static int sweep_offset_avx512(LatticeSweep &sw, size_t k, int64_t c0, int64_t c
 // Newton step (2^-14 -> 3e-9, below float's half ulp 6e-8), |xi + eta| = q y, and 1/(|xi + eta| + |xi|)
 // from vrcp14ps and one Newton step; the stretch num / (|xi| (|xi + eta| + |xi|)) and the force
 // c s / |xi + eta| are the loop's, without its square root and division.
-template <bool E, bool FLAG>
+template <bool E, bool FLAG, bool Q>
 static int sweep_offset_single_avx512(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
   const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
   const uint8_t *act = sw.active.data() + k * (size_t)tot;
@@ -342,6 +348,7 @@ static int sweep_offset_single_avx512(LatticeSweep &sw, size_t k, int64_t c0, in
   const __m512 xx = _mm512_set1_ps(sw.xif[0][k]), xy = _mm512_set1_ps(sw.xif[1][k]), xz = _mm512_set1_ps(sw.xif[2][k]);
   const __m512 L = _mm512_set1_ps(sw.xilen[k]), iL = _mm512_set1_ps(1.0f / sw.xilen[k]);
   const __m512 cb = _mm512_set1_ps((float)sw.cbvv[k]), s0 = _mm512_set1_ps((float)sw.s0);
+  [[maybe_unused]] const __m512 s0a = _mm512_set1_ps((float)sw.s0a), s0b = _mm512_set1_ps((float)sw.s0b);
   const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f), two = _mm512_set1_ps(2.0f);
   __m512d w = _mm512_setzero_pd(), sm = _mm512_set1_pd(-1e300);
   int nover = 0;
@@ -362,8 +369,11 @@ static int sweep_offset_single_avx512(LatticeSweep &sw, size_t k, int64_t c0, in
     const __m512 num = _mm512_fmadd_ps(two, _mm512_fmadd_ps(xz, hz, _mm512_fmadd_ps(xy, hy, _mm512_mul_ps(xx, hx))),
                                        _mm512_fmadd_ps(hz, hz, _mm512_fmadd_ps(hy, hy, _mm512_mul_ps(hx, hx))));
     const __m512 st = _mm512_mul_ps(_mm512_mul_ps(num, z), iL); // Eq. 4 without cancellation
-    const __mmask16 on = _mm_test_epi8_mask(_mm_loadu_si128((const __m128i *)(act + c)), _mm_set1_epi8(-1)) & m;
-    const __mmask16 intact = _mm512_cmp_ps_mask(st, s0, _CMP_LT_OQ) & on;
+    const __m128i a16 = _mm_loadu_si128((const __m128i *)(act + c));
+    const __mmask16 on = _mm_test_epi8_mask(a16, _mm_set1_epi8(-1)) & m;
+    __m512 thr = s0;
+    if constexpr (Q) thr = _mm512_fmadd_ps(_mm512_cvtepi32_ps(_mm512_cvtepu8_epi32(a16)), s0b, s0a);
+    const __mmask16 intact = _mm512_cmp_ps_mask(st, thr, _CMP_LT_OQ) & on;
     const __mmask16 past = on & (__mmask16)~intact;
     nover += __builtin_popcount((unsigned)past);
     if constexpr (FLAG)
@@ -376,13 +386,15 @@ static int sweep_offset_single_avx512(LatticeSweep &sw, size_t k, int64_t c0, in
     if constexpr (E) {
       const __m512 o = _mm512_cvtepi32_ps(_mm512_add_epi32(_mm512_cvtepu8_epi32(_mm_loadu_si128((const __m128i *)(own + c))),
                                                            _mm512_cvtepu8_epi32(_mm_loadu_si128((const __m128i *)(own + c + s)))));
+      const __m512 sq = Q ? _mm512_mul_ps(st, _mm512_div_ps(s0, thr)) : st; // a scatter: its share of its own s0
       const __m512d st_lo = _mm512_cvtps_pd(_mm512_castps512_ps256(st)), st_hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(st, 1));
+      const __m512d sq_lo = _mm512_cvtps_pd(_mm512_castps512_ps256(sq)), sq_hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(sq, 1));
       const __m512d o_lo = _mm512_cvtps_pd(_mm512_castps512_ps256(o)), o_hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(o, 1));
       const __mmask8 in_lo = (__mmask8)intact, in_hi = (__mmask8)(intact >> 8);
       w = _mm512_mask_add_pd(w, in_lo, w, _mm512_mul_pd(o_lo, _mm512_mul_pd(st_lo, st_lo)));
       w = _mm512_mask_add_pd(w, in_hi, w, _mm512_mul_pd(o_hi, _mm512_mul_pd(st_hi, st_hi)));
-      sm = _mm512_mask_max_pd(sm, in_lo, sm, st_lo);
-      sm = _mm512_mask_max_pd(sm, in_hi, sm, st_hi);
+      sm = _mm512_mask_max_pd(sm, in_lo, sm, sq_lo);
+      sm = _mm512_mask_max_pd(sm, in_hi, sm, sq_hi);
     }
   };
   in_vectors<16, __mmask16>(c0, c1, lanes);
@@ -393,10 +405,10 @@ static int sweep_offset_single_avx512(LatticeSweep &sw, size_t k, int64_t c0, in
 #pragma GCC diagnostic pop
 #endif
 
-template <bool E, bool FLAG>
+template <bool E, bool FLAG, bool Q>
 static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
 #if ICEPD_SWEEP_AVX512
-  return sweep_offset_avx512<E, FLAG>(sw, k, c0, c1, e, smax);
+  return sweep_offset_avx512<E, FLAG, Q>(sw, k, c0, c1, e, smax);
 #endif
   const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
   const uint8_t *__restrict act = sw.active.data() + k * (size_t)tot;
@@ -404,7 +416,7 @@ static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, doub
   const double *__restrict x = sw.X[0].data(), *__restrict y = sw.X[1].data(), *__restrict z = sw.X[2].data();
   double *__restrict tx = sw.tmp[0].data(), *__restrict ty = sw.tmp[1].data(), *__restrict tz = sw.tmp[2].data();
   [[maybe_unused]] uint8_t *__restrict flag = sw.flag.data();
-  const double ix = sw.inv_xi[k], cb = sw.cbvv[k], s0 = sw.s0;
+  const double ix = sw.inv_xi[k], cb = sw.cbvv[k], s0 = sw.s0, s0a = sw.s0a, s0b = sw.s0b;
   int nover = 0;
   double w = 0, sm = -1e300;
 #pragma omp simd reduction(+ : nover, w) reduction(max : sm)
@@ -412,7 +424,8 @@ static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, doub
     const double dx = x[c + s] - x[c], dy = y[c + s] - y[c], dz = z[c + s] - z[c];
     const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
     const double st = r * ix - 1.0;              // Eq. 4
-    const bool on = act[c] != 0, intact = st < s0; // Eq. 6: no force once s reaches s0
+    const double thr = Q ? std::fma((double)act[c], s0b, s0a) : s0; // a scatter: the bond's own s0
+    const bool on = act[c] != 0, intact = st < thr;                  // Eq. 6: no force once s reaches s0
     const double t = (on && intact) ? cb * (ix - 1.0 / r) : 0.0; // Eq. 2 times V_i V_j, over |eta + xi|
     nover += on && !intact;
     if constexpr (FLAG)
@@ -422,7 +435,7 @@ static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, doub
     tz[c] = t * dz;
     if constexpr (E) {
       w += (on && intact) ? (double)(own[c] + own[c + s]) * st * st : 0.0;
-      sm = std::max(sm, (on && intact) ? st : -1e300);
+      sm = std::max(sm, (on && intact) ? (Q ? st * (s0 / thr) : st) : -1e300);
     }
   }
   return offset_done<E, FLAG>(sw.F, tx, ty, tz, s, c0, c1, nover, 0.25 * cb / ix * w, sm, e, smax);
@@ -431,10 +444,10 @@ static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, doub
 
 // Single precision, relative-displacement form (see sweep.hpp), the pair forces summed in float;
 // E: the energy as sweep_offset's, the stretches in float, their sum in double; FLAG as there.
-template <bool E, bool FLAG>
+template <bool E, bool FLAG, bool Q>
 static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
 #if ICEPD_SWEEP_AVX512
-  return sweep_offset_single_avx512<E, FLAG>(sw, k, c0, c1, e, smax);
+  return sweep_offset_single_avx512<E, FLAG, Q>(sw, k, c0, c1, e, smax);
 #endif
   const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
   const uint8_t *__restrict act = sw.active.data() + k * (size_t)tot;
@@ -443,7 +456,7 @@ static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c
   float *__restrict tx = sw.tmpf[0].data(), *__restrict ty = sw.tmpf[1].data(), *__restrict tz = sw.tmpf[2].data();
   [[maybe_unused]] uint8_t *__restrict flag = sw.flag.data();
   const float xx = sw.xif[0][k], xy = sw.xif[1][k], xz = sw.xif[2][k], L = sw.xilen[k], iL = 1.0f / L;
-  const float cb = (float)(sw.cbvv[k]), s0 = (float)sw.s0;
+  const float cb = (float)(sw.cbvv[k]), s0 = (float)sw.s0, s0a = (float)sw.s0a, s0b = (float)sw.s0b;
   int nover = 0;
   double w = 0, sm = -1e300;
 #pragma omp simd reduction(+ : nover, w) reduction(max : sm)
@@ -454,7 +467,8 @@ static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c
     const float q = 1.0f / (r * (r + L));
     const float num = 2.0f * (xx * hx + xy * hy + xz * hz) + (hx * hx + hy * hy + hz * hz);
     const float st = num * r * q * iL; // Eq. 4 without cancellation: (r - L) / L = num / (L (r + L))
-    const bool on = act[c] != 0, intact = st < s0;
+    const float thr = Q ? std::fma((float)act[c], s0b, s0a) : s0;
+    const bool on = act[c] != 0, intact = st < thr;
     const float t = (on && intact) ? cb * num * q * iL : 0.0f; // Eq. 2 times V_i V_j over |xi + eta|: c s / r
     nover += on && !intact;
     if constexpr (FLAG)
@@ -464,7 +478,7 @@ static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c
     tz[c] = t * ez;
     if constexpr (E) {
       w += (on && intact) ? (double)(own[c] + own[c + s]) * (double)st * (double)st : 0.0;
-      sm = std::max(sm, (on && intact) ? (double)st : -1e300);
+      sm = std::max(sm, (on && intact) ? (double)(Q ? st * (s0 / thr) : st) : -1e300);
     }
   }
   return offset_done<E, FLAG>(sw.Ff, tx, ty, tz, s, c0, c1, nover, 0.25 * sw.cbvv[k] * (double)L * w, sm, e, smax);
@@ -508,16 +522,23 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
   const int64_t tile_env = sw.tile;
   std::vector<std::pair<int64_t, int>> hits; // (cell, forward offset) of bonds past s0
   double w = 0, sm = -1e300;
+  // one variant of the kernel: E energy, FLAG marks, Q a strength scatter
+  auto variant = [&](auto e, auto fl, size_t k, int64_t c0, int64_t c1, double *wp, double *smp) {
+    constexpr bool E = decltype(e)::value, FLAG = decltype(fl)::value;
+    if (sw.scatter)
+      return sw.single ? sweep_offset_single<E, FLAG, true>(sw, k, c0, c1, wp, smp) : sweep_offset<E, FLAG, true>(sw, k, c0, c1, wp, smp);
+    return sw.single ? sweep_offset_single<E, FLAG, false>(sw, k, c0, c1, wp, smp) : sweep_offset<E, FLAG, false>(sw, k, c0, c1, wp, smp);
+  };
   auto sweep = [&](size_t k, int64_t c0, int64_t c1) {
     if (energy)
-      return sw.single ? sweep_offset_single<true, false>(sw, k, c0, c1, &w, &sm) : sweep_offset<true, false>(sw, k, c0, c1, &w, &sm);
-    return sw.single ? sweep_offset_single<false, false>(sw, k, c0, c1, &w, &sm) : sweep_offset<false, false>(sw, k, c0, c1, &w, &sm);
+      return variant(std::true_type{}, std::false_type{}, k, c0, c1, &w, &sm);
+    return variant(std::false_type{}, std::false_type{}, k, c0, c1, &w, &sm);
   };
   auto run = [&](size_t k, int64_t c0, int64_t c1) { // cells [c0, c1) of the unpadded grid
     c0 += sw.pad, c1 += sw.pad;
     if (c0 < c1 && sweep(k, c0, c1)) { // rare: again with the marks (its forces not added yet), then name them
       double w1 = 0, sm1 = -1e300;     // the energy is the first pass's
-      sw.single ? sweep_offset_single<false, true>(sw, k, c0, c1, &w1, &sm1) : sweep_offset<false, true>(sw, k, c0, c1, &w1, &sm1);
+      variant(std::false_type{}, std::true_type{}, k, c0, c1, &w1, &sm1);
       for (int64_t c = c0; c < c1; ++c)
         if (sw.flag[c]) hits.push_back({c, (int)k}), sw.flag[c] = 0;
     }

@@ -71,7 +71,7 @@ struct LatticeSweep {
   std::vector<int64_t> lo0, hi0, lo1, hi1; // per forward offset: the source cells' range [lo, hi) along the slowest
                                            // and the middle grid axis whose partner is inside the grid
   std::vector<double> cbvv, inv_xi;   // per forward offset: c V_i V_j (partial-volume weight included), 1/|xi|
-  SweepArray<uint8_t> active;         // offset.size() x (cells + 2 pad): 1 = an intact bond from this cell
+  SweepArray<uint8_t> active;         // offset.size() x (cells + 2 pad): nonzero = an intact bond from this cell (1, or its strength code)
   std::vector<size_t> active_count;   // per forward offset: how many (an offset no bond uses is skipped: a
                                       // two-layer sheet uses 46 of the 128 at m = 4)
   SweepPool pool;                         // the memory of every SweepArray below
@@ -79,6 +79,10 @@ struct LatticeSweep {
   std::vector<uint8_t> flag;               // per cell: the pair of this offset reached s0
   std::vector<uint8_t> own;                // per cell: 1 = an owned point (a pair with a ghost counts half its energy)
   double s0 = 0;
+  // a strength scatter (physics/strength.hpp): the active byte is the bond's code q, and the bond
+  // breaks at fma(q, s0b, s0a), formed as pmb_bond_forces forms it
+  bool scatter = false;
+  double s0a = 0, s0b = 0;
   size_t bonds = 0;                   // active bytes set
   // single precision (-pd_bond_precision single): the relative-displacement form in float,
   // eta = u_j - u_i, s = (2 xi.eta + eta.eta) / (|xi| (|xi + eta| + |xi|)) (no cancellation), the

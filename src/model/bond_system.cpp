@@ -46,7 +46,8 @@ void BondSystem::set_constants(const Material &mat, const IceLattice &lat) {
   // Eq. 3, with -pd_section_fill's factor on E; not on s0 (Eq. 7): the fracture energy per lattice
   // area scales as E does, so s0 stays the material's
   c = pmb_micromodulus(mat.section * mat.E, mat.nu, delta);
-  s0 = mat.G0_set ? pmb_critical_stretch(mat.G0, mat.E, mat.nu, delta) : mat.s0;
+  s0 = mat.s0_factor * (mat.G0_set ? pmb_critical_stretch(mat.G0, mat.E, mat.nu, delta) : mat.s0);
+  scatter = strength_scatter_make(mat.s0_scatter, (uint64_t)mat.s0_scatter_seed);
   st = Stencil::make(lat.m);
   xi_tab.assign(st.max_d2 + 1, 0.0);
   inv_xi_tab.assign(st.max_d2 + 1, 0.0);
@@ -59,6 +60,11 @@ void BondSystem::set_constants(const Material &mat, const IceLattice &lat) {
     w *= c;
   kp.cb = cb_tab.data();
   kp.s0 = s0;
+  if (scatter.on()) { // code q breaks at s0 (fmin + (q - 1) step): fma(q, s0b, s0a)
+    const double step = (scatter.fmax - scatter.fmin) / 254.0;
+    kp.s0b = s0 * step;
+    kp.s0a = s0 * (scatter.fmin - step);
+  }
   kp.xi = xi_tab.data();
   kp.inv_xi = inv_xi_tab.data();
 }
@@ -85,6 +91,8 @@ PetscErrorCode BondSystem::build(const PointSet &pts, const Decomposition &dec, 
              "more than 2^32 - 1 bonds on one rank (the bond rows' 32-bit starts): use more ranks or a larger -pd_dx");
   if (frame_.perturbed())
     bond_inverse_lengths(g_, n_own, dec.ijk().data(), frame_);
+  if (scatter.on())
+    PetscCall(draw_strengths(comm, n_own, dec));
   corr_max = 1;
   if (surface_correction == SurfaceCorrection::directional) {
     double gmin;
@@ -108,6 +116,36 @@ PetscErrorCode BondSystem::build(const PointSet &pts, const Decomposition &dec, 
   PetscCall(PetscLogEventEnd(g_ev.build, 0, 0, 0, 0));
 
   PetscCall(report(pts.comm(), fs, dec));
+  PetscFunctionReturn(0);
+}
+
+// -pd_s0_scatter: every stored bond's strength code from its two lattice keys; the mean factor and
+// an order-free digest over the pairs (each once: an owned pair, or a pair with a ghost at its
+// smaller key's end), the same on any rank count.
+PetscErrorCode BondSystem::draw_strengths(MPI_Comm comm, size_t n_own, const Decomposition &dec) {
+  PetscFunctionBeginUser;
+  const std::vector<Ijk> &ijk = dec.ijk();
+  g_.q.assign(g_.nbr.size(), 1);
+  uint64_t sums[3] = {0, 0, 0}; // pairs, the sum of their codes, the digest
+  for (size_t i = 0; i < n_own; ++i) {
+    const uint64_t ki = lattice_key(ijk[i]);
+    for (uint32_t b = g_.start[i], e = g_.start[i] + g_.count[i]; b < e; ++b) {
+      const uint32_t j = g_.nbr[b];
+      const uint64_t kj = lattice_key(ijk[j]);
+      g_.q[b] = strength_code(scatter, ki, kj);
+      if (j < n_own || ki < kj)
+        sums[0] += 1, sums[1] += g_.q[b], sums[2] += strength_digest(ki, kj, g_.q[b]);
+    }
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums, 3, MPI_UINT64_T, MPI_SUM, comm)); // the digest wraps: order-free
+  scatter_pairs = sums[0];
+  scatter_digest = sums[2];
+  scatter_mean = sums[0] ? scatter.factor(1) + ((double)sums[1] / (double)sums[0] - 1.0) * (scatter.fmax - scatter.fmin) / 254.0 : 1.0;
+  PetscCall(PetscPrintf(comm,
+                        "IcePD strength scatter: each bond's s0 times a Weibull factor (modulus %.3g, coefficient of variation "
+                        "%g, seed %d), %g to %g in 255 steps; over the %llu intact pairs a mean factor %.5f, digest %016llx\n",
+                        scatter.modulus, scatter.cov, (int)scatter.seed, scatter.fmin, scatter.fmax,
+                        (unsigned long long)scatter_pairs, scatter_mean, (unsigned long long)scatter_digest));
   PetscFunctionReturn(0);
 }
 

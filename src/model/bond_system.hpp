@@ -9,6 +9,7 @@
 #include "model/material.hpp"
 #include "model/point_set.hpp"
 #include "physics/pmb.hpp"
+#include "physics/strength.hpp"
 
 #include <vector>
 
@@ -86,6 +87,11 @@ public:
     return use_sweep && precision == BondPrecision::single;
   }
   double stretch_error_max = 0; // the largest bound over the run (1)
+  // -pd_s0_scatter (physics/strength.hpp): the law, and over the pairs intact at set-up their count,
+  // mean factor and digest (the same on any rank count)
+  StrengthScatter scatter;
+  unsigned long long scatter_pairs = 0, scatter_digest = 0;
+  double scatter_mean = 1;
   double t_rebase = 0;          // the time of the last rebase (s)
   // The restart state: the bond count at set-up (a restart builds only the intact bonds; the broken
   // ones are in the points' masks, which the checkpoint keeps per point).
@@ -97,6 +103,7 @@ public:
 
 private:
   PetscErrorCode report(MPI_Comm comm, const FamilyStats &fs, const Decomposition &dec);
+  PetscErrorCode draw_strengths(MPI_Comm comm, size_t n_own, const Decomposition &dec);
   BondCSR g_;
   LatticeFrame frame_;        // where the points sit (a perturbed lattice: every bond its own |xi|)
   LatticeSweep sweep_;

@@ -8,6 +8,8 @@ namespace icepd {
 
 PetscErrorCode EnergyLedger::set_from_options(MPI_Comm comm) {
   PetscFunctionBeginUser;
+  PetscCall(check_option_value(comm, "-test_trip_step", "", OptKind::integer));
+  PetscCall(PetscOptionsGetInt(NULL, NULL, "-test_trip_step", &test_trip_step, NULL)); // hidden: not in -help
   PetscOptionsBegin(comm, NULL, "IcePD energy ledger and divergence guard", NULL);
   ICEPD_OPT_REAL("-pd_energy_guard",
                  "Divergence guard: stop when kinetic energy exceeds this factor times (initial energy + external work) (1)",

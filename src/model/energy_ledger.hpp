@@ -14,6 +14,7 @@ public:
   double created_guard = 0.1;  // stop when the balance exceeds this fraction of the budget: energy created (1)
   PetscInt check_every = 100;  // steps between the created-energy checks (each costs a bond-energy sweep)
   double speed_guard = 1.0;    // stop when a point moves faster than this times the P-wave speed (1)
+  PetscInt test_trip_step = -1; // for tests (-test_trip_step, hidden): a guard trips after this step
   double depth_guard = 1.0;    // stop when a point is deeper than this many dx inside a structure (1)
   PetscErrorCode set_from_options(MPI_Comm comm);
 

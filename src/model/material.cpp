@@ -93,6 +93,13 @@ PetscErrorCode Material::set_from_options(MPI_Comm comm) {
   PetscCheck(!(s0set && G0_set), comm, PETSC_ERR_USER_INPUT,
              "-pd_s0 %s and -pd_G0 %s both given: give one (s0 follows from G0 by seed Eq. 7)", fmt_num(s0).c_str(),
              fmt_num(G0).c_str());
+  ICEPD_OPT_REAL("-pd_s0_factor", "A factor on s0, the given one or the one from -pd_G0 (1; an ensemble's -ensemble_vary s0 sets it)",
+                 &s0_factor, NULL);
+  ICEPD_OPT_REAL("-pd_s0_scatter",
+                 "Per-bond scatter of s0: its coefficient of variation R, each bond's factor from a Weibull law of mean 1, "
+                 "the same on any rank count (0: off, the seed's uniform ice; 0 < R <= 0.5) (1)",
+                 &s0_scatter, NULL);
+  ICEPD_OPT_INT("-pd_s0_scatter_seed", "Seed of -pd_s0_scatter's draw (another seed, another ice); >= 0", &s0_scatter_seed, NULL);
   ICEPD_OPT_REAL("-pd_mass_scale", "Mass (density) scaling factor S >= 1 for quasi-static loading (1)", &mass_scale, NULL);
   PetscOptionsEnd();
   // upper ends beyond any solid (diamond: E = 1.2e12 Pa; osmium: rho = 2.26e4 kg/m^3), so a slip of
@@ -104,6 +111,9 @@ PetscErrorCode Material::set_from_options(MPI_Comm comm) {
   PetscCheck(std::fabs(nu - 0.25) < 1e-12, comm, PETSC_ERR_USER_INPUT,
              "-pd_nu %g: bond-based peridynamics in 3-D fixes Poisson's ratio at 1/4; only 0.25 is allowed", nu);
   ICEPD_CHECK_RANGE(s0 > 0 && s0 < 1, "-pd_s0", s0, "0 < s0 < 1");
+  ICEPD_CHECK_RANGE(s0_factor >= 0.1 && s0_factor <= 10, "-pd_s0_factor", s0_factor, "0.1 <= F <= 10");
+  ICEPD_CHECK_RANGE(s0_scatter >= 0 && s0_scatter <= 0.5, "-pd_s0_scatter", s0_scatter, "0 <= R <= 0.5 (0: off)");
+  ICEPD_CHECK_RANGE(s0_scatter_seed >= 0, "-pd_s0_scatter_seed", (double)s0_scatter_seed, ">= 0");
   if (G0_set)
     ICEPD_CHECK_RANGE(G0 > 0 && G0 <= 1e9, "-pd_G0", G0, "0 < G0 <= 1e9 J/m^2");
   ICEPD_CHECK_RANGE(mass_scale >= 1 && mass_scale <= 1e8, "-pd_mass_scale", mass_scale, "1 <= S <= 1e8");

@@ -15,6 +15,9 @@ struct Material {
   double E = 5.0e9, rho = 900.0, nu = 0.25; // Pa, kg/m^3, 1 (seed Table 1)
   double s0 = 0.0015, G0 = 0;               // critical stretch (1), or the fracture energy (J/m^2) it follows from
   bool G0_set = false;
+  double s0_factor = 1.0;   // a factor on s0, given or from G0 (1): an ensemble's s0 members
+  double s0_scatter = 0;    // a per-bond scatter of s0: the coefficient of variation of a Weibull law of mean 1 (0: off)
+  PetscInt s0_scatter_seed = 0;
   double mass_scale = 1.0; // inertia S rho for quasi-static loading (1)
   // -pd_section_fill's factor: a point's mass and bond stiffness (E and rho alike, so waves, the
   // step and s0 are unchanged) as if the lattice's cross-section had the region's extent (1)

@@ -729,6 +729,8 @@ PetscErrorCode Model::check_guards(double t, PetscInt stepno, const double *x, d
                     : "",
             step.dt, step.dt_crit, pressed ? "" : ": reduce -ts_dt to at most the stable limit"));
   }
+  if (stepno == ledger.test_trip_step) // a test's stand-in for a guard (an ensemble's member that trips)
+    PetscFunctionReturn(stop_run("test guard tripped at step %d, t = %.6g s (-test_trip_step)", (int)stepno, (double)t));
   // The penetration guard: a point deeper than depth_guard dx inside a structure is past what the
   // penalty holds (its force grows only linearly) and, inside a solid, its nearest face, and so the
   // normal that pushes it out, can be another face than the one it came through; it would then be

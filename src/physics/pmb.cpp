@@ -1,6 +1,7 @@
 #include "physics/pmb.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 namespace icepd {
 
@@ -35,7 +36,7 @@ static inline double inv_len(const BondCSR &g, const PMBKernelParams &p, size_t 
   return g.ixb.empty() ? p.inv_xi[g.cls[b]] : g.ixb[b];
 }
 
-template <bool kCorr, bool kXi>
+template <bool kCorr, bool kXi, bool kQ>
 static void bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *__restrict y4, double *__restrict f4,
                         std::vector<BondRef> *over) {
   const float *__restrict corr = g.corr.data();
@@ -55,6 +56,7 @@ static void bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, co
     const uint8_t *__restrict rcls = cls + b0;
     const float *__restrict rcorr = kCorr ? corr + b0 : nullptr;
     const double *__restrict rixb = kXi ? g.ixb.data() + b0 : nullptr;
+    const uint8_t *__restrict rq = kQ ? g.q.data() + b0 : nullptr;
     if ((int)broke.size() < nb) broke.resize(nb);
     uint8_t *__restrict rbroke = broke.data();
     // A row's partners are distinct, so its bonds are independent: the loop vectorises
@@ -66,7 +68,7 @@ static void bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, co
       const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
       const double ix = kXi ? rixb[b] : inv_xi[rcls[b]];
       const double s = r * ix - 1.0;                                        // Eq. 4
-      const bool intact = s < s0;                                           // Eq. 6: no force once s reaches s0
+      const bool intact = s < (kQ ? std::fma((double)rq[b], p.s0b, p.s0a) : s0); // Eq. 6: no force once s reaches s0
       double t = intact ? p.cb[rcls[b]] * Vi * y4[j4 + 3] * (ix - 1.0 / r) : 0.0; // Eq. 2 times V_i V_j, over |eta + xi|
       if (kCorr) t *= rcorr[b];
       rbroke[b] = !intact;
@@ -89,11 +91,17 @@ static void bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, co
 
 void pmb_bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4, double *f4,
                      std::vector<BondRef> *over) {
+  auto with_q = [&](auto corr, auto xi) {
+    if (g.q.empty()) bond_forces<decltype(corr)::value, decltype(xi)::value, false>(n, g, p, y4, f4, over);
+    else bond_forces<decltype(corr)::value, decltype(xi)::value, true>(n, g, p, y4, f4, over);
+  };
+  using T = std::true_type;
+  using F = std::false_type;
   if (!g.ixb.empty()) {
-    if (g.corr.empty()) bond_forces<false, true>(n, g, p, y4, f4, over);
-    else bond_forces<true, true>(n, g, p, y4, f4, over);
-  } else if (g.corr.empty()) bond_forces<false, false>(n, g, p, y4, f4, over);
-  else bond_forces<true, false>(n, g, p, y4, f4, over);
+    if (g.corr.empty()) with_q(F{}, T{});
+    else with_q(T{}, T{});
+  } else if (g.corr.empty()) with_q(F{}, F{});
+  else with_q(T{}, F{});
 }
 
 double pmb_strain_energy(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4) {
@@ -107,7 +115,7 @@ double pmb_strain_energy(size_t n, const BondCSR &g, const PMBKernelParams &p, c
       const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
       const double ix = inv_len(g, p, b), s = r * ix - 1.0;
       // Eq. 3; a pair with a ghost is also counted by the ghost's owner, so each rank takes half
-      if (s < p.s0)
+      if (s < bond_s0(p, g, b))
         wi += (j < n ? 1.0 : 0.5) * p.cb[g.cls[b]] * s * s * (g.ixb.empty() ? p.xi[g.cls[b]] : 1.0 / ix) * y4[4 * j + 3] *
               (g.corr.empty() ? 1.0 : g.corr[b]);
     }
@@ -122,7 +130,9 @@ double pmb_max_stretch(size_t n, const BondCSR &g, const PMBKernelParams &p, con
     for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b) {
       const uint32_t j = g.nbr[b];
       const double dx = y4[4 * j] - y4[4 * i], dy = y4[4 * j + 1] - y4[4 * i + 1], dz = y4[4 * j + 2] - y4[4 * i + 2];
-      const double s = std::sqrt(dx * dx + dy * dy + dz * dz) * inv_len(g, p, b) - 1.0;
+      double s = std::sqrt(dx * dx + dy * dy + dz * dz) * inv_len(g, p, b) - 1.0;
+      if (!g.q.empty())
+        s *= p.s0 / bond_s0(p, g, b); // its share of its own strength, in s0
       if (s > smax && s < below) smax = s;
     }
   return smax;

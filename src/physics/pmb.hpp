@@ -24,15 +24,22 @@ struct BondCSR {
   std::vector<uint8_t> cls;    // |xi|^2 / dx^2, an integer on the lattice: indexes PMBKernelParams::inv_xi
   std::vector<float> corr;     // per-bond stiffness factor (surface correction), empty when off
   std::vector<double> ixb;     // per-bond 1/|xi| (1/m) on a perturbed lattice; empty on the regular one (then by class)
+  std::vector<uint8_t> q;      // per-bond strength code 1..255 (physics/strength.hpp); empty without a scatter
   size_t intact() const;
 };
 
 struct PMBKernelParams {
   double s0 = 0;                  // critical stretch
+  double s0a = 0, s0b = 0;        // with a strength scatter: a bond of code q breaks at fma(q, s0b, s0a)
   const double *cb = nullptr;     // by bond class: micromodulus c (Eq. 5) times the partner's volume fraction (N/m^6)
   const double *inv_xi = nullptr; // 1/|xi| (1/m) by bond class
   const double *xi = nullptr;     // |xi| (m) by bond class
 };
+
+// The stretch a bond of code q breaks at: s0, or with a scatter fma(q, s0b, s0a) (every kernel forms it so).
+inline double bond_s0(const PMBKernelParams &p, const BondCSR &g, size_t b) {
+  return g.q.empty() ? p.s0 : std::fma((double)g.q[b], p.s0b, p.s0a);
+}
 
 // Partial-volume weights by bond class |xi|^2/dx^2 = k: none (every partner counts whole, the
 // seed's Eq. 1 quadrature) or the LAMMPS peri weighting, (delta - |xi|)/dx + 1/2 for
@@ -56,6 +63,7 @@ void pmb_bond_forces(size_t n, const BondCSR &g, const PMBKernelParams &p, const
 double pmb_strain_energy(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4);
 
 // Largest stretch over intact bonds (for monitors and tests), of those below `below` if given (-1e300 if none).
+// With a strength scatter, a bond's stretch is counted as s s0 / s0_q (its share of its own strength, in s0).
 double pmb_max_stretch(size_t n, const BondCSR &g, const PMBKernelParams &p, const double *y4, double below = HUGE_VAL);
 
 // Silling-Askari (2005) stiffness sum per point: sum_j V_j c / |xi_j| over the whole
