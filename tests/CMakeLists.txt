@@ -1,5 +1,5 @@
 # Unit tests: kernels and formulas, no PETSc.
-foreach(t test_formulas test_kernels test_structures test_suboff test_mesh test_cracks test_repulsion test_stability test_sweep test_partition)
+foreach(t test_formulas test_kernels test_structures test_suboff test_mesh test_cracks test_repulsion test_stability test_sweep test_partition test_strength)
   add_executable(${t} unit/${t}.cpp)
   target_link_libraries(${t} PRIVATE icepd_kernels)
   add_test(NAME unit.${t} COMMAND ${t})
@@ -13,7 +13,7 @@ set_tests_properties(unit.test_sweep_portable PROPERTIES LABELS "unit" TIMEOUT 6
 
 # Command-line tests: run the icepd executable and check its output files.
 set(cli_env "ICEPD=$<TARGET_FILE:icepd>;ICEPD_STL=$<TARGET_FILE:icepd_stl>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/cli;ICEPD_OPTIONS_DIR=${CMAKE_SOURCE_DIR}/options;OMPI_MCA_rmaps_base_oversubscribe=1")
-foreach(t wave ts_types energy failure bad_input eval_count repulsion options monitors write_failure energy_springs contact_cull checkpoint option_fuzz hard_cases foundation mesh_body precrack step_reach fragment_storm fill friction perturb fracture_step precision ensemble_compare)
+foreach(t wave ts_types energy failure bad_input eval_count repulsion options monitors write_failure energy_springs contact_cull checkpoint option_fuzz hard_cases foundation mesh_body precrack step_reach fragment_storm fill friction perturb fracture_step precision ensemble_compare ensemble)
   add_test(NAME cli.${t} COMMAND ${ICEPD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_${t}.py)
   set_tests_properties(cli.${t} PROPERTIES ENVIRONMENT "${cli_env}" LABELS "cli" TIMEOUT 120 SKIP_RETURN_CODE 77)
 endforeach()
@@ -73,7 +73,7 @@ set(ICEPD_TEST_COST
     cli.fracture_step 42 cli.mpi 40 cli.bad_input 50 cli.hard_cases 34 cli.contact_cull 30 cli.energy 24
     cli.fpb_regression 21 cli.sheet_submarine 18 cli.ts_types 14 unit.test_stability 12 cli.fragment_storm 12
     cli.perturb 11 cli.write_failure 11 cli.fpb_elastic_none 10 cli.options 9 cli.precrack 8 cli.energy_springs 8
-    cli.sheet_cylinder 7 cli.wave 7 cli.precision 6 cli.step_reach 5 cli.repulsion 6 cli.fill 5)
+    cli.ensemble 55 cli.sheet_cylinder 7 cli.wave 7 cli.precision 6 cli.step_reach 5 cli.repulsion 6 cli.fill 5)
 list(LENGTH ICEPD_TEST_COST n_cost)
 math(EXPR last "${n_cost} - 1")
 foreach(k RANGE 0 ${last} 2)

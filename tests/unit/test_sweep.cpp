@@ -10,6 +10,7 @@
 #include "check.hpp"
 #include "bonds/family.hpp"
 #include "bonds/sweep.hpp"
+#include "physics/strength.hpp"
 
 #include <algorithm>
 #include <iterator>
@@ -57,7 +58,10 @@ static void compare(const char *when, size_t n_own, const std::vector<Ijk> &ijk,
 // One damaged lattice nx x 9 x nz: owned ix < 8, ghosts 8 <= ix < 8 + reach (the halo a rank
 // holds), 10 % of cells vacant.  nz = 7 (at most 2 reach + 1) is a thin grid, swept shortest axis
 // slowest; nz = 10 a thick one, longest axis slowest.
-static void check_lattice(int nz, bool thin) {
+// scatter: every bond its own s0 (-pd_s0_scatter 0.15: a Weibull factor by its two lattice keys),
+// which the sweep reads from its active byte and the CSR kernel from g.q, both as fma(q, s0b, s0a).
+static void check_lattice(int nz, bool thin, bool scatter = false) {
+  if (scatter) std::printf("      with a strength scatter (R = 0.15):\n");
   const double dx = 0.02, m = 3.0;
   const Stencil st = Stencil::make(m);
   std::mt19937 rng(11);
@@ -76,6 +80,12 @@ static void check_lattice(int nz, bool thin) {
   std::vector<uint32_t> mask(n_own * st.words(), 0u);
   BondCSR g;
   build_bond_family(st, n_own, ijk, vol.data(), mask.data(), g, fam.data(), brk.data());
+  const StrengthScatter law = strength_scatter_make(scatter ? 0.15 : 0.0, 7);
+  if (scatter) {
+    g.q.assign(g.nbr.size(), 1);
+    for (size_t i = 0; i < n_own; ++i)
+      for (uint32_t b = g.start[i]; b < g.start[i] + g.count[i]; ++b) g.q[b] = strength_code(law, lattice_key(ijk[i]), lattice_key(ijk[g.nbr[b]]));
+  }
   // break a fifth of the bonds (committed as the post-step would)
   std::vector<BondRef> brk_list;
   for (size_t i = 0; i < n_own; ++i)
@@ -91,6 +101,10 @@ static void check_lattice(int nz, bool thin) {
   p.xi = xi.data();
   p.inv_xi = ixi.data();
   p.s0 = 2e-3;
+  if (scatter) { // as BondSystem::set_constants: code q breaks at s0 (fmin + (q - 1) step)
+    const double step = (law.fmax - law.fmin) / 254.0;
+    p.s0b = p.s0 * step, p.s0a = p.s0 * (law.fmin - step);
+  }
   LatticeSweep sw;
   lattice_sweep_build(sw, st, n_own, n, ijk, g, p, vol[0]);
   check_true("the sweep holds every intact bond of the CSR rows", sw.bonds == g.intact());
@@ -151,7 +165,7 @@ static void check_lattice(int nz, bool thin) {
       const uint32_t i = (uint32_t)(k >> 32), b = (uint32_t)k, j = g.nbr[b];
       double r2 = 0;
       for (int a = 0; a < 3; ++a) r2 += (y4[4 * j + a] - y4[4 * i + a]) * (y4[4 * j + a] - y4[4 * i + a]);
-      worst = std::max(worst, std::fabs((std::sqrt(r2) * ixi[g.cls[b]] - 1.0) / p.s0 - 1.0));
+      worst = std::max(worst, std::fabs((std::sqrt(r2) * ixi[g.cls[b]] - 1.0) / bond_s0(p, g, b) - 1.0));
     }
     std::printf("      single precision: %zu of %zu bonds past s0 named differently\n", D.size(), A.size());
     check_below("single precision: bonds named differently lie within 1e-5 of s0", worst, 1e-5, "float's resolution of the stretch");
@@ -229,6 +243,8 @@ static void check_turned(double angle_deg) {
 int main() {
   check_lattice(7, true);
   check_lattice(10, false);
+  check_lattice(7, true, true);
+  check_lattice(10, false, true);
   check_turned(0);
   check_turned(22.5);
   check_turned(30);
