@@ -3,7 +3,10 @@
 
     postprocess/ensemble_compare.py --metric KEY --a DIR [DIR ...] --b DIR [DIR ...] [--json OUT]
 
-KEY is a key of each run's summary.txt (a number). For each set: n, median, quartiles, min and
+Each DIR is a run's folder, or an ensemble's (icepd -ensemble_size N: a folder with ensemble.json),
+which stands for its finished members.  KEY is a key of each run's summary.json (or summary.txt):
+a number; a member where it is null (a time of something that did not happen) is left out and
+counted. For each set: n, median, quartiles, min and
 max. Then two judges, both free of any assumed distribution (a fracture's outcome is not normal:
 the beam's peak falls on one of two branches):
 * the Mann-Whitney U test, two-sided, its p-value exact for the sets' sizes (all splits of the
@@ -17,7 +20,28 @@ import argparse, itertools, json, math, os, sys
 import numpy as np
 
 
+def expand(dirs):
+    """Run folders: an ensemble's folder stands for its finished members."""
+    out = []
+    for d in dirs:
+        e = os.path.join(d, "ensemble.json")
+        if os.path.exists(e):
+            out += [os.path.join(d, m["folder"]) for m in json.load(open(e))["member_runs"] if m["ended_by"] == "end"]
+        else:
+            out.append(d)
+    return out
+
+
 def read_metric(d, key):
+    """The metric of run folder d; None where it did not happen (null in summary.json)."""
+    pj = os.path.join(d, "summary.json")
+    if os.path.exists(pj):
+        s = json.load(open(pj))
+        if key not in s:
+            sys.exit("ensemble_compare: %s has no key %s" % (pj, key))
+        if s[key] is not None and not isinstance(s[key], (int, float)):
+            sys.exit("ensemble_compare: %s: %s is '%s', not a number" % (pj, key, s[key]))
+        return s[key]
     p = os.path.join(d, "summary.txt")
     if not os.path.exists(p):
         sys.exit("ensemble_compare: %s has no summary.txt" % d)
@@ -82,26 +106,44 @@ def main():
     ap.add_argument("--b", nargs="+", required=True, help="the second set's run folders")
     ap.add_argument("--json", help="write the result here as JSON")
     o = ap.parse_args()
-    if len(o.a) < 2 or len(o.b) < 2:
-        sys.exit("ensemble_compare: --a and --b need at least 2 runs each (got %d and %d)" % (len(o.a), len(o.b)))
-    a = np.array([read_metric(d, o.metric) for d in o.a])
-    b = np.array([read_metric(d, o.metric) for d in o.b])
-    u, p = mann_whitney(a, b)
-    lo, hi = bootstrap(a, b)
-    differ = p < 0.05 and (lo > 0 or hi < 0)
-    res = {"metric": o.metric, "a": describe(a), "b": describe(b), "mann_whitney_u": u, "p_value": p,
-           "median_difference_ci95": [lo, hi], "differ_beyond_spread": bool(differ)}
+    if len(expand(o.a)) < 2 or len(expand(o.b)) < 2:
+        sys.exit("ensemble_compare: --a and --b need at least 2 runs each (got %d and %d)" % (len(expand(o.a)), len(expand(o.b))))
+    res = judge(o.metric, expand(o.a), expand(o.b))
     for name in ("a", "b"):
         s = res[name]
-        print("%s: n = %d, median %.6g [%.6g to %.6g], quartiles %.6g to %.6g" % (name, s["n"], s["median"], s["min"], s["max"],
-                                                                                 s["q1"], s["q3"]))
-    print("Mann-Whitney U = %.1f, exact two-sided p = %.4g; median b - a: 95 %% interval %.6g to %.6g" % (u, p, lo, hi))
-    print("%s: %s" % (o.metric, "the sets differ beyond their spread" if differ else
+        never = " (%d more where it did not happen)" % s["never"] if s.get("never") else ""
+        print("%s: n = %d, median %.6g [%.6g to %.6g], quartiles %.6g to %.6g%s" % (name, s["n"], s["median"], s["min"], s["max"],
+                                                                                   s["q1"], s["q3"], never))
+    lo, hi = res["median_difference_ci95"]
+    print("Mann-Whitney U = %.1f, exact two-sided p = %.4g; median b - a: 95 %% interval %.6g to %.6g" % (res["mann_whitney_u"],
+                                                                                                       res["p_value"], lo, hi))
+    p = res["p_value"]
+    print("%s: %s" % (o.metric, "the sets differ beyond their spread" if res["differ_beyond_spread"] else
                       "no difference beyond the spread (p %s 0.05, the interval %s 0)" % ("<" if p < 0.05 else ">=",
                                                                                          "excludes" if lo > 0 or hi < 0 else "holds")))
     if o.json:
         with open(o.json, "w") as f:
             json.dump(res, f, indent=1)
+
+
+def judge(metric, dirs_a, dirs_b):
+    """The two judges on metric over run folders dirs_a and dirs_b (members where it is null left out)."""
+    return judge_values(metric, [read_metric(d, metric) for d in dirs_a], [read_metric(d, metric) for d in dirs_b])
+
+
+def judge_values(metric, va, vb):
+    """The two judges on two lists of a metric's values (None: did not happen, left out and counted)."""
+    a = np.array([v for v in va if v is not None], float)
+    b = np.array([v for v in vb if v is not None], float)
+    if len(a) < 2 or len(b) < 2:
+        sys.exit("ensemble_compare: %s: %d and %d runs where it happened; at least 2 each needed" % (metric, len(a), len(b)))
+    u, p = mann_whitney(a, b)
+    lo, hi = bootstrap(a, b)
+    differ = p < 0.05 and (lo > 0 or hi < 0)
+    res = {"metric": metric, "a": describe(a), "b": describe(b), "mann_whitney_u": u, "p_value": p,
+           "median_difference_ci95": [lo, hi], "differ_beyond_spread": bool(differ)}
+    res["a"]["never"], res["b"]["never"] = len(va) - len(a), len(vb) - len(b)
+    return res
 
 
 if __name__ == "__main__":

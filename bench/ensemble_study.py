@@ -1,0 +1,189 @@
+#!/usr/bin/python3
+"""Studies as ensembles: every setting one `icepd -ensemble_size N` run, every comparison judged
+over the members (postprocess/ensemble_compare.py: the exact Mann-Whitney test and a bootstrap
+interval of the difference of the medians), so a difference is called real only where it
+exceeds fracture's own spread.
+
+    python3 bench/ensemble_study.py STUDY [STUDY ...] [--members N] [--ranks R] [--out DIR] [--reuse]
+    python3 bench/ensemble_study.py --list
+
+Each setting runs as `mpiexec -n R build/bin/icepd -scene SCENE -ensemble_size N -output_dir
+DIR/STUDY/LABEL -write_fields 0 -monitor_progress 0 OPTIONS` (members side by side, one rank
+each; the default variation, s0 times 1 + 1e-4 k).  Per setting the metrics as median [min - max]
+(n); per setting after the first its difference from the first: the median difference's 95 %
+interval and p, and the verdict (beyond the spread when p < 0.05 and the interval excludes 0).
+The sheets' load metrics come from load.csv (every 10th step) with a 10 ms running mean, as
+postprocess/sheet_report.py reads them (summary.txt's body0_peak_N is the largest |F| of any
+step and catches single-step contact spikes).  Writes DIR/STUDY/study.md and study.json and
+prints the table; the load average is printed at the start and the end.  A benchmark, not a test.
+"""
+import argparse, json, os, subprocess, sys, time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "postprocess"))
+import ensemble_compare as ec  # noqa: E402
+
+SHEET = [("peak_10ms_kN", "load peak, 10 ms mean (kN)"), ("peak_10ms_time_s", "its time (s)"),
+         ("cracks_first_radial_time_s", "first radial crack (s)"), ("cracks_max_radial", "most radial cracks"),
+         ("cracks_closed_time_s", "ring closed (s)"), ("broken_bonds", "broken bonds")]
+SUB = [("peak_10ms_kN", "load peak, 10 ms mean (kN)"), ("peak_10ms_time_s", "its time (s)"),
+       ("broken_bonds", "broken bonds")]
+BEAM = [("supports_peak_kN", "peak, both lower supports (kN)"), ("supports_peak_time_s", "its time (s)"),
+        ("first_break_kN", "load at the first broken bond (kN)"), ("broken_bonds", "broken bonds")]
+STUDIES = {
+    # the cylinder's spacing series
+    "cyl_spacing": ("the cylinder's spacing series (Table 1 ice, today's preset at each spacing)", SHEET, [
+        ("dx = 0.05 m", "cylinder_penetration_dx050", []),
+        ("dx = 0.033 m", "cylinder_penetration_dx033", [])]),
+    "cyl_spacing_fine": ("the cylinder at the finer spacings (dx = 0.025 m; the paper's 0.02 m after the speed work)", SHEET, [
+        ("dx = 0.025 m", "cylinder_penetration_dx025", [])]),
+    "cyl_step": ("the step fraction on the cylinder at dx = 0.05 m", SHEET, [
+        ("0.6 of the limit (preset)", "cylinder_penetration_dx050", []),
+        ("0.75", "cylinder_penetration_dx050", ["-pd_dt_safety", "0.75"]),
+        ("0.9", "cylinder_penetration_dx050", ["-pd_dt_safety", "0.9"])]),
+    "cyl_precision": ("the bond kernel's precision on the cylinder at dx = 0.05 m", SHEET, [
+        ("single (preset)", "cylinder_penetration_dx050", []),
+        ("double", "cylinder_penetration_dx050", ["-pd_bond_precision", "double"])]),
+    "cyl_contact": ("the contact stiffness factor on the cylinder at dx = 0.05 m", SHEET, [
+        ("0.25 (preset)", "cylinder_penetration_dx050", []),
+        ("0.1", "cylinder_penetration_dx050", ["-contact_stiffness_factor", "0.1"]),
+        ("0.5", "cylinder_penetration_dx050", ["-contact_stiffness_factor", "0.5"])]),
+    "cyl_scatter": ("a strength scatter on the cylinder at dx = 0.05 m (the same mean s0)", SHEET, [
+        ("none (the seed's model)", "cylinder_penetration_dx050", []),
+        ("-pd_s0_scatter 0.1", "cylinder_penetration_dx050", ["-pd_s0_scatter", "0.1"])]),
+    "sub_step": ("the step fraction on the SUBOFF smoke sheet (mass scaled 400)", SUB, [
+        ("0.6 (preset)", "submarine_surfacing_smoke", []),
+        ("0.75", "submarine_surfacing_smoke", ["-pd_dt_safety", "0.75"]),
+        ("0.9", "submarine_surfacing_smoke", ["-pd_dt_safety", "0.9"])]),
+    "sub_precision": ("the bond kernel's precision on the SUBOFF smoke sheet", SUB, [
+        ("single (preset)", "submarine_surfacing_smoke", []),
+        ("double", "submarine_surfacing_smoke", ["-pd_bond_precision", "double"])]),
+    "beam_scatter": ("the calibrated beam at dx = 0.04 m, with and without a strength scatter (the same mean s0)", BEAM, [
+        ("none (the seed's model)", "four_point_bending_calibrated_dx040", []),
+        ("-pd_s0_scatter 0.1", "four_point_bending_calibrated_dx040", ["-pd_s0_scatter", "0.1"])]),
+}
+
+
+def loadavg():
+    return open("/proc/loadavg").read().split()[0]
+
+
+def running_mean(t, v, width):
+    dt = np.median(np.diff(t)) if len(t) > 1 else 1.0
+    k = max(1, int(round(width / dt)))
+    return np.convolve(v, np.ones(k) / k, mode="same")
+
+
+def read_csv(path):
+    with open(path) as f:
+        names = f.readline().strip().split(",")
+    d = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return {n: d[:, i] for i, n in enumerate(names)}
+
+
+def member_metrics(d, keys):
+    """A member's metrics: its summary.json's, and the load metrics from its load.csv."""
+    s = json.load(open(os.path.join(d, "summary.json")))
+    out = {k: s.get(k) for k, _ in keys}
+    load = read_csv(os.path.join(d, "load.csv"))
+    t = load["time_s"]
+    if "peak_10ms_kN" in out and "body0_Fz_N" in load:
+        f = running_mean(t, np.abs(load["body0_Fz_N"]), 0.01)
+        i = int(np.argmax(f))
+        out["peak_10ms_kN"], out["peak_10ms_time_s"] = f[i] / 1e3, t[i]
+    if "supports_peak_kN" in out:  # the beam's lower supports: bodies 0 and 1 push up
+        f = np.abs(load["body0_Fz_N"] + load["body1_Fz_N"])
+        i = int(np.argmax(f))
+        out["supports_peak_kN"], out["supports_peak_time_s"] = f[i] / 1e3, t[i]
+        e = read_csv(os.path.join(d, "energy.csv"))
+        j = np.nonzero(e["broken_bonds"] > 0)[0]
+        out["first_break_kN"] = float(np.interp(e["time_s"][j[0]], t, f) / 1e3) if len(j) else None
+    return out
+
+
+def fmt(x):
+    return "%.4g" % x
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("studies", nargs="*")
+    ap.add_argument("--members", type=int, default=8)
+    ap.add_argument("--ranks", type=int, default=2)
+    ap.add_argument("--out", default=os.path.join(ROOT, "output", "ensemble_study"))
+    ap.add_argument("--reuse", action="store_true", help="keep a setting's finished ensemble (its ensemble.json)")
+    ap.add_argument("--list", action="store_true")
+    a = ap.parse_args()
+    if a.list or not a.studies:
+        for k, v in STUDIES.items():
+            print("%-14s %s" % (k, v[0]))
+        return
+    bad = [s for s in a.studies if s not in STUDIES]
+    if bad:
+        sys.exit("ensemble_study: unknown study %s; --list shows them" % ", ".join(bad))
+    if not 2 <= a.members <= 40:
+        sys.exit("ensemble_study: --members %d: allowed 2 to 40" % a.members)
+    icepd = os.path.join(ROOT, "build", "bin", "icepd")
+    mpi = ["mpiexec", "--oversubscribe", "-n", str(a.ranks)] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
+    for study in a.studies:
+        title, keys, settings = STUDIES[study]
+        print("== %s: %s (load average %s)" % (study, title, loadavg()), flush=True)
+        res = {"study": study, "title": title, "members": a.members, "settings": []}
+        for label, scene, opts in settings:
+            d = os.path.join(a.out, study, label.split(" (")[0].replace(" ", "_").replace("=", "").replace("/", "_"))
+            cmd = mpi + [icepd, "-scene", scene, "-ensemble_size", str(a.members), "-output_dir", d, "-write_fields", "0",
+                         "-monitor_progress", "0"] + opts
+            shown = "mpiexec -n %d build/bin/icepd -scene %s -ensemble_size %d%s" % (a.ranks, scene, a.members,
+                                                                                    "".join(" " + o for o in opts))
+            t0 = time.time()
+            if not (a.reuse and os.path.exists(os.path.join(d, "ensemble.json"))):
+                la0 = loadavg()
+                p = subprocess.run(cmd, capture_output=True, text=True)
+                if p.returncode not in (0, 3):
+                    sys.exit("ensemble_study: %s failed (exit %d):\n%s" % (" ".join(cmd), p.returncode, p.stderr[-2000:]))
+                print("  %s: %.0f s wall (load average %s then %s)" % (label, time.time() - t0, la0, loadavg()), flush=True)
+            ens = json.load(open(os.path.join(d, "ensemble.json")))
+            members = [os.path.join(d, m["folder"]) for m in ens["member_runs"] if m["ended_by"] == "end"]
+            stopped = [m for m in ens["member_runs"] if m["ended_by"] not in ("end",)]
+            vals = [member_metrics(m, keys) for m in members]
+            res["settings"].append({"label": label, "command": shown, "folder": d, "wall_s": ens["wall_s"],
+                                    "stopped": stopped, "values": {k: [v[k] for v in vals] for k, _ in keys}})
+        # the table
+        lines = ["### %s" % title[0].upper() + title[1:], "",
+                 "n = %d members a setting (s0 x (1 + 1e-4 k)); median [min - max] (n where it happened); "
+                 "against the first setting: the median difference's 95 %% interval, p (exact Mann-Whitney) and the verdict." % a.members, ""]
+        head = "| metric | " + " | ".join(s["label"] for s in res["settings"]) + " |"
+        lines += [head, "|" + "---|" * (len(res["settings"]) + 1)]
+        res["judged"] = {}
+        for k, name in keys:
+            row = ["| %s" % name]
+            for j, s in enumerate(res["settings"]):
+                v = [x for x in s["values"][k] if x is not None]
+                cell = "%s [%s - %s] (%d)" % (fmt(np.median(v)), fmt(min(v)), fmt(max(v)), len(v)) if v else "never (0 of %d)" % len(s["values"][k])
+                if j > 0 and len(v) >= 2 and len([x for x in res["settings"][0]["values"][k] if x is not None]) >= 2:
+                    r = ec.judge_values(k, res["settings"][0]["values"][k], s["values"][k])
+                    lo, hi = r["median_difference_ci95"]
+                    verdict = "**beyond the spread**" if r["differ_beyond_spread"] else "within the spread"
+                    cell += "; %s to %s, p = %.2g: %s" % (fmt(lo), fmt(hi), r["p_value"], verdict)
+                    res["judged"].setdefault(k, []).append({"setting": s["label"], "ci95": [lo, hi], "p": r["p_value"],
+                                                            "differ": r["differ_beyond_spread"]})
+                row.append(cell)
+            lines.append(" | ".join(row) + " |")
+        lines += ["", "Commands (each an ensemble; wall time of the whole ensemble, %d rank(s)):" % a.ranks, ""]
+        for s in res["settings"]:
+            lines.append("- %s: `%s` (%.0f s%s)" % (s["label"], s["command"], s["wall_s"],
+                                                   "; stopped by a guard: %s" % ", ".join("member %d (%s)" % (m["member"], m["ended_by"]) for m in s["stopped"])
+                                                   if s["stopped"] else ""))
+        lines.append("")
+        text = "\n".join(lines)
+        os.makedirs(os.path.join(a.out, study), exist_ok=True)
+        open(os.path.join(a.out, study, "study.md"), "w").write(text)
+        json.dump(res, open(os.path.join(a.out, study, "study.json"), "w"), indent=1)
+        print(text, flush=True)
+        print("(load average %s)" % loadavg())
+
+
+if __name__ == "__main__":
+    main()
