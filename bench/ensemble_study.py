@@ -4,12 +4,12 @@ over the members (postprocess/ensemble_compare.py: the exact Mann-Whitney test a
 interval of the difference of the medians), so a difference is called real only where it
 exceeds fracture's own spread.
 
-    python3 bench/ensemble_study.py STUDY [STUDY ...] [--members N] [--ranks R] [--out DIR] [--reuse]
+    python3 bench/ensemble_study.py STUDY [STUDY ...] [--members N] [--ranks R] [--out DIR] [--fresh]
     python3 bench/ensemble_study.py --list
 
 Each setting runs as `mpiexec -n R build/bin/icepd -scene SCENE -ensemble_size N -output_dir
 DIR/STUDY/LABEL -write_fields 0 -monitor_progress 0 OPTIONS` (members side by side, one rank
-each; the default variation, s0 times 1 + 1e-4 k).  Per setting the metrics as median [min - max]
+each; the default variation, s0 times 1 + 1e-4 k; a setting two studies share runs once).  Per setting the metrics as median [min - max]
 (n); per setting after the first its difference from the first: the median difference's 95 %
 interval and p, and the verdict (beyond the spread when p < 0.05 and the interval excludes 0).
 The sheets' load metrics come from load.csv (every 10th step) with a 10 ms running mean, as
@@ -40,8 +40,8 @@ STUDIES = {
     "cyl_spacing_fine": ("the cylinder at the finer spacings (dx = 0.025 m; the paper's 0.02 m after the speed work)", SHEET, [
         ("dx = 0.025 m", "cylinder_penetration_dx025", [])]),
     "cyl_step": ("the step fraction on the cylinder at dx = 0.05 m", SHEET, [
-        ("0.6 of the limit (preset)", "cylinder_penetration_dx050", []),
-        ("0.75", "cylinder_penetration_dx050", ["-pd_dt_safety", "0.75"]),
+        ("0.75 of the limit (preset)", "cylinder_penetration_dx050", []),
+        ("0.6", "cylinder_penetration_dx050", ["-pd_dt_safety", "0.6"]),
         ("0.9", "cylinder_penetration_dx050", ["-pd_dt_safety", "0.9"])]),
     "cyl_precision": ("the bond kernel's precision on the cylinder at dx = 0.05 m", SHEET, [
         ("single (preset)", "cylinder_penetration_dx050", []),
@@ -54,8 +54,8 @@ STUDIES = {
         ("none (the seed's model)", "cylinder_penetration_dx050", []),
         ("-pd_s0_scatter 0.1", "cylinder_penetration_dx050", ["-pd_s0_scatter", "0.1"])]),
     "sub_step": ("the step fraction on the SUBOFF smoke sheet (mass scaled 400)", SUB, [
-        ("0.6 (preset)", "submarine_surfacing_smoke", []),
-        ("0.75", "submarine_surfacing_smoke", ["-pd_dt_safety", "0.75"]),
+        ("0.75 of the limit (preset)", "submarine_surfacing_smoke", []),
+        ("0.6", "submarine_surfacing_smoke", ["-pd_dt_safety", "0.6"]),
         ("0.9", "submarine_surfacing_smoke", ["-pd_dt_safety", "0.9"])]),
     "sub_precision": ("the bond kernel's precision on the SUBOFF smoke sheet", SUB, [
         ("single (preset)", "submarine_surfacing_smoke", []),
@@ -103,6 +103,12 @@ def member_metrics(d, keys):
     return out
 
 
+def setting_dir(out, scene, opts):
+    """A setting's folder, from its scene and options: studies that share a setting share its ensemble."""
+    slug = "_".join(o.lstrip("-") for o in opts).replace("/", "_").replace(",", "_") or "preset"
+    return os.path.join(out, scene, slug)
+
+
 def fmt(x):
     return "%.4g" % x
 
@@ -113,7 +119,8 @@ def main():
     ap.add_argument("--members", type=int, default=8)
     ap.add_argument("--ranks", type=int, default=2)
     ap.add_argument("--out", default=os.path.join(ROOT, "output", "ensemble_study"))
-    ap.add_argument("--reuse", action="store_true", help="keep a setting's finished ensemble (its ensemble.json)")
+    ap.add_argument("--fresh", action="store_true", help="run every setting again (by default a setting's finished ensemble of "
+                    "the same size is reused: studies share their reference settings)")
     ap.add_argument("--list", action="store_true")
     a = ap.parse_args()
     if a.list or not a.studies:
@@ -132,13 +139,14 @@ def main():
         print("== %s: %s (load average %s)" % (study, title, loadavg()), flush=True)
         res = {"study": study, "title": title, "members": a.members, "settings": []}
         for label, scene, opts in settings:
-            d = os.path.join(a.out, study, label.split(" (")[0].replace(" ", "_").replace("=", "").replace("/", "_"))
+            d = setting_dir(a.out, scene, opts)
             cmd = mpi + [icepd, "-scene", scene, "-ensemble_size", str(a.members), "-output_dir", d, "-write_fields", "0",
                          "-monitor_progress", "0"] + opts
             shown = "mpiexec -n %d build/bin/icepd -scene %s -ensemble_size %d%s" % (a.ranks, scene, a.members,
                                                                                     "".join(" " + o for o in opts))
             t0 = time.time()
-            if not (a.reuse and os.path.exists(os.path.join(d, "ensemble.json"))):
+            done = os.path.exists(os.path.join(d, "ensemble.json")) and json.load(open(os.path.join(d, "ensemble.json")))["members"] == a.members
+            if a.fresh or not done:
                 la0 = loadavg()
                 p = subprocess.run(cmd, capture_output=True, text=True)
                 if p.returncode not in (0, 3):
@@ -151,9 +159,13 @@ def main():
             res["settings"].append({"label": label, "command": shown, "folder": d, "wall_s": ens["wall_s"],
                                     "stopped": stopped, "values": {k: [v[k] for v in vals] for k, _ in keys}})
         # the table
+        tests = sum(1 for k, _ in keys for s in res["settings"][1:] if len([x for x in s["values"][k] if x is not None]) >= 2
+                    and len([x for x in res["settings"][0]["values"][k] if x is not None]) >= 2)
         lines = ["### %s" % title[0].upper() + title[1:], "",
                  "n = %d members a setting (s0 x (1 + 1e-4 k)); median [min - max] (n where it happened); "
-                 "against the first setting: the median difference's 95 %% interval, p (exact Mann-Whitney) and the verdict." % a.members, ""]
+                 "against the first setting: the median difference's 95 %% interval, p (exact Mann-Whitney) and the verdict "
+                 "(beyond the spread: p < 0.05 and the interval excludes 0; with %d comparisons in the table about %.1f of them "
+                 "pass p < 0.05 by chance, so a difference is strong only where p < 0.05/%d, Bonferroni)." % (a.members, tests, 0.05 * tests, tests), ""]
         head = "| metric | " + " | ".join(s["label"] for s in res["settings"]) + " |"
         lines += [head, "|" + "---|" * (len(res["settings"]) + 1)]
         res["judged"] = {}
@@ -165,10 +177,12 @@ def main():
                 if j > 0 and len(v) >= 2 and len([x for x in res["settings"][0]["values"][k] if x is not None]) >= 2:
                     r = ec.judge_values(k, res["settings"][0]["values"][k], s["values"][k])
                     lo, hi = r["median_difference_ci95"]
-                    verdict = "**beyond the spread**" if r["differ_beyond_spread"] else "within the spread"
+                    strong = r["differ_beyond_spread"] and r["p_value"] < 0.05 / max(tests, 1)
+                    verdict = ("**beyond the spread, also after Bonferroni**" if strong else "beyond the spread at p < 0.05 only"
+                               if r["differ_beyond_spread"] else "within the spread")
                     cell += "; %s to %s, p = %.2g: %s" % (fmt(lo), fmt(hi), r["p_value"], verdict)
                     res["judged"].setdefault(k, []).append({"setting": s["label"], "ci95": [lo, hi], "p": r["p_value"],
-                                                            "differ": r["differ_beyond_spread"]})
+                                                            "differ": r["differ_beyond_spread"], "bonferroni": strong})
                 row.append(cell)
             lines.append(" | ".join(row) + " |")
         lines += ["", "Commands (each an ensemble; wall time of the whole ensemble, %d rank(s)):" % a.ranks, ""]

@@ -1,5 +1,6 @@
 #include "app/ensemble.hpp"
 
+#include "app/checkpoint.hpp"
 #include "app/options.hpp"
 #include "app/simulation.hpp"
 #include "app/summary.hpp"
@@ -145,7 +146,57 @@ bool exists(const std::string &p) {
 std::string member_dir(const std::string &root, PetscInt k) { return root + "/member_" + std::to_string((long long)k); }
 
 enum Outcome { kNotRun = -1, kDone = 0, kGuard = 1, kStopped = 2, kError = 3 };
+
+// What a finished member ran with: its model options and its end (a resume keeps a member only
+// when these are the same now), for member_k/ensemble_member.txt.
+std::string member_record_options() {
+  std::string s = model_options_text();
+  for (const char *o : {"-ts_max_time", "-ts_max_steps"}) {
+    char v[256] = "";
+    PetscBool set = PETSC_FALSE;
+    PetscOptionsGetString(NULL, NULL, o, v, sizeof(v), &set);
+    s += std::string(o + 1) + " " + (set ? v : "(not set)") + "\n";
+  }
+  return s;
+}
+
+// member_k/ensemble_member.txt: "outcome: end|guard", "message: ...", then the options.
+struct MemberRecord {
+  bool have = false;
+  Outcome outcome = kNotRun;
+  std::string message, options;
+};
+MemberRecord read_member_record(const std::string &dir) {
+  MemberRecord r;
+  FILE *f = std::fopen((dir + "/ensemble_member.txt").c_str(), "r");
+  if (!f)
+    return r;
+  std::string text;
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof(buf), f)) > 0;)
+    text.append(buf, n);
+  std::fclose(f);
+  const size_t a = text.find('\n'), b = a == std::string::npos ? a : text.find('\n', a + 1);
+  if (b == std::string::npos || text.compare(0, 9, "outcome: ") || text.compare(a + 1, 9, "message: "))
+    return r;
+  r.have = true;
+  r.outcome = text.compare(9, a - 9, "end") == 0 ? kDone : kGuard;
+  r.message = text.substr(a + 10, b - a - 10);
+  r.options = text.substr(b + 1);
+  return r;
+}
 const size_t kMsg = 480; // a member's message, as it travels to rank 0
+
+PetscErrorCode write_whole(const std::string &path, const std::string &text) {
+  PetscFunctionBeginUser;
+  const std::string part = path + ".partial";
+  FILE *f = std::fopen(part.c_str(), "w");
+  PetscCheck(f, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", part.c_str());
+  const bool ok = std::fputs(text.c_str(), f) >= 0;
+  PetscCheck(std::fclose(f) == 0 && ok, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot write %s", part.c_str());
+  PetscCheck(std::rename(part.c_str(), path.c_str()) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot rename %s", part.c_str());
+  PetscFunctionReturn(0);
+}
 
 // Member k on this rank's group: its options set, run whole, the outcome and its message.
 PetscErrorCode run_member(MPI_Comm sub, const EnsembleOptions &e, const std::string &root, PetscInt k, Outcome *out,
@@ -156,9 +207,10 @@ PetscErrorCode run_member(MPI_Comm sub, const EnsembleOptions &e, const std::str
   msg->clear();
   bool restart = false;
   if (e.resume) {
-    if (exists(dir + "/summary.txt")) { // finished before: kept as it is
-      *out = kDone;
-      *msg = "kept";
+    const MemberRecord rec = read_member_record(dir);
+    if (rec.have) { // finished before (ensemble_run checked it ran with these options): kept as it is
+      *out = rec.outcome;
+      *msg = rec.message;
       PetscFunctionReturn(0);
     }
     restart = exists(dir + "/checkpoint.h5");
@@ -174,6 +226,10 @@ PetscErrorCode run_member(MPI_Comm sub, const EnsembleOptions &e, const std::str
     PetscCall(PetscOptionsSetValue(NULL, "-test_trip_step", "20"));
   else
     PetscCall(PetscOptionsClearValue(NULL, "-test_trip_step"));
+  int subrank;
+  PetscCallMPI(MPI_Comm_rank(sub, &subrank));
+  if (subrank == 0) // this member runs again: its record of an earlier finish goes
+    std::remove((dir + "/ensemble_member.txt").c_str());
   console_prefix("[member " + std::to_string((long long)k) + "] ");
   forget_error();
   PetscErrorCode ierr;
@@ -197,6 +253,9 @@ PetscErrorCode run_member(MPI_Comm sub, const EnsembleOptions &e, const std::str
     *out = kError;
     *msg = recorded_error();
   }
+  if ((*out == kDone || *out == kGuard) && subrank == 0) // the member's own record, for a resume
+    PetscCall(write_whole(dir + "/ensemble_member.txt", std::string("outcome: ") + (*out == kDone ? "end" : "guard") + "\nmessage: " +
+                                                           *msg + "\n" + member_record_options()));
   PetscFunctionReturn(0);
 }
 
@@ -348,17 +407,6 @@ Aggregate aggregate(const EnsembleOptions &e, const std::string &root, const std
   return a;
 }
 
-PetscErrorCode write_whole(const std::string &path, const std::string &text) {
-  PetscFunctionBeginUser;
-  const std::string part = path + ".partial";
-  FILE *f = std::fopen(part.c_str(), "w");
-  PetscCheck(f, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", part.c_str());
-  const bool ok = std::fputs(text.c_str(), f) >= 0;
-  PetscCheck(std::fclose(f) == 0 && ok, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot write %s", part.c_str());
-  PetscCheck(std::rename(part.c_str(), path.c_str()) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot rename %s", part.c_str());
-  PetscFunctionReturn(0);
-}
-
 } // namespace
 
 PetscErrorCode ensemble_help(MPI_Comm comm) {
@@ -391,6 +439,28 @@ PetscErrorCode ensemble_run(const std::vector<std::string> &args, const std::str
   PetscCall(app.set_from_options(world));
   PetscCall(e.set_from_options(world));
   const std::string root = app.output_dir;
+  if (e.resume) // a finished member is kept only if it ran with this command's options (its own s0 factor, ...)
+    for (PetscInt k = 0; k < e.size; ++k) {
+      const MemberRecord rec = read_member_record(member_dir(root, k));
+      if (!rec.have)
+        continue;
+      for (const auto &kv : member_options(e, k))
+        PetscCall(PetscOptionsSetValue(NULL, kv.first.c_str(), kv.second.c_str()));
+      const std::string now = member_record_options();
+      if (rec.options != now) {
+        std::string first; // the first line that differs
+        size_t i = 0;
+        while (i < now.size() && i < rec.options.size() && now[i] == rec.options[i])
+          ++i;
+        const size_t l0 = rec.options.rfind('\n', i ? i - 1 : 0);
+        const size_t from = i == 0 || l0 == std::string::npos ? 0 : l0 + 1;
+        first = rec.options.substr(from, rec.options.find('\n', from) - from);
+        SETERRQ(world, PETSC_ERR_USER_INPUT,
+                "-ensemble_resume: %s finished with other options (its '%s' differs from this command's); allowed: the "
+                "command that started the ensemble, or a new ensemble without -ensemble_resume",
+                member_dir(root, k).c_str(), first.c_str());
+      }
+    }
   // groups of R ranks: R chosen as the fewest ranks that still use every rank (the most groups
   // that divide the rank count, at most one a member)
   int R = (int)e.ranks;

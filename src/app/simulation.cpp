@@ -241,7 +241,9 @@ static PetscErrorCode check_unused_options(MPI_Comm comm) {
 
 PetscErrorCode sim_setup(Simulation &s) {
   PetscBool help;
+  PetscLogDouble t0, t1;
   PetscFunctionBeginUser;
+  PetscCall(PetscTime(&t0));
   PetscCall(PetscLogStagePush(g_ev.setup));
   PetscCall(s.opt.set_from_options(s.model.comm));
   PetscCall(s.ckpt.set_from_options(s.model.comm, s.opt.output_dir));
@@ -267,6 +269,8 @@ PetscErrorCode sim_setup(Simulation &s) {
   PetscCall(setup_ts(s));
   PetscCall(check_unused_options(s.model.comm));
   PetscCall(PetscLogStagePop());
+  PetscCall(PetscTime(&t1));
+  s.setup_s = t1 - t0;
   PetscFunctionReturn(0);
 }
 
@@ -279,8 +283,8 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
   PartialFile sum;
   PetscCall(sum.open(m.comm, s.opt.output_dir + "/summary.txt"));
   if (FILE *f = sum.fp()) { // a summary of the run for scripts (key: value)
-    std::fprintf(f, "scene: %s\npoints: %zu\nbonds: %zu\nsetup_points_max_rank: %zu\nsteps: %d\nwall_s: %.3f\ndt_s: %.6e\ndt_crit_s: %.6e\n",
-                 s.opt.scene.c_str(), m.bonds.n_global, m.bonds.pairs_global, m.setup_points_max, (int)steps, wall, m.step.dt,
+    std::fprintf(f, "scene: %s\npoints: %zu\nbonds: %zu\nsetup_points_max_rank: %zu\nsteps: %d\nwall_s: %.3f\nsetup_s: %.3f\ndt_s: %.6e\ndt_crit_s: %.6e\n",
+                 s.opt.scene.c_str(), m.bonds.n_global, m.bonds.pairs_global, m.setup_points_max, (int)steps, wall, s.setup_s, m.step.dt,
                  m.step.dt_crit);
     std::fprintf(f,
                  "dt_limit: %s\ndt_lanczos_s: %.6e\nlanczos_iterations: %d\ndt_lattice_s: %.6e\ndt_silling_askari_s: %.6e\n"

@@ -20,6 +20,7 @@ struct Simulation {
   TS ts = nullptr;
   std::vector<Monitor *> monitors; // owned by the TS (destroyed with it)
   PetscLogDouble t_wall0 = 0;
+  double setup_s = 0; // wall seconds of sim_setup (options, lattice, partition, bonds, the stable step, TS)
   Checkpointer ckpt;
   std::vector<std::string> args; // the command line, for the resume command
   bool interrupted = false;      // stopped by a signal, checkpoint written (exit kExitInterrupted)

@@ -11,7 +11,9 @@
   ranks a member (members in turn) against the run on 2 ranks.  The members differ from each
   other (the s0 factors 1e-4 apart change which bond breaks first: a chaotic process).
 * A member that trips a guard (-test_trip_member, a test's stand-in) is named in ensemble.json
-  and left out of its statistics, the others finish; exit status 3.
+  and left out of its statistics, the others finish; exit status 3.  Resumed when every member
+  is done, each is kept as it ended; resumed with another end time, refused (a finished member
+  ran with other options).
 * Stopped as by SIGTERM (-test_stop_step: the same code path), exit status 75, the printed
   command with -ensemble_resume resumes it: ensemble.csv byte for byte as the ensemble run
   without a stop, every metric but the wall-clock ones equal.
@@ -28,7 +30,7 @@ from icepd_test import *
 
 MPI = ["mpiexec", "--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
 SMOKE = ["-scene", "cylinder_penetration_smoke", "-monitor_progress", "0"]
-WALL = {"wall_s", "ms_per_step", "wall_s_per_simulated_s", "pair_bond_updates_per_s", "peak_rss_mb_max_rank",
+WALL = {"wall_s", "setup_s", "ms_per_step", "wall_s_per_simulated_s", "pair_bond_updates_per_s", "peak_rss_mb_max_rank",
         "peak_rss_mb_min_rank", "peak_rss_mb_rank0"}
 
 
@@ -99,6 +101,15 @@ check("the others finished and are the statistics", e4["finished"] == 2 and e4["
       and e4["metrics"]["steps"]["values"][1] is None)
 check("its output up to the guard is written", os.path.exists(os.path.join(d4, "member_1", "load.csv")))
 check("the report names it", "member 1 stopped by a guard" in p.stdout)
+TRIP = [*SMOKE, "-ensemble_size", "3", "-test_trip_member", "1", "-output_dir", d4]
+p = mpirun(2, *TRIP, "-ts_max_time", "0.05", "-ensemble_resume", expect=3)
+e4b = json.load(open(os.path.join(d4, "ensemble.json")))
+check("resumed when all are done: every member kept, the tripped one still out", e4b["member_runs"] == e4["member_runs"]
+      and e4b["metrics"]["steps"] == e4["metrics"]["steps"])
+p = mpirun(2, *TRIP, "-ts_max_time", "0.06", "-ensemble_resume", expect=1)
+err = [l for l in p.stderr.splitlines() if l.startswith("icepd: error")]
+check("a resume with another end refused, naming the member and the option", len(err) == 1 and "-ensemble_resume" in err[0]
+      and "member_0" in err[0] and "ts_max_time 0.05" in err[0], " | ".join(err))
 
 # 4. stopped and resumed
 d5 = outdir("ensemble_stop")
