@@ -10,7 +10,7 @@ exceeds fracture's own spread.
 Each setting runs as `mpiexec -n R build/bin/icepd -scene SCENE -ensemble_size N -output_dir
 DIR/STUDY/LABEL -write_fields 0 -monitor_progress 0 OPTIONS` (members side by side, one rank
 each; the default variation, s0 times 1 + 1e-4 k; a setting two studies share runs once).  Per setting the metrics as median [min - max]
-(n); per setting after the first its difference from the first: the median difference's 95 %
+(n); per setting after the first its difference from the first (the spacing series: from the previous, the next coarser): the median difference's 95 %
 interval and p, and the verdict (beyond the spread when p < 0.05 and the interval excludes 0).
 The sheets' load metrics come from load.csv (every 10th step) with a 10 ms running mean, as
 postprocess/sheet_report.py reads them (summary.txt's body0_peak_N is the largest |F| of any
@@ -28,17 +28,19 @@ import ensemble_compare as ec  # noqa: E402
 SHEET = [("peak_10ms_kN", "load peak, 10 ms mean (kN)"), ("peak_10ms_time_s", "its time (s)"),
          ("cracks_first_radial_time_s", "first radial crack (s)"), ("cracks_max_radial", "most radial cracks"),
          ("cracks_closed_time_s", "ring closed (s)"), ("broken_bonds", "broken bonds")]
-SUB = [("peak_10ms_kN", "load peak, 10 ms mean (kN)"), ("peak_10ms_time_s", "its time (s)"),
+SUB = [("sail_peak_kN", "the sail's peak, 10 ms mean, before 0.5 s (kN)"), ("sail_peak_time_s", "its time (s)"),
+       ("sail_through_time_s", "the sail through: the load below 5 % of its peak (s)"),
+       ("hull_peak_kN", "the hull's peak, 10 ms mean, from 0.5 s (kN)"), ("hull_peak_time_s", "its time (s)"),
        ("broken_bonds", "broken bonds")]
 BEAM = [("supports_peak_kN", "peak, both lower supports (kN)"), ("supports_peak_time_s", "its time (s)"),
         ("first_break_kN", "load at the first broken bond (kN)"), ("broken_bonds", "broken bonds")]
 STUDIES = {
     # the cylinder's spacing series
-    "cyl_spacing": ("the cylinder's spacing series (Table 1 ice, today's preset at each spacing)", SHEET, [
-        ("dx = 0.05 m", "cylinder_penetration_dx050", []),
-        ("dx = 0.033 m", "cylinder_penetration_dx033", [])]),
-    "cyl_spacing_fine": ("the cylinder at the finer spacings (dx = 0.025 m; the paper's 0.02 m after the speed work)", SHEET, [
-        ("dx = 0.025 m", "cylinder_penetration_dx025", [])]),
+    # each spacing against the next coarser one: a trend only where every step exceeds the spread
+    "cyl_spacing": ("the cylinder's spacing series (Table 1 ice, today's preset at each spacing), each against the next coarser",
+                    SHEET, [("dx = 0.05 m", "cylinder_penetration_dx050", []),
+                            ("dx = 0.033 m", "cylinder_penetration_dx033", []),
+                            ("dx = 0.025 m", "cylinder_penetration_dx025", [])], "previous"),
     "cyl_step": ("the step fraction on the cylinder at dx = 0.05 m", SHEET, [
         ("0.75 of the limit (preset)", "cylinder_penetration_dx050", []),
         ("0.6", "cylinder_penetration_dx050", ["-pd_dt_safety", "0.6"]),
@@ -54,12 +56,12 @@ STUDIES = {
         ("none (the seed's model)", "cylinder_penetration_dx050", []),
         ("-pd_s0_scatter 0.1", "cylinder_penetration_dx050", ["-pd_s0_scatter", "0.1"])]),
     "sub_step": ("the step fraction on the SUBOFF smoke sheet (mass scaled 400)", SUB, [
-        ("0.75 of the limit (preset)", "submarine_surfacing_smoke", []),
-        ("0.6", "submarine_surfacing_smoke", ["-pd_dt_safety", "0.6"]),
+        ("0.6 of the limit (preset)", "submarine_surfacing_smoke", []),
+        ("0.75", "submarine_surfacing_smoke", ["-pd_dt_safety", "0.75"]),
         ("0.9", "submarine_surfacing_smoke", ["-pd_dt_safety", "0.9"])]),
     "sub_precision": ("the bond kernel's precision on the SUBOFF smoke sheet", SUB, [
-        ("single (preset)", "submarine_surfacing_smoke", []),
-        ("double", "submarine_surfacing_smoke", ["-pd_bond_precision", "double"])]),
+        ("double (preset)", "submarine_surfacing_smoke", []),
+        ("single", "submarine_surfacing_smoke", ["-pd_bond_precision", "single"])]),
     "beam_scatter": ("the calibrated beam at dx = 0.04 m, with and without a strength scatter (the same mean s0)", BEAM, [
         ("none (the seed's model)", "four_point_bending_calibrated_dx040", []),
         ("-pd_s0_scatter 0.1", "four_point_bending_calibrated_dx040", ["-pd_s0_scatter", "0.1"])]),
@@ -93,6 +95,17 @@ def member_metrics(d, keys):
         f = running_mean(t, np.abs(load["body0_Fz_N"]), 0.01)
         i = int(np.argmax(f))
         out["peak_10ms_kN"], out["peak_10ms_time_s"] = f[i] / 1e3, t[i]
+    if "sail_peak_kN" in out:  # SUBOFF: the sail's stage before 0.5 s, the hull's after
+        f = running_mean(t, np.abs(load["body0_Fz_N"]), 0.01)
+        early = np.nonzero(t < 0.5)[0]
+        i = early[int(np.argmax(f[early]))]
+        out["sail_peak_kN"], out["sail_peak_time_s"] = f[i] / 1e3, t[i]
+        low = np.nonzero((np.arange(len(t)) > i) & (f < 0.05 * f[i]))[0]
+        out["sail_through_time_s"] = t[low[0]] if len(low) else None
+        late = np.nonzero(t >= 0.5)[0]
+        if len(late):
+            j = late[int(np.argmax(f[late]))]
+            out["hull_peak_kN"], out["hull_peak_time_s"] = f[j] / 1e3, t[j]
     if "supports_peak_kN" in out:  # the beam's lower supports: bodies 0 and 1 push up
         f = np.abs(load["body0_Fz_N"] + load["body1_Fz_N"])
         i = int(np.argmax(f))
@@ -135,7 +148,8 @@ def main():
     icepd = os.path.join(ROOT, "build", "bin", "icepd")
     mpi = ["mpiexec", "--oversubscribe", "-n", str(a.ranks)] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
     for study in a.studies:
-        title, keys, settings = STUDIES[study]
+        title, keys, settings = STUDIES[study][:3]
+        against = STUDIES[study][3] if len(STUDIES[study]) > 3 else "first"
         print("== %s: %s (load average %s)" % (study, title, loadavg()), flush=True)
         res = {"study": study, "title": title, "members": a.members, "settings": []}
         for label, scene, opts in settings:
@@ -159,13 +173,15 @@ def main():
             res["settings"].append({"label": label, "command": shown, "folder": d, "wall_s": ens["wall_s"],
                                     "stopped": stopped, "values": {k: [v[k] for v in vals] for k, _ in keys}})
         # the table
-        tests = sum(1 for k, _ in keys for s in res["settings"][1:] if len([x for x in s["values"][k] if x is not None]) >= 2
-                    and len([x for x in res["settings"][0]["values"][k] if x is not None]) >= 2)
+        ref = lambda j: res["settings"][j - 1 if against == "previous" else 0]
+        have = lambda v: len([x for x in v if x is not None]) >= 2
+        tests = sum(1 for k, _ in keys for j, s in enumerate(res["settings"]) if j and have(s["values"][k]) and have(ref(j)["values"][k]))
         lines = ["### %s" % title[0].upper() + title[1:], "",
                  "n = %d members a setting (s0 x (1 + 1e-4 k)); median [min - max] (n where it happened); "
-                 "against the first setting: the median difference's 95 %% interval, p (exact Mann-Whitney) and the verdict "
+                 "against the %s setting: the median difference's 95 %% interval, p (exact Mann-Whitney) and the verdict "
                  "(beyond the spread: p < 0.05 and the interval excludes 0; with %d comparisons in the table about %.1f of them "
-                 "pass p < 0.05 by chance, so a difference is strong only where p < 0.05/%d, Bonferroni)." % (a.members, tests, 0.05 * tests, tests), ""]
+                 "pass p < 0.05 by chance, so a difference is strong only where p < 0.05/%d, Bonferroni)." % (
+                     a.members, "previous" if against == "previous" else "first", tests, 0.05 * tests, tests), ""]
         head = "| metric | " + " | ".join(s["label"] for s in res["settings"]) + " |"
         lines += [head, "|" + "---|" * (len(res["settings"]) + 1)]
         res["judged"] = {}
@@ -174,10 +190,10 @@ def main():
             for j, s in enumerate(res["settings"]):
                 v = [x for x in s["values"][k] if x is not None]
                 cell = "%s [%s - %s] (%d)" % (fmt(np.median(v)), fmt(min(v)), fmt(max(v)), len(v)) if v else "never (0 of %d)" % len(s["values"][k])
-                if j > 0 and len(v) >= 2 and len([x for x in res["settings"][0]["values"][k] if x is not None]) >= 2:
-                    r = ec.judge_values(k, res["settings"][0]["values"][k], s["values"][k])
+                if j > 0 and len(v) >= 2 and have(ref(j)["values"][k]):
+                    r = ec.judge_values(k, ref(j)["values"][k], s["values"][k])
                     lo, hi = r["median_difference_ci95"]
-                    strong = r["differ_beyond_spread"] and r["p_value"] < 0.05 / max(tests, 1)
+                    strong = bool(r["differ_beyond_spread"] and r["p_value"] < 0.05 / max(tests, 1))
                     verdict = ("**beyond the spread, also after Bonferroni**" if strong else "beyond the spread at p < 0.05 only"
                                if r["differ_beyond_spread"] else "within the spread")
                     cell += "; %s to %s, p = %.2g: %s" % (fmt(lo), fmt(hi), r["p_value"], verdict)
