@@ -134,6 +134,13 @@ for n in (1, 2, 3):
     mpirun(n, *SMOKE, "-ts_max_time", "0.01", "-pd_s0_scatter", "0.1", "-pd_s0_scatter_seed", "5", "-output_dir", dn)
     dig.append(json.load(open(os.path.join(dn, "summary.json")))["s0_scatter_digest"])
 check("scatter digest the same on 1, 2 and 3 ranks", len(set(dig)) == 1, " ".join(dig))
+dv = outdir("vary_strength")
+mpirun(2, *SMOKE, "-ts_max_time", "0.01", "-ensemble_size", "2", "-pd_s0_scatter", "0.1", "-output_dir", dv)
+ev = json.load(open(os.path.join(dv, "ensemble.json")))
+dg = [json.load(open(os.path.join(dv, "member_%d" % k, "summary.json")))["s0_scatter_digest"] for k in (0, 1)]
+check("with a scatter the default varies s0 and the draw: each member its own seed and digest",
+      ev["vary"] == ["s0", "strength"] and all("-pd_s0_scatter_seed" in m["options"] for m in ev["member_runs"]) and dg[0] != dg[1],
+      " ".join(dg))
 full, part = outdir("scatter_full"), outdir("scatter_part")
 SC = SMOKE + ["-ts_max_time", "0.2", "-pd_s0_scatter", "0.1"]
 run(*SC, "-output_dir", full)
