@@ -62,6 +62,8 @@ STUDIES = {
     "sub_precision": ("the bond kernel's precision on the SUBOFF smoke sheet", SUB, [
         ("double (preset)", "submarine_surfacing_smoke", []),
         ("single", "submarine_surfacing_smoke", ["-pd_bond_precision", "single"])]),
+    "beam_table1": ("the main scene: the beam at dx = 0.04 m with Table 1's s0 = 0.0015", BEAM, [
+        ("Table 1 (preset)", "four_point_bending_dx040", [])]),
     "beam_scatter": ("the calibrated beam at dx = 0.04 m, with and without a strength scatter (the same mean s0)", BEAM, [
         ("none (the seed's model)", "four_point_bending_calibrated_dx040", []),
         ("-pd_s0_scatter 0.1", "four_point_bending_calibrated_dx040", ["-pd_s0_scatter", "0.1"])]),
