@@ -20,10 +20,8 @@ import argparse, json, math, os, subprocess, sys, time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "postprocess"))
 import crack_angles as ca  # noqa: E402
-
-
-def loadavg():
-    return open("/proc/loadavg").read().split()[0]
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+from ensemble_study import loadavg, mpiexec  # noqa: E402
 
 
 def main():
@@ -37,7 +35,7 @@ def main():
     ap.add_argument("--reuse", action="store_true")
     a = ap.parse_args()
     icepd = os.path.join(ROOT, "build", "bin", "icepd")
-    mpi = ["mpiexec", "--oversubscribe", "-n", "2"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
+    mpi = mpiexec(2)
     rows = []
     print("load average %s" % loadavg(), flush=True)
     for ang in [float(x) for x in a.angles.split(",")]:

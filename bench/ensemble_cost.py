@@ -16,10 +16,8 @@ only ratios measured in one invocation are compared.  A benchmark, not a test.
 import argparse, json, os, subprocess, sys, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-def loadavg():
-    return open("/proc/loadavg").read().split()[0]
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+from ensemble_study import loadavg, mpiexec  # noqa: E402
 
 
 def main():
@@ -30,7 +28,7 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "output", "ensemble_cost"))
     a = ap.parse_args()
     icepd = os.path.join(ROOT, "build", "bin", "icepd")
-    mpi = ["mpiexec", "--oversubscribe", "-n", "2"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
+    mpi = mpiexec(2)
     base = ["-scene", a.scene, "-ts_max_time", str(a.end), "-monitor_progress", "0", "-write_fields", "0"]
     factors = ["%.17g" % (1 + 1e-4 * k) for k in range(a.members)]
     res = {}

@@ -74,6 +74,11 @@ def loadavg():
     return open("/proc/loadavg").read().split()[0]
 
 
+def mpiexec(n):
+    """The launcher for n ranks (as root, OpenMPI wants to be told)."""
+    return ["mpiexec", "--oversubscribe", "-n", str(n)] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
+
+
 def running_mean(t, v, width):
     dt = np.median(np.diff(t)) if len(t) > 1 else 1.0
     k = max(1, int(round(width / dt)))
@@ -148,7 +153,7 @@ def main():
     if not 2 <= a.members <= 40:
         sys.exit("ensemble_study: --members %d: allowed 2 to 40" % a.members)
     icepd = os.path.join(ROOT, "build", "bin", "icepd")
-    mpi = ["mpiexec", "--oversubscribe", "-n", str(a.ranks)] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
+    mpi = mpiexec(a.ranks)
     for study in a.studies:
         title, keys, settings = STUDIES[study][:3]
         against = STUDIES[study][3] if len(STUDIES[study]) > 3 else "first"
