@@ -37,7 +37,7 @@ BEAM = [("supports_peak_kN", "peak, both lower supports (kN)"), ("supports_peak_
 STUDIES = {
     # the cylinder's spacing series
     # each spacing against the next coarser one: a trend only where every step exceeds the spread
-    "cyl_spacing": ("the cylinder's spacing series (Table 1 ice, today's preset at each spacing), each against the next coarser",
+    "cyl_spacing": ("the cylinder's spacing series (Table 1 ice, the preset at each spacing), each against the next coarser",
                     SHEET, [("dx = 0.05 m", "cylinder_penetration_dx050", []),
                             ("dx = 0.033 m", "cylinder_penetration_dx033", []),
                             ("dx = 0.025 m", "cylinder_penetration_dx025", [])], "previous"),
