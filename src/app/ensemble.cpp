@@ -479,9 +479,10 @@ PetscErrorCode ensemble_run(const std::vector<std::string> &args, const std::str
   std::string vary;
   for (const std::string &v : e.vary)
     vary += (vary.empty() ? "" : ",") + v;
-  PetscCall(PetscPrintf(world,
-                        "IcePD ensemble: %d members of %s varying %s, %d side by side on %d rank(s) each; members in %s/member_k\n",
-                        (int)e.size, scene.c_str(), vary.c_str(), groups, R, root.c_str()));
+  const std::string layout = groups > 1 ? std::to_string(groups) + " side by side on " + std::to_string(R) + " rank(s) each"
+                                          : "one at a time on " + std::to_string(R) + " rank(s)";
+  PetscCall(PetscPrintf(world, "IcePD ensemble: %d members of %s varying %s, %s; members in %s/member_k\n", (int)e.size,
+                        scene.c_str(), vary.c_str(), layout.c_str(), root.c_str()));
 
   std::vector<int> outcome(e.size, kNotRun);
   std::vector<char> msgs((size_t)e.size * kMsg, 0);
