@@ -60,11 +60,8 @@ void BondSystem::set_constants(const Material &mat, const IceLattice &lat) {
     w *= c;
   kp.cb = cb_tab.data();
   kp.s0 = s0;
-  if (scatter.on()) { // code q breaks at s0 (fmin + (q - 1) step): fma(q, s0b, s0a)
-    const double step = (scatter.fmax - scatter.fmin) / 254.0;
-    kp.s0b = s0 * step;
-    kp.s0a = s0 * (scatter.fmin - step);
-  }
+  if (scatter.on())
+    scatter.thresholds(s0, &kp.s0a, &kp.s0b);
   kp.xi = xi_tab.data();
   kp.inv_xi = inv_xi_tab.data();
 }
@@ -140,7 +137,7 @@ PetscErrorCode BondSystem::draw_strengths(MPI_Comm comm, size_t n_own, const Dec
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums, 3, MPI_UINT64_T, MPI_SUM, comm)); // the digest wraps: order-free
   scatter_pairs = sums[0];
   scatter_digest = sums[2];
-  scatter_mean = sums[0] ? scatter.factor(1) + ((double)sums[1] / (double)sums[0] - 1.0) * (scatter.fmax - scatter.fmin) / 254.0 : 1.0;
+  scatter_mean = sums[0] ? scatter.factor((double)sums[1] / (double)sums[0]) : 1.0; // the mean code's factor: exact, rank-free
   PetscCall(PetscPrintf(comm,
                         "IcePD strength scatter: each bond's s0 times a Weibull factor (modulus %.3g, coefficient of variation "
                         "%g, seed %d), %g to %g in 255 steps; over the %llu intact pairs a mean factor %.5f, digest %016llx\n",

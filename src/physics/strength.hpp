@@ -21,8 +21,14 @@ struct StrengthScatter {
   double fmin = 1, fmax = 1; // the factors of codes 1 and 255 (the law's 1e-4 and 1 - 1e-4 quantiles)
   uint64_t seed = 0;
   bool on() const { return cov > 0; }
-  // the factor of code q (1..255)
-  double factor(int q) const { return fmin + (q - 1) * (fmax - fmin) / 254.0; }
+  // the factor of code q (1..255; a fractional q, e.g. a mean code, between them)
+  double factor(double q) const { return fmin + (q - 1) * (fmax - fmin) / 254.0; }
+  // The kernels' constants for critical stretch s0: code q breaks at s0 factor(q) = fma(q, *b, *a).
+  void thresholds(double s0, double *a, double *b) const {
+    const double step = (fmax - fmin) / 254.0;
+    *b = s0 * step;
+    *a = s0 * (fmin - step);
+  }
 };
 
 // The law with coefficient of variation cov (0 < cov <= 0.5) and seed.

@@ -46,6 +46,12 @@ int main() {
   check_below("another seed, another draw: codes the same in 1000 bonds", 1000 - differ, 50, "255 codes, about 1/30 equal by chance");
   check_close("code 1's factor is the law's 1e-4 quantile", w.factor(1), w.fmin, 1e-15, "by construction");
   check_close("code 255's factor is the law's 1 - 1e-4 quantile", w.factor(255), w.fmax, 1e-15, "by construction");
+  {
+    double a, b;
+    w.thresholds(2e-3, &a, &b);
+    check_close("code 1 breaks at s0 times its factor", std::fma(1.0, b, a), 2e-3 * w.factor(1), 1e-15, "rounding of one fma");
+    check_close("code 200 breaks at s0 times its factor", std::fma(200.0, b, a), 2e-3 * w.factor(200), 1e-14, "rounding of one fma");
+  }
   check_true("no scatter: every bond code 1", strength_code(strength_scatter_make(0, 0), 5, 9) == 1);
   return finish("test_strength");
 }

@@ -101,10 +101,7 @@ static void check_lattice(int nz, bool thin, bool scatter = false) {
   p.xi = xi.data();
   p.inv_xi = ixi.data();
   p.s0 = 2e-3;
-  if (scatter) { // as BondSystem::set_constants: code q breaks at s0 (fmin + (q - 1) step)
-    const double step = (law.fmax - law.fmin) / 254.0;
-    p.s0b = p.s0 * step, p.s0a = p.s0 * (law.fmin - step);
-  }
+  if (scatter) law.thresholds(p.s0, &p.s0a, &p.s0b); // as BondSystem::set_constants
   LatticeSweep sw;
   lattice_sweep_build(sw, st, n_own, n, ijk, g, p, vol[0]);
   check_true("the sweep holds every intact bond of the CSR rows", sw.bonds == g.intact());
