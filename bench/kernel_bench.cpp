@@ -62,6 +62,16 @@ int main(int argc, char **argv) {
     LatticeSweep sw;
     lattice_sweep_build(sw, st, n, n, pts, g, p, dx * dx * dx);
     const double bs = time_kernel([&] { lattice_sweep_forces(sw, n, g, y4.data(), f4.data(), &over); });
+    // the kernel's work: (vector of W cells, stencil direction) iterations, and the share of their
+    // lanes that are a bond (each pair is computed from both ends)
+    auto iterations = [](const LatticeSweep &s) {
+      double it = 0;
+      for (const SweepRun &r : s.runs) it += (double)((r.c1 - r.c0 + s.W - 1) / s.W) * (r.e1 - r.e0);
+      return it;
+    };
+    const double iters = iterations(sw);
+    std::printf("kernel_bench: sweep: %.4g iterations of %d lanes, %.3f ns each; lanes that hold a bond: %.1f %%\n", iters, sw.W,
+                1e9 * bs / iters, 100.0 * 2 * pairs / (sw.W * iters));
     double err = 0, scale = 0;
     for (size_t i = 0; i < 4 * n; ++i) err = std::max(err, std::fabs(f4[i] - fref[i])), scale = std::max(scale, std::fabs(fref[i]));
     std::printf("kernel_bench: sweep: best of %d: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f ns/pair, %.2f x the "
@@ -76,6 +86,8 @@ int main(int argc, char **argv) {
       std::printf("kernel_bench: sweep, single precision: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f x the CSR "
                   "kernel; max force difference %.2e of the largest\n",
                   1e3 * bf, pairs / bf / 1e6, best / bf, e2 / scale);
+      const double itf = iterations(sf);
+      std::printf("kernel_bench: sweep, single precision: %.4g iterations of %d lanes, %.3f ns each\n", itf, sf.W, 1e9 * bf / itf);
     }
     std::printf("kernel_bench: load average %.2f\n", [] { double l[1]; return getloadavg(l, 1) == 1 ? l[0] : -1.0; }());
   }

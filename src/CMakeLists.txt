@@ -16,6 +16,10 @@
 #     monitors     TS monitors, one context each                                  (model, metrics, io)
 #     app          scene presets, the orchestration                               (everything)
 set(ICEPD_KERNEL_FLAGS -O3 -fopenmp-simd -fno-math-errno)
+# the sweep's fused multiply-adds are the ones its code writes (std::fma, _mm512_fmadd), none the
+# compiler picks: its variants (with and without the energy, vectorized or not) then give the
+# same forces bit for bit
+set_source_files_properties(bonds/sweep.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 function(icepd_layer name)
   cmake_parse_arguments(L "" "" "SOURCES;DEPENDS;LINK" ${ARGN})
@@ -100,6 +104,9 @@ set_target_properties(kernel_bench_portable PROPERTIES RUNTIME_OUTPUT_DIRECTORY 
 add_executable(icepd_stl tools/icepd_stl.cpp) # meshes for the tests and example scenes; checks a user's mesh
 target_link_libraries(icepd_stl PRIVATE icepd_structures)
 set_target_properties(icepd_stl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_executable(core_rates ${CMAKE_SOURCE_DIR}/bench/core_rates.cpp) # the clock and the 512-bit rates, for bench/sweep_roof.py
+target_compile_options(core_rates PRIVATE -O2)
+set_target_properties(core_rates PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_executable(mesh_bench ${CMAKE_SOURCE_DIR}/bench/mesh_bench.cpp) # distance queries: analytic SUBOFF against its mesh
 target_link_libraries(mesh_bench PRIVATE icepd_structures)
 target_compile_options(mesh_bench PRIVATE -O3)

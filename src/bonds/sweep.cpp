@@ -1,6 +1,8 @@
 #include "bonds/sweep.hpp"
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -91,23 +93,21 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
   if (n_local) bounds(ijk, n_local, lo, hi);
   int64_t ext[3];
   for (int a = 0; a < 3; ++a) ext[a] = (int64_t)hi[a] - lo[a] + 1, sw.lo[a] = lo[a];
-  // Axis order.  The sweep skips the out-of-grid partners along the two slower axes, so only the
-  // fastest axis's wrap-around is swept masked (|d| / n of its lanes).  A thin grid (shortest
-  // extent at most 2 reach + 1: a sheet a few layers thick, where most offsets leave the grid
-  // through its faces) puts that axis slowest and the longest fastest; any other keeps the longest
-  // slowest, so a bond's two ends stay close in memory (measured on the dx = 0.02 beam: the
-  // shortest-slowest order there ran at 0.67 to 0.73 of the speed).
+  // Axis order and runs.  The sweep clips the partners that leave the grid along the axes a run
+  // spans one line of, so only the fastest axis's wrap-around is swept masked.  Rows (shortest
+  // axis slowest, longest fastest, a run a row, both slower axes clipped) waste the fewest lanes;
+  // slabs (longest slowest, a run a slab, the slowest axis clipped) keep a cell's partners within
+  // fewer lines, which matters once rows are long and many: rows unless both shorter extents
+  // exceed 32 cells and the shortest 2 reach + 1 (measured with kernel_bench: the 216 x 18 x 20
+  // beam ran at 1.08 times the slabs' speed in rows, a 100 x 40 x 40 block at 0.96).
   int order[3] = {0, 1, 2};
   std::sort(order, order + 3, [&](int a, int b) { return ext[a] > ext[b] || (ext[a] == ext[b] && a < b); });
-  sw.thin = n_local && ext[order[2]] <= 2 * st.reach + 1;
-  if (sw.thin) std::swap(order[0], order[2]);
+  sw.rows = n_local && (ext[order[2]] <= 2 * st.reach + 1 || ext[order[1]] <= 32);
+  if (sw.rows) std::swap(order[0], order[2]);
   for (int a = 0; a < 3; ++a) sw.perm[a] = order[a], sw.n[a] = std::max<int64_t>(ext[order[a]], 0);
   sw.cells = sw.n[0] * sw.n[1] * sw.n[2];
   sw.offset.clear();
   sw.shift.clear();
-  sw.lo0.clear(), sw.hi0.clear(), sw.lo1.clear(), sw.hi1.clear();
-  sw.cbvv.clear();
-  sw.inv_xi.clear();
   sw.fidx.assign(st.offsets.size(), -1);
   int64_t maxs = 0;
   for (size_t k = 0; k < st.offsets.size(); ++k) {
@@ -117,19 +117,12 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
     sw.offset.push_back(d);
     const int64_t s = ((int64_t)d[sw.perm[0]] * sw.n[1] + d[sw.perm[1]]) * sw.n[2] + d[sw.perm[2]];
     sw.shift.push_back(s);
-    const int64_t d0 = d[sw.perm[0]], d1 = d[sw.perm[1]];
-    sw.lo0.push_back(std::max<int64_t>(0, -d0)), sw.hi0.push_back(std::max<int64_t>(0, sw.n[0] - std::max<int64_t>(0, d0)));
-    sw.lo1.push_back(std::max<int64_t>(0, -d1)), sw.hi1.push_back(std::max<int64_t>(0, sw.n[1] - std::max<int64_t>(0, d1)));
     maxs = std::max<int64_t>(maxs, s < 0 ? -s : s);
-    const int d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    sw.cbvv.push_back(p.cb[d2] * vol * vol);
-    sw.inv_xi.push_back(p.inv_xi[d2]);
   }
   // Every partner the sweep reads lies within margin cells of the grid's ends: the clipped axes
   // keep it inside, an unclipped one (the fastest; on a thick grid the middle one too) reaches
-  // past an end by at most reach of its lines.  (A pad of the largest shift, as before, was 1.6
-  // times the cells of a five-layer rank's part, all zeroed every step.)
-  const int64_t margin = sw.thin ? st.reach : (int64_t)st.reach * (sw.n[2] + 1);
+  // past an end by at most reach of its lines; a run's last vector reads up to 15 cells past it.
+  const int64_t margin = sw.rows ? st.reach : (int64_t)st.reach * (sw.n[2] + 1);
   sw.pad = std::min(maxs, margin) + 64;
   const int64_t tot = sw.cells + 2 * sw.pad;
   sw.point_of.assign(tot, -1);
@@ -138,27 +131,20 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
     sw.cell_of[i] = sw.cell(ijk[i]);
     sw.point_of[sw.at(sw.cell_of[i])] = (int32_t)i;
   }
-  // the per-cell arrays: double X, F, tmp; or single U, Ff, tmpf and double X, which holds the
-  // lattice coordinates of every cell until it becomes Xref (below)
+  // the per-cell arrays: double X; or single U and double X, which holds the lattice coordinates
+  // of every cell until it becomes Xref (below)
   {
-    std::vector<size_t> elem(single ? 12 : 9, sizeof(double));
+    std::vector<size_t> elem(single ? 6 : 3, sizeof(double));
     if (single)
-      for (int k = 3; k < 12; ++k) elem[k] = sizeof(float);
-    elem.push_back(sw.offset.size()); // active: a byte per forward offset and cell
+      for (int k = 3; k < 6; ++k) elem[k] = sizeof(float);
     const std::vector<char *> at = sw.pool.carve((size_t)tot, elem);
     auto view = [&](auto &arr, int k) { arr.p = reinterpret_cast<decltype(arr.p)>(at[k]), arr.len = (size_t)tot; };
     for (int a = 0; a < 3; ++a) {
-      sw.X[a] = {}, sw.F[a] = {}, sw.tmp[a] = {}, sw.Xref[a] = {}, sw.U[a] = {}, sw.Ff[a] = {}, sw.tmpf[a] = {};
+      sw.X[a] = {}, sw.Xref[a] = {}, sw.U[a] = {};
       view(sw.X[a], a);
-      if (single)
-        view(sw.U[a], 3 + a), view(sw.Ff[a], 6 + a), view(sw.tmpf[a], 9 + a);
-      else
-        view(sw.F[a], 3 + a), view(sw.tmp[a], 6 + a);
+      if (single) view(sw.U[a], 3 + a);
     }
-    view(sw.active, (int)elem.size() - 1);
-    sw.active.len = sw.offset.size() * (size_t)tot;
   }
-  sw.flag.assign(tot, 0);
   sw.own.assign(tot, 0);
   for (size_t i = 0; i < n_own; ++i)
     sw.own[sw.at(sw.cell_of[i])] = 1;
@@ -175,6 +161,9 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
     sw.X[sw.perm[2]][c] = (double)q2;
   }
   const size_t K = sw.offset.size();
+  // the intact bonds by forward offset and forward end (a byte each: 1, or the bond's strength
+  // code), from which the runs' lane masks are made below
+  std::vector<uint8_t> active((size_t)K * tot, 0);
   sw.active_count.assign(K, 0);
   sw.bonds = 0;
   for (size_t i = 0; i < n_own; ++i)
@@ -187,7 +176,7 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
         from = sw.cell_of[j];
       }
       const int k = sw.fidx[st.lookup(d)];
-      sw.active[(size_t)k * tot + sw.at(from)] = g.q.empty() ? 1 : g.q[b]; // a scatter: the bond's strength code
+      active[(size_t)k * tot + sw.at(from)] = g.q.empty() ? 1 : g.q[b]; // a scatter: the bond's strength code
       ++sw.active_count[k];
       ++sw.bonds;
     }
@@ -197,8 +186,6 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
   sw.single = single;
   const LatticeFrame f = frame ? *frame : LatticeFrame{};
   sw.dx = f.dx;
-  sw.xilen.clear();
-  for (int a = 0; a < 3; ++a) sw.xif[a].clear();
   if (single) {
     for (int64_t c = 0; c < tot; ++c) { // X holds lattice coordinates here; they become positions in place
       double x[3];
@@ -206,282 +193,446 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
       for (int a = 0; a < 3; ++a) sw.X[a][c] = x[a];
     }
     for (int a = 0; a < 3; ++a) sw.Xref[a] = sw.X[a], sw.X[a] = {};
-    for (const Ijk &d : sw.offset) {
-      double v[3], r2 = 0;
+  }
+  // The entries: every direction of the stencil (both signs of each forward offset that some bond
+  // uses), in the stencil's order, so a point's sum runs in that order on any partition.
+  struct Dir {
+    SweepEntry e;
+    int g0, g1; // components along the grid's slowest and middle axes
+  };
+  std::vector<Dir> dirs;
+  for (size_t j = 0; j < st.offsets.size(); ++j) {
+    const Ijk &d = st.offsets[j];
+    const bool fw = forward(d);
+    const Ijk dn = {-d[0], -d[1], -d[2]};
+    const int k = fw ? sw.fidx[j] : sw.fidx[st.lookup(dn)];
+    if (!sw.active_count[k]) continue;
+    const int d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    Dir dr;
+    SweepEntry &e = dr.e;
+    e.dir = (int32_t)j;
+    e.s = fw ? sw.shift[k] : -sw.shift[k];
+    e.a = (int64_t)k * tot + (fw ? 0 : -sw.shift[k]); // a backward bond's byte sits at its partner, the forward end
+    e.cb = p.cb[d2] * vol * vol;
+    e.ix = p.inv_xi[d2];
+    e.ew = 0.25 * e.cb / e.ix;
+    e.xi2 = 1.0 / (e.ix * e.ix);
+    e.qmax = (1.0 + p.s0) * (1.0 + p.s0) * e.xi2;
+    if (single) {
+      double v[3];
       f.vector(d, v);
-      for (int a = 0; a < 3; ++a) sw.xif[a].push_back((float)v[a]), r2 += (double)d[a] * d[a];
-      sw.xilen.push_back((float)(std::sqrt(r2) * f.dx));
+      for (int a = 0; a < 3; ++a) e.xi[a] = (float)v[a];
+      e.L = (float)(std::sqrt((double)d2) * f.dx);
+      e.L2 = e.L * e.L;
+      e.iL = 1.0f / e.L;
+      e.cbf = (float)e.cb;
+      e.ewf = 0.25 * e.cb * (double)e.L;
     }
+    dr.g0 = d[sw.perm[0]], dr.g1 = d[sw.perm[1]];
+    dirs.push_back(dr);
+  }
+  // The runs: rows (both slower axes clipped) or slabs (the slowest axis clipped); runs with the
+  // same clipping share one list.
+  sw.entries.clear();
+  sw.runs.clear();
+  std::map<std::array<int64_t, 4>, std::pair<uint32_t, uint32_t>> lists;
+  auto list_for = [&](int64_t a0, int64_t b0, int64_t a1, int64_t b1) { // partner index ranges [a, b] allowed
+    const std::array<int64_t, 4> key = {std::max<int64_t>(a0, -st.reach), std::min<int64_t>(b0, st.reach),
+                                        std::max<int64_t>(a1, -st.reach), std::min<int64_t>(b1, st.reach)};
+    auto it = lists.find(key);
+    if (it != lists.end()) return it->second;
+    const uint32_t e0 = (uint32_t)sw.entries.size();
+    for (const Dir &dr : dirs)
+      if (dr.g0 >= key[0] && dr.g0 <= key[1] && dr.g1 >= key[2] && dr.g1 <= key[3]) sw.entries.push_back(dr.e);
+    return lists[key] = {e0, (uint32_t)sw.entries.size()};
+  };
+  auto add_run = [&](int64_t c0, int64_t c1, std::pair<uint32_t, uint32_t> l) {
+    c0 += sw.pad, c1 += sw.pad;
+    bool any = false;
+    for (int64_t c = c0; c < c1 && !any; ++c) any = sw.own[c];
+    if (any && l.first < l.second) sw.runs.push_back({c0, c1, l.first, l.second});
+  };
+  const int64_t slab = sw.n[1] * sw.n[2];
+  for (int64_t q0 = 0; q0 < sw.n[0]; ++q0) {
+    if (!sw.rows) {
+      add_run(q0 * slab, (q0 + 1) * slab, list_for(-q0, sw.n[0] - 1 - q0, -st.reach, st.reach));
+      continue;
+    }
+    for (int64_t q1 = 0; q1 < sw.n[1]; ++q1)
+      add_run(q0 * slab + q1 * sw.n[2], q0 * slab + (q1 + 1) * sw.n[2], list_for(-q0, sw.n[0] - 1 - q0, -q1, sw.n[1] - 1 - q1));
+  }
+  // The lane masks, in the order the kernel reads them: per run, per vector of W cells, per entry,
+  // bit l = an intact bond from the vector's owned cell l in the entry's direction (and with a
+  // scatter the bonds' codes, a byte per lane, in the same order).  A stream: the kernel reads it
+  // once a step from start to end (per-offset rows of bytes were read 257 rows at a time, each
+  // row at its own place, and missed the caches in a whole run: docs/performance.md).
+  sw.W = single ? 16 : 8;
+  const int W = sw.W;
+  size_t recs = 0;
+  for (SweepRun &r : sw.runs) r.m0 = recs, recs += (size_t)((r.c1 - r.c0 + W - 1) / W) * (r.e1 - r.e0);
+  sw.bits.assign(recs, 0);
+  sw.codes.assign(sw.scatter ? recs * W : 0, 0);
+  sw.run_of.assign(tot, -1);
+  for (size_t ri = 0; ri < sw.runs.size(); ++ri) {
+    const SweepRun &r = sw.runs[ri];
+    const uint32_t ne = r.e1 - r.e0;
+    for (int64_t c = r.c0; c < r.c1; ++c) sw.run_of[c] = (int32_t)ri;
+    for (int64_t v = 0; r.c0 + v * W < r.c1; ++v)
+      for (uint32_t k = 0; k < ne; ++k) {
+        const SweepEntry &e = sw.entries[r.e0 + k];
+        const size_t m = r.m0 + (size_t)v * ne + k;
+        for (int l = 0; l < W; ++l) {
+          const int64_t c = r.c0 + v * W + l;
+          if (c >= r.c1 || !sw.own[c] || !active[e.a + c]) continue;
+          sw.bits[m] |= (uint16_t)(1u << l);
+          if (sw.scatter) sw.codes[m * W + l] = active[e.a + c];
+        }
+      }
   }
 }
 
-// The pair forces t of one offset onto both ends, in two passes (a shift shorter than a vector
-// would make one loop's lanes collide): F[c] += t[c], F[c + s] -= t[c].
-template <class T, class A>
-static void add_to_both_ends(SweepArray<A> *F, const T *__restrict tx, const T *__restrict ty, const T *__restrict tz, int64_t s,
-                             int64_t c0, int64_t c1) {
-  A *__restrict fx = F[0].data(), *__restrict fy = F[1].data(), *__restrict fz = F[2].data();
-#pragma omp simd
-  for (int64_t c = c0; c < c1; ++c) {
-    fx[c] += tx[c];
-    fy[c] += ty[c];
-    fz[c] += tz[c];
-  }
-#pragma omp simd
-  for (int64_t c = c0; c < c1; ++c) {
-    fx[c + s] -= tx[c];
-    fy[c + s] -= ty[c];
-    fz[c + s] -= tz[c];
+// A bond past s0 seen from an owned cell: (the cell, its partner's cell), padded grid indices.
+using SweepHits = std::vector<std::pair<int64_t, int64_t>>;
+
+// The sums of one vector of cells onto their points' rows of f4 (owned lanes only).
+template <class T, int W>
+static void put_forces(const LatticeSweep &sw, int64_t c, unsigned lanes, const T *fx, const T *fy, const T *fz, double *f4) {
+  for (int l = 0; l < W; ++l)
+    if ((lanes >> l) & 1u) {
+      const int64_t i = sw.point_of[c + l];
+      f4[4 * i] = (double)fx[l], f4[4 * i + 1] = (double)fy[l], f4[4 * i + 2] = (double)fz[l];
+    }
+}
+
+[[maybe_unused]] static void note_hits(SweepHits &hits, int64_t c, int64_t s, unsigned past) {
+  for (; past; past &= past - 1) {
+    const int l = __builtin_ctz(past);
+    hits.push_back({c + l, c + l + s});
   }
 }
 
-// How every offset's sweep ends: with E its strain energy (Eq. 3: 1/2 c V^2 |xi| s^2 times
-// (own_i + own_j) / 2, summed) and its largest stretch into the totals; its pair forces onto both
-// ends unless some pair reached s0 and a pass with the marks follows (FLAG is that pass); the
-// count past s0.
-template <bool E, bool FLAG, class T, class A>
-static int offset_done(SweepArray<A> *F, const T *tx, const T *ty, const T *tz, int64_t s, int64_t c0, int64_t c1, int nover,
-                       double energy, double stretch_max, double *e, double *smax) {
-  if constexpr (E) {
-    *e += energy;
-    *smax = std::max(*smax, stretch_max);
-  }
-  if (FLAG || !nover)
-    add_to_both_ends(F, tx, ty, tz, s, c0, c1);
-  return nover;
+// Room for a run's worst case of noted bonds past s0: one record per (vector of W cells, entry).
+[[maybe_unused]] static size_t sweep_run_capacity(const LatticeSweep &sw, int W) {
+  size_t most = 1;
+  for (const SweepRun &r : sw.runs) most = std::max(most, (size_t)((r.c1 - r.c0 + W - 1) / W) * (r.e1 - r.e0));
+  return most;
 }
 
-// One forward offset over cells [c0, c1) of the padded grid: pair forces into tmp, then onto both
-// ends in two passes (measured: 2.3 times faster than one loop updating both ends, which a shift
-// shorter than a vector would also forbid).  Returns how many active pairs reached s0.  E: also
-// add the pairs' strain energy to *e (Eq. 3: 1/2 c s^2 |xi| V_i V_j, half for a pair with a ghost).
-// FLAG: also mark those pairs in flag (a byte store a pair, so only on a second pass over a run
-// that has some: that pass rewrites the pair forces from the same arithmetic, so the forces and the
-// marks come from one stretch per bond).
 #if ICEPD_SWEEP_AVX512
 // GCC 12's own intrinsics start from _mm512_undefined_pd(), which -Wuninitialized flags wherever
 // they are inlined (a false positive in its headers, not in this code)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-// lanes(c, mask, whole) over [c0, c1) in vectors of W cells: whole ones with plain loads and stores
-// (whole = std::true_type), then the tail with masked ones
-template <int W, class Mask, class F> static void in_vectors(int64_t c0, int64_t c1, F &&lanes) {
-  int64_t c = c0;
-  for (; c + W <= c1; c += W) lanes(c, (Mask)~0u, std::true_type{});
-  if (c < c1) lanes(c, (Mask)((1u << (c1 - c)) - 1), std::false_type{});
+
+// The sums of one vector of cells onto their points' rows of f4 (owned lanes), by scatter: the
+// kernel's loops hold no call (every vector register is caller-saved, and GCC 12 then kept the
+// sums in memory across the entry loop, a store and a reload on each bond's chain: measured 0.66
+// of the speed).
+static inline void put_forces_avx512(const LatticeSweep &sw, int64_t c, __mmask8 lanes, __m512d fx, __m512d fy, __m512d fz, double *f4) {
+  const __m256i i4 = _mm256_slli_epi32(_mm256_maskz_loadu_epi32(lanes, sw.point_of.data() + c), 2);
+  _mm512_mask_i32scatter_pd(f4, lanes, i4, fx, 8);
+  _mm512_mask_i32scatter_pd(f4 + 1, lanes, i4, fy, 8);
+  _mm512_mask_i32scatter_pd(f4 + 2, lanes, i4, fz, 8);
+}
+static inline void put_forces_avx512(const LatticeSweep &sw, int64_t c, __mmask16 lanes, __m512 fx, __m512 fy, __m512 fz, double *f4) {
+  for (int h = 0; h < 2; ++h) {
+    const __mmask8 m = (__mmask8)(lanes >> (8 * h));
+    const __m256i i4 = _mm256_slli_epi32(_mm256_maskz_loadu_epi32(m, sw.point_of.data() + c + 8 * h), 2);
+    _mm512_mask_i32scatter_pd(f4, m, i4, _mm512_cvtps_pd(h ? _mm512_extractf32x8_ps(fx, 1) : _mm512_castps512_ps256(fx)), 8);
+    _mm512_mask_i32scatter_pd(f4 + 1, m, i4, _mm512_cvtps_pd(h ? _mm512_extractf32x8_ps(fy, 1) : _mm512_castps512_ps256(fy)), 8);
+    _mm512_mask_i32scatter_pd(f4 + 2, m, i4, _mm512_cvtps_pd(h ? _mm512_extractf32x8_ps(fz, 1) : _mm512_castps512_ps256(fz)), 8);
+  }
 }
 
-// The same sweep as the loop below, written for AVX-512 because the compiler has no vector form of
-// an approximate reciprocal square root in double: 1/|xi + eta| from vrsqrt14pd (relative error
-// below 2^-14) and two Newton steps y <- y + y (1/2 - q y^2 / 2) (the correction
-// added last, so the step rounds once more, not twice; error 1.5 e^2: 2^-14 -> 5.6e-9 ->
-// 4.7e-17, below double's half ulp 1.1e-16, so the result is within a few ulp of 1 / sqrt(q)), and
-// |xi + eta| = q y.  That replaces a square root and a division, the two slowest instructions of
-// the loop (kernel_bench, docs/performance.md).  Every variant (energy, marks) takes the same
-// arithmetic, so forces and the bonds past s0 do not depend on which monitors run.
-template <bool E, bool FLAG, bool Q>
-static int sweep_offset_avx512(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
-  const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
-  const uint8_t *act = sw.active.data() + k * (size_t)tot;
-  const uint8_t *own = sw.own.data();
+// The bonds past s0 a run noted, as (cell << 32 | entry << 16 | lanes), onto hits (after the run:
+// no call inside it, as above).
+static void note_run_hits(SweepHits &hits, const SweepEntry *e0, const uint64_t *pe, size_t np) {
+  for (size_t k = 0; k < np; ++k) {
+    const int64_t c = (int64_t)(pe[k] >> 32);
+    note_hits(hits, c, e0[(pe[k] >> 16) & 0xffffu].s, (unsigned)(pe[k] & 0xffffu));
+  }
+}
+
+// The sweep in double, written for AVX-512 because the compiler has no vector form of an
+// approximate reciprocal square root in double: y0 = vrsqrt14pd(q) (relative error below 2^-14),
+// h = 1 - q y0^2, and 1/|xi + eta| = y0 (1 + h/2 + 3h^2/8 + 5h^3/16) (the series of (1 - h)^-1/2;
+// its first omitted term, 35h^4/128 below 2^-53 x 0.27, is under double's half ulp), so the
+// result is within a few ulp of 1 / sqrt(q); the stretch is q y0 p / |xi| - 1.  That replaces a
+// square root and a division, the two slowest instructions of the loop.  Every variant (energy)
+// takes the same arithmetic, so forces and the bonds past s0 do not depend on which monitors run.
+template <bool E, bool Q>
+static void sweep_double_avx512(const LatticeSweep &sw, double *f4, SweepHits &hits, double *e, double *smax) {
   const double *x = sw.X[0].data(), *y = sw.X[1].data(), *z = sw.X[2].data();
-  double *tx = sw.tmp[0].data(), *ty = sw.tmp[1].data(), *tz = sw.tmp[2].data();
-  [[maybe_unused]] uint8_t *flag = sw.flag.data();
-  const __m512d ix = _mm512_set1_pd(sw.inv_xi[k]), cb = _mm512_set1_pd(sw.cbvv[k]), s0 = _mm512_set1_pd(sw.s0);
-  [[maybe_unused]] const __m512d s0a = _mm512_set1_pd(sw.s0a), s0b = _mm512_set1_pd(sw.s0b);
-  const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
+  const uint8_t *own = sw.own.data();
+  const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5), c2 = _mm512_set1_pd(0.375), c3 = _mm512_set1_pd(0.3125);
+  const __m512d s0 = _mm512_set1_pd(sw.s0);
+  [[maybe_unused]] const __m512d s0a = _mm512_set1_pd(sw.s0a), s0b = _mm512_set1_pd(sw.s0b), s0a1 = _mm512_set1_pd(1.0 + sw.s0a);
+  const __m128i ones = _mm_set1_epi8(-1);
   __m512d w = _mm512_setzero_pd(), sm = _mm512_set1_pd(-1e300);
-  int nover = 0;
-  auto lanes = [&](int64_t c, __mmask8 m, auto whole) {
-    constexpr bool W = decltype(whole)::value;
-    auto load = [&](const double *a) { return W ? _mm512_loadu_pd(a) : _mm512_maskz_loadu_pd(m, a); };
-    auto store = [&](double *a, __m512d v) { W ? _mm512_storeu_pd(a, v) : _mm512_mask_storeu_pd(a, m, v); };
-    const __m512d dx = _mm512_sub_pd(load(x + c + s), load(x + c));
-    const __m512d dy = _mm512_sub_pd(load(y + c + s), load(y + c));
-    const __m512d dz = _mm512_sub_pd(load(z + c + s), load(z + c));
-    const __m512d q = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
-    // a lane masked off (tail) has q = 0 (rsqrt gives inf, then NaN): it is never selected below
-    __m512d r1 = _mm512_rsqrt14_pd(q);
-    const __m512d hq = _mm512_mul_pd(half, q);
-    r1 = _mm512_fmadd_pd(r1, _mm512_fnmadd_pd(_mm512_mul_pd(hq, r1), r1, half), r1);
-    r1 = _mm512_fmadd_pd(r1, _mm512_fnmadd_pd(_mm512_mul_pd(hq, r1), r1, half), r1); // 1 / |xi + eta|
-    const __m512d st = _mm512_fmsub_pd(_mm512_mul_pd(q, r1), ix, one);                  // Eq. 4
-    const __m128i a8 = _mm_loadl_epi64((const __m128i *)(act + c));
-    const __mmask8 on = _mm_test_epi8_mask(a8, _mm_set1_epi8(-1)) & m;
-    __m512d thr = s0; // a scatter: the bond's own s0, fma(q, s0b, s0a) with q its active byte
-    if constexpr (Q) thr = _mm512_fmadd_pd(_mm512_cvtepi32_pd(_mm256_cvtepu8_epi32(a8)), s0b, s0a);
-    const __mmask8 intact = _mm512_cmp_pd_mask(st, thr, _CMP_LT_OQ) & on; // Eq. 6: no force once s reaches s0
-    const __mmask8 past = on & (__mmask8)~intact;
-    nover += __builtin_popcount((unsigned)past);
-    if constexpr (FLAG)
-      for (int l = 0; l < 8; ++l)
-        if ((m >> l) & 1) flag[c + l] = (past >> l) & 1;
-    const __m512d t = _mm512_maskz_mul_pd(intact, cb, _mm512_sub_pd(ix, r1)); // Eq. 2 times V_i V_j, over |eta + xi|
-    store(tx + c, _mm512_mul_pd(t, dx));
-    store(ty + c, _mm512_mul_pd(t, dy));
-    store(tz + c, _mm512_mul_pd(t, dz));
-    if constexpr (E) {
-      const __m512d oi = _mm512_cvtepi32_pd(_mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)(own + c))));
-      const __m512d oj = _mm512_cvtepi32_pd(_mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)(own + c + s))));
-      w = _mm512_mask_add_pd(w, intact, w, _mm512_mul_pd(_mm512_add_pd(oi, oj), _mm512_mul_pd(st, st)));
-      sm = _mm512_mask_max_pd(sm, intact, sm, Q ? _mm512_mul_pd(st, _mm512_div_pd(s0, thr)) : st);
+  std::vector<uint64_t> pend(sweep_run_capacity(sw, 8));
+  uint64_t *__restrict pe = pend.data(); // the run's bonds past s0
+  for (const SweepRun &r : sw.runs) {
+    const SweepEntry *e0 = sw.entries.data() + r.e0;
+    const uint32_t ne = r.e1 - r.e0;
+    size_t np = 0;
+    for (int64_t c = r.c0; c < r.c1; c += 8) {
+      const unsigned tail = c + 8 <= r.c1 ? 0xffu : (1u << (r.c1 - c)) - 1u;
+      const __mmask8 mine = _mm_test_epi8_mask(_mm_loadl_epi64((const __m128i *)(own + c)), ones) & (__mmask8)tail;
+      const size_t m = r.m0 + (size_t)((c - r.c0) / 8) * ne; // this vector's lane masks
+      if (!mine) continue;
+      const uint16_t *bits = sw.bits.data() + m;
+      [[maybe_unused]] const uint8_t *codes = Q ? sw.codes.data() + 8 * m : nullptr;
+      const __m512d xo = _mm512_loadu_pd(x + c), yo = _mm512_loadu_pd(y + c), zo = _mm512_loadu_pd(z + c);
+      __m512d fx = _mm512_setzero_pd(), fy = _mm512_setzero_pd(), fz = _mm512_setzero_pd();
+      for (uint32_t k = 0; k < ne; ++k) {
+        const SweepEntry *en = e0 + k;
+        const int64_t s = en->s;
+        const __m512d dx = _mm512_sub_pd(_mm512_loadu_pd(x + c + s), xo);
+        const __m512d dy = _mm512_sub_pd(_mm512_loadu_pd(y + c + s), yo);
+        const __m512d dz = _mm512_sub_pd(_mm512_loadu_pd(z + c + s), zo);
+        const __m512d q = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
+        // a vacant partner may sit where q = 0 (rsqrt gives inf, then NaN): its lane has no bond
+        const __m512d y0 = _mm512_rsqrt14_pd(q), qy = _mm512_mul_pd(q, y0);
+        const __m512d h = _mm512_fnmadd_pd(qy, y0, one);
+        const __m512d pp = _mm512_fmadd_pd(_mm512_fmadd_pd(_mm512_fmadd_pd(h, c3, c2), h, half), h, one);
+        const __m512d ix = _mm512_set1_pd(en->ix);
+        const __m512d r1 = _mm512_mul_pd(y0, pp); // 1 / |xi + eta|
+        const __mmask8 on = _cvtu32_mask8(bits[k]);
+        [[maybe_unused]] __m128i a8;
+        if constexpr (Q) a8 = _mm_loadl_epi64((const __m128i *)(codes + 8 * k));
+        // Eq. 6: no force once s reaches s0, i.e. once |xi + eta|^2 reaches ((1 + s0) |xi|)^2 (a scatter:
+        // the bond's own s0, fma(q, s0b, s0a) with q its active byte)
+        __m512d qmax = _mm512_set1_pd(en->qmax);
+        if constexpr (Q) {
+          const __m512d u = _mm512_fmadd_pd(_mm512_cvtepi32_pd(_mm256_cvtepu8_epi32(a8)), s0b, s0a1);
+          qmax = _mm512_mul_pd(_mm512_mul_pd(u, u), _mm512_set1_pd(en->xi2));
+        }
+        const __mmask8 intact = _mm512_mask_cmp_pd_mask(on, q, qmax, _CMP_LT_OQ);
+        // noted, not pushed (a call here would make every vector register a spill: none is saved
+        // across one), and behind a branch (a store at an index that each compare moves held the
+        // loop at 0.72 of the speed)
+        if (__builtin_expect(on != intact, 0)) pe[np++] = (uint64_t)c << 32 | (uint64_t)k << 16 | (uint32_t)(on & (__mmask8)~intact);
+        const __m512d t = _mm512_maskz_mul_pd(intact, _mm512_set1_pd(en->cb), _mm512_sub_pd(ix, r1)); // Eq. 2 times V_i V_j, over |xi + eta|
+        fx = _mm512_fmadd_pd(t, dx, fx);
+        fy = _mm512_fmadd_pd(t, dy, fy);
+        fz = _mm512_fmadd_pd(t, dz, fz);
+        if constexpr (E) { // Eq. 3, half the pair's energy at each end
+          const __m512d st = _mm512_fmsub_pd(_mm512_mul_pd(qy, ix), pp, one); // Eq. 4
+          [[maybe_unused]] __m512d thr = s0;
+          if constexpr (Q) thr = _mm512_fmadd_pd(_mm512_cvtepi32_pd(_mm256_cvtepu8_epi32(a8)), s0b, s0a);
+          w = _mm512_mask3_fmadd_pd(_mm512_mul_pd(st, st), _mm512_set1_pd(en->ew), w, intact);
+          sm = _mm512_mask_max_pd(sm, intact, sm, Q ? _mm512_mul_pd(st, _mm512_div_pd(s0, thr)) : st);
+        }
+      }
+      put_forces_avx512(sw, c, mine, fx, fy, fz, f4);
     }
-  };
-  in_vectors<8, __mmask8>(c0, c1, lanes);
-  return offset_done<E, FLAG>(sw.F, tx, ty, tz, s, c0, c1, nover, E ? 0.25 * sw.cbvv[k] / sw.inv_xi[k] * _mm512_reduce_add_pd(w) : 0.0,
-                              E ? _mm512_reduce_max_pd(sm) : 0.0, e, smax);
+    if (np) note_run_hits(hits, e0, pe, np);
+  }
+  if constexpr (E) *e = _mm512_reduce_add_pd(w), *smax = _mm512_reduce_max_pd(sm);
 }
 
-// sweep_offset_single's arithmetic for AVX-512, 16 lanes: 1/|xi + eta| from vrsqrt14ps and one
-// Newton step (2^-14 -> 3e-9, below float's half ulp 6e-8), |xi + eta| = q y, and 1/(|xi + eta| + |xi|)
-// from vrcp14ps and one Newton step; the stretch num / (|xi| (|xi + eta| + |xi|)) and the force
-// c s / |xi + eta| are the loop's, without its square root and division.
-template <bool E, bool FLAG, bool Q>
-static int sweep_offset_single_avx512(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
-  const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
-  const uint8_t *act = sw.active.data() + k * (size_t)tot;
-  const uint8_t *own = sw.own.data();
+// The single-precision sweep for AVX-512, 16 lanes: 1/|xi + eta| from vrsqrt14ps and one Newton
+// step (2^-14 -> 3e-9, below float's half ulp 6e-8), |xi + eta| = q y, and 1/(|xi + eta| + |xi|)
+// from vrcp14ps and one Newton step; the stretch and the force as the portable loop forms them,
+// without its square root and division.
+template <bool E, bool Q>
+static void sweep_single_avx512(const LatticeSweep &sw, double *f4, SweepHits &hits, double *e, double *smax) {
   const float *ux = sw.U[0].data(), *uy = sw.U[1].data(), *uz = sw.U[2].data();
-  float *tx = sw.tmpf[0].data(), *ty = sw.tmpf[1].data(), *tz = sw.tmpf[2].data();
-  [[maybe_unused]] uint8_t *flag = sw.flag.data();
-  const __m512 xx = _mm512_set1_ps(sw.xif[0][k]), xy = _mm512_set1_ps(sw.xif[1][k]), xz = _mm512_set1_ps(sw.xif[2][k]);
-  const __m512 L = _mm512_set1_ps(sw.xilen[k]), iL = _mm512_set1_ps(1.0f / sw.xilen[k]);
-  const __m512 cb = _mm512_set1_ps((float)sw.cbvv[k]), s0 = _mm512_set1_ps((float)sw.s0);
+  const uint8_t *own = sw.own.data();
+  const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f), s0 = _mm512_set1_ps((float)sw.s0);
   [[maybe_unused]] const __m512 s0a = _mm512_set1_ps((float)sw.s0a), s0b = _mm512_set1_ps((float)sw.s0b);
-  const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f), two = _mm512_set1_ps(2.0f);
+  const __m128i ones = _mm_set1_epi8(-1);
   __m512d w = _mm512_setzero_pd(), sm = _mm512_set1_pd(-1e300);
-  int nover = 0;
-  auto lanes = [&](int64_t c, __mmask16 m, auto whole) {
-    constexpr bool W = decltype(whole)::value;
-    auto load = [&](const float *a) { return W ? _mm512_loadu_ps(a) : _mm512_maskz_loadu_ps(m, a); };
-    auto store = [&](float *a, __m512 v) { W ? _mm512_storeu_ps(a, v) : _mm512_mask_storeu_ps(a, m, v); };
-    const __m512 hx = _mm512_sub_ps(load(ux + c + s), load(ux + c)); // eta
-    const __m512 hy = _mm512_sub_ps(load(uy + c + s), load(uy + c));
-    const __m512 hz = _mm512_sub_ps(load(uz + c + s), load(uz + c));
-    const __m512 ex = _mm512_add_ps(xx, hx), ey = _mm512_add_ps(xy, hy), ez = _mm512_add_ps(xz, hz); // xi + eta
-    const __m512 q = _mm512_fmadd_ps(ez, ez, _mm512_fmadd_ps(ey, ey, _mm512_mul_ps(ex, ex)));
-    __m512 y = _mm512_rsqrt14_ps(q);
-    y = _mm512_fmadd_ps(y, _mm512_fnmadd_ps(_mm512_mul_ps(_mm512_mul_ps(half, q), y), y, half), y); // 1 / |xi + eta|
-    const __m512 a = _mm512_fmadd_ps(q, y, L);                                                     // |xi + eta| + |xi|
-    __m512 z = _mm512_rcp14_ps(a);
-    z = _mm512_fmadd_ps(z, _mm512_fnmadd_ps(a, z, one), z);
-    const __m512 num = _mm512_fmadd_ps(two, _mm512_fmadd_ps(xz, hz, _mm512_fmadd_ps(xy, hy, _mm512_mul_ps(xx, hx))),
-                                       _mm512_fmadd_ps(hz, hz, _mm512_fmadd_ps(hy, hy, _mm512_mul_ps(hx, hx))));
-    const __m512 st = _mm512_mul_ps(_mm512_mul_ps(num, z), iL); // Eq. 4 without cancellation
-    const __m128i a16 = _mm_loadu_si128((const __m128i *)(act + c));
-    const __mmask16 on = _mm_test_epi8_mask(a16, _mm_set1_epi8(-1)) & m;
-    __m512 thr = s0;
-    if constexpr (Q) thr = _mm512_fmadd_ps(_mm512_cvtepi32_ps(_mm512_cvtepu8_epi32(a16)), s0b, s0a);
-    const __mmask16 intact = _mm512_cmp_ps_mask(st, thr, _CMP_LT_OQ) & on;
-    const __mmask16 past = on & (__mmask16)~intact;
-    nover += __builtin_popcount((unsigned)past);
-    if constexpr (FLAG)
-      for (int l = 0; l < 16; ++l)
-        if ((m >> l) & 1) flag[c + l] = (past >> l) & 1;
-    const __m512 t = _mm512_maskz_mul_ps(intact, _mm512_mul_ps(cb, st), y); // Eq. 2 times V_i V_j over |xi + eta|: c s / r
-    store(tx + c, _mm512_mul_ps(t, ex));
-    store(ty + c, _mm512_mul_ps(t, ey));
-    store(tz + c, _mm512_mul_ps(t, ez));
-    if constexpr (E) {
-      const __m512 o = _mm512_cvtepi32_ps(_mm512_add_epi32(_mm512_cvtepu8_epi32(_mm_loadu_si128((const __m128i *)(own + c))),
-                                                           _mm512_cvtepu8_epi32(_mm_loadu_si128((const __m128i *)(own + c + s)))));
-      const __m512 sq = Q ? _mm512_mul_ps(st, _mm512_div_ps(s0, thr)) : st; // a scatter: its share of its own s0
-      const __m512d st_lo = _mm512_cvtps_pd(_mm512_castps512_ps256(st)), st_hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(st, 1));
-      const __m512d sq_lo = _mm512_cvtps_pd(_mm512_castps512_ps256(sq)), sq_hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(sq, 1));
-      const __m512d o_lo = _mm512_cvtps_pd(_mm512_castps512_ps256(o)), o_hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(o, 1));
-      const __mmask8 in_lo = (__mmask8)intact, in_hi = (__mmask8)(intact >> 8);
-      w = _mm512_mask_add_pd(w, in_lo, w, _mm512_mul_pd(o_lo, _mm512_mul_pd(st_lo, st_lo)));
-      w = _mm512_mask_add_pd(w, in_hi, w, _mm512_mul_pd(o_hi, _mm512_mul_pd(st_hi, st_hi)));
-      sm = _mm512_mask_max_pd(sm, in_lo, sm, sq_lo);
-      sm = _mm512_mask_max_pd(sm, in_hi, sm, sq_hi);
+  std::vector<uint64_t> pend(sweep_run_capacity(sw, 16));
+  uint64_t *__restrict pe = pend.data();
+  for (const SweepRun &r : sw.runs) {
+    const SweepEntry *e0 = sw.entries.data() + r.e0;
+    const uint32_t ne = r.e1 - r.e0;
+    size_t np = 0;
+    for (int64_t c = r.c0; c < r.c1; c += 16) {
+      const unsigned tail = c + 16 <= r.c1 ? 0xffffu : (1u << (r.c1 - c)) - 1u;
+      const __mmask16 mine = _mm_test_epi8_mask(_mm_loadu_si128((const __m128i *)(own + c)), ones) & (__mmask16)tail;
+      const size_t m = r.m0 + (size_t)((c - r.c0) / 16) * ne; // this vector's lane masks
+      if (!mine) continue;
+      const uint16_t *bits = sw.bits.data() + m;
+      [[maybe_unused]] const uint8_t *codes = Q ? sw.codes.data() + 16 * m : nullptr;
+      const __m512 uxo = _mm512_loadu_ps(ux + c), uyo = _mm512_loadu_ps(uy + c), uzo = _mm512_loadu_ps(uz + c);
+      __m512 fx = _mm512_setzero_ps(), fy = _mm512_setzero_ps(), fz = _mm512_setzero_ps();
+      // Two stages, software-pipelined: the first (the loads to eta.(2 xi + eta)) of entry k + 1
+      // in program order beside the second (the rest) of entry k, so the scheduler holds fewer
+      // instructions waiting on a long chain (measured: 1.18 times the speed of one stage after
+      // the other)
+      struct Front {
+        __m512 ex, ey, ez, num;
+      };
+      auto front = [&](uint32_t k) {
+        const SweepEntry *en = e0 + k;
+        const int64_t s = en->s;
+        const __m512 xx = _mm512_set1_ps(en->xi[0]), xy = _mm512_set1_ps(en->xi[1]), xz = _mm512_set1_ps(en->xi[2]);
+        const __m512 hx = _mm512_sub_ps(_mm512_loadu_ps(ux + c + s), uxo); // eta
+        const __m512 hy = _mm512_sub_ps(_mm512_loadu_ps(uy + c + s), uyo);
+        const __m512 hz = _mm512_sub_ps(_mm512_loadu_ps(uz + c + s), uzo);
+        Front f;
+        f.ex = _mm512_add_ps(xx, hx), f.ey = _mm512_add_ps(xy, hy), f.ez = _mm512_add_ps(xz, hz); // xi + eta
+        // eta.(2 xi + eta) = 2 xi.eta + eta.eta, with xi + (xi + eta) formed exactly from the same sums
+        // at both ends; |xi + eta|^2 = |xi|^2 + that
+        f.num = _mm512_fmadd_ps(hz, _mm512_add_ps(xz, f.ez), _mm512_fmadd_ps(hy, _mm512_add_ps(xy, f.ey), _mm512_mul_ps(hx, _mm512_add_ps(xx, f.ex))));
+        return f;
+      };
+      auto back = [&](uint32_t k, const Front &f) {
+        const SweepEntry *en = e0 + k;
+        const __m512 fq = _mm512_add_ps(f.num, _mm512_set1_ps(en->L2)), fy0 = _mm512_rsqrt14_ps(fq);
+        const __m512 yv = _mm512_fmadd_ps(fy0, _mm512_fnmadd_ps(_mm512_mul_ps(_mm512_mul_ps(half, fq), fy0), fy0, half), fy0); // 1 / |xi + eta|
+        const __m512 a = _mm512_fmadd_ps(fq, yv, _mm512_set1_ps(en->L));                                                // |xi + eta| + |xi|
+        __m512 zv = _mm512_rcp14_ps(a);
+        zv = _mm512_fmadd_ps(zv, _mm512_fnmadd_ps(a, zv, one), zv);
+        const __m512 st = _mm512_mul_ps(_mm512_mul_ps(f.num, zv), _mm512_set1_ps(en->iL)); // Eq. 4 without cancellation
+        const __mmask16 on = _cvtu32_mask16(bits[k]);
+        [[maybe_unused]] __m128i a16;
+        if constexpr (Q) a16 = _mm_loadu_si128((const __m128i *)(codes + 16 * k));
+        __m512 thr = s0;
+        if constexpr (Q) thr = _mm512_fmadd_ps(_mm512_cvtepi32_ps(_mm512_cvtepu8_epi32(a16)), s0b, s0a);
+        const __mmask16 intact = _mm512_mask_cmp_ps_mask(on, st, thr, _CMP_LT_OQ);
+        if (__builtin_expect(on != intact, 0)) pe[np++] = (uint64_t)c << 32 | (uint64_t)k << 16 | (uint32_t)(on & (__mmask16)~intact);
+        const __m512 t = _mm512_maskz_mul_ps(intact, _mm512_mul_ps(_mm512_set1_ps(en->cbf), st), yv); // Eq. 2 times V_i V_j over |xi + eta|: c s / r
+        fx = _mm512_fmadd_ps(t, f.ex, fx);
+        fy = _mm512_fmadd_ps(t, f.ey, fy);
+        fz = _mm512_fmadd_ps(t, f.ez, fz);
+        if constexpr (E) {
+          const __m512 sq = Q ? _mm512_mul_ps(st, _mm512_div_ps(s0, thr)) : st; // a scatter: its share of its own s0
+          const __m512d st_lo = _mm512_cvtps_pd(_mm512_castps512_ps256(st)), st_hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(st, 1));
+          const __m512d sq_lo = _mm512_cvtps_pd(_mm512_castps512_ps256(sq)), sq_hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(sq, 1));
+          const __m512d ew = _mm512_set1_pd(en->ewf);
+          const __mmask8 in_lo = (__mmask8)intact, in_hi = (__mmask8)(intact >> 8);
+          w = _mm512_mask3_fmadd_pd(_mm512_mul_pd(st_lo, st_lo), ew, w, in_lo);
+          w = _mm512_mask3_fmadd_pd(_mm512_mul_pd(st_hi, st_hi), ew, w, in_hi);
+          sm = _mm512_mask_max_pd(sm, in_lo, sm, sq_lo);
+          sm = _mm512_mask_max_pd(sm, in_hi, sm, sq_hi);
+        }
+      };
+      Front cur = front(0); // a run's list is never empty
+      for (uint32_t k = 0; k + 1 < ne; ++k) {
+        const Front next = front(k + 1);
+        back(k, cur);
+        cur = next;
+      }
+      back(ne - 1, cur);
+      put_forces_avx512(sw, c, mine, fx, fy, fz, f4);
     }
-  };
-  in_vectors<16, __mmask16>(c0, c1, lanes);
-  return offset_done<E, FLAG>(sw.Ff, tx, ty, tz, s, c0, c1, nover,
-                              E ? 0.25 * sw.cbvv[k] * (double)sw.xilen[k] * _mm512_reduce_add_pd(w) : 0.0,
-                              E ? _mm512_reduce_max_pd(sm) : 0.0, e, smax);
+    if (np) note_run_hits(hits, e0, pe, np);
+  }
+  if constexpr (E) *e = _mm512_reduce_add_pd(w), *smax = _mm512_reduce_max_pd(sm);
 }
 #pragma GCC diagnostic pop
 #endif
 
-template <bool E, bool FLAG, bool Q>
-static int sweep_offset(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
+// The portable loops: the same sums, a vector of W cells at a time, the lanes as a loop the
+// compiler vectorizes.  One lane's arithmetic is that of the CSR kernel in double (a square root
+// and a division), and of the AVX-512 loop above in single, without its reciprocal approximations.
+template <bool E, bool Q>
+static void sweep_double(const LatticeSweep &sw, double *f4, SweepHits &hits, double *e, double *smax) {
 #if ICEPD_SWEEP_AVX512
-  return sweep_offset_avx512<E, FLAG, Q>(sw, k, c0, c1, e, smax);
+  return sweep_double_avx512<E, Q>(sw, f4, hits, e, smax);
 #endif
-  const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
-  const uint8_t *__restrict act = sw.active.data() + k * (size_t)tot;
-  const uint8_t *__restrict own = sw.own.data();
+  constexpr int W = 8;
   const double *__restrict x = sw.X[0].data(), *__restrict y = sw.X[1].data(), *__restrict z = sw.X[2].data();
-  double *__restrict tx = sw.tmp[0].data(), *__restrict ty = sw.tmp[1].data(), *__restrict tz = sw.tmp[2].data();
-  [[maybe_unused]] uint8_t *__restrict flag = sw.flag.data();
-  const double ix = sw.inv_xi[k], cb = sw.cbvv[k], s0 = sw.s0, s0a = sw.s0a, s0b = sw.s0b;
-  int nover = 0;
+  const uint8_t *__restrict own = sw.own.data();
+  const double s0 = sw.s0, s0a = sw.s0a, s0b = sw.s0b;
   double w = 0, sm = -1e300;
-#pragma omp simd reduction(+ : nover, w) reduction(max : sm)
-  for (int64_t c = c0; c < c1; ++c) {
-    const double dx = x[c + s] - x[c], dy = y[c + s] - y[c], dz = z[c + s] - z[c];
-    const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double st = r * ix - 1.0;              // Eq. 4
-    const double thr = Q ? std::fma((double)act[c], s0b, s0a) : s0; // a scatter: the bond's own s0
-    const bool on = act[c] != 0, intact = st < thr;                  // Eq. 6: no force once s reaches s0
-    const double t = (on && intact) ? cb * (ix - 1.0 / r) : 0.0; // Eq. 2 times V_i V_j, over |eta + xi|
-    nover += on && !intact;
-    if constexpr (FLAG)
-      flag[c] = on && !intact; // the post-step commits exactly the bonds that carried no force
-    tx[c] = t * dx;
-    ty[c] = t * dy;
-    tz[c] = t * dz;
-    if constexpr (E) {
-      w += (on && intact) ? (double)(own[c] + own[c + s]) * st * st : 0.0;
-      sm = std::max(sm, (on && intact) ? (Q ? st * (s0 / thr) : st) : -1e300);
+  for (const SweepRun &r : sw.runs) {
+    const uint32_t ne = r.e1 - r.e0;
+    for (int64_t c = r.c0; c < r.c1; c += W) {
+      const size_t m = r.m0 + (size_t)((c - r.c0) / W) * ne;
+      const int n = (int)std::min<int64_t>(W, r.c1 - c);
+      double fx[W] = {}, fy[W] = {}, fz[W] = {};
+      for (uint32_t k = 0; k < ne; ++k) {
+        const unsigned bits = sw.bits[m + k];
+        if (!bits) continue;
+        const SweepEntry &en = sw.entries[r.e0 + k];
+        const int64_t s = en.s;
+        const double ix = en.ix, cb = en.cb, ew = en.ew;
+        [[maybe_unused]] const uint8_t *code = Q ? sw.codes.data() + W * (m + k) : nullptr;
+        unsigned past = 0;
+#pragma omp simd reduction(| : past) reduction(+ : w) reduction(max : sm)
+        for (int l = 0; l < W; ++l) {
+          const double dx = x[c + l + s] - x[c + l], dy = y[c + l + s] - y[c + l], dz = z[c + l + s] - z[c + l];
+          const double rr = std::sqrt(std::fma(dz, dz, std::fma(dy, dy, dx * dx)));
+          const double st = std::fma(rr, ix, -1.0);                          // Eq. 4
+          const double thr = Q ? std::fma((double)code[l], s0b, s0a) : s0; // a scatter: the bond's own s0
+          const bool on = (bits >> l) & 1u, intact = on && st < thr;      // Eq. 6: no force once s reaches s0
+          const double t = intact ? cb * (ix - 1.0 / rr) : 0.0;             // Eq. 2 times V_i V_j, over |xi + eta|
+          past |= (unsigned)(on && !intact) << l;
+          fx[l] = std::fma(t, dx, fx[l]), fy[l] = std::fma(t, dy, fy[l]), fz[l] = std::fma(t, dz, fz[l]);
+          if constexpr (E) {
+            w += intact ? ew * st * st : 0.0;
+            sm = std::max(sm, intact ? (Q ? st * (s0 / thr) : st) : -1e300);
+          }
+        }
+        note_hits(hits, c, s, past);
+      }
+      for (int l = 0; l < n; ++l)
+        if (own[c + l]) {
+          const int64_t i = sw.point_of[c + l];
+          f4[4 * i] = fx[l], f4[4 * i + 1] = fy[l], f4[4 * i + 2] = fz[l];
+        }
     }
   }
-  return offset_done<E, FLAG>(sw.F, tx, ty, tz, s, c0, c1, nover, 0.25 * cb / ix * w, sm, e, smax);
+  if constexpr (E) *e = w, *smax = sm;
 }
 
-
-// Single precision, relative-displacement form (see sweep.hpp), the pair forces summed in float;
-// E: the energy as sweep_offset's, the stretches in float, their sum in double; FLAG as there.
-template <bool E, bool FLAG, bool Q>
-static int sweep_offset_single(LatticeSweep &sw, size_t k, int64_t c0, int64_t c1, double *e, double *smax) {
+template <bool E, bool Q>
+static void sweep_single(const LatticeSweep &sw, double *f4, SweepHits &hits, double *e, double *smax) {
 #if ICEPD_SWEEP_AVX512
-  return sweep_offset_single_avx512<E, FLAG, Q>(sw, k, c0, c1, e, smax);
+  return sweep_single_avx512<E, Q>(sw, f4, hits, e, smax);
 #endif
-  const int64_t tot = sw.cells + 2 * sw.pad, s = sw.shift[k];
-  const uint8_t *__restrict act = sw.active.data() + k * (size_t)tot;
-  const uint8_t *__restrict own = sw.own.data();
+  constexpr int W = 16;
   const float *__restrict ux = sw.U[0].data(), *__restrict uy = sw.U[1].data(), *__restrict uz = sw.U[2].data();
-  float *__restrict tx = sw.tmpf[0].data(), *__restrict ty = sw.tmpf[1].data(), *__restrict tz = sw.tmpf[2].data();
-  [[maybe_unused]] uint8_t *__restrict flag = sw.flag.data();
-  const float xx = sw.xif[0][k], xy = sw.xif[1][k], xz = sw.xif[2][k], L = sw.xilen[k], iL = 1.0f / L;
-  const float cb = (float)(sw.cbvv[k]), s0 = (float)sw.s0, s0a = (float)sw.s0a, s0b = (float)sw.s0b;
-  int nover = 0;
+  const uint8_t *__restrict own = sw.own.data();
+  const float s0 = (float)sw.s0, s0a = (float)sw.s0a, s0b = (float)sw.s0b;
   double w = 0, sm = -1e300;
-#pragma omp simd reduction(+ : nover, w) reduction(max : sm)
-  for (int64_t c = c0; c < c1; ++c) {
-    const float hx = ux[c + s] - ux[c], hy = uy[c + s] - uy[c], hz = uz[c + s] - uz[c]; // eta
-    const float ex = xx + hx, ey = xy + hy, ez = xz + hz;                                 // xi + eta
-    const float r = std::sqrt(ex * ex + ey * ey + ez * ez);
-    const float q = 1.0f / (r * (r + L));
-    const float num = 2.0f * (xx * hx + xy * hy + xz * hz) + (hx * hx + hy * hy + hz * hz);
-    const float st = num * r * q * iL; // Eq. 4 without cancellation: (r - L) / L = num / (L (r + L))
-    const float thr = Q ? std::fma((float)act[c], s0b, s0a) : s0;
-    const bool on = act[c] != 0, intact = st < thr;
-    const float t = (on && intact) ? cb * num * q * iL : 0.0f; // Eq. 2 times V_i V_j over |xi + eta|: c s / r
-    nover += on && !intact;
-    if constexpr (FLAG)
-      flag[c] = on && !intact;
-    tx[c] = t * ex;
-    ty[c] = t * ey;
-    tz[c] = t * ez;
-    if constexpr (E) {
-      w += (on && intact) ? (double)(own[c] + own[c + s]) * (double)st * (double)st : 0.0;
-      sm = std::max(sm, (on && intact) ? (double)(Q ? st * (s0 / thr) : st) : -1e300);
+  for (const SweepRun &r : sw.runs) {
+    const uint32_t ne = r.e1 - r.e0;
+    for (int64_t c = r.c0; c < r.c1; c += W) {
+      const size_t m = r.m0 + (size_t)((c - r.c0) / W) * ne;
+      const int n = (int)std::min<int64_t>(W, r.c1 - c);
+      float fx[W] = {}, fy[W] = {}, fz[W] = {};
+      for (uint32_t k = 0; k < ne; ++k) {
+        const unsigned bits = sw.bits[m + k];
+        if (!bits) continue;
+        const SweepEntry &en = sw.entries[r.e0 + k];
+        const int64_t s = en.s;
+        const float xx = en.xi[0], xy = en.xi[1], xz = en.xi[2], L = en.L, L2 = en.L2, iL = en.iL, cb = en.cbf;
+        const double ew = en.ewf;
+        [[maybe_unused]] const uint8_t *code = Q ? sw.codes.data() + W * (m + k) : nullptr;
+        unsigned past = 0;
+#pragma omp simd reduction(| : past) reduction(+ : w) reduction(max : sm)
+        for (int l = 0; l < W; ++l) {
+          const float hx = ux[c + l + s] - ux[c + l], hy = uy[c + l + s] - uy[c + l], hz = uz[c + l + s] - uz[c + l]; // eta
+          const float ex = xx + hx, ey = xy + hy, ez = xz + hz;                                                   // xi + eta
+          const float num = std::fma(hz, xz + ez, std::fma(hy, xy + ey, hx * (xx + ex)));
+          const float rr = std::sqrt(num + L2); // |xi + eta|^2 = |xi|^2 + eta.(2 xi + eta)
+          const float st = num / (rr + L) * iL; // Eq. 4 without cancellation: (r - L) / L = eta.(2 xi + eta) / (L (r + L))
+          const float thr = Q ? std::fma((float)code[l], s0b, s0a) : s0;
+          const bool on = (bits >> l) & 1u, intact = on && st < thr;
+          const float t = intact ? cb * st / rr : 0.0f; // Eq. 2 times V_i V_j over |xi + eta|: c s / r
+          past |= (unsigned)(on && !intact) << l;
+          fx[l] = std::fma(t, ex, fx[l]), fy[l] = std::fma(t, ey, fy[l]), fz[l] = std::fma(t, ez, fz[l]);
+          if constexpr (E) {
+            w += intact ? ew * (double)st * (double)st : 0.0;
+            sm = std::max(sm, intact ? (double)(Q ? st * (s0 / thr) : st) : -1e300);
+          }
+        }
+        note_hits(hits, c, s, past);
+      }
+      for (int l = 0; l < n; ++l)
+        if (own[c + l]) {
+          const int64_t i = sw.point_of[c + l];
+          f4[4 * i] = fx[l], f4[4 * i + 1] = fy[l], f4[4 * i + 2] = fz[l];
+        }
     }
   }
-  return offset_done<E, FLAG>(sw.Ff, tx, ty, tz, s, c0, c1, nover, 0.25 * sw.cbvv[k] * (double)L * w, sm, e, smax);
+  if constexpr (E) *e = w, *smax = sm;
 }
 
 void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, const double *y4, double *f4,
@@ -505,77 +656,33 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
       X0[c] = y4[4 * i], X1[c] = y4[4 * i + 1], X2[c] = y4[4 * i + 2];
     }
   }
-  if (sw.single)
-    for (int a = 0; a < 3; ++a) std::fill(sw.Ff[a].begin(), sw.Ff[a].end(), 0.0f);
-  else
-    for (int a = 0; a < 3; ++a) std::fill(sw.F[a].begin(), sw.F[a].end(), 0.0);
-  // Tiles, so a tile and its partners (a reach of slabs and rows either side) stay in cache, each
-  // swept per offset as one contiguous run of cells whose partner lies inside the grid:
-  // - thick grid (longest axis slowest): runs of about 8192 cells (at least a slab) clipped to the
-  //   slowest axis's range (measured best of 512 to 100000 on the dx = 0.02 beam; clipping the
-  //   middle axis too, one run per slab, ran at 0.6 to 0.85 of the speed there);
-  // - thin grid (shortest axis slowest): a few rows of one slab, about 2048 cells, clipped along
-  //   both slower axes (measured with kernel_bench on 208 x 104 x 5 and 308 x 166 x 2, a sheet
-  //   rank's part: 1024 to 4096 cells best, tiles over 2 or all slabs 0.6 to 0.9 of it).
-  // sw.tile (cells; the hidden option -test_sweep_tile) overrides the size, for tuning.
-  const int64_t slab = sw.n[1] * sw.n[2];
-  const int64_t tile_env = sw.tile;
-  std::vector<std::pair<int64_t, int>> hits; // (cell, forward offset) of bonds past s0
+  SweepHits hits;
   double w = 0, sm = -1e300;
-  // one variant of the kernel: E energy, FLAG marks, Q a strength scatter
-  auto variant = [&](auto e, auto fl, size_t k, int64_t c0, int64_t c1, double *wp, double *smp) {
-    constexpr bool E = decltype(e)::value, FLAG = decltype(fl)::value;
-    if (sw.scatter)
-      return sw.single ? sweep_offset_single<E, FLAG, true>(sw, k, c0, c1, wp, smp) : sweep_offset<E, FLAG, true>(sw, k, c0, c1, wp, smp);
-    return sw.single ? sweep_offset_single<E, FLAG, false>(sw, k, c0, c1, wp, smp) : sweep_offset<E, FLAG, false>(sw, k, c0, c1, wp, smp);
+  // one variant of the kernel: E energy, Q a strength scatter
+  auto variant = [&](auto e, auto q) {
+    constexpr bool E = decltype(e)::value, Q = decltype(q)::value;
+    if (sw.single)
+      sweep_single<E, Q>(sw, f4, hits, &w, &sm);
+    else
+      sweep_double<E, Q>(sw, f4, hits, &w, &sm);
   };
-  auto sweep = [&](size_t k, int64_t c0, int64_t c1) {
-    if (energy)
-      return variant(std::true_type{}, std::false_type{}, k, c0, c1, &w, &sm);
-    return variant(std::false_type{}, std::false_type{}, k, c0, c1, &w, &sm);
-  };
-  auto run = [&](size_t k, int64_t c0, int64_t c1) { // cells [c0, c1) of the unpadded grid
-    c0 += sw.pad, c1 += sw.pad;
-    if (c0 < c1 && sweep(k, c0, c1)) { // rare: again with the marks (its forces not added yet), then name them
-      double w1 = 0, sm1 = -1e300;     // the energy is the first pass's
-      variant(std::false_type{}, std::true_type{}, k, c0, c1, &w1, &sm1);
-      for (int64_t c = c0; c < c1; ++c)
-        if (sw.flag[c]) hits.push_back({c, (int)k}), sw.flag[c] = 0;
-    }
-  };
-  if (!sw.thin) {
-    const int64_t tile = tile_env > 0 ? tile_env : std::max<int64_t>(slab, 8192);
-    for (int64_t u0 = 0; u0 < sw.cells; u0 += tile)
-      for (size_t k = 0; k < sw.offset.size(); ++k)
-        if (sw.active_count[k]) run(k, std::max(u0, sw.lo0[k] * slab), std::min(std::min(u0 + tile, sw.cells), sw.hi0[k] * slab));
-  } else {
-    const int64_t R = std::max<int64_t>(1, (tile_env > 0 ? tile_env : 2048) / std::max<int64_t>(1, sw.n[2]));
-    for (int64_t q0 = 0; q0 < sw.n[0]; ++q0)
-      for (int64_t b0 = 0; b0 < sw.n[1]; b0 += R)
-        for (size_t k = 0; k < sw.offset.size(); ++k)
-          if (sw.active_count[k] && q0 >= sw.lo0[k] && q0 < sw.hi0[k])
-            run(k, q0 * slab + std::max(b0, sw.lo1[k]) * sw.n[2], q0 * slab + std::min(b0 + R, sw.hi1[k]) * sw.n[2]);
-  }
-  if (sw.single) {
-    const float *__restrict F0 = sw.Ff[0].data() + sw.pad, *__restrict F1 = sw.Ff[1].data() + sw.pad, *__restrict F2 = sw.Ff[2].data() + sw.pad;
-    for (size_t i = 0; i < n_own; ++i)
-      f4[4 * i] = F0[cell[i]], f4[4 * i + 1] = F1[cell[i]], f4[4 * i + 2] = F2[cell[i]];
-  } else {
-    const double *__restrict F0 = sw.F[0].data() + sw.pad, *__restrict F1 = sw.F[1].data() + sw.pad, *__restrict F2 = sw.F[2].data() + sw.pad;
-    for (size_t i = 0; i < n_own; ++i)
-      f4[4 * i] = F0[cell[i]], f4[4 * i + 1] = F1[cell[i]], f4[4 * i + 2] = F2[cell[i]];
-  }
+  if (energy)
+    sw.scatter ? variant(std::true_type{}, std::true_type{}) : variant(std::true_type{}, std::false_type{});
+  else
+    sw.scatter ? variant(std::false_type{}, std::true_type{}) : variant(std::false_type{}, std::false_type{});
+  (void)n_own;
   if (energy) *energy = w;
   if (smax) *smax = sm;
   if (hits.empty()) return;
-  // as pmb_bond_forces names them: (owned end that stores the pair, its slot), sorted
+  // as pmb_bond_forces names them: (owned end that stores the pair, its slot), sorted, each once
+  // (a pair of two owned points is seen from both)
   const size_t before = over->size();
   for (const auto &h : hits) {
-    const int32_t p = sw.point_of[h.first], q = sw.point_of[h.first + sw.shift[h.second]];
+    const int32_t p = sw.point_of[h.first], q = sw.point_of[h.second];
     bool found = false;
     for (int pass = 0; pass < 2 && !found; ++pass) {
       const int32_t i = pass ? q : p, j = pass ? p : q;
-      if ((size_t)i >= n_own) continue;
+      if (i < 0 || (size_t)i >= n_own) continue;
       for (uint32_t b = g.start[i], e = g.start[i] + g.count[i]; b < e; ++b)
         if (g.nbr[b] == (uint32_t)j) {
           over->push_back({(uint32_t)i, b});
@@ -584,25 +691,36 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
         }
     }
   }
-  std::sort(over->begin() + before, over->end(), [](const BondRef &a, const BondRef &b) { return a.i < b.i || (a.i == b.i && a.b < b.b); });
+  auto less = [](const BondRef &a, const BondRef &b) { return a.i < b.i || (a.i == b.i && a.b < b.b); };
+  std::sort(over->begin() + before, over->end(), less);
+  over->erase(std::unique(over->begin() + before, over->end(), [](const BondRef &a, const BondRef &b) { return a.i == b.i && a.b == b.b; }),
+              over->end());
 }
 
-void lattice_sweep_clear(LatticeSweep &sw, const std::vector<Ijk> &ijk, uint32_t i, uint32_t j) {
-  Ijk d = {ijk[j][0] - ijk[i][0], ijk[j][1] - ijk[i][1], ijk[j][2] - ijk[i][2]};
-  int64_t from = sw.cell_of[i];
-  if (!forward(d)) {
-    d = {-d[0], -d[1], -d[2]};
-    from = sw.cell_of[j];
-  }
-  const int k = sw.forward_index(d);
-  if (k < 0) return;
-  const int64_t tot = sw.cells + 2 * sw.pad;
-  uint8_t &a = sw.active[(size_t)k * tot + sw.at(from)];
-  if (a) {
-    a = 0;
-    --sw.active_count[k];
+// The lane bit of the bond from local point i to local point j (owned i), or nullptr.
+static uint16_t *lane_bit(LatticeSweep &sw, const Stencil &st, const std::vector<Ijk> &ijk, uint32_t i, uint32_t j, unsigned *bit) {
+  const int64_t c = sw.at(sw.cell_of[i]);
+  const int32_t ri = sw.run_of[c];
+  if (ri < 0) return nullptr;
+  const Ijk d = {ijk[j][0] - ijk[i][0], ijk[j][1] - ijk[i][1], ijk[j][2] - ijk[i][2]};
+  const int dir = st.lookup(d);
+  const SweepRun &r = sw.runs[ri];
+  for (uint32_t k = r.e0; k < r.e1; ++k)
+    if (sw.entries[k].dir == dir) {
+      *bit = 1u << ((c - r.c0) % sw.W);
+      return &sw.bits[r.m0 + (size_t)((c - r.c0) / sw.W) * (r.e1 - r.e0) + (k - r.e0)];
+    }
+  return nullptr;
+}
+
+void lattice_sweep_clear(LatticeSweep &sw, const Stencil &st, const std::vector<Ijk> &ijk, size_t n_own, uint32_t i, uint32_t j) {
+  unsigned bit = 0;
+  if (uint16_t *b = lane_bit(sw, st, ijk, i, j, &bit); b && (*b & bit)) {
+    *b &= (uint16_t)~bit;
     --sw.bonds;
   }
+  if (j < n_own)
+    if (uint16_t *b = lane_bit(sw, st, ijk, j, i, &bit)) *b &= (uint16_t)~bit;
 }
 
 } // namespace icepd

@@ -2,17 +2,21 @@
 //
 // Every point sits on one simple cubic lattice, so a bond is a fixed offset d and, in a dense
 // local grid over the rank's points (owned and ghosts), a fixed shift s(d) of the grid index.
-// For each forward offset (half the stencil: each pair once) the kernel sweeps the grid with
-// contiguous vector loads of both ends' positions, masked by a byte per (offset, cell) that says
-// "an intact bond to compute here"; vacant cells, cut families, broken bonds and pairs of two ghosts
-// are zeros of that mask.  Pair forces go to a buffer, then onto both ends (two passes, so a shift
-// shorter than the vector width carries no dependency).  The grid is swept in tiles so both ends
-// stay in cache, and each offset only over the cells whose partner lies inside the grid along the
-// two slower axes (a five-layer sheet's offset dz = 4 is swept over one layer, not all five).
+// Each owned cell sums the forces of its whole stencil itself (both directions: a pair of two
+// owned points is computed from each end), a vector of cells at a time, the sums held in
+// registers: per bond the kernel loads the partners' positions and one byte of a mask ("an intact
+// bond here"; vacant cells, cut families, broken bonds are its zeros) and stores nothing, so it is
+// bound by its arithmetic, not by the caches (docs/performance.md: the roof).  The two ends of a
+// pair compute the same stretch from the negated bond vector, bit for bit, so the pair's forces
+// are equal and opposite and both ends see it past s0 or neither.  A point's force is its bonds'
+// sum in the stencil's order, whatever the partition: the same on any number of ranks.
+// The grid is swept in runs (rows, or on a grid thick in two directions slabs), each with the list of
+// the offsets whose partner lies inside the grid along the axes the run clips (a five-layer
+// sheet's top layer sweeps none of the offsets that point up).
 // The arithmetic is pmb_bond_forces's, in the same double precision (on a CPU with AVX-512,
-// 1/|xi + eta| comes from a reciprocal square root and two Newton steps instead of a square root
-// and a division, within a few ulp: sweep.cpp): forces agree with it to round-off, and the bonds
-// past s0 are the same (one stretch per bond decides both).
+// 1/|xi + eta| comes from a reciprocal square root refined by a third-order series instead of a
+// square root and a division, within a few ulp: sweep.cpp): forces agree with it to round-off,
+// and the bonds past s0 are the same (one stretch per bond decides both).
 //
 // BondCSR stays the record of which bonds are intact (energy, monitors, commit); the sweep is a
 // second view of it, built from it and cleared bond by bond when the post-step commits.
@@ -55,29 +59,48 @@ struct SweepPool {
   std::vector<char *> carve(size_t n, const std::vector<size_t> &elem);
 };
 
+// One bond direction of the full stencil as the kernel reads it: the partner at grid shift s, and
+// the constants of Eq. 2 and 3.
+struct SweepEntry {
+  int64_t s = 0, a = 0; // a: where the build finds the bond's byte (its forward offset's row, at the forward end)
+  int32_t dir = 0;      // the direction's index in the stencil
+  double ix = 0, cb = 0, ew = 0; // 1/|xi| (1/m), c V_i V_j (N/m), energy weight per end 1/4 c V_i V_j |xi| (J)
+  double xi2 = 0, qmax = 0;      // |xi|^2, and ((1 + s0) |xi|)^2: a bond is past s0 once |xi + eta|^2 reaches it (m^2)
+  float xi[3] = {0, 0, 0}, L = 0, L2 = 0, iL = 0, cbf = 0; // single precision: xi (m), |xi| (m), |xi|^2, 1/|xi|, c V_i V_j
+  double ewf = 0;                                   // single: 1/4 c V_i V_j |xi| from the float |xi|
+};
+
+// Cells [c0, c1) of the padded grid that share one list of entries.
+struct SweepRun {
+  int64_t c0 = 0, c1 = 0;
+  uint32_t e0 = 0, e1 = 0; // entries [e0, e1)
+  size_t m0 = 0;           // its first lane mask in bits
+};
+
 struct LatticeSweep {
   // grid over the bounding box of the local points' lattice indices; axes permuted so the
-  // longest varies slowest (perm[0]) and the shortest fastest, or on a thin grid the shortest
-  // slowest and the longest fastest (lattice_sweep_build says why)
+  // shortest varies slowest and the longest fastest (rows), or on a grid thick in two directions
+  // the longest slowest and the shortest fastest (slabs): lattice_sweep_build says why
   int perm[3] = {0, 1, 2};
-  bool thin = false;
+  bool rows = false;
   int32_t lo[3] = {0, 0, 0};
   int64_t n[3] = {0, 0, 0};
-  int64_t cells = 0, pad = 0;         // grid cells; padding on both sides (the largest shift)
+  int64_t cells = 0, pad = 0;         // grid cells; padding on both sides
   std::vector<int64_t> cell_of;       // per local point
   std::vector<int32_t> point_of;      // per cell (padding included), -1 vacant
-  std::vector<Ijk> offset;            // the forward offsets (half stencil)
+  std::vector<Ijk> offset;            // the forward offsets (half stencil): one mask byte each per cell
   std::vector<int64_t> shift;         // their grid shifts
-  std::vector<int64_t> lo0, hi0, lo1, hi1; // per forward offset: the source cells' range [lo, hi) along the slowest
-                                           // and the middle grid axis whose partner is inside the grid
-  std::vector<double> cbvv, inv_xi;   // per forward offset: c V_i V_j (partial-volume weight included), 1/|xi|
-  SweepArray<uint8_t> active;         // offset.size() x (cells + 2 pad): nonzero = an intact bond from this cell (1, or its strength code)
-  std::vector<size_t> active_count;   // per forward offset: how many (an offset no bond uses is skipped: a
-                                      // two-layer sheet uses 46 of the 128 at m = 4)
-  SweepPool pool;                         // the memory of every SweepArray below
-  SweepArray<double> X[3], F[3], tmp[3];  // positions, forces, pair forces of one offset (SoA, padded)
-  std::vector<uint8_t> flag;               // per cell: the pair of this offset reached s0
-  std::vector<uint8_t> own;                // per cell: 1 = an owned point (a pair with a ghost counts half its energy)
+  std::vector<size_t> active_count;   // per forward offset, at the build: its intact bonds (an offset no bond
+                                      // uses is not swept: a two-layer sheet uses 46 of the 128 at m = 4)
+  std::vector<SweepEntry> entries;    // the runs' lists, one after the other
+  std::vector<SweepRun> runs;         // the runs that hold an owned cell
+  int W = 8;                          // cells a vector (8 in double, 16 in single)
+  std::vector<uint16_t> bits;         // per run, vector and entry: lane l = an intact bond from owned cell l
+  std::vector<uint8_t> codes;         // a scatter: per lane mask, W strength codes (physics/strength.hpp)
+  std::vector<int32_t> run_of;        // per cell: its run (-1: none)
+  SweepPool pool;                     // the memory of every SweepArray below
+  SweepArray<double> X[3];            // positions (SoA, padded)
+  std::vector<uint8_t> own;           // per cell: 1 = an owned point (only owned cells are swept)
   double s0 = 0;
   // a strength scatter (physics/strength.hpp): the active byte is the bond's code q, and the bond
   // breaks at fma(q, s0b, s0a), formed as pmb_bond_forces forms it
@@ -85,20 +108,16 @@ struct LatticeSweep {
   double s0a = 0, s0b = 0;
   size_t bonds = 0;                   // active bytes set
   // single precision (-pd_bond_precision single): the relative-displacement form in float,
-  // eta = u_j - u_i, s = (2 xi.eta + eta.eta) / (|xi| (|xi + eta| + |xi|)) (no cancellation), the
-  // pair forces summed in float too (1.3 to 1.5 times the speed of double sums on the cylinder
-  // sheet; no error beyond the double sums' measured: docs/ice_sheets.md, "Time to solution")
+  // eta = u_j - u_i, s = eta.(2 xi + eta) / (|xi| (|xi + eta| + |xi|)) (no cancellation), the
+  // bond forces summed in float (the error against double: docs/ice_sheets.md, "Time to solution")
   bool single = false;
   double dx = 0;
   SweepArray<double> Xref[3];         // reference positions per cell (m)
-  SweepArray<float> U[3], tmpf[3];    // displacements, pair forces of one offset
-  SweepArray<float> Ff[3];            // forces (summed in float)
-  std::vector<float> xif[3], xilen;   // per forward offset: xi (m), |xi| (m)
+  SweepArray<float> U[3];             // displacements
   // The float displacements are rebased, U = (float)((y - X) - uref): a bond's eta = U_j - U_i
   // then rounds to 2^-24 |u - uref| at each end, not to 2^-24 |u|, so a body that travels far
   // (uref: its mean displacement, the same on every rank, BondSystem) keeps its stretches.
   double uref[3] = {0, 0, 0}; // (m)
-  int64_t tile = 0;           // cells a tile, for tuning (0: the sizes lattice_sweep_forces chooses)
   int64_t at(int64_t c) const { return c + pad; }
   int64_t cell(const Ijk &q) const;
   int forward_index(const Ijk &d) const; // -1 if d is not a forward stencil offset
@@ -117,8 +136,8 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
                          const LatticeFrame *frame = nullptr);
 
 // Forces of every intact pair: f4 (4 per local point) = the pair forces on owned points, x, y, z
-// (written, not added: no zeroing is needed; ghost entries are not touched, their ends are
-// discarded as in pmb_bond_forces).  y4: deformed positions of local points (4 per point).
+// (written, not added: no zeroing is needed; ghost entries are not touched, as in pmb_bond_forces).
+// y4: deformed positions of local points (4 per point).
 // Bonds whose stretch reached s0 carry no force and are appended to *over as (owned storing end,
 // its CSR slot), sorted, exactly as pmb_bond_forces names them.  With energy: *energy = the strain
 // energy of the pairs that carry a force (Eq. 3, pmb_strain_energy's sum: a pair with a ghost
@@ -127,7 +146,8 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
 void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, const double *y4, double *f4,
                           std::vector<BondRef> *over, double *energy = nullptr, double *smax = nullptr);
 
-// The post-step committed the bond (i, j) (local indices): it carries no force from now on.
-void lattice_sweep_clear(LatticeSweep &sw, const std::vector<Ijk> &ijk, uint32_t i, uint32_t j);
+// The post-step committed the bond (i, j) (local indices, i owned; n_own owned points): it carries
+// no force from now on, seen from either end.
+void lattice_sweep_clear(LatticeSweep &sw, const Stencil &st, const std::vector<Ijk> &ijk, size_t n_own, uint32_t i, uint32_t j);
 
 } // namespace icepd

@@ -210,13 +210,6 @@ PetscErrorCode BondSystem::choose_kernel(MPI_Comm comm, const Decomposition &dec
   if (use_sweep)
     lattice_sweep_build(sweep_, st, dec.n_own(), dec.n_local(), dec.ijk(), g_, kp, vol.empty() ? 0.0 : vol[0],
                         precision == BondPrecision::single, &frame);
-  { // a tuning hook, not in -help (the -test_ prefix): the sweep's tile size in cells
-    PetscInt tile = 0;
-    PetscCall(check_option_value(comm, "-test_sweep_tile", "", OptKind::integer));
-    PetscCall(PetscOptionsGetInt(NULL, NULL, "-test_sweep_tile", &tile, NULL));
-    PetscCheck(tile >= 0, comm, PETSC_ERR_USER_INPUT, "-test_sweep_tile %d: out of range; allowed: >= 0 cells (0: chosen)", (int)tile);
-    sweep_.tile = tile;
-  }
   long cells = (long)sweep_.cells;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &cells, 1, MPI_LONG, MPI_SUM, comm));
   if (use_sweep)
@@ -266,7 +259,7 @@ PetscErrorCode BondSystem::commit(const PointSet &pts, const Decomposition &dec,
       if (rep)
         rep->add_broken(r.i, j, n_own); // a broken pair may repel from now on
       if (use_sweep)
-        lattice_sweep_clear(sweep_, dec.ijk(), r.i, j);
+        lattice_sweep_clear(sweep_, st, dec.ijk(), n_own, r.i, j);
     }
     size_t cross = 0;
     for (const BondRef &r : over_)

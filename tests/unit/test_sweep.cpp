@@ -3,7 +3,7 @@
 // (as a rank sees them), a fifth of the bonds broken at random, and positions perturbed so that some
 // bonds stretch past s0.  Both kernels must give the same forces on owned points to round-off
 // (1e-12 of the largest: the same equations in double, summed in another order; on AVX-512 the
-// sweep takes 1/|xi + eta| from a reciprocal square root refined by Newton, within a few ulp of the
+// sweep takes 1/|xi + eta| from a reciprocal square root refined by a series, within a few ulp of the
 // CSR kernel's sqrt and division) and name exactly the same bonds past s0 (one stretch per bond
 // decides both its force and its report; a stretch within a few ulp of s0 is not among them).
 // Then those bonds are committed, cleared from the sweep, and the comparison is repeated.
@@ -55,12 +55,12 @@ static void compare(const char *when, size_t n_own, const std::vector<Ijk> &ijk,
   check_below(what, std::fabs(sm - want_s) / want_s, 1e-12, "one stretch, to a few ulp");
 }
 
-// One damaged lattice nx x 9 x nz: owned ix < 8, ghosts 8 <= ix < 8 + reach (the halo a rank
-// holds), 10 % of cells vacant.  nz = 7 (at most 2 reach + 1) is a thin grid, swept shortest axis
-// slowest; nz = 10 a thick one, longest axis slowest.
+// One damaged lattice (8 + reach) x ny x nz: owned ix < 8, ghosts 8 <= ix < 8 + reach (the halo a
+// rank holds), 10 % of cells vacant.  11 x 9 x 7 is swept in rows, 11 x 34 x 34 (both shorter
+// extents above 32) in slabs.
 // scatter: every bond its own s0 (-pd_s0_scatter 0.15: a Weibull factor by its two lattice keys),
-// which the sweep reads from its active byte and the CSR kernel from g.q, both as fma(q, s0b, s0a).
-static void check_lattice(int nz, bool thin, bool scatter = false) {
+// which the sweep reads from its code bytes and the CSR kernel from g.q, both as fma(q, s0b, s0a).
+static void check_lattice(int ny, int nz, bool rows, bool scatter = false) {
   if (scatter) std::printf("      with a strength scatter (R = 0.15):\n");
   const double dx = 0.02, m = 3.0;
   const Stencil st = Stencil::make(m);
@@ -68,7 +68,7 @@ static void check_lattice(int nz, bool thin, bool scatter = false) {
   std::uniform_real_distribution<double> U(0, 1);
   std::vector<Ijk> own, ghost;
   for (int x = 0; x < 8 + st.reach; ++x)
-    for (int y = 0; y < 9; ++y)
+    for (int y = 0; y < ny; ++y)
       for (int z = 0; z < nz; ++z) {
         if (U(rng) < 0.1) continue;
         (x < 8 ? own : ghost).push_back({x, y, z});
@@ -105,7 +105,7 @@ static void check_lattice(int nz, bool thin, bool scatter = false) {
   LatticeSweep sw;
   lattice_sweep_build(sw, st, n_own, n, ijk, g, p, vol[0]);
   check_true("the sweep holds every intact bond of the CSR rows", sw.bonds == g.intact());
-  check_true(thin ? "a 7-layer grid at reach 3 is swept as thin" : "a 10-layer grid at reach 3 is swept as thick", sw.thin == thin);
+  check_true(rows ? "the grid is swept in rows" : "a grid thick in two directions is swept in slabs", sw.rows == rows);
   std::printf("      %zu owned points, %zu ghosts, %zu intact bonds, grid %lld cells\n", n_own, n - n_own, g.intact(), (long long)sw.cells);
   std::vector<double> y4(4 * n);
   std::normal_distribution<double> N(0, 1);
@@ -116,7 +116,7 @@ static void check_lattice(int nz, bool thin, bool scatter = false) {
   std::vector<BondRef> over;
   compare("damaged lattice", n_own, ijk, g, p, sw, y4, over);
   // commit what reached s0, clear it from the sweep, compare again at the same positions
-  for (const BondRef &r : over) lattice_sweep_clear(sw, ijk, r.i, g.nbr[r.b]);
+  for (const BondRef &r : over) lattice_sweep_clear(sw, st, ijk, n_own, r.i, g.nbr[r.b]);
   commit_broken_bonds(st, n_own, ijk.data(), vol.data(), over, g, mask.data(), brk.data());
   check_true("after the commit the sweep still holds exactly the intact bonds", sw.bonds == g.intact());
   for (size_t i = 0; i < n; ++i)
@@ -136,36 +136,48 @@ static void check_lattice(int nz, bool thin, bool scatter = false) {
     std::vector<BondRef> oa, ob;
     pmb_bond_forces(n_own, g, p, y4.data(), fa.data(), &oa);
     lattice_sweep_forces(sf, n_own, g, y4.data(), fb.data(), &ob);
+    // the bonds the two kernels name past s0 differently: float's stretch can tell a bond from s0
+    // only to about 2^-24 |u| / |xi| (u up to 2e-3 m here), so on the larger lattice one or two
+    // of its 342,191 bonds may fall either side; their ends and their energy are left out below
+    auto key = [](const BondRef &r) { return ((uint64_t)r.i << 32) | r.b; };
+    std::vector<uint64_t> A, B, D;
+    for (const BondRef &r : oa) A.push_back(key(r));
+    for (const BondRef &r : ob) B.push_back(key(r));
+    std::set_symmetric_difference(A.begin(), A.end(), B.begin(), B.end(), std::back_inserter(D));
+    double worst = 0, e_differ = 0;
+    std::vector<char> differ(n, 0);
+    for (uint64_t k : D) {
+      const uint32_t i = (uint32_t)(k >> 32), b = (uint32_t)k, j = g.nbr[b];
+      double r2 = 0;
+      for (int a = 0; a < 3; ++a) r2 += (y4[4 * j + a] - y4[4 * i + a]) * (y4[4 * j + a] - y4[4 * i + a]);
+      const double s = std::sqrt(r2) * ixi[g.cls[b]] - 1.0;
+      worst = std::max(worst, std::fabs(s / bond_s0(p, g, b) - 1.0));
+      differ[i] = differ[j] = 1;
+      e_differ += 0.5 * p.cb[g.cls[b]] * vol[0] * vol[0] * xi[g.cls[b]] * s * s; // Eq. 3, the whole pair
+    }
+    std::printf("      single precision: %zu of %zu bonds past s0 named differently\n", D.size(), A.size());
+    check_below("single precision: bonds named differently lie within 1e-5 of s0", worst, 1e-5, "float's resolution of the stretch");
     double err = 0, scale = 0;
     for (size_t i = 0; i < n_own; ++i)
-      for (int a = 0; a < 3; ++a) err = std::max(err, std::fabs(fa[4 * i + a] - fb[4 * i + a])), scale = std::max(scale, std::fabs(fa[4 * i + a]));
-    check_below("single precision: forces against the double CSR kernel", err / scale, 1e-5, "float stretch and float sums over up to 122 bonds");
+      for (int a = 0; a < 3; ++a) {
+        scale = std::max(scale, std::fabs(fa[4 * i + a]));
+        if (!differ[i]) err = std::max(err, std::fabs(fa[4 * i + a] - fb[4 * i + a]));
+      }
+    check_below("single precision: forces against the double CSR kernel (ends of those bonds aside)", err / scale, 1e-5,
+                "float stretch and float sums over up to 122 bonds");
     {
       std::vector<double> fc(4 * n, 0.0);
       std::vector<BondRef> oc;
       double e = 0, sm = 0;
       lattice_sweep_forces(sf, n_own, g, y4.data(), fc.data(), &oc, &e, &sm);
       check_true("single precision, with the energy: the same forces bit for bit", fc == fb);
-      // float's 6e-8 on each stretch, the sum in double; pairs within 1e-5 of s0 may count or not
-      check_below("single precision: the strain energy against the double CSR sum", std::fabs(e / pmb_strain_energy(n_own, g, p, y4.data()) - 1),
-                  1e-6, "float stretches summed in double: 4e-9 to 8e-9 measured, no bond here named past s0 differently");
+      // float's 6e-8 on each stretch, the sum in double; those bonds' energy counted or not
+      const double want = pmb_strain_energy(n_own, g, p, y4.data());
+      check_below("single precision: the strain energy against the double CSR sum", std::max(0.0, std::fabs(e - want) - e_differ) / want,
+                  1e-6, "float stretches summed in double: 4e-9 to 8e-9 measured");
       check_below("single precision: the largest stretch against the double CSR's", std::fabs(sm / pmb_max_stretch(n_own, g, p, y4.data(), p.s0) - 1),
                   1e-5, "float's resolution of the stretch");
     }
-    auto key = [](const BondRef &r) { return ((uint64_t)r.i << 32) | r.b; };
-    std::vector<uint64_t> A, B, D;
-    for (const BondRef &r : oa) A.push_back(key(r));
-    for (const BondRef &r : ob) B.push_back(key(r));
-    std::set_symmetric_difference(A.begin(), A.end(), B.begin(), B.end(), std::back_inserter(D));
-    double worst = 0;
-    for (uint64_t k : D) {
-      const uint32_t i = (uint32_t)(k >> 32), b = (uint32_t)k, j = g.nbr[b];
-      double r2 = 0;
-      for (int a = 0; a < 3; ++a) r2 += (y4[4 * j + a] - y4[4 * i + a]) * (y4[4 * j + a] - y4[4 * i + a]);
-      worst = std::max(worst, std::fabs((std::sqrt(r2) * ixi[g.cls[b]] - 1.0) / bond_s0(p, g, b) - 1.0));
-    }
-    std::printf("      single precision: %zu of %zu bonds past s0 named differently\n", D.size(), A.size());
-    check_below("single precision: bonds named differently lie within 1e-5 of s0", worst, 1e-5, "float's resolution of the stretch");
   }
 }
 
@@ -238,10 +250,10 @@ static void check_turned(double angle_deg) {
 }
 
 int main() {
-  check_lattice(7, true);
-  check_lattice(10, false);
-  check_lattice(7, true, true);
-  check_lattice(10, false, true);
+  check_lattice(9, 7, true);
+  check_lattice(34, 34, false);
+  check_lattice(9, 7, true, true);
+  check_lattice(34, 34, false, true);
   check_turned(0);
   check_turned(22.5);
   check_turned(30);
