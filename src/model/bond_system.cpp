@@ -327,17 +327,21 @@ PetscErrorCode BondSystem::rebase(MPI_Comm comm, size_t n_own, const double *x, 
   *stretch_error = 0;
   if (!float_sweep())
     PetscFunctionReturn(0);
-  double sum[7] = {0, 0, 0, 0, 0, 0, (double)n_own}, far = 0;
+  // The mean displacement and velocity as exact integer sums (units of 2^-30 m and m/s): the same
+  // on any partition, so the float displacements, and with them the forces, are too
+  const double unit = std::ldexp(1.0, 30);
+  int64_t sum[7] = {0, 0, 0, 0, 0, 0, (int64_t)n_own};
+  double far = 0;
   for (size_t i = 0; i < n_own; ++i) {
     double e2 = 0;
     for (int a = 0; a < 3; ++a) {
       const double u = x[6 * i + a];
-      sum[a] += u, sum[3 + a] += x[6 * i + 3 + a];
+      sum[a] += (int64_t)std::llround(u * unit), sum[3 + a] += (int64_t)std::llround(x[6 * i + 3 + a] * unit);
       e2 += (u - sweep_.uref[a]) * (u - sweep_.uref[a]);
     }
     far = std::max(far, e2);
   }
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sum, 7, MPI_DOUBLE, MPI_SUM, comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sum, 7, MPI_INT64_T, MPI_SUM, comm));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &far, 1, MPI_DOUBLE, MPI_MAX, comm));
   double xi_min = HUGE_VAL;
   for (size_t k = 0; k < xi_tab.size(); ++k)
@@ -348,7 +352,7 @@ PetscErrorCode BondSystem::rebase(MPI_Comm comm, size_t n_own, const double *x, 
   const double h = t - t_rebase; // the next step: as long as this one, most likely
   t_rebase = t;
   for (int a = 0; a < 3; ++a) // where the mean will be at the next step's evaluation, h on
-    sweep_.uref[a] = sum[6] > 0 ? (sum[a] + h * sum[3 + a]) / sum[6] : 0.0;
+    sweep_.uref[a] = sum[6] > 0 ? ((double)sum[a] + h * (double)sum[3 + a]) / unit / (double)sum[6] : 0.0;
   PetscFunctionReturn(0);
 }
 

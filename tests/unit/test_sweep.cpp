@@ -13,6 +13,8 @@
 #include "physics/strength.hpp"
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <iterator>
 #include <cmath>
 #include <random>
@@ -249,11 +251,63 @@ static void check_turned(double angle_deg) {
   check_below(what, err / scale, 1e-5, "float stretch and float sums, as on the unturned lattice above");
 }
 
+// The same forces on any partition: a 16 x 9 x 7 block swept whole (every point owned) and as the
+// part x < 8 a rank holds (its owned points, then the halo x < 8 + reach as ghosts, in another
+// local order and another grid) give its owned points the same forces bit for bit, in double and
+// in single precision: a point's force is its bonds' sum in the stencil's order.
+static void check_partition(bool single) {
+  const double dx = 0.02, m = 3.0;
+  const Stencil st = Stencil::make(m);
+  LatticeFrame frame;
+  frame.dx = dx;
+  std::vector<double> xi(st.max_d2 + 1), ixi(st.max_d2 + 1);
+  for (int k = 1; k <= st.max_d2; ++k) ixi[k] = 1 / (xi[k] = dx * std::sqrt((double)k));
+  std::vector<double> cb = partial_volume_weights(st.max_d2, m, true);
+  for (double &c : cb) c *= 1e12;
+  PMBKernelParams p;
+  p.cb = cb.data(), p.xi = xi.data(), p.inv_xi = ixi.data(), p.s0 = 2e-3;
+  auto position = [&](const Ijk &q, int a) { return (q[a] + 0.5) * dx * (1 + 4e-4 * (a + 1)) + 3e-6 * std::sin(1.7 * q[0] + 2.3 * q[1] + 0.9 * q[2] + a); };
+  auto forces = [&](int nx_own, int nx_all) { // owned x < nx_own, ghosts nx_own <= x < nx_all; forces by lattice index
+    std::vector<Ijk> own, ghost;
+    for (int x = 0; x < nx_all; ++x)
+      for (int y = 0; y < 9; ++y)
+        for (int z = 0; z < 7; ++z) (x < nx_own ? own : ghost).push_back({x, y, z});
+    std::reverse(own.begin(), own.end()); // another local order than the whole block's
+    std::vector<Ijk> ijk(own);
+    ijk.insert(ijk.end(), ghost.begin(), ghost.end());
+    const size_t n_own = own.size(), n = ijk.size();
+    std::vector<double> vol(n, dx * dx * dx), fam(n_own), brk(n_own), y4(4 * n), f4(4 * n, 0.0);
+    std::vector<uint32_t> mask(n_own * st.words(), 0u);
+    BondCSR g;
+    build_bond_family(st, n_own, ijk, vol.data(), mask.data(), g, fam.data(), brk.data());
+    for (size_t i = 0; i < n; ++i) {
+      for (int a = 0; a < 3; ++a) y4[4 * i + a] = position(ijk[i], a);
+      y4[4 * i + 3] = vol[i];
+    }
+    LatticeSweep sw;
+    lattice_sweep_build(sw, st, n_own, n, ijk, g, p, vol[0], single, &frame);
+    std::vector<BondRef> over;
+    lattice_sweep_forces(sw, n_own, g, y4.data(), f4.data(), &over);
+    std::map<std::array<int32_t, 3>, std::array<double, 3>> out;
+    for (size_t i = 0; i < n_own; ++i) out[{ijk[i][0], ijk[i][1], ijk[i][2]}] = {f4[4 * i], f4[4 * i + 1], f4[4 * i + 2]};
+    return out;
+  };
+  const auto whole = forces(16, 16), part = forces(8, 8 + st.reach);
+  size_t same = 0;
+  for (const auto &kv : part) same += whole.at(kv.first) == kv.second;
+  char what[160];
+  std::snprintf(what, sizeof(what), "%s precision: %zu of %zu owned points of a part get the whole block's forces bit for bit",
+                single ? "single" : "double", same, part.size());
+  check_true(what, same == part.size());
+}
+
 int main() {
   check_lattice(9, 7, true);
   check_lattice(34, 34, false);
   check_lattice(9, 7, true, true);
   check_lattice(34, 34, false, true);
+  check_partition(false);
+  check_partition(true);
   check_turned(0);
   check_turned(22.5);
   check_turned(30);
