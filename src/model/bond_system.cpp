@@ -327,8 +327,9 @@ PetscErrorCode BondSystem::rebase(MPI_Comm comm, size_t n_own, const double *x, 
   *stretch_error = 0;
   if (!float_sweep())
     PetscFunctionReturn(0);
-  // The mean displacement and velocity as exact integer sums (units of 2^-30 m and m/s): the same
-  // on any partition, so the float displacements, and with them the forces, are too
+  // The mean displacement and velocity as exact integer sums (units of 2^-30 m and m/s, each value
+  // truncated: a conversion the loop vectorizes, where llround was a library call a value, a fifth
+  // of a coarse sheet's step): the same on any partition, so the float displacements are too
   const double unit = std::ldexp(1.0, 30);
   int64_t sum[7] = {0, 0, 0, 0, 0, 0, (int64_t)n_own};
   double far = 0;
@@ -336,7 +337,7 @@ PetscErrorCode BondSystem::rebase(MPI_Comm comm, size_t n_own, const double *x, 
     double e2 = 0;
     for (int a = 0; a < 3; ++a) {
       const double u = x[6 * i + a];
-      sum[a] += (int64_t)std::llround(u * unit), sum[3 + a] += (int64_t)std::llround(x[6 * i + 3 + a] * unit);
+      sum[a] += (int64_t)(u * unit), sum[3 + a] += (int64_t)(x[6 * i + 3 + a] * unit);
       e2 += (u - sweep_.uref[a]) * (u - sweep_.uref[a]);
     }
     far = std::max(far, e2);
