@@ -41,7 +41,9 @@ PetscErrorCode ensure_output_dir(MPI_Comm comm, const std::string &dir) {
             ok = 0;
             snprintf(why, sizeof(why), "%s exists and is not a folder", p.c_str());
           }
-        } else if (mkdir(p.c_str(), 0775) != 0) {
+        } else if (mkdir(p.c_str(), 0775) != 0 && !(errno == EEXIST && stat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode))) {
+          // (another process may make the same folder between the stat and the mkdir: ensemble
+          // members side by side make their common parent)
           ok = 0;
           snprintf(why, sizeof(why), "cannot create %s (%s)", p.c_str(), strerror(errno));
         }
