@@ -42,9 +42,9 @@ STUDIES = {
                             ("dx = 0.033 m", "cylinder_penetration_dx033", []),
                             ("dx = 0.025 m", "cylinder_penetration_dx025", [])], "previous"),
     "cyl_step": ("the step fraction on the cylinder at dx = 0.05 m", SHEET, [
-        ("0.75 of the limit (preset)", "cylinder_penetration_dx050", []),
+        ("0.9 of the limit (preset)", "cylinder_penetration_dx050", []),
         ("0.6", "cylinder_penetration_dx050", ["-pd_dt_safety", "0.6"]),
-        ("0.9", "cylinder_penetration_dx050", ["-pd_dt_safety", "0.9"])]),
+        ("0.75", "cylinder_penetration_dx050", ["-pd_dt_safety", "0.75"])]),
     "cyl_precision": ("the bond kernel's precision on the cylinder at dx = 0.05 m", SHEET, [
         ("single (preset)", "cylinder_penetration_dx050", []),
         ("double", "cylinder_penetration_dx050", ["-pd_bond_precision", "double"])]),

@@ -140,12 +140,12 @@ def sheet(n, *args, expect=0):
 
 
 sheet(2, "-output_dir", d("sheet_full"))
-sheet(2, "-output_dir", d("sheet_stop"), "-test_stop_step", "14000", expect=75)
+sheet(2, "-output_dir", d("sheet_stop"), "-test_stop_step", "11600", expect=75)
 p = sheet(2, "-output_dir", d("sheet_stop"), "-restart", d("sheet_stop") + "/checkpoint.h5")
 check("the cylinder preset at dx = 0.05 m, 2 ranks: the restart takes the repulsion list and far ghosts back",
       "far ghosts taken back" in p.stdout)
 same = [f for f in ("load.csv", "energy.csv", "cracks.csv") if open(d("sheet_full/" + f)).read() == open(d("sheet_stop/" + f)).read()]
-check("the cylinder preset at dx = 0.05 m, 2 ranks, stopped at step 14000 and resumed: load.csv, energy.csv, cracks.csv "
+check("the cylinder preset at dx = 0.05 m, 2 ranks, stopped at step 11600 (t = 0.66 s, the ring cracking) and resumed: load.csv, energy.csv, cracks.csv "
       "byte for byte", len(same) == 3, "identical: %s" % same)
 
 # the periodic checkpoint of the 1-rank run (t = 0.16 s), resumed elsewhere
