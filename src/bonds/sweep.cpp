@@ -402,7 +402,7 @@ static void sweep_double_avx512(const LatticeSweep &sw, double *f4, SweepHits &h
         [[maybe_unused]] __m128i a8;
         if constexpr (Q) a8 = _mm_loadl_epi64((const __m128i *)(codes + 8 * k));
         // Eq. 6: no force once s reaches s0, i.e. once |xi + eta|^2 reaches ((1 + s0) |xi|)^2 (a scatter:
-        // the bond's own s0, fma(q, s0b, s0a) with q its active byte)
+        // the bond's own s0, fma(q, s0b, s0a) with q its code)
         __m512d qmax = _mm512_set1_pd(en->qmax);
         if constexpr (Q) {
           const __m512d u = _mm512_fmadd_pd(_mm512_cvtepi32_pd(_mm256_cvtepu8_epi32(a8)), s0b, s0a1);

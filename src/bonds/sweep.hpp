@@ -43,7 +43,7 @@ template <class T> struct SweepArray {
 };
 
 // The memory of the per-cell arrays, one block: each array's start moved by k x 256 bytes for the
-// k-th (the kernel reads and writes up to a dozen of them at the same cell index, and arrays that
+// k-th (the kernel reads up to six of them at nearby cell indices, and arrays that
 // start at the same offset within a page compete for the same cache sets), and a block of 2 MB
 // or more asks for transparent huge pages (madvise), so its layout in the caches does not depend
 // on which physical pages a run is given (measured: docs/performance.md).
@@ -88,7 +88,7 @@ struct LatticeSweep {
   int64_t cells = 0, pad = 0;         // grid cells; padding on both sides
   std::vector<int64_t> cell_of;       // per local point
   std::vector<int32_t> point_of;      // per cell (padding included), -1 vacant
-  std::vector<Ijk> offset;            // the forward offsets (half stencil): one mask byte each per cell
+  std::vector<Ijk> offset;            // the forward offsets (half stencil): each a direction and its opposite
   std::vector<int64_t> shift;         // their grid shifts
   std::vector<size_t> active_count;   // per forward offset, at the build: its intact bonds (an offset no bond
                                       // uses is not swept: a two-layer sheet uses 46 of the 128 at m = 4)
@@ -102,11 +102,11 @@ struct LatticeSweep {
   SweepArray<double> X[3];            // positions (SoA, padded)
   std::vector<uint8_t> own;           // per cell: 1 = an owned point (only owned cells are swept)
   double s0 = 0;
-  // a strength scatter (physics/strength.hpp): the active byte is the bond's code q, and the bond
-  // breaks at fma(q, s0b, s0a), formed as pmb_bond_forces forms it
+  // a strength scatter (physics/strength.hpp): codes holds the bond's code q, and the bond breaks
+  // at fma(q, s0b, s0a), formed as pmb_bond_forces forms it
   bool scatter = false;
   double s0a = 0, s0b = 0;
-  size_t bonds = 0;                   // active bytes set
+  size_t bonds = 0;                   // intact bonds of the CSR rows it holds
   // single precision (-pd_bond_precision single): the relative-displacement form in float,
   // eta = u_j - u_i, s = eta.(2 xi + eta) / (|xi| (|xi + eta| + |xi|)) (no cancellation), the
   // bond forces summed in float (the error against double: docs/ice_sheets.md, "Time to solution")
