@@ -60,12 +60,6 @@ int64_t LatticeSweep::cell(const Ijk &q) const {
   return (a * n[1] + b) * n[2] + c;
 }
 
-int LatticeSweep::forward_index(const Ijk &d) const {
-  for (size_t k = 0; k < offset.size(); ++k)
-    if (offset[k] == d) return (int)k;
-  return -1;
-}
-
 static void bounds(const std::vector<Ijk> &ijk, size_t n, int32_t lo[3], int32_t hi[3]) {
   for (int a = 0; a < 3; ++a) lo[a] = INT32_MAX, hi[a] = INT32_MIN;
   for (size_t i = 0; i < n; ++i)
@@ -294,17 +288,7 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
 // A bond past s0 seen from an owned cell: (the cell, its partner's cell), padded grid indices.
 using SweepHits = std::vector<std::pair<int64_t, int64_t>>;
 
-// The sums of one vector of cells onto their points' rows of f4 (owned lanes only).
-template <class T, int W>
-static void put_forces(const LatticeSweep &sw, int64_t c, unsigned lanes, const T *fx, const T *fy, const T *fz, double *f4) {
-  for (int l = 0; l < W; ++l)
-    if ((lanes >> l) & 1u) {
-      const int64_t i = sw.point_of[c + l];
-      f4[4 * i] = (double)fx[l], f4[4 * i + 1] = (double)fy[l], f4[4 * i + 2] = (double)fz[l];
-    }
-}
-
-[[maybe_unused]] static void note_hits(SweepHits &hits, int64_t c, int64_t s, unsigned past) {
+static void note_hits(SweepHits &hits, int64_t c, int64_t s, unsigned past) {
   for (; past; past &= past - 1) {
     const int l = __builtin_ctz(past);
     hits.push_back({c + l, c + l + s});

@@ -120,7 +120,6 @@ struct LatticeSweep {
   double uref[3] = {0, 0, 0}; // (m)
   int64_t at(int64_t c) const { return c + pad; }
   int64_t cell(const Ijk &q) const;
-  int forward_index(const Ijk &d) const; // -1 if d is not a forward stencil offset
   std::vector<int> fidx;                  // stencil offset index -> forward index (-1 backward)
 };
 
