@@ -373,6 +373,8 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
                  "broken_bonds: %zu\n",
                  m.lat.dx, m.lat.m, m.lat.angle_deg, m.lat.perturb, m.bonds.use_sweep && m.bonds.precision == BondPrecision::single ? "single" : "double",
                  m.bonds.s0, m.mat.mass_scale, broken);
+    if (m.bonds.use_sweep)
+      std::fprintf(f, "bond_sweep: %s\n", m.bonds.sweep_form == BondSweep::half ? "half" : "full");
     std::fprintf(f, "fracture_J: %.6e\n", wfrac); // the energy broken bonds took away
     if (!m.lat.cuts.empty())
       std::fprintf(f, "precrack_bonds: %lu\n", m.precrack_bonds);

@@ -94,12 +94,11 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
   // fewer lines, which matters once rows are long and many: rows unless both shorter extents
   // exceed 32 cells and the shortest 2 reach + 1 (measured with kernel_bench: the 216 x 18 x 20
   // beam ran at 1.08 times the slabs' speed in rows, a 100 x 40 x 40 block at 0.96).
-  int order[3] = {0, 1, 2};
-  std::sort(order, order + 3, [&](int a, int b) { return ext[a] > ext[b] || (ext[a] == ext[b] && a < b); });
-  sw.rows = n_local && (ext[order[2]] <= 2 * st.reach + 1 || ext[order[1]] <= 32);
-  if (sw.rows) std::swap(order[0], order[2]);
+  int order[3];
+  sw.rows = lattice_axis_order(ext, st.reach, order) && n_local;
   for (int a = 0; a < 3; ++a) sw.perm[a] = order[a], sw.n[a] = std::max<int64_t>(ext[order[a]], 0);
   sw.cells = sw.n[0] * sw.n[1] * sw.n[2];
+  const bool half = sw.half;
   sw.offset.clear();
   sw.shift.clear();
   sw.fidx.assign(st.offsets.size(), -1);
@@ -125,18 +124,22 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
     sw.cell_of[i] = sw.cell(ijk[i]);
     sw.point_of[sw.at(sw.cell_of[i])] = (int32_t)i;
   }
+
   // the per-cell arrays: double X; or single U and double X, which holds the lattice coordinates
   // of every cell until it becomes Xref (below)
   {
-    std::vector<size_t> elem(single ? 6 : 3, sizeof(double));
-    if (single)
-      for (int k = 3; k < 6; ++k) elem[k] = sizeof(float);
+    // X (double); single: U (float); the half sweep: F (float in single, double in double)
+    std::vector<size_t> elem(3, sizeof(double));
+    if (single) elem.insert(elem.end(), 3, sizeof(float));
+    if (half) elem.insert(elem.end(), 3, single ? sizeof(float) : sizeof(double));
     const std::vector<char *> at = sw.pool.carve((size_t)tot, elem);
     auto view = [&](auto &arr, int k) { arr.p = reinterpret_cast<decltype(arr.p)>(at[k]), arr.len = (size_t)tot; };
     for (int a = 0; a < 3; ++a) {
-      sw.X[a] = {}, sw.Xref[a] = {}, sw.U[a] = {};
+      sw.X[a] = {}, sw.Xref[a] = {}, sw.U[a] = {}, sw.F[a] = {}, sw.Fd[a] = {};
       view(sw.X[a], a);
       if (single) view(sw.U[a], 3 + a);
+      if (half && single) view(sw.F[a], 6 + a);
+      if (half && !single) view(sw.Fd[a], 3 + a);
     }
   }
   sw.own.assign(tot, 0);
@@ -190,15 +193,19 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
     for (int a = 0; a < 3; ++a) sw.Xref[a] = sw.X[a], sw.X[a] = {};
   }
   // The entries: every direction of the stencil (both signs of each forward offset that some bond
-  // uses), in the stencil's order, so a point's sum runs in that order on any partition.
+  // uses), in the stencil's order, so a point's sum runs in that order on any partition.  The half
+  // sweep takes the forward offsets alone, ordered by their component along the fastest axis: the
+  // partner rows a vector adds to in turn then lie a row apart, and two that overlap are some 20
+  // entries apart, so a partner's load does not wait on the store of the entry before it.
   struct Dir {
     SweepEntry e;
-    int g0, g1; // components along the grid's slowest and middle axes
+    int g0, g1, g2; // components along the grid's slowest, middle and fastest axes
   };
   std::vector<Dir> dirs;
   for (size_t j = 0; j < st.offsets.size(); ++j) {
     const Ijk &d = st.offsets[j];
     const bool fw = forward(d);
+    if (half && !fw) continue;
     const Ijk dn = {-d[0], -d[1], -d[2]};
     const int k = fw ? sw.fidx[j] : sw.fidx[st.lookup(dn)];
     if (!sw.active_count[k]) continue;
@@ -224,9 +231,10 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
       e.cbf = (float)e.cb;
       e.ewf = 0.25 * e.cb * (double)e.L;
     }
-    dr.g0 = d[sw.perm[0]], dr.g1 = d[sw.perm[1]];
+    dr.g0 = d[sw.perm[0]], dr.g1 = d[sw.perm[1]], dr.g2 = d[sw.perm[2]];
     dirs.push_back(dr);
   }
+  if (half) std::stable_sort(dirs.begin(), dirs.end(), [](const Dir &a, const Dir &b) { return a.g2 < b.g2; });
   // The runs: rows (both slower axes clipped) or slabs (the slowest axis clipped); runs with the
   // same clipping share one list.
   sw.entries.clear();
@@ -244,8 +252,8 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
   };
   auto add_run = [&](int64_t c0, int64_t c1, std::pair<uint32_t, uint32_t> l) {
     c0 += sw.pad, c1 += sw.pad;
-    bool any = false;
-    for (int64_t c = c0; c < c1 && !any; ++c) any = sw.own[c];
+    bool any = false; // an owned cell (the full sweep), or any local cell (the half sweep: ghosts are forward ends too)
+    for (int64_t c = c0; c < c1 && !any; ++c) any = half ? sw.point_of[c] >= 0 : sw.own[c];
     if (any && l.first < l.second) sw.runs.push_back({c0, c1, l.first, l.second});
   };
   const int64_t slab = sw.n[1] * sw.n[2];
@@ -265,25 +273,36 @@ void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size
   sw.W = single ? 16 : 8;
   const int W = sw.W;
   size_t recs = 0;
-  for (SweepRun &r : sw.runs) r.m0 = recs, recs += (size_t)((r.c1 - r.c0 + W - 1) / W) * (r.e1 - r.e0);
+  size_t vecs = 0;
+  for (SweepRun &r : sw.runs) {
+    const size_t nv = (size_t)((r.c1 - r.c0 + W - 1) / W);
+    r.m0 = recs, recs += nv * (r.e1 - r.e0);
+    r.v0 = vecs, vecs += nv;
+  }
   sw.bits.assign(recs, 0);
   sw.codes.assign(sw.scatter ? recs * W : 0, 0);
   sw.run_of.assign(tot, -1);
+  sw.vany.clear();
   for (size_t ri = 0; ri < sw.runs.size(); ++ri) {
     const SweepRun &r = sw.runs[ri];
     const uint32_t ne = r.e1 - r.e0;
     for (int64_t c = r.c0; c < r.c1; ++c) sw.run_of[c] = (int32_t)ri;
-    for (int64_t v = 0; r.c0 + v * W < r.c1; ++v)
+    for (int64_t v = 0; r.c0 + v * W < r.c1; ++v) {
+      bool any = false;
       for (uint32_t k = 0; k < ne; ++k) {
         const SweepEntry &e = sw.entries[r.e0 + k];
         const size_t m = r.m0 + (size_t)v * ne + k;
         for (int l = 0; l < W; ++l) {
           const int64_t c = r.c0 + v * W + l;
-          if (c >= r.c1 || !sw.own[c] || !active[e.a + c]) continue;
+          // the half sweep's forward end may be a ghost (its bytes come from owned rows only, so one end is owned)
+          if (c >= r.c1 || (!half && !sw.own[c]) || !active[e.a + c]) continue;
           sw.bits[m] |= (uint16_t)(1u << l);
+          any = true;
           if (sw.scatter) sw.codes[m * W + l] = active[e.a + c];
         }
       }
+      if (half) sw.vany.push_back(any);
+    }
   }
 }
 
@@ -347,9 +366,14 @@ static void note_run_hits(SweepHits &hits, const SweepEntry *e0, const uint64_t 
 // result is within a few ulp of 1 / sqrt(q); the stretch is q y0 p / |xi| - 1.  That replaces a
 // square root and a division, the two slowest instructions of the loop.  Every variant (energy)
 // takes the same arithmetic, so forces and the bonds past s0 do not depend on which monitors run.
-template <bool E, bool Q, bool C>
-static void sweep_double_avx512(const LatticeSweep &sw, double *f4, SweepHits &hits, double *e, double *smax) {
+// H: the half sweep (sweep.hpp): the vectors that hold a forward end, owned or ghost; each pair's
+// force also onto its partner's cells in F (a load, a subtraction and a store a component); the
+// vector's sums added to F; the energy rows count a pair once for each owned end (Eq. 3: half of
+// it an end).
+template <bool E, bool Q, bool C, bool H>
+static void sweep_double_avx512(const LatticeSweep &sw, double *f4, double *const F[3], SweepHits &hits, double *e, double *smax) {
   const double *x = sw.X[0].data(), *y = sw.X[1].data(), *z = sw.X[2].data();
+  [[maybe_unused]] double *Fx = F[0], *Fy = F[1], *Fz = F[2];
   const uint8_t *own = sw.own.data();
   const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5), c2 = _mm512_set1_pd(0.375), c3 = _mm512_set1_pd(0.3125);
   const __m512d s0 = _mm512_set1_pd(sw.s0);
@@ -368,8 +392,8 @@ static void sweep_double_avx512(const LatticeSweep &sw, double *f4, SweepHits &h
     for (int64_t c = r.c0; c < r.c1; c += 8) {
       const unsigned tail = c + 8 <= r.c1 ? 0xffu : (1u << (r.c1 - c)) - 1u;
       const __mmask8 mine = _mm_test_epi8_mask(_mm_loadl_epi64((const __m128i *)(own + c)), ones) & (__mmask8)tail;
-      const size_t m = r.m0 + (size_t)((c - r.c0) / 8) * ne; // this vector's lane masks
-      if (!mine) continue;
+      const size_t v = (size_t)((c - r.c0) / 8), m = r.m0 + v * ne; // this vector's lane masks
+      if (H ? !sw.vany[r.v0 + v] : !mine) continue;
       const uint16_t *bits = sw.bits.data() + m;
       [[maybe_unused]] const uint8_t *codes = Q ? sw.codes.data() + 8 * m : nullptr;
       const __m512d xo = _mm512_loadu_pd(x + c), yo = _mm512_loadu_pd(y + c), zo = _mm512_loadu_pd(z + c);
@@ -414,30 +438,44 @@ static void sweep_double_avx512(const LatticeSweep &sw, double *f4, SweepHits &h
         fx = _mm512_fmadd_pd(t, dx, fx);
         fy = _mm512_fmadd_pd(t, dy, fy);
         fz = _mm512_fmadd_pd(t, dz, fz);
-        if constexpr (E) { // Eq. 3, half the pair's energy at each end
+        if constexpr (H) { // the partners: minus the same force
+          double *px = Fx + c + s, *py = Fy + c + s, *pz = Fz + c + s;
+          _mm512_storeu_pd(px, _mm512_fnmadd_pd(t, dx, _mm512_loadu_pd(px)));
+          _mm512_storeu_pd(py, _mm512_fnmadd_pd(t, dy, _mm512_loadu_pd(py)));
+          _mm512_storeu_pd(pz, _mm512_fnmadd_pd(t, dz, _mm512_loadu_pd(pz)));
+        }
+        if constexpr (E) { // Eq. 3, half the pair's energy at each owned end
           const __m512d st = _mm512_fmsub_pd(_mm512_mul_pd(qy, ix), pp, one); // Eq. 4
           [[maybe_unused]] __m512d thr = s0;
           if constexpr (Q) thr = _mm512_fmadd_pd(_mm512_cvtepi32_pd(_mm256_cvtepu8_epi32(a8)), s0b, s0a);
-          w = _mm512_mask3_fmadd_pd(_mm512_mul_pd(st, st), _mm512_set1_pd(en->ew), w, intact);
+          const __m512d st2 = _mm512_mul_pd(st, st), ew = _mm512_set1_pd(en->ew);
+          w = _mm512_mask3_fmadd_pd(st2, ew, w, H ? intact & mine : intact);
+          if constexpr (H)
+            w = _mm512_mask3_fmadd_pd(st2, ew, w, intact & _mm_test_epi8_mask(_mm_loadl_epi64((const __m128i *)(own + c + s)), ones));
           __m512d share = Q ? _mm512_mul_pd(st, _mm512_div_pd(s0, thr)) : st; // its share of its own s0, in s0
           if constexpr (C) share = _mm512_max_pd(share, _mm512_mul_pd(share, rci)); // compressed: of its compressive strength
           sm = _mm512_mask_max_pd(sm, intact, sm, share);
         }
       }
-      put_forces_avx512(sw, c, mine, fx, fy, fz, f4);
+      if constexpr (H) {
+        _mm512_storeu_pd(Fx + c, _mm512_add_pd(_mm512_loadu_pd(Fx + c), fx));
+        _mm512_storeu_pd(Fy + c, _mm512_add_pd(_mm512_loadu_pd(Fy + c), fy));
+        _mm512_storeu_pd(Fz + c, _mm512_add_pd(_mm512_loadu_pd(Fz + c), fz));
+      } else
+        put_forces_avx512(sw, c, mine, fx, fy, fz, f4);
     }
     if (np) note_run_hits(hits, e0, pe, np);
   }
   if constexpr (E) *e = _mm512_reduce_add_pd(w), *smax = _mm512_reduce_max_pd(sm);
 }
 
-// The single-precision sweep for AVX-512, 16 lanes: 1/|xi + eta| from vrsqrt14ps and one Newton
-// step (2^-14 -> 3e-9, below float's half ulp 6e-8), |xi + eta| = q y, and 1/(|xi + eta| + |xi|)
-// from vrcp14ps and one Newton step; the stretch and the force as the portable loop forms them,
-// without its square root and division.
-template <bool E, bool Q, bool C>
-static void sweep_single_avx512(const LatticeSweep &sw, double *f4, SweepHits &hits, double *e, double *smax) {
+// The sweep in single precision, for AVX-512: 1/|xi + eta| from vrsqrt14ps and one Newton step,
+// 1/(|xi + eta| + |xi|) from vrcp14ps and one Newton step; the stretch and the force as the
+// portable loop forms them, without its square root and division.  H as in the double sweep.
+template <bool E, bool Q, bool C, bool H>
+static void sweep_single_avx512(const LatticeSweep &sw, double *f4, float *const F[3], SweepHits &hits, double *e, double *smax) {
   const float *ux = sw.U[0].data(), *uy = sw.U[1].data(), *uz = sw.U[2].data();
+  [[maybe_unused]] float *Fx = F[0], *Fy = F[1], *Fz = F[2];
   const uint8_t *own = sw.own.data();
   const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f), s0 = _mm512_set1_ps((float)sw.s0);
   [[maybe_unused]] const __m512 s0a = _mm512_set1_ps((float)sw.s0a), s0b = _mm512_set1_ps((float)sw.s0b);
@@ -453,8 +491,8 @@ static void sweep_single_avx512(const LatticeSweep &sw, double *f4, SweepHits &h
     for (int64_t c = r.c0; c < r.c1; c += 16) {
       const unsigned tail = c + 16 <= r.c1 ? 0xffffu : (1u << (r.c1 - c)) - 1u;
       const __mmask16 mine = _mm_test_epi8_mask(_mm_loadu_si128((const __m128i *)(own + c)), ones) & (__mmask16)tail;
-      const size_t m = r.m0 + (size_t)((c - r.c0) / 16) * ne; // this vector's lane masks
-      if (!mine) continue;
+      const size_t v = (size_t)((c - r.c0) / 16), m = r.m0 + v * ne; // this vector's lane masks
+      if (H ? !sw.vany[r.v0 + v] : !mine) continue;
       const uint16_t *bits = sw.bits.data() + m;
       [[maybe_unused]] const uint8_t *codes = Q ? sw.codes.data() + 16 * m : nullptr;
       const __m512 uxo = _mm512_loadu_ps(ux + c), uyo = _mm512_loadu_ps(uy + c), uzo = _mm512_loadu_ps(uz + c);
@@ -500,17 +538,28 @@ static void sweep_single_avx512(const LatticeSweep &sw, double *f4, SweepHits &h
         fx = _mm512_fmadd_ps(t, f.ex, fx);
         fy = _mm512_fmadd_ps(t, f.ey, fy);
         fz = _mm512_fmadd_ps(t, f.ez, fz);
+        if constexpr (H) { // the partners: minus the same force
+          float *px = Fx + c + en->s, *py = Fy + c + en->s, *pz = Fz + c + en->s;
+          _mm512_storeu_ps(px, _mm512_fnmadd_ps(t, f.ex, _mm512_loadu_ps(px)));
+          _mm512_storeu_ps(py, _mm512_fnmadd_ps(t, f.ey, _mm512_loadu_ps(py)));
+          _mm512_storeu_ps(pz, _mm512_fnmadd_ps(t, f.ez, _mm512_loadu_ps(pz)));
+        }
         if constexpr (E) {
           __m512 sq = Q ? _mm512_mul_ps(st, _mm512_div_ps(s0, thr)) : st; // a scatter: its share of its own s0
           if constexpr (C) sq = _mm512_max_ps(sq, _mm512_mul_ps(sq, rci));  // compressed: of its compressive strength
           const __m512d st_lo = _mm512_cvtps_pd(_mm512_castps512_ps256(st)), st_hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(st, 1));
           const __m512d sq_lo = _mm512_cvtps_pd(_mm512_castps512_ps256(sq)), sq_hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(sq, 1));
-          const __m512d ew = _mm512_set1_pd(en->ewf);
-          const __mmask8 in_lo = (__mmask8)intact, in_hi = (__mmask8)(intact >> 8);
-          w = _mm512_mask3_fmadd_pd(_mm512_mul_pd(st_lo, st_lo), ew, w, in_lo);
-          w = _mm512_mask3_fmadd_pd(_mm512_mul_pd(st_hi, st_hi), ew, w, in_hi);
-          sm = _mm512_mask_max_pd(sm, in_lo, sm, sq_lo);
-          sm = _mm512_mask_max_pd(sm, in_hi, sm, sq_hi);
+          const __m512d ew = _mm512_set1_pd(en->ewf), s2_lo = _mm512_mul_pd(st_lo, st_lo), s2_hi = _mm512_mul_pd(st_hi, st_hi);
+          const __mmask16 wm = H ? intact & mine : intact;
+          w = _mm512_mask3_fmadd_pd(s2_lo, ew, w, (__mmask8)wm);
+          w = _mm512_mask3_fmadd_pd(s2_hi, ew, w, (__mmask8)(wm >> 8));
+          if constexpr (H) { // and once more for an owned partner
+            const __mmask16 wt = intact & _mm_test_epi8_mask(_mm_loadu_si128((const __m128i *)(own + c + en->s)), ones);
+            w = _mm512_mask3_fmadd_pd(s2_lo, ew, w, (__mmask8)wt);
+            w = _mm512_mask3_fmadd_pd(s2_hi, ew, w, (__mmask8)(wt >> 8));
+          }
+          sm = _mm512_mask_max_pd(sm, (__mmask8)intact, sm, sq_lo);
+          sm = _mm512_mask_max_pd(sm, (__mmask8)(intact >> 8), sm, sq_hi);
         }
       };
       Front cur = front(0); // a run's list is never empty
@@ -520,7 +569,12 @@ static void sweep_single_avx512(const LatticeSweep &sw, double *f4, SweepHits &h
         cur = next;
       }
       back(ne - 1, cur);
-      put_forces_avx512(sw, c, mine, fx, fy, fz, f4);
+      if constexpr (H) {
+        _mm512_storeu_ps(Fx + c, _mm512_add_ps(_mm512_loadu_ps(Fx + c), fx));
+        _mm512_storeu_ps(Fy + c, _mm512_add_ps(_mm512_loadu_ps(Fy + c), fy));
+        _mm512_storeu_ps(Fz + c, _mm512_add_ps(_mm512_loadu_ps(Fz + c), fz));
+      } else
+        put_forces_avx512(sw, c, mine, fx, fy, fz, f4);
     }
     if (np) note_run_hits(hits, e0, pe, np);
   }
@@ -532,146 +586,143 @@ static void sweep_single_avx512(const LatticeSweep &sw, double *f4, SweepHits &h
 // The portable loops: the same sums, a vector of W cells at a time, the lanes as a loop the
 // compiler vectorizes.  One lane's arithmetic is that of the CSR kernel in double (a square root
 // and a division), and of the AVX-512 loop above in single, without its reciprocal approximations.
-template <bool E, bool Q, bool C>
-static void sweep_double(const LatticeSweep &sw, double *f4, SweepHits &hits, double *e, double *smax) {
-#if ICEPD_SWEEP_AVX512
-  return sweep_double_avx512<E, Q, C>(sw, f4, hits, e, smax);
-#endif
-  constexpr int W = 8;
-  const double *__restrict x = sw.X[0].data(), *__restrict y = sw.X[1].data(), *__restrict z = sw.X[2].data();
+// T: the arithmetic's type (double, or float: the relative-displacement form); H: the half sweep.
+template <class T> struct Lane;
+template <> struct Lane<double> { // from positions: r = |xi + eta|, s = r / |xi| - 1 (Eq. 4)
+  static constexpr int W = 8;
+  const double *x, *y, *z;
+  explicit Lane(const LatticeSweep &sw) : x(sw.X[0].data()), y(sw.X[1].data()), z(sw.X[2].data()) {}
+  // the pair (c, c + s): its vector (dx, dy, dz) along which the force acts, and t = the force over it
+  void pair(const SweepEntry &en, int64_t a, int64_t b, double &dx, double &dy, double &dz, double &st, double &rr) const {
+    dx = x[b] - x[a], dy = y[b] - y[a], dz = z[b] - z[a];
+    rr = std::sqrt(std::fma(dz, dz, std::fma(dy, dy, dx * dx)));
+    st = std::fma(rr, en.ix, -1.0);
+  }
+  static double force(const SweepEntry &en, [[maybe_unused]] double st, double rr) { return en.cb * (en.ix - 1.0 / rr); }
+  static double weight(const SweepEntry &en) { return en.ew; }
+};
+template <> struct Lane<float> { // from displacements: s = eta.(2 xi + eta) / (|xi| (|xi + eta| + |xi|)), no cancellation
+  static constexpr int W = 16;
+  const float *ux, *uy, *uz;
+  explicit Lane(const LatticeSweep &sw) : ux(sw.U[0].data()), uy(sw.U[1].data()), uz(sw.U[2].data()) {}
+  void pair(const SweepEntry &en, int64_t a, int64_t b, float &ex, float &ey, float &ez, float &st, float &rr) const {
+    const float xx = en.xi[0], xy = en.xi[1], xz = en.xi[2];
+    const float hx = ux[b] - ux[a], hy = uy[b] - uy[a], hz = uz[b] - uz[a]; // eta
+    ex = xx + hx, ey = xy + hy, ez = xz + hz;                               // xi + eta
+    const float num = std::fma(hz, xz + ez, std::fma(hy, xy + ey, hx * (xx + ex)));
+    rr = std::sqrt(num + en.L2); // |xi + eta|^2 = |xi|^2 + eta.(2 xi + eta)
+    st = num / (rr + en.L) * en.iL;
+  }
+  static float force(const SweepEntry &en, float st, float rr) { return en.cbf * st / rr; } // c s / r
+  static double weight(const SweepEntry &en) { return en.ewf; }
+};
+
+template <class T, bool E, bool Q, bool C, bool H>
+static void sweep_portable(const LatticeSweep &sw, double *f4, T *const F[3], SweepHits &hits, double *e, double *smax) {
+  constexpr int W = Lane<T>::W;
+  const Lane<T> lane(sw);
   const uint8_t *__restrict own = sw.own.data();
-  const double s0 = sw.s0, s0a = sw.s0a, s0b = sw.s0b, nrc = -sw.rc, rci = C ? -1.0 / sw.rc : 0.0;
+  [[maybe_unused]] T *__restrict Fx = F[0], *__restrict Fy = F[1], *__restrict Fz = F[2];
+  const T s0 = (T)sw.s0, s0a = (T)sw.s0a, s0b = (T)sw.s0b, nrc = (T)-sw.rc, rci = C ? (T)(-1.0 / sw.rc) : (T)0;
   double w = 0, sm = -1e300;
   for (const SweepRun &r : sw.runs) {
     const uint32_t ne = r.e1 - r.e0;
     for (int64_t c = r.c0; c < r.c1; c += W) {
-      const size_t m = r.m0 + (size_t)((c - r.c0) / W) * ne;
+      const size_t v = (size_t)((c - r.c0) / W), m = r.m0 + v * ne;
+      if (H && !sw.vany[r.v0 + v]) continue;
       const int n = (int)std::min<int64_t>(W, r.c1 - c);
-      double fx[W] = {}, fy[W] = {}, fz[W] = {};
+      T fx[W] = {}, fy[W] = {}, fz[W] = {};
       for (uint32_t k = 0; k < ne; ++k) {
         const unsigned bits = sw.bits[m + k];
         if (!bits) continue;
         const SweepEntry &en = sw.entries[r.e0 + k];
         const int64_t s = en.s;
-        const double ix = en.ix, cb = en.cb, ew = en.ew;
+        const double ew = Lane<T>::weight(en);
         [[maybe_unused]] const uint8_t *code = Q ? sw.codes.data() + W * (m + k) : nullptr;
         unsigned past = 0;
 #pragma omp simd reduction(| : past) reduction(+ : w) reduction(max : sm)
         for (int l = 0; l < W; ++l) {
-          const double dx = x[c + l + s] - x[c + l], dy = y[c + l + s] - y[c + l], dz = z[c + l + s] - z[c + l];
-          const double rr = std::sqrt(std::fma(dz, dz, std::fma(dy, dy, dx * dx)));
-          const double st = std::fma(rr, ix, -1.0);                          // Eq. 4
-          const double thr = Q ? std::fma((double)code[l], s0b, s0a) : s0; // a scatter: the bond's own s0
+          T dx, dy, dz, st, rr;
+          lane.pair(en, c + l, c + l + s, dx, dy, dz, st, rr);
+          const T thr = Q ? std::fma((T)code[l], s0b, s0a) : s0; // a scatter: the bond's own s0
           // Eq. 6: no force once s reaches s0 (with compressive failure, or once it is down to -rc s0)
           const bool on = (bits >> l) & 1u, intact = on && st < thr && (!C || st > nrc * thr);
-          const double t = intact ? cb * (ix - 1.0 / rr) : 0.0; // Eq. 2 times V_i V_j, over |xi + eta|
+          const T t = intact ? Lane<T>::force(en, st, rr) : (T)0; // Eq. 2 times V_i V_j, over |xi + eta|
           past |= (unsigned)(on && !intact) << l;
           fx[l] = std::fma(t, dx, fx[l]), fy[l] = std::fma(t, dy, fy[l]), fz[l] = std::fma(t, dz, fz[l]);
-          if constexpr (E) {
-            w += intact ? ew * st * st : 0.0;
-            double share = Q ? st * (s0 / thr) : st;
-            if (C) share = std::max(share, share * rci);
-            sm = std::max(sm, intact ? share : -1e300);
-          }
-        }
-        note_hits(hits, c, s, past);
-      }
-      for (int l = 0; l < n; ++l)
-        if (own[c + l]) {
-          const int64_t i = sw.point_of[c + l];
-          f4[4 * i] = fx[l], f4[4 * i + 1] = fy[l], f4[4 * i + 2] = fz[l];
-        }
-    }
-  }
-  if constexpr (E) *e = w, *smax = sm;
-}
-
-template <bool E, bool Q, bool C>
-static void sweep_single(const LatticeSweep &sw, double *f4, SweepHits &hits, double *e, double *smax) {
-#if ICEPD_SWEEP_AVX512
-  return sweep_single_avx512<E, Q, C>(sw, f4, hits, e, smax);
-#endif
-  constexpr int W = 16;
-  const float *__restrict ux = sw.U[0].data(), *__restrict uy = sw.U[1].data(), *__restrict uz = sw.U[2].data();
-  const uint8_t *__restrict own = sw.own.data();
-  const float s0 = (float)sw.s0, s0a = (float)sw.s0a, s0b = (float)sw.s0b, nrc = (float)-sw.rc, rci = C ? (float)(-1.0 / sw.rc) : 0.0f;
-  double w = 0, sm = -1e300;
-  for (const SweepRun &r : sw.runs) {
-    const uint32_t ne = r.e1 - r.e0;
-    for (int64_t c = r.c0; c < r.c1; c += W) {
-      const size_t m = r.m0 + (size_t)((c - r.c0) / W) * ne;
-      const int n = (int)std::min<int64_t>(W, r.c1 - c);
-      float fx[W] = {}, fy[W] = {}, fz[W] = {};
-      for (uint32_t k = 0; k < ne; ++k) {
-        const unsigned bits = sw.bits[m + k];
-        if (!bits) continue;
-        const SweepEntry &en = sw.entries[r.e0 + k];
-        const int64_t s = en.s;
-        const float xx = en.xi[0], xy = en.xi[1], xz = en.xi[2], L = en.L, L2 = en.L2, iL = en.iL, cb = en.cbf;
-        const double ew = en.ewf;
-        [[maybe_unused]] const uint8_t *code = Q ? sw.codes.data() + W * (m + k) : nullptr;
-        unsigned past = 0;
-#pragma omp simd reduction(| : past) reduction(+ : w) reduction(max : sm)
-        for (int l = 0; l < W; ++l) {
-          const float hx = ux[c + l + s] - ux[c + l], hy = uy[c + l + s] - uy[c + l], hz = uz[c + l + s] - uz[c + l]; // eta
-          const float ex = xx + hx, ey = xy + hy, ez = xz + hz;                                                   // xi + eta
-          const float num = std::fma(hz, xz + ez, std::fma(hy, xy + ey, hx * (xx + ex)));
-          const float rr = std::sqrt(num + L2); // |xi + eta|^2 = |xi|^2 + eta.(2 xi + eta)
-          const float st = num / (rr + L) * iL; // Eq. 4 without cancellation: (r - L) / L = eta.(2 xi + eta) / (L (r + L))
-          const float thr = Q ? std::fma((float)code[l], s0b, s0a) : s0;
-          const bool on = (bits >> l) & 1u, intact = on && st < thr && (!C || st > nrc * thr);
-          const float t = intact ? cb * st / rr : 0.0f; // Eq. 2 times V_i V_j over |xi + eta|: c s / r
-          past |= (unsigned)(on && !intact) << l;
-          fx[l] = std::fma(t, ex, fx[l]), fy[l] = std::fma(t, ey, fy[l]), fz[l] = std::fma(t, ez, fz[l]);
-          if constexpr (E) {
-            w += intact ? ew * (double)st * (double)st : 0.0;
-            float share = Q ? st * (s0 / thr) : st;
+          if constexpr (H) Fx[c + l + s] = std::fma(-t, dx, Fx[c + l + s]), Fy[c + l + s] = std::fma(-t, dy, Fy[c + l + s]),
+                           Fz[c + l + s] = std::fma(-t, dz, Fz[c + l + s]);
+          if constexpr (E) { // Eq. 3: half the pair's energy at each owned end
+            const double ends = H ? (double)(own[c + l] + own[c + l + s]) : 1.0;
+            w += intact ? ew * (double)st * (double)st * ends : 0.0;
+            T share = Q ? st * (s0 / thr) : st;
             if (C) share = std::max(share, share * rci);
             sm = std::max(sm, intact ? (double)share : -1e300);
           }
         }
         note_hits(hits, c, s, past);
       }
-      for (int l = 0; l < n; ++l)
-        if (own[c + l]) {
+      for (int l = 0; l < n; ++l) {
+        if constexpr (H)
+          Fx[c + l] += fx[l], Fy[c + l] += fy[l], Fz[c + l] += fz[l];
+        else if (own[c + l]) {
           const int64_t i = sw.point_of[c + l];
           f4[4 * i] = fx[l], f4[4 * i + 1] = fy[l], f4[4 * i + 2] = fz[l];
         }
+      }
     }
   }
   if constexpr (E) *e = w, *smax = sm;
 }
 
+// One variant of the kernel: the AVX-512 loop where the CPU has it, else the portable one.
+template <class T, bool E, bool Q, bool C, bool H>
+static void sweep_variant(const LatticeSweep &sw, double *f4, T *const F[3], SweepHits &hits, double *e, double *smax) {
+#if ICEPD_SWEEP_AVX512
+  if constexpr (std::is_same_v<T, float>)
+    return sweep_single_avx512<E, Q, C, H>(sw, f4, F, hits, e, smax);
+  else
+    return sweep_double_avx512<E, Q, C, H>(sw, f4, F, hits, e, smax);
+#endif
+  sweep_portable<T, E, Q, C, H>(sw, f4, F, hits, e, smax);
+}
+
 void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, const double *y4, double *f4,
                           std::vector<BondRef> *over, double *energy, double *smax) {
-  const size_t n_local = sw.cell_of.size();
   const int64_t *__restrict cell = sw.cell_of.data();
   if (sw.single) { // the arrays' addresses hoisted: through sw they were reloaded at every point
     float *__restrict U0 = sw.U[0].data() + sw.pad, *__restrict U1 = sw.U[1].data() + sw.pad, *__restrict U2 = sw.U[2].data() + sw.pad;
     const double *__restrict R0 = sw.Xref[0].data() + sw.pad, *__restrict R1 = sw.Xref[1].data() + sw.pad,
                              *__restrict R2 = sw.Xref[2].data() + sw.pad;
     const double b0 = sw.uref[0], b1 = sw.uref[1], b2 = sw.uref[2];
-    for (size_t i = 0; i < n_local; ++i) {
+    for (size_t i = 0; i < sw.cell_of.size(); ++i) { // in the cells' order too (order_lattice_points): a stream
       const int64_t c = cell[i];
       U0[c] = (float)((y4[4 * i] - R0[c]) - b0), U1[c] = (float)((y4[4 * i + 1] - R1[c]) - b1),
       U2[c] = (float)((y4[4 * i + 2] - R2[c]) - b2);
     }
   } else {
     double *__restrict X0 = sw.X[0].data() + sw.pad, *__restrict X1 = sw.X[1].data() + sw.pad, *__restrict X2 = sw.X[2].data() + sw.pad;
-    for (size_t i = 0; i < n_local; ++i) {
+    for (size_t i = 0; i < sw.cell_of.size(); ++i) {
       const int64_t c = cell[i];
       X0[c] = y4[4 * i], X1[c] = y4[4 * i + 1], X2[c] = y4[4 * i + 2];
     }
   }
+  if (sw.half)
+    for (int a = 0; a < 3; ++a) {
+      if (sw.single) std::memset(sw.F[a].data(), 0, sw.F[a].len * sizeof(float));
+      else std::memset(sw.Fd[a].data(), 0, sw.Fd[a].len * sizeof(double));
+    }
   SweepHits hits;
   double w = 0, sm = -1e300;
-  // one variant of the kernel: E energy, Q a strength scatter, C compressive failure
+  // one variant of the kernel: E energy, Q a strength scatter, C compressive failure, H the half sweep
+  float *const Ff[3] = {sw.F[0].data(), sw.F[1].data(), sw.F[2].data()};
+  double *const Fdd[3] = {sw.Fd[0].data(), sw.Fd[1].data(), sw.Fd[2].data()};
   auto variant = [&](auto e, auto q, auto cf) {
     constexpr bool E = decltype(e)::value, Q = decltype(q)::value, C = decltype(cf)::value;
     if (sw.single)
-      sweep_single<E, Q, C>(sw, f4, hits, &w, &sm);
+      sw.half ? sweep_variant<float, E, Q, C, true>(sw, f4, Ff, hits, &w, &sm) : sweep_variant<float, E, Q, C, false>(sw, f4, Ff, hits, &w, &sm);
     else
-      sweep_double<E, Q, C>(sw, f4, hits, &w, &sm);
+      sw.half ? sweep_variant<double, E, Q, C, true>(sw, f4, Fdd, hits, &w, &sm) : sweep_variant<double, E, Q, C, false>(sw, f4, Fdd, hits, &w, &sm);
   };
   auto with_c = [&](auto e, auto q) {
     sw.rc > 0 ? variant(e, q, std::true_type{}) : variant(e, q, std::false_type{});
@@ -680,7 +731,14 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
     sw.scatter ? with_c(e, std::true_type{}) : with_c(e, std::false_type{});
   };
   energy ? with_q(std::true_type{}) : with_q(std::false_type{});
-  (void)n_own;
+  auto read_out = [&](const auto *F0, const auto *F1, const auto *F2) { // the owned points' sums out of F
+    for (size_t i = 0; i < n_own; ++i) {
+      const int64_t c = cell[i] + sw.pad;
+      f4[4 * i] = F0[c], f4[4 * i + 1] = F1[c], f4[4 * i + 2] = F2[c];
+    }
+  };
+  if (sw.half && sw.single) read_out(sw.F[0].data(), sw.F[1].data(), sw.F[2].data());
+  if (sw.half && !sw.single) read_out(sw.Fd[0].data(), sw.Fd[1].data(), sw.Fd[2].data());
   if (energy) *energy = w;
   if (smax) *smax = sm;
   if (hits.empty()) return;
@@ -707,12 +765,17 @@ void lattice_sweep_forces(LatticeSweep &sw, size_t n_own, const BondCSR &g, cons
               over->end());
 }
 
-// The lane bit of the bond from local point i to local point j (owned i), or nullptr.
+// The lane bit of the bond from local point i to local point j (owned i; the half sweep: from
+// whichever end it points forward from), or nullptr.
 static uint16_t *lane_bit(LatticeSweep &sw, const Stencil &st, const std::vector<Ijk> &ijk, uint32_t i, uint32_t j, unsigned *bit) {
+  Ijk d = {ijk[j][0] - ijk[i][0], ijk[j][1] - ijk[i][1], ijk[j][2] - ijk[i][2]};
+  if (sw.half && !forward(d)) {
+    std::swap(i, j);
+    d = {-d[0], -d[1], -d[2]};
+  }
   const int64_t c = sw.at(sw.cell_of[i]);
   const int32_t ri = sw.run_of[c];
   if (ri < 0) return nullptr;
-  const Ijk d = {ijk[j][0] - ijk[i][0], ijk[j][1] - ijk[i][1], ijk[j][2] - ijk[i][2]};
   const int dir = st.lookup(d);
   const SweepRun &r = sw.runs[ri];
   for (uint32_t k = r.e0; k < r.e1; ++k)
@@ -729,7 +792,7 @@ void lattice_sweep_clear(LatticeSweep &sw, const Stencil &st, const std::vector<
     *b &= (uint16_t)~bit;
     --sw.bonds;
   }
-  if (j < n_own)
+  if (j < n_own && !sw.half) // the full sweep's other end (the half sweep holds a pair once)
     if (uint16_t *b = lane_bit(sw, st, ijk, j, i, &bit)) *b &= (uint16_t)~bit;
 }
 

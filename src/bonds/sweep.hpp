@@ -10,6 +10,10 @@
 // pair compute the same stretch from the negated bond vector, bit for bit, so the pair's forces
 // are equal and opposite and both ends see it past s0 or neither.  A point's force is its bonds'
 // sum in the stencil's order, whatever the partition: the same on any number of ranks.
+// In single precision the default form is the half sweep (LatticeSweep::half): each pair computed
+// once, from its forward end (ghost or owned), its force added to both ends' sums in a per-cell
+// float array; half the arithmetic, for a load, a subtraction and a store at the partner per bond
+// and component, and a point's sum whose order then depends on the partition (float round-off).
 // The grid is swept in runs (rows, or on a grid thick in two directions slabs), each with the list of
 // the offsets whose partner lies inside the grid along the axes the run clips (a five-layer
 // sheet's top layer sweeps none of the offsets that point up).
@@ -76,6 +80,7 @@ struct SweepRun {
   int64_t c0 = 0, c1 = 0;
   uint32_t e0 = 0, e1 = 0; // entries [e0, e1)
   size_t m0 = 0;           // its first lane mask in bits
+  size_t v0 = 0;           // its first vector (the half sweep's vany)
 };
 
 struct LatticeSweep {
@@ -120,6 +125,16 @@ struct LatticeSweep {
   // then rounds to 2^-24 |u - uref| at each end, not to 2^-24 |u|, so a body that travels far
   // (uref: its mean displacement, the same on every rank, BondSystem) keeps its stretches.
   double uref[3] = {0, 0, 0}; // (m)
+  // The half sweep (set before the build): each pair once, from its forward end
+  // (a stencil of the forward offsets only), its force added to both ends' sums in F (float, per
+  // cell), so every cell that holds a bond's forward end is swept, owned or ghost; then f4 is read
+  // out of F.  Half the pair arithmetic of the full sweep, for three loads and three stores at the
+  // partner per bond (docs/performance.md measures both).  Lane l of bits: an intact bond from
+  // cell l to its forward partner (one end owned).
+  bool half = false;
+  SweepArray<float> F[3];             // the forces' sums (half sweep, single precision), N
+  SweepArray<double> Fd[3];           // the same in double precision, N
+  std::vector<uint8_t> vany;          // half sweep: per run and vector, 1 if any lane holds a bond
   int64_t at(int64_t c) const { return c + pad; }
   int64_t cell(const Ijk &q) const;
   std::vector<int> fidx;                  // stencil offset index -> forward index (-1 backward)
@@ -132,6 +147,7 @@ std::string lattice_sweep_unsuitable(size_t n_local, const std::vector<Ijk> &ijk
 
 // Build from the intact bonds of g (owned points [0, n_own), partners local).  vol: uniform.
 // single: the float kernel; frame places the reference positions and the bond vectors (m).
+// sw.half asks for the half sweep (either precision).
 void lattice_sweep_build(LatticeSweep &sw, const Stencil &st, size_t n_own, size_t n_local, const std::vector<Ijk> &ijk,
                          const BondCSR &g, const PMBKernelParams &p, double vol, bool single = false,
                          const LatticeFrame *frame = nullptr);

@@ -68,6 +68,14 @@ void lattice_points_in_box(const Box &b, const LatticeFrame &f, std::vector<Ijk>
       }
 }
 
+bool lattice_axis_order(const int64_t ext[3], int reach, int order[3]) {
+  for (int a = 0; a < 3; ++a) order[a] = a;
+  std::sort(order, order + 3, [&](int a, int b) { return ext[a] > ext[b] || (ext[a] == ext[b] && a < b); });
+  const bool rows = ext[order[2]] <= 2 * reach + 1 || ext[order[1]] <= 32;
+  if (rows) std::swap(order[0], order[2]);
+  return rows;
+}
+
 void order_lattice_points(std::vector<Ijk> &pts) {
   if (pts.empty()) return;
   Ijk mn = pts[0], mx = pts[0];
@@ -76,8 +84,9 @@ void order_lattice_points(std::vector<Ijk> &pts) {
       mn[a] = std::min(mn[a], p[a]);
       mx[a] = std::max(mx[a], p[a]);
     }
-  int ax[3] = {0, 1, 2}; // ax[0] slowest
-  std::sort(ax, ax + 3, [&](int a, int b) { return mx[a] - mn[a] > mx[b] - mn[b]; });
+  const int64_t ext[3] = {(int64_t)mx[0] - mn[0] + 1, (int64_t)mx[1] - mn[1] + 1, (int64_t)mx[2] - mn[2] + 1};
+  int ax[3]; // ax[0] slowest
+  lattice_axis_order(ext, 4, ax);
   std::sort(pts.begin(), pts.end(), [&](const Ijk &p, const Ijk &q) {
     for (int a : ax)
       if (p[a] != q[a]) return p[a] < q[a];

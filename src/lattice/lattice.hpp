@@ -111,8 +111,16 @@ IjkRange lattice_index_range(const Box &b, const LatticeFrame &f);
 // Appends to out.
 void lattice_points_in_box(const Box &b, const LatticeFrame &f, std::vector<Ijk> &out, const IjkRange &clip = IjkRange());
 
-// Sort and deduplicate (regions may overlap), ordering points for locality: the
-// longest axis of the bounding box varies slowest, so a bond's two ends are close in memory.
+// The axis order of a box of ext[0..2] cells (order[0] slowest), the one the bond sweep's grid
+// takes (bonds/sweep.hpp): rows (the shortest axis slowest, the longest fastest) where the box is
+// thin (its shortest extent at most 2 reach + 1) or its middle extent is at most 32 cells, else
+// slabs (the longest slowest, the shortest fastest).  Ties: the lower axis first.  Returns true
+// for rows.
+bool lattice_axis_order(const int64_t ext[3], int reach, int order[3]);
+
+// Sort and deduplicate (regions may overlap), in the axis order lattice_axis_order gives the
+// points' bounding box (reach 4, the default horizon's): the sweep's grid then holds the points in
+// their own order, so the kernel's packs and read-outs stream (docs/performance.md).
 void order_lattice_points(std::vector<Ijk> &pts);
 
 // A bond d points "forward" when it is lexicographically positive; an owned-owned pair is

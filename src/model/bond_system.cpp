@@ -14,9 +14,11 @@ namespace icepd {
 const char *const kSurfaceCorrectionNames[] = {"none", "directional", "SurfaceCorrection", "SC_", nullptr};
 const char *const kBondKernelNames[] = {"sweep", "csr", "BondKernel", "BK_", nullptr};
 const char *const kBondPrecisionNames[] = {"double", "single", "BondPrecision", "BP_", nullptr};
+const char *const kBondSweepNames[] = {"half", "full", "BondSweep", "BS_", nullptr};
 
 PetscErrorCode BondSystem::set_from_options(MPI_Comm comm) {
   PetscFunctionBeginUser;
+  PetscBool sweep_set = PETSC_FALSE;
   PetscOptionsBegin(comm, NULL, "IcePD bonds: the force kernel and the surface correction", NULL);
   PetscCall(check_option_value(comm, "-pd_bond_kernel", "", OptKind::word));
   PetscCall(PetscOptionsEnum("-pd_bond_kernel",
@@ -28,6 +30,12 @@ PetscErrorCode BondSystem::set_from_options(MPI_Comm comm) {
                              "Arithmetic of the sweep's bond loop: double, or single (relative-displacement form and force sums in float, "
                              "the time integration in double; docs/ice_sheets.md, \"Time to solution\", gives its error)",
                              NULL, kBondPrecisionNames, (PetscEnum)precision, (PetscEnum *)&precision, NULL));
+  PetscCall(check_option_value(comm, "-pd_bond_sweep", "", OptKind::word));
+  PetscCall(PetscOptionsEnum("-pd_bond_sweep",
+                             "The sweep's form: half (each pair once, from its forward end, its force added to both ends) or full "
+                             "(each owned end sums its whole stencil: a point's sum in the stencil's order, so the same bits on any "
+                             "partition; the half sweep's order depends on it). Default: half in single precision, full in double",
+                             NULL, kBondSweepNames, (PetscEnum)sweep_form, (PetscEnum *)&sweep_form, &sweep_set));
   PetscCall(check_option_value(comm, "-pd_surface_correction", "", OptKind::word));
   PetscCall(PetscOptionsEnum("-pd_surface_correction",
                              "Bond stiffness correction near free faces: none (seed) or directional (uniaxial-strain energy "
@@ -37,6 +45,8 @@ PetscErrorCode BondSystem::set_from_options(MPI_Comm comm) {
   PetscOptionsEnd();
   PetscCheck(precision == BondPrecision::dbl || kernel == BondKernel::sweep, comm, PETSC_ERR_USER_INPUT,
              "-pd_bond_precision single needs -pd_bond_kernel sweep (the CSR kernel is double only)");
+  if (!sweep_set)
+    sweep_form = precision == BondPrecision::single ? BondSweep::half : BondSweep::full;
   PetscFunctionReturn(0);
 }
 
@@ -222,14 +232,16 @@ PetscErrorCode BondSystem::choose_kernel(MPI_Comm comm, const Decomposition &dec
   int ok = why.empty(), all = ok;
   PetscCallMPI(MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, comm)); // one kernel on every rank
   use_sweep = all;
+  sweep_.half = sweep_form == BondSweep::half;
   if (use_sweep)
     lattice_sweep_build(sweep_, st, dec.n_own(), dec.n_local(), dec.ijk(), g_, kp, vol.empty() ? 0.0 : vol[0],
                         precision == BondPrecision::single, &frame);
   long cells = (long)sweep_.cells;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &cells, 1, MPI_LONG, MPI_SUM, comm));
   if (use_sweep)
-    PetscCall(PetscPrintf(comm, "IcePD bond kernel: lattice-offset sweep in %s precision (%ld grid cells over all ranks)\n",
-                          precision == BondPrecision::single ? "single" : "double", cells));
+    PetscCall(PetscPrintf(comm, "IcePD bond kernel: lattice-offset sweep in %s precision, %s (%ld grid cells over all ranks)\n",
+                          precision == BondPrecision::single ? "single" : "double",
+                          sweep_.half ? "half: each pair once" : "full: each pair from both ends", cells));
   else
     PetscCall(PetscPrintf(comm, "IcePD bond kernel: CSR gather/scatter (%s)\n",
                           ok ? "another rank cannot use the sweep" : why.c_str()));

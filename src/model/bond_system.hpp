@@ -18,9 +18,11 @@ namespace icepd {
 enum class SurfaceCorrection { none, directional };
 enum class BondKernel { sweep, csr };
 enum class BondPrecision { dbl, single };
+enum class BondSweep { half, full };
 extern const char *const kSurfaceCorrectionNames[];
 extern const char *const kBondKernelNames[];
 extern const char *const kBondPrecisionNames[];
+extern const char *const kBondSweepNames[];
 
 class RepulsionSet;
 
@@ -30,6 +32,7 @@ public:
   SurfaceCorrection surface_correction = SurfaceCorrection::none;
   BondKernel kernel = BondKernel::sweep;
   BondPrecision precision = BondPrecision::dbl;
+  BondSweep sweep_form = BondSweep::full; // the sweep's form: each pair once (half) or from both ends (full); set_from_options
   PetscErrorCode set_from_options(MPI_Comm comm);
 
   // The constants: micromodulus c (Eq. 5), s0 (given, or from G0 by Eq. 7), the stencil and the

@@ -112,6 +112,15 @@ static void check_lattice(int ny, int nz, bool rows, bool scatter = false, bool 
   LatticeSweep sw;
   lattice_sweep_build(sw, st, n_own, n, ijk, g, p, vol[0]);
   check_true("the sweep holds every intact bond of the CSR rows", sw.bonds == g.intact());
+  LatticeFrame frame;
+  frame.dx = dx;
+  LatticeSweep sh; // the half sweep, built before the commit and cleared with the full one
+  sh.half = true;
+  lattice_sweep_build(sh, st, n_own, n, ijk, g, p, vol[0], true, &frame);
+  check_true("the half sweep holds every intact bond of the CSR rows", sh.half && sh.bonds == g.intact());
+  LatticeSweep sdh; // the half sweep in double
+  sdh.half = true;
+  lattice_sweep_build(sdh, st, n_own, n, ijk, g, p, vol[0]);
   check_true(rows ? "the grid is swept in rows" : "a grid thick in two directions is swept in slabs", sw.rows == rows);
   std::printf("      %zu owned points, %zu ghosts, %zu intact bonds, grid %lld cells\n", n_own, n - n_own, g.intact(), (long long)sw.cells);
   std::vector<double> y4(4 * n);
@@ -122,6 +131,7 @@ static void check_lattice(int ny, int nz, bool rows, bool scatter = false, bool 
   }
   std::vector<BondRef> over;
   compare("damaged lattice", n_own, ijk, g, p, sw, y4, over);
+  compare("damaged lattice, the half sweep in double", n_own, ijk, g, p, sdh, y4, over);
   if (compression) { // the bonds named include compressed ones, and no intact bond is at or below -rc s0
     size_t shorter = 0, below = 0;
     for (const BondRef &r : over) {
@@ -141,21 +151,25 @@ static void check_lattice(int ny, int nz, bool rows, bool scatter = false, bool 
     check_true(what, shorter > 0 && shorter == below);
   }
   // commit what reached s0, clear it from the sweep, compare again at the same positions
-  for (const BondRef &r : over) lattice_sweep_clear(sw, st, ijk, n_own, r.i, g.nbr[r.b]);
+  for (const BondRef &r : over)
+    for (LatticeSweep *x : {&sw, &sh, &sdh}) lattice_sweep_clear(*x, st, ijk, n_own, r.i, g.nbr[r.b]);
   commit_broken_bonds(st, n_own, ijk.data(), vol.data(), over, g, mask.data(), brk.data());
   check_true("after the commit the sweep still holds exactly the intact bonds", sw.bonds == g.intact());
+  check_true("after the commit the half sweep still holds exactly the intact bonds", sh.bonds == g.intact());
   for (size_t i = 0; i < n; ++i)
     for (int a = 0; a < 3; ++a) y4[4 * i + a] += 1e-5 * N(rng);
   compare("after a commit", n_own, ijk, g, p, sw, y4, over);
+  compare("after a commit, the half sweep in double", n_own, ijk, g, p, sdh, y4, over);
 
   // Single precision (-pd_bond_precision single): the relative-displacement form in float.  Forces to
   // 1e-5 of the largest (float's 6e-8 on each bond's stretch, which has no cancellation in this form,
   // summed over up to 122 bonds in float: 2.6e-7 to 3.8e-7 of the largest measured); bonds past s0 as the double kernel names them, except
-  // those whose stretch is within 1e-5 of s0 (float cannot tell them apart).
-  {
+  // those whose stretch is within 1e-5 of s0 (float cannot tell them apart).  Both sweeps: the full
+  // one, and the half one (each pair once) built on the committed bonds.
+  for (int half = 0; half < 2; ++half) {
+    const char *form = half ? "half sweep" : "full sweep";
     LatticeSweep sf;
-    LatticeFrame frame;
-    frame.dx = dx;
+    sf.half = half;
     lattice_sweep_build(sf, st, n_own, n, ijk, g, p, vol[0], true, &frame);
     std::vector<double> fa(4 * n, 0.0), fb(4 * n, 0.0);
     std::vector<BondRef> oa, ob;
@@ -181,28 +195,37 @@ static void check_lattice(int ny, int nz, bool rows, bool scatter = false, bool 
       differ[i] = differ[j] = 1;
       e_differ += 0.5 * p.cb[g.cls[b]] * vol[0] * vol[0] * xi[g.cls[b]] * s * s; // Eq. 3, the whole pair
     }
-    std::printf("      single precision: %zu of %zu bonds past s0 named differently\n", D.size(), A.size());
-    check_below("single precision: bonds named differently lie within 1e-5 of s0", worst, 1e-5, "float's resolution of the stretch");
+    std::printf("      single precision, %s: %zu of %zu bonds past s0 named differently\n", form, D.size(), A.size());
+    char what[160];
+    std::snprintf(what, sizeof(what), "single precision, %s: bonds named differently lie within 1e-5 of s0", form);
+    check_below(what, worst, 1e-5, "float's resolution of the stretch");
     double err = 0, scale = 0;
     for (size_t i = 0; i < n_own; ++i)
       for (int a = 0; a < 3; ++a) {
         scale = std::max(scale, std::fabs(fa[4 * i + a]));
         if (!differ[i]) err = std::max(err, std::fabs(fa[4 * i + a] - fb[4 * i + a]));
       }
-    check_below("single precision: forces against the double CSR kernel (ends of those bonds aside)", err / scale, 1e-5,
-                "float stretch and float sums over up to 122 bonds");
+    std::snprintf(what, sizeof(what), "single precision, %s: forces against the double CSR kernel (ends of those bonds aside)", form);
+    check_below(what, err / scale, 1e-5, "float stretch and float sums over up to 122 bonds");
     {
       std::vector<double> fc(4 * n, 0.0);
       std::vector<BondRef> oc;
       double e = 0, sm = 0;
       lattice_sweep_forces(sf, n_own, g, y4.data(), fc.data(), &oc, &e, &sm);
-      check_true("single precision, with the energy: the same forces bit for bit", fc == fb);
+      std::snprintf(what, sizeof(what), "single precision, %s, with the energy: the same forces bit for bit", form);
+      check_true(what, fc == fb);
       // float's 6e-8 on each stretch, the sum in double; those bonds' energy counted or not
       const double want = pmb_strain_energy(n_own, g, p, y4.data());
-      check_below("single precision: the strain energy against the double CSR sum", std::max(0.0, std::fabs(e - want) - e_differ) / want,
-                  1e-6, "float stretches summed in double: 4e-9 to 8e-9 measured");
-      check_below("single precision: the largest stretch against the double CSR's", std::fabs(sm / pmb_max_stretch(n_own, g, p, y4.data(), p.s0) - 1),
-                  1e-5, "float's resolution of the stretch");
+      std::snprintf(what, sizeof(what), "single precision, %s: the strain energy against the double CSR sum", form);
+      check_below(what, std::max(0.0, std::fabs(e - want) - e_differ) / want, 1e-6, "float stretches summed in double: 4e-9 to 8e-9 measured");
+      std::snprintf(what, sizeof(what), "single precision, %s: the largest stretch against the double CSR's", form);
+      check_below(what, std::fabs(sm / pmb_max_stretch(n_own, g, p, y4.data(), p.s0) - 1), 1e-5, "float's resolution of the stretch");
+    }
+    if (half) { // the half sweep cleared bond by bond at the commit holds what one built after it holds
+      std::vector<double> fh(4 * n, 0.0);
+      std::vector<BondRef> oh;
+      lattice_sweep_forces(sh, n_own, g, y4.data(), fh.data(), &oh);
+      check_true("the half sweep cleared at the commit: the forces of one built after it, bit for bit", fh == fb && oh.size() == ob.size());
     }
   }
 }
@@ -278,8 +301,11 @@ static void check_turned(double angle_deg) {
 // The same forces on any partition: a 16 x 9 x 7 block swept whole (every point owned) and as the
 // part x < 8 a rank holds (its owned points, then the halo x < 8 + reach as ghosts, in another
 // local order and another grid) give its owned points the same forces bit for bit, in double and
-// in single precision: a point's force is its bonds' sum in the stencil's order.
-static void check_partition(bool single) {
+// in single precision: a point's force is its bonds' sum in the stencil's order.  The half sweep
+// adds each pair's force to its partner in the order the grid's vectors are swept, which depends
+// on the partition: there the part's forces agree with the whole block's to float's round-off of a
+// sum (1e-6 of the largest in single, 2^-24 over some 60 terms; 1e-14 in double).
+static void check_partition(bool single, bool half = false) {
   const double dx = 0.02, m = 3.0;
   const Stencil st = Stencil::make(m);
   LatticeFrame frame;
@@ -309,6 +335,7 @@ static void check_partition(bool single) {
       y4[4 * i + 3] = vol[i];
     }
     LatticeSweep sw;
+    sw.half = half;
     lattice_sweep_build(sw, st, n_own, n, ijk, g, p, vol[0], single, &frame);
     std::vector<BondRef> over;
     lattice_sweep_forces(sw, n_own, g, y4.data(), f4.data(), &over);
@@ -318,8 +345,19 @@ static void check_partition(bool single) {
   };
   const auto whole = forces(16, 16), part = forces(8, 8 + st.reach);
   size_t same = 0;
-  for (const auto &kv : part) same += whole.at(kv.first) == kv.second;
+  double err = 0, scale = 0;
+  for (const auto &kv : part) {
+    same += whole.at(kv.first) == kv.second;
+    for (int a = 0; a < 3; ++a)
+      err = std::max(err, std::fabs(whole.at(kv.first)[a] - kv.second[a])), scale = std::max(scale, std::fabs(kv.second[a]));
+  }
   char what[160];
+  if (half) {
+    std::snprintf(what, sizeof(what), "%s precision, half sweep: a part's owned points against the whole block's forces (%zu of %zu bit for bit)",
+                  single ? "single" : "double", same, part.size());
+    check_below(what, err / scale, single ? 1e-6 : 1e-14, "sums in an order that depends on the partition: 2^-24 or 2^-53 over some 60 terms");
+    return;
+  }
   std::snprintf(what, sizeof(what), "%s precision: %zu of %zu owned points of a part get the whole block's forces bit for bit",
                 single ? "single" : "double", same, part.size());
   check_true(what, same == part.size());
@@ -335,6 +373,8 @@ int main() {
   check_lattice(34, 34, false, true, true);
   check_partition(false);
   check_partition(true);
+  check_partition(true, true);
+  check_partition(false, true);
   check_turned(0);
   check_turned(22.5);
   check_turned(30);
