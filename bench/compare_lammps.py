@@ -7,11 +7,13 @@ The dx = 0.02 m beam lattice (216 x 18 x 20 = 77,760 points, delta = 4 dx), Tabl
 no bond failure, initial velocity v_z = 0.1 sin(pi x / L) m/s, velocity Verlet in both
 codes (LAMMPS fix nve, IcePD TS pdverlet).  IcePD runs with -pd_partial_volume lammps so
 that both codes integrate the same equations; the displacement history of one point is
-compared to check it.  Prints one table (ms per step, pair-bond updates per second, memory
-per point) with the IcePD / LAMMPS ratios.  Speed is a measurement on a shared machine:
+compared to check it.  IcePD runs twice a rank count: its default double sweep (each pair from
+both ends) and -pd_bond_sweep half (each pair once; the same double arithmetic).  Prints one
+table (ms per step, pair-bond updates per second, memory per point) with the IcePD / LAMMPS
+ratios.  Speed is a measurement on a shared machine:
 compare the ratios, which come from one run.
 """
-import argparse, math, os, re, shutil, subprocess, sys, tempfile
+import argparse, json, math, os, re, shutil, subprocess, sys, tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 E, NU, RHO, DX, M = 5.0e9, 0.25, 900.0, 0.02, 4.0
@@ -104,18 +106,18 @@ def run_lammps(n, args, dt, probe, work):
     return dict(ms=1e3 * t / s, rss=rss, mem_rank=float(mem[-1]) * 2 ** 20 if mem else float("nan"), hist=hist)
 
 
-def run_icepd(exe, n, args, dt, probe, work):
+def run_icepd(exe, n, args, dt, probe, work, extra=()):
     out_dir = os.path.join(work, "icepd")
     box = ",".join("%.6g" % v for v in probe)
     cmd = mpi(n) + [exe, "-scene", "bench_beam", "-region_0_box", f"0,0,0,{args.nx * DX},{args.ny * DX},{args.nz * DX}",
                     "-pd_partial_volume", "lammps", "-ts_dt", str(dt), "-ts_max_steps", str(args.steps + args.warmup),
                     "-pd_s0", "0.0015", "-monitor_energy", "0", "-monitor_progress", "0", "-output_dir", out_dir,
-                    "-probe_0_box", box, "-monitor_probe_every", str(args.every), "-log_view"]
+                    "-probe_0_box", box, "-monitor_probe_every", str(args.every), "-log_view"] + list(extra)
     out, rss = timed(cmd)
-    steps = int(re.search(r"IcePD done: (\d+) steps", out).group(1))
-    ms = float(re.search(r"\(([\d.]+) ms/step\)", out).group(1))
-    pairs = int(re.search(r"(\d+) bonds \(pairs\)", out).group(1))
-    points = int(re.search(r"IcePD bonds: (\d+) points", out).group(1))
+    with open(os.path.join(out_dir, "summary.json")) as f:
+        summary = json.load(f)
+    steps, ms = int(summary["steps"]), float(summary["ms_per_step"])
+    pairs, points = int(summary["bonds"]), int(summary["points"])
     own = float(re.search(r"= (\d+) B\n", out).group(1))
     # force evaluations inside the solve stage, from -log_view
     m = re.search(r"--- Event Stage \d+: PD solve\n(?:(?!--- Event Stage).*\n)*?PDBondForce\s+(\d+)", out)
@@ -162,13 +164,15 @@ def main():
         L["load"] = os.getloadavg()[0]  # 1-minute load average just after the run (the machine is shared)
         I = run_icepd(exe, n, args, args.dt, probe, work)
         I["load"] = os.getloadavg()[0]
+        H = run_icepd(exe, n, args, args.dt, probe, work, ["-pd_bond_sweep", "half"])  # each pair once, still double
+        H["load"] = os.getloadavg()[0]
         npts, pairs = I["points"], I["pairs"]
         if n == 1:
-            common = sorted(set(L["hist"]) & set(I["hist"]))
+            common = sorted(set(L["hist"]) & set(I["hist"]) & set(H["hist"]))
             umax = max(abs(L["hist"][s]) for s in common)
-            agree = max(abs(L["hist"][s] - I["hist"][s]) for s in common) / umax
+            agree = max(max(abs(L["hist"][s] - R["hist"][s]) for s in common) / umax for R in (I, H))
             base = (L, I)
-        rows.append((n, L, I, npts, pairs))
+        rows.append((n, L, I, npts, pairs, H))
     lines = []
     lines.append(f"Lattice {args.nx} x {args.ny} x {args.nz} = {rows[0][3]:,} points, {rows[0][4]:,} bonds (pairs), "
                  f"delta = 4 dx, dt = {args.dt:g} s, {args.steps} timed steps after {args.warmup} warm-up (LAMMPS), "
@@ -176,23 +180,25 @@ def main():
     lines.append("")
     lines.append("| code | ranks | ms/step | pair-bond updates/s | per core | RSS per point | memory per point (RSS above a tiny run) | load average |")
     lines.append("|---|---|---|---|---|---|---|---|")
-    for n, L, I, npts, pairs in rows:
-        for name, R, base_rss in (("LAMMPS peri/pmb", L, base_l), ("IcePD", I, base_i)):
+    for n, L, I, npts, pairs, H in rows:
+        for name, R, base_rss in (("LAMMPS peri/pmb", L, base_l), ("IcePD (default: full sweep)", I, base_i),
+                                  ("IcePD -pd_bond_sweep half", H, base_i)):
             rate = pairs / (R["ms"] * 1e-3)
             rss = R["rss"] / npts if n == 1 else float("nan")
             inc = (R["rss"] - base_rss) / npts if n == 1 else float("nan")
             lines.append(f"| {name} | {n} | {R['ms']:.1f} | {rate / 1e6:.1f} M | {rate / n / 1e6:.1f} M | "
                          + ("%.0f B" % rss if n == 1 else "-") + " | " + ("%.0f B" % inc if n == 1 else "-") + " | %.2f |" % R["load"])
     lines.append("")
-    for n, L, I, npts, pairs in rows:
-        lines.append(f"- {n} rank(s): IcePD / LAMMPS speed = {L['ms'] / I['ms']:.2f}x")
+    for n, L, I, npts, pairs, H in rows:
+        lines.append(f"- {n} rank(s): IcePD / LAMMPS speed = {L['ms'] / I['ms']:.2f}x with the default full sweep, "
+                     f"{L['ms'] / H['ms']:.2f}x with the half sweep (both double precision)")
     L1, I1 = base
     lines.append(f"- memory per point, RSS above a tiny run: IcePD / LAMMPS = {(I1['rss'] - base_i) / (L1['rss'] - base_l):.2f} "
                  f"(IcePD's own count of its arrays: {I1['own']:.0f} B; LAMMPS's own report: {L1['mem_rank'] / rows[0][3]:.0f} B)")
     lines.append(f"- IcePD bond-force evaluations in the solve stage: {I1['evals']} for {I1['steps']} steps "
                  "(one per step, plus the first step's start-up evaluation)")
-    lines.append(f"- same motion: max |uz_IcePD - uz_LAMMPS| / max |uz| at the probe point = {agree:.2e} (tolerance 1e-6)")
-    for n, L, I, npts, pairs in rows:
+    lines.append(f"- same motion: max |uz_IcePD - uz_LAMMPS| / max |uz| at the probe point = {agree:.2e}, either sweep (tolerance 1e-6)")
+    for n, L, I, npts, pairs, H in rows:
         if n > 1:
             I1 = rows[0][2]
             lines.append(f"- IcePD strong scaling 1 -> {n} ranks: speed-up {I1['ms'] / I['ms']:.2f}, parallel efficiency "

@@ -161,6 +161,8 @@ def main():
     ap.add_argument("--fresh", action="store_true", help="run every setting again (by default a setting's finished ensemble of "
                     "the same size is reused: studies share their reference settings)")
     ap.add_argument("--list", action="store_true")
+    ap.add_argument("--exe", default=os.path.join(ROOT, "build", "bin", "icepd"),
+                    help="the icepd binary (a copy keeps a long study safe from a rebuild; default build/bin/icepd)")
     a = ap.parse_args()
     if a.list or not a.studies:
         for k, v in STUDIES.items():
@@ -171,7 +173,7 @@ def main():
         sys.exit("ensemble_study: unknown study %s; --list shows them" % ", ".join(bad))
     if not 2 <= a.members <= 40:
         sys.exit("ensemble_study: --members %d: allowed 2 to 40" % a.members)
-    icepd = os.path.join(ROOT, "build", "bin", "icepd")
+    icepd = a.exe
     mpi = mpiexec(a.ranks)
     for study in a.studies:
         title, keys, settings = STUDIES[study][:3]

@@ -84,8 +84,10 @@ int main(int argc, char **argv) {
       const double bh = time_kernel([&] { lattice_sweep_forces(sh, n, g, y4.data(), f4.data(), &over); });
       double e3 = 0;
       for (size_t i = 0; i < 4 * n; ++i) e3 = std::max(e3, std::fabs(f4[i] - fref[i]));
+      const double ith = iterations(sh);
       std::printf("kernel_bench: half sweep, double precision: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f x the full "
-                  "double sweep; max force difference %.2e of the largest\n", 1e3 * bh, pairs / bh / 1e6, bs / bh, e3 / scale);
+                  "double sweep; %.4g iterations of %d lanes, %.3f ns each; max force difference %.2e of the largest\n",
+                  1e3 * bh, pairs / bh / 1e6, bs / bh, ith, sh.W, 1e9 * bh / ith, e3 / scale);
     }
     { // single precision, same bonds
       LatticeSweep sf;

@@ -10,7 +10,9 @@ for each prints:
   - the bound on this core: vector arithmetic instructions / the 512-bit instructions a cycle the
     core retires when they mix FMA and add (bench/core_rates.cpp measures it, with the clock);
   - the cycles an iteration kernel_bench measures on the same lattice in the same minute.
-An iteration is one stencil direction for one vector of cells (8 lanes in double, 16 in single).
+An iteration is one stencil direction for one vector of cells (8 lanes in double, 16 in single);
+the half sweep's iterations are the forward directions only, each pair once, with three loads and
+three stores at the partner that the full sweep's have not.
 
   python3 bench/sweep_roof.py [--build build] [--lattice 104 200 5] [--mcpu znver4]
 """
@@ -53,10 +55,15 @@ def loops(asm, marker):
     return found
 
 
-def plain(bodies):
-    """The variant without energy or scatter: no conversions, the fewest instructions."""
-    cands = [b for b in bodies if not any(re.search(r"vcvt|vpmovzx|vmaxp|vdivp", l) for l in b)]
-    return min(cands or bodies, key=len)
+STORE = re.compile(r"^\s*vmovup[sd]\s+%zmm\d+,\s*\S*\(")
+
+
+def plain(bodies, half=False):
+    """The variant without energy or scatter (no conversions), the full sweep's (no store) or the
+    half sweep's (stores at the partner), the fewest instructions."""
+    cands = [b for b in bodies if not any(re.search(r"vcvt|vpmovzx|vmaxp|vdivp", l) for l in b)
+             and any(STORE.match(l) for l in b) == half]
+    return min(cands, key=len) if cands else None
 
 
 def mca(body, mcpu):
@@ -89,15 +96,21 @@ def main():
     ns = {"double": float(re.search(r"sweep: [\d.e+]+ iterations of 8 lanes, ([\d.]+) ns each", bench).group(1)),
           "single": float(re.search(r"single precision: [\d.e+]+ iterations of 16 lanes, ([\d.]+) ns each", bench).group(1))}
     rate = {"double": re.search(r"sweep: best of \d+: [\d.]+ ms per evaluation, ([\d.]+) M", bench).group(1),
-            "single": re.search(r"single precision: [\d.]+ ms per evaluation, ([\d.]+) M", bench).group(1)}
+            "single": re.search(r"sweep, single precision: [\d.]+ ms per evaluation, ([\d.]+) M", bench).group(1)}
+    for p in ("double", "single"):
+        m = re.search(r"half sweep, %s precision: [\d.]+ ms per evaluation, ([\d.]+) M.*? iterations of \d+ lanes, ([\d.]+) ns each" % p, bench)
+        rate[p + ", half"], ns[p + ", half"] = m.group(1), float(m.group(2))
     fill = float(re.search(r"lanes that hold a bond: ([\d.]+) %", bench).group(1))
     load = re.search(r"load average ([\d.]+)", bench).group(1)
     print("sweep_roof: clock %.3f GHz, %.2f 512-bit FMA/add instructions a cycle (mixed), lattice %s, %.1f %% of lanes a bond, load average %s"
           % (ghz, mixed, " x ".join(map(str, a.lattice)), fill, load))
     print("| loop | instructions | vector arithmetic | llvm-mca %s bound | this core's FP bound | measured | of the bound | M pair-bond updates/s |" % a.mcpu)
     print("|---|---|---|---|---|---|---|---|")
-    for name, marker in (("double", "vrsqrt14pd"), ("single", "vrcp14ps")):
-        body = plain(loops(asm, marker))
+    for name, marker in (("double", "vrsqrt14pd"), ("single", "vrcp14ps"), ("double, half", "vrsqrt14pd"), ("single, half", "vrcp14ps")):
+        body = plain(loops(asm, marker), name.endswith("half"))
+        if body is None:
+            print("| %s | loop not found in the assembly | | | | | | |" % name)
+            continue
         vec = sum(1 for l in body if VECTOR_OPS.match(l))
         bound = vec / mixed
         meas = ns[name] * ghz
