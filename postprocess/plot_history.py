@@ -1,12 +1,16 @@
 #!/usr/bin/python3
 """Plot a run's histories: energies and broken bonds (energy.csv), the ice load on each structure
-(load.csv: minus its vertical component, so a structure pushed up against the ice, or a support
-pushing a beam up, shows a positive load; the same sign as plot_fpb.py) and the reaction forces of the boundary regions (reactions.csv),
-where the run has them.  No physics here: it only draws the files.
+(load.csv) and the reaction forces of the boundary regions (reactions.csv, each component that
+carries the reaction by the same rule), where the run has them.
+A structure's load is drawn for every component that carries it (a peak of at least 5 % of the
+structure's largest component): the vertical one as -Fz, so a structure pushed up against the ice,
+or a support pushing a beam up, shows a positive load (the sign of plot_fpb.py), the horizontal ones
+as Fx and Fy, the force the ice puts on the structure (level ice pushed against a column shows there).
+No physics here: it only draws the files.
 
     postprocess/plot_history.py OUTPUT_DIR      -> OUTPUT_DIR/history.png   (time in s, as every plot)
 """
-import csv, os, sys
+import argparse, csv, os
 
 import matplotlib
 
@@ -21,9 +25,9 @@ def read(path):
 
 
 def main():
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    d = sys.argv[1]
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("output_dir", help="a run's output folder (energy.csv, and load.csv and reactions.csv where it has them)")
+    d = ap.parse_args().output_dir
     e = read(os.path.join(d, "energy.csv"))
     rpath, lpath = os.path.join(d, "reactions.csv"), os.path.join(d, "load.csv")
     r = read(rpath) if os.path.exists(rpath) else None
@@ -36,10 +40,15 @@ def main():
         k = 0
         while "body%d_Fz_N" % k in L:
             moves = any(abs(L["body%d_u%s_m" % (k, a)][-1]) > 0 for a in "xyz")
-            ax[2].plot(tl, [-v / 1e3 for v in L["body%d_Fz_N" % k]], lw=0.8,
-                       label="structure %d (%s)" % (k, "moving" if moves else "held"))
+            comp = {a: L["body%d_F%s_N" % (k, a)] for a in "xyz"}
+            top = max(max(abs(v) for v in c) for c in comp.values()) if tl else 0.0
+            for a in "zxy":
+                if top > 0 and max(abs(v) for v in comp[a]) >= 0.05 * top or (a == "z" and top == 0):
+                    sign = -1.0 if a == "z" else 1.0
+                    ax[2].plot(tl, [sign * v / 1e3 for v in comp[a]], lw=0.8,
+                               label="structure %d (%s): %s" % (k, "moving" if moves else "held", "-Fz" if a == "z" else "F" + a))
             k += 1
-        ax[2].set_ylabel("ice load -Fz (kN)")
+        ax[2].set_ylabel("ice load on the structure (kN)")
         ax[2].legend(fontsize=8)
     ax[0].plot(t, e["kinetic_J"], label="kinetic")
     ax[0].plot(t, e["strain_J"], label="strain")
@@ -53,9 +62,11 @@ def main():
         tr = r["time_s"]
         ax_r = ax[-1]
         for k in sorted({c.split("_")[0] for c in r if c.startswith("bc")}):
-            fx = r[k + "_Fx_N"]
-            if any(abs(v) > 0 for v in fx):
-                ax_r.plot(tr, [v / 1e3 for v in fx], label=k + " Fx")
+            comp = {a: r[k + "_F%s_N" % a] for a in "xyz" if k + "_F%s_N" % a in r}
+            top = max((max(abs(v) for v in c) for c in comp.values() if c), default=0.0)
+            for a, c in comp.items():  # every component that carries the reaction, as for the structures
+                if top > 0 and max(abs(v) for v in c) >= 0.05 * top:
+                    ax_r.plot(tr, [v / 1e3 for v in c], lw=0.8, label=k + " F" + a)
         ax_r.set_ylabel("reaction (kN)")
         ax_r.legend(fontsize=8)
     ax[-1].set_xlabel("time (s)")
