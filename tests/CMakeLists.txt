@@ -20,6 +20,10 @@ endforeach()
 
 
 
+# The options reference (docs/options.md) is what icepd -help gives, and -help lists every numbered family
+add_test(NAME docs.options_reference COMMAND ${ICEPD_PYTHON} ${CMAKE_SOURCE_DIR}/postprocess/options_reference.py --check)
+set_tests_properties(docs.options_reference PROPERTIES ENVIRONMENT "${cli_env}" LABELS "docs" TIMEOUT 60)
+
 # Four-point bending, elastic check against beam theory, without and with the surface correction
 foreach(mode none directional)
   add_test(NAME cli.fpb_elastic_${mode} COMMAND ${ICEPD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_fpb_elastic.py ${mode})

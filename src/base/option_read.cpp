@@ -14,6 +14,16 @@ namespace icepd {
 
 static std::set<std::string> g_known; // option names IcePD asked about
 
+bool help_listing() {
+  static int cached = -1;
+  if (cached < 0) {
+    PetscBool h = PETSC_FALSE;
+    if (PetscOptionsHasName(NULL, NULL, "-help", &h)) h = PETSC_FALSE;
+    cached = h ? 1 : 0;
+  }
+  return cached == 1;
+}
+
 void note_option(const char *name) {
   g_known.insert(name);
 }

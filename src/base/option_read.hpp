@@ -51,6 +51,10 @@ inline bool is_option_name(const char *t) {
 // Whether the user typed this option (e.g. "-snapshot_times") on the command line, not in a preset.
 bool on_command_line(const char *name);
 
+// -help: the options pass lists item 0 of every numbered family whole (each shape's options
+// included), with nothing required and nothing checked or loaded, so the manual shows every option.
+bool help_listing();
+
 // Up to this many numbered items (-region_N_box, -bc_N_box, -probe_N_box, -body_N_*).
 constexpr int kMaxNumbered = 64;
 

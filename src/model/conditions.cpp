@@ -21,7 +21,7 @@ PetscErrorCode Conditions::set_from_options(MPI_Comm comm) {
     PetscCall(PetscSNPrintf(vname, sizeof(vname), "-bc_%d_value", r));
     PetscCall(read_box_option(PetscOptionsObject, comm, name, "Boundary region: points in xmin,ymin,zmin,xmax,ymax,zmax (m)",
                               bc.box, &set));
-    if (!set)
+    if (!set && !(help_listing() && r == 0)) // the manual lists bc 0's options whole
       break;
     PetscCall(check_option_value(comm, tname, "", OptKind::word));
     PetscCall(
@@ -29,8 +29,10 @@ PetscErrorCode Conditions::set_from_options(MPI_Comm comm) {
     PetscCall(read_vec3_option(
         PetscOptionsObject, comm, vname,
         "Boundary value: velocity (m/s) for velocity/initial_velocity, force density (N/m^3) for body_force", bc.value, &set));
-    PetscCheck(set || bc.type == BCType::fixed, comm, PETSC_ERR_USER_INPUT, "%s %s needs %s vx,vy,vz", tname,
+    PetscCheck(set || bc.type == BCType::fixed || help_listing(), comm, PETSC_ERR_USER_INPUT, "%s %s needs %s vx,vy,vz", tname,
                kBCTypeNames[(int)bc.type], vname);
+    if (help_listing())
+      break;
     bcs.push_back(bc);
   }
   PetscCall(read_vec3_option(PetscOptionsObject, comm, "-pd_gravity", "Gravity acceleration gx,gy,gz (m/s^2); off in the seed",

@@ -28,39 +28,45 @@ static PetscErrorCode read_region(PetscOptionItems *PetscOptionsObject, MPI_Comm
   const std::string boxhelp = std::string(what) + ": lattice points in xmin,ymin,zmin,xmax,ymax,zmax (m)";
   PetscCall(read_box_option(PetscOptionsObject, comm, bx.c_str(), boxhelp.c_str(), g.box, &has));
   *set = (PetscBool)(has_shape || has);
-  if (!*set)
+  const bool help = help_listing(); // the manual: every shape's options, nothing required or checked, nothing built
+  if (!*set && !help)
     PetscFunctionReturn(0);
-  if (g.shape == RegionShape::box) {
+  if (g.shape == RegionShape::box && !help) {
     PetscCheck(has, comm, PETSC_ERR_USER_INPUT, "%s box needs %s xmin,ymin,zmin,xmax,ymax,zmax (m)", sh.c_str(), bx.c_str());
     PetscFunctionReturn(0);
   }
-  PetscCheck(!has, comm, PETSC_ERR_USER_INPUT, "%s %s: %s is for boxes; give %s z0,z1 and the %s", sh.c_str(),
+  PetscCheck(help || !has, comm, PETSC_ERR_USER_INPUT, "%s %s: %s is for boxes; give %s z0,z1 and the %s", sh.c_str(),
              kRegionShapeNames[(int)g.shape], bx.c_str(), z.c_str(), g.shape == RegionShape::cylinder ? "centre and radius" : "polygon");
   PetscReal zz[2] = {0, 0};
   PetscInt nz = 2;
   PetscCall(check_option_value(comm, z.c_str(), "z0,z1 (m)", OptKind::real_list, 2));
   PetscCall(PetscOptionsRealArray(z.c_str(), (std::string(what) + ": through the thickness z0 <= z < z1 (m)").c_str(), NULL, zz,
                                   &nz, &has));
-  PetscCheck(has, comm, PETSC_ERR_USER_INPUT, "%s %s needs %s z0,z1 (m)", sh.c_str(), kRegionShapeNames[(int)g.shape], z.c_str());
-  PetscCheck(zz[0] < zz[1], comm, PETSC_ERR_USER_INPUT, "%s %g,%g: z0 must be below z1", z.c_str(), (double)zz[0], (double)zz[1]);
+  PetscCheck(help || has, comm, PETSC_ERR_USER_INPUT, "%s %s needs %s z0,z1 (m)", sh.c_str(), kRegionShapeNames[(int)g.shape], z.c_str());
+  PetscCheck(help || zz[0] < zz[1], comm, PETSC_ERR_USER_INPUT, "%s %g,%g: z0 must be below z1", z.c_str(), (double)zz[0], (double)zz[1]);
   g.z0 = zz[0], g.z1 = zz[1];
-  if (g.shape == RegionShape::cylinder) {
+  if (g.shape == RegionShape::cylinder || help) {
     PetscReal cc[2] = {0, 0};
     PetscInt nc = 2;
     PetscCall(check_option_value(comm, c.c_str(), "x,y (m)", OptKind::real_list, 2));
     PetscCall(PetscOptionsRealArray(c.c_str(), (std::string(what) + ": cylinder axis through x,y (m)").c_str(), NULL, cc, &nc, &has));
-    PetscCheck(has, comm, PETSC_ERR_USER_INPUT, "%s cylinder needs %s x,y (m)", sh.c_str(), c.c_str());
+    PetscCheck(help || has, comm, PETSC_ERR_USER_INPUT, "%s cylinder needs %s x,y (m)", sh.c_str(), c.c_str());
     PetscCall(check_option_value(comm, r.c_str(), "radius (m)", OptKind::real));
     PetscCall(PetscOptionsReal(r.c_str(), (std::string(what) + ": cylinder radius (m)").c_str(), NULL, g.r, &g.r, &has));
-    PetscCheck(has, comm, PETSC_ERR_USER_INPUT, "%s cylinder needs %s (m)", sh.c_str(), r.c_str());
-    PetscCheck(g.r > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: > 0 m", r.c_str(), fmt_num(g.r).c_str());
+    PetscCheck(help || has, comm, PETSC_ERR_USER_INPUT, "%s cylinder needs %s (m)", sh.c_str(), r.c_str());
+    PetscCheck(help || g.r > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: > 0 m", r.c_str(), fmt_num(g.r).c_str());
     g.cx = cc[0], g.cy = cc[1];
-  } else {
+  }
+  if (g.shape == RegionShape::prism || help) {
     PetscReal v[2 * 256] = {0};
     PetscInt nv = 2 * 256;
     PetscCall(check_option_value(comm, pg.c_str(), "x0,y0,x1,y1,... (m)", OptKind::real_list, -1, 2 * 256));
     PetscCall(PetscOptionsRealArray(pg.c_str(), (std::string(what) + ": prism outline x0,y0,x1,y1,... in the xy-plane (m)").c_str(),
                                     NULL, v, &nv, &has));
+    if (help) {
+      *set = PETSC_FALSE;
+      PetscFunctionReturn(0);
+    }
     PetscCheck(has, comm, PETSC_ERR_USER_INPUT, "%s prism needs %s x0,y0,x1,y1,... (m)", sh.c_str(), pg.c_str());
     PetscCheck(nv >= 6 && nv % 2 == 0, comm, PETSC_ERR_USER_INPUT,
                "%s: %d numbers; allowed: pairs x,y of at least 3 corners (an even count >= 6)", pg.c_str(), (int)nv);

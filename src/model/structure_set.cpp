@@ -30,7 +30,8 @@ static Eigen::Matrix3d body_axes(const PartSpec &p) {
   return R;
 }
 
-// One part of a structure; prefix is "-body_N_" or "-body_N_part_K_".  *set: it exists.
+// One part of a structure; prefix is "-body_N_" or "-body_N_part_K_".  *set: it exists.  Under
+// -help (help_listing) every shape's options are read in turn, nothing required or checked.
 static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, const std::string &pre, PartSpec &p,
                                 PetscBool *set) {
   PetscBool has;
@@ -39,16 +40,22 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
   PetscCall(check_option_value(comm, shape.c_str(), "", OptKind::word));
   PetscCall(PetscOptionsEnum(shape.c_str(), "Structure shape (choose one of the list)", NULL, kShapeTypeNames, (PetscEnum)p.type,
                              (PetscEnum *)&p.type, set));
-  if (!*set)
+  const bool help = help_listing();
+  if (!*set && !help)
     PetscFunctionReturn(0);
+  *set = PETSC_TRUE;
   auto need = [&](const std::string &name, const char *what) -> PetscErrorCode {
     PetscFunctionBeginUser;
-    PetscCheck(has, comm, PETSC_ERR_USER_INPUT, "%s %s needs %s (%s)", shape.c_str(), kShapeTypeNames[(int)p.type], name.c_str(),
+    PetscCheck(help || has, comm, PETSC_ERR_USER_INPUT, "%s %s needs %s (%s)", shape.c_str(), kShapeTypeNames[(int)p.type], name.c_str(),
                what);
     PetscFunctionReturn(0);
   };
   const std::string c = pre + "center", r = pre + "radius", l = pre + "length", ax = pre + "axis", nm = pre + "normal",
                     bx = pre + "box", up = pre + "up";
+  const ShapeType given = p.type;
+  for (int ti = 0; ti < (help ? (int)ShapeType::mesh + 1 : 1); ++ti) {
+  if (help)
+    p.type = (ShapeType)ti;
   switch (p.type) {
   case ShapeType::cylinder:
   case ShapeType::sphere:
@@ -57,18 +64,18 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
     PetscCall(check_option_value(comm, r.c_str(), "radius (m)", OptKind::real));
     PetscCall(PetscOptionsReal(r.c_str(), "Radius (m)", NULL, p.radius, &p.radius, &has));
     PetscCall(need(r, "m"));
-    PetscCheck(p.radius > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: > 0 m", r.c_str(),
+    PetscCheck(help || p.radius > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: > 0 m", r.c_str(),
                fmt_num(p.radius).c_str());
     if (p.type == ShapeType::sphere)
       break;
     PetscCall(read_vec3_option(PetscOptionsObject, comm, ax.c_str(), "Cylinder axis direction x,y,z (1)", p.axis, &has));
     PetscCall(need(ax, "a direction x,y,z"));
-    PetscCheck(std::fabs(p.axis[0]) + std::fabs(p.axis[1]) + std::fabs(p.axis[2]) > 0, comm, PETSC_ERR_USER_INPUT,
+    PetscCheck(help || std::fabs(p.axis[0]) + std::fabs(p.axis[1]) + std::fabs(p.axis[2]) > 0, comm, PETSC_ERR_USER_INPUT,
                "%s: the axis must not be zero", ax.c_str());
     PetscCall(check_option_value(comm, l.c_str(), "length (m)", OptKind::real));
     PetscCall(PetscOptionsReal(l.c_str(), "Cylinder length along its axis (m)", NULL, p.length, &p.length, &has));
     PetscCall(need(l, "m"));
-    PetscCheck(p.length > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: > 0 m", l.c_str(),
+    PetscCheck(help || p.length > 0, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: > 0 m", l.c_str(),
                fmt_num(p.length).c_str());
     break;
   case ShapeType::box:
@@ -82,7 +89,8 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
     PetscCall(
         read_vec3_option(PetscOptionsObject, comm, ax.c_str(), "SUBOFF: hull axis from bow to stern x,y,z (1)", p.axis, &has));
     PetscCall(read_vec3_option(PetscOptionsObject, comm, up.c_str(), "SUBOFF: direction of the sail x,y,z (1)", p.up, &has));
-    PetscCall(check_frame(comm, p, ax, up));
+    if (!help)
+      PetscCall(check_frame(comm, p, ax, up));
     break;
   case ShapeType::mesh: {
     const std::string fl = pre + "file", sc = pre + "scale";
@@ -94,7 +102,7 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
     PetscCall(check_option_value(comm, sc.c_str(), "metres per file unit (1)", OptKind::real));
     PetscCall(PetscOptionsReal(sc.c_str(), "Mesh: metres per unit of the file (0.001 for millimetres) (m)", NULL, p.scale, &p.scale,
                                NULL));
-    PetscCheck(p.scale > 0 && p.scale <= 1e6, comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: 0 < scale <= 1e6 m a unit",
+    PetscCheck(help || (p.scale > 0 && p.scale <= 1e6), comm, PETSC_ERR_USER_INPUT, "%s %s: out of range; allowed: 0 < scale <= 1e6 m a unit",
                sc.c_str(), fmt_num(p.scale).c_str());
     PetscCall(read_vec3_option(PetscOptionsObject, comm, c.c_str(), "Mesh: where the file's origin goes x,y,z (m)", p.center, &has));
     p.axis[0] = 1, p.axis[1] = 0, p.axis[2] = 0;
@@ -102,6 +110,8 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
                                &has));
     PetscCall(read_vec3_option(PetscOptionsObject, comm, up.c_str(),
                                "Mesh: the direction of the file's z axis x,y,z (1; made normal to the x axis)", p.up, &has));
+    if (help)
+      break; // the manual: no file to read
     p.file = path;
     const std::string found = find_data_file(p.file);
     PetscCheck(!found.empty(), comm, PETSC_ERR_USER_INPUT, "%s %s: no such file (here or in %s)", fl.c_str(), path,
@@ -138,10 +148,12 @@ static PetscErrorCode read_part(PetscOptionItems *PetscOptionsObject, MPI_Comm c
     PetscCall(
         read_vec3_option(PetscOptionsObject, comm, nm.c_str(), "Outward normal of the half-space x,y,z (1)", p.normal, &has));
     PetscCall(need(nm, "the outward normal x,y,z"));
-    PetscCheck(std::fabs(p.normal[0]) + std::fabs(p.normal[1]) + std::fabs(p.normal[2]) > 0, comm, PETSC_ERR_USER_INPUT,
+    PetscCheck(help || std::fabs(p.normal[0]) + std::fabs(p.normal[1]) + std::fabs(p.normal[2]) > 0, comm, PETSC_ERR_USER_INPUT,
                "%s: the normal must not be zero", nm.c_str());
     break;
   }
+  }
+  p.type = given;
   PetscFunctionReturn(0);
 }
 
@@ -165,6 +177,8 @@ PetscErrorCode StructureSet::set_from_options(MPI_Comm comm) {
       if (!set)
         break;
       body.parts.push_back(part);
+      if (help_listing()) // the manual: -body_N_part_K_* takes a part's options as -body_N_*
+        break;
     }
     if (body.parts.empty())
       break;
@@ -175,7 +189,8 @@ PetscErrorCode StructureSet::set_from_options(MPI_Comm comm) {
     PetscCall(
         check_option_value(comm, vname.c_str(), "vx,vy,vz or t0,vx0,vy0,vz0,t1,... (m/s, s)", OptKind::real_list, -1, 4 * 64));
     PetscCall(PetscOptionsRealArray(
-        vname.c_str(), "Velocity: constant vx,vy,vz (m/s), or a piecewise-linear history t0,vx0,vy0,vz0,t1,... (s, m/s)", NULL,
+        vname.c_str(), "Velocity: constant vx,vy,vz (m/s), or a history t0,vx0,vy0,vz0,t1,... (s, m/s), linear between its times and "
+        "constant before the first and after the last (a ramp from rest: 0,0,0,0,t1,vx,vy,vz)", NULL,
         hist, &nh, &hset));
     if (!hset || nh == 3) {
       body.t.push_back(0);
@@ -203,6 +218,8 @@ PetscErrorCode StructureSet::set_from_options(MPI_Comm comm) {
     body.seat = set;
     PetscCheck(!set || std::fabs(body.seat_dir[0]) + std::fabs(body.seat_dir[1]) + std::fabs(body.seat_dir[2]) > 0, comm,
                PETSC_ERR_USER_INPUT, "%s: the direction must not be zero", sname.c_str());
+    if (help_listing()) // the manual lists body 0's options; nothing is built
+      break;
     specs.push_back(std::move(body));
   }
   ICEPD_OPT_REAL("-contact_stiffness_factor",
