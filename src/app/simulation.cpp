@@ -313,6 +313,23 @@ static PetscErrorCode check_unused_options(MPI_Comm comm) {
   PetscFunctionReturn(0);
 }
 
+// The options the monitors and the TS read, read once without a model (the monitors made and
+// dropped, a bare TS): with the components' own, every option has been asked for, so -help lists
+// them all and a mistyped one is refused before the heavy set-up.
+static PetscErrorCode read_remaining_options(Simulation &s) {
+  PetscFunctionBeginUser;
+  PetscCall(monitors_create(s.model, s.monitors));
+  for (Monitor *mon : s.monitors)
+    delete mon;
+  s.monitors.clear();
+  TS ts;
+  PetscCall(TSCreate(s.model.comm, &ts));
+  PetscCall(TSSetType(ts, TSPDVERLET));
+  PetscCall(TSSetFromOptions(ts));
+  PetscCall(TSDestroy(&ts));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode sim_setup(Simulation &s) {
   PetscBool help;
   PetscLogDouble t0, t1;
@@ -323,17 +340,12 @@ PetscErrorCode sim_setup(Simulation &s) {
   PetscCall(s.ckpt.set_from_options(s.model.comm, s.opt.output_dir));
   PetscCall(s.model.set_from_options());
   PetscCall(PetscOptionsHasName(NULL, NULL, "-help", &help));
+  PetscCall(read_remaining_options(s));
   if (help) { // the manual: every component's options and PETSc's TS options, nothing set up or run
-    PetscCall(monitors_create(s.model, s.monitors));
-    for (Monitor *mon : s.monitors)
-      delete mon;
-    s.monitors.clear();
-    PetscCall(TSCreate(s.model.comm, &s.ts));
-    PetscCall(TSSetType(s.ts, TSPDVERLET));
-    PetscCall(TSSetFromOptions(s.ts));
     PetscCall(PetscLogStagePop());
     PetscFunctionReturn(0);
   }
+  PetscCall(check_unused_options(s.model.comm)); // a mistyped option: refused here, before the lattice and bonds
   PetscCall(check_ts_type(s.model.comm)); // the TS options IcePD reads before the TS exists (the end time)
   if (s.ckpt.restarting())
     PetscCall(s.ckpt.read(s.model.comm)); // refused here, before anything is written, if it does not fit
