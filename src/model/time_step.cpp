@@ -20,7 +20,7 @@ PetscErrorCode TimeStep::set_from_options(MPI_Comm comm) {
                              "linearised operator at t = 0, bonds with their weights and a contact spring on every point a "
                              "structure can reach, by Lanczos: the sharp one), lattice (the infinite lattice's dynamical matrix "
                              "plus every spring on every point, Weyl's sum: a bound, looser) or silling_askari (the 2005 "
-                             "per-point bound, about half of the real limit: the old default)",
+                             "per-point bound, about half of the real limit)",
                              NULL, kDtLimitNames, (PetscEnum)limit_rule, (PetscEnum *)&limit_rule, NULL));
   ICEPD_OPT_INT("-pd_lanczos_max_it", "Lanczos steps at most for -pd_dt_limit lanczos (1)", &lanczos_max_it, NULL);
   ICEPD_OPT_REAL("-pd_lanczos_rtol", "Lanczos stops when the top Ritz pair's residual is below this fraction of it (1)",
