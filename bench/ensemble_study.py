@@ -49,13 +49,13 @@ STUDIES = {
         ("single (preset)", "cylinder_penetration_dx050", []),
         ("double", "cylinder_penetration_dx050", ["-pd_bond_precision", "double"])]),
     "cyl_sweep": ("the single-precision sweep's form on the cylinder at dx = 0.05 m: each pair once or from both ends", SHEET, [
-        ("half (preset)", "cylinder_penetration_dx050", []),
+        ("half (the preset's)", "cylinder_penetration_dx050", ["-pd_bond_sweep", "half"]),
         ("full", "cylinder_penetration_dx050", ["-pd_bond_sweep", "full"])]),
     "cyl_sweep_dx033": ("the single-precision sweep's form on the cylinder at dx = 0.033 m", SHEET, [
-        ("half (preset)", "cylinder_penetration_dx033", []),
+        ("half (the preset's)", "cylinder_penetration_dx033", ["-pd_bond_sweep", "half"]),
         ("full", "cylinder_penetration_dx033", ["-pd_bond_sweep", "full"])]),
     "sub_sweep": ("the single-precision sweep's form on the SUBOFF smoke sheet", SUB, [
-        ("single, half", "submarine_surfacing_smoke", ["-pd_bond_precision", "single"]),
+        ("single, half", "submarine_surfacing_smoke", ["-pd_bond_precision", "single", "-pd_bond_sweep", "half"]),
         ("single, full", "submarine_surfacing_smoke", ["-pd_bond_precision", "single", "-pd_bond_sweep", "full"])]),
     "cyl_contact": ("the contact stiffness factor on the cylinder at dx = 0.05 m", SHEET, [
         ("0.25 (preset)", "cylinder_penetration_dx050", []),
