@@ -76,8 +76,37 @@ PetscErrorCode write_fields_h5(const PointData &p, double t, double dx, double d
   PetscCall(all_ok(p.comm, mine, ok));
   if (rank == 0 && ok)
     ok = std::rename(tmp.c_str(), path.c_str()) == 0;
+  // and an XDMF file beside it, so that ParaView opens it as it opens snapshots.xmf: the points at
+  // their reference positions, with the displacement (Warp By Vector shows the deformed ice),
+  // velocity, damage and volume
+  std::string xmf = path;
+  const size_t dot = xmf.rfind(".h5");
+  xmf = (dot == std::string::npos ? xmf : xmf.substr(0, dot)) + ".xmf";
+  if (rank == 0 && ok) {
+    const std::string h5 = path.substr(path.find_last_of('/') + 1);
+    FILE *x = std::fopen((xmf + ".partial").c_str(), "w");
+    ok = x != nullptr;
+    if (x) {
+      const size_t N = plan.total;
+      std::fprintf(x, "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n <Grid Name=\"fields\" GridType=\"Uniform\">\n"
+                      "  <Time Value=\"%.9g\"/>\n"
+                      "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" NodesPerElement=\"1\"/>\n"
+                      "  <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"%zu 3\" NumberType=\"Float\" Precision=\"8\" "
+                      "Format=\"HDF\">%s:/reference_position</DataItem></Geometry>\n",
+                   t, N, N, h5.c_str());
+      const char *const names[] = {"displacement", "velocity", "damage", "volume"};
+      for (int k = 0; k < 4; ++k)
+        std::fprintf(x,
+                     "  <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Node\"><DataItem Dimensions=\"%zu%s\" "
+                     "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/%s</DataItem></Attribute>\n",
+                     names[k], k < 2 ? "Vector" : "Scalar", N, k < 2 ? " 3" : "", h5.c_str(), names[k]);
+      std::fprintf(x, " </Grid>\n</Domain>\n</Xdmf>\n");
+      const bool werr = std::fflush(x) != 0 || std::ferror(x);
+      ok = std::fclose(x) == 0 && !werr && std::rename((xmf + ".partial").c_str(), xmf.c_str()) == 0;
+    }
+  }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, p.comm));
-  PetscCheck(ok, p.comm, PETSC_ERR_FILE_WRITE, "cannot write %s", path.c_str());
+  PetscCheck(ok, p.comm, PETSC_ERR_FILE_WRITE, "cannot write %s and %s", path.c_str(), xmf.c_str());
   PetscFunctionReturn(0);
 }
 
