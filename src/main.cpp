@@ -27,9 +27,10 @@ static PetscErrorCode (*g_vfprintf)(FILE *, const char[], va_list) = nullptr; //
 static PetscErrorCode gather_stdout(FILE *fd, const char format[], va_list ap) {
   if (fd != stdout) return g_vfprintf(fd, format, ap);
   char buf[16384];
-  const int n = std::vsnprintf(buf, sizeof(buf), format, ap);
-  if (n > 0) g_help.append(buf, std::min<size_t>((size_t)n, sizeof(buf) - 1));
-  return 0;
+  size_t n = 0;
+  PetscErrorCode ierr = PetscVSNPrintf(buf, sizeof(buf), format, &n, ap); // PETSc's formats (a real's %g keeps its point)
+  if (!ierr) g_help.append(buf, std::min<size_t>(std::strlen(buf), sizeof(buf) - 1));
+  return ierr;
 }
 
 // The gathered help: the introduction, IcePD's sections, then PETSc's or a line that says how to

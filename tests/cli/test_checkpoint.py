@@ -158,7 +158,18 @@ proc = subprocess.Popen(cmd, text=True, stdout=subprocess.PIPE, stderr=subproces
 for line in proc.stdout:
     if line.startswith("IcePD time step"):
         break
-time.sleep(2.0)
+# a quarter of the way in, whatever the machine's speed (the whole run is about 2 s here): its
+# energy rows (55 of them) are counted as they come
+rows_file = os.path.join(d("sig"), "energy.csv.partial")
+t_wait = time.time()
+while proc.poll() is None and time.time() - t_wait < 60:
+    try:
+        with open(rows_file) as f:
+            if sum(1 for _ in f) >= 15:
+                break
+    except OSError:
+        pass
+    time.sleep(0.005)
 proc.send_signal(signal.SIGTERM)
 out, err = proc.communicate(timeout=120)
 check("SIGTERM: exit status 75", proc.returncode == 75, "rc %d" % proc.returncode)
