@@ -77,18 +77,21 @@ int main(int argc, char **argv) {
     std::printf("kernel_bench: sweep: best of %d: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f ns/pair, %.2f x the "
                 "CSR kernel; grid %lld cells for %zu points; max force difference %.2e of the largest\n",
                 reps, 1e3 * bs, pairs / bs / 1e6, 1e9 * bs / pairs, best / bs, (long long)sw.cells, n, err / scale);
-    { // the half sweep in double: each pair once
+    // the half sweep (each pair once, its force added to both ends), against the full sweep of its precision
+    auto half_sweep = [&](bool single, double full) {
       LatticeSweep sh;
       sh.half = true;
-      lattice_sweep_build(sh, st, n, n, pts, g, p, dx * dx * dx);
+      lattice_sweep_build(sh, st, n, n, pts, g, p, dx * dx * dx, single, &frame);
       const double bh = time_kernel([&] { lattice_sweep_forces(sh, n, g, y4.data(), f4.data(), &over); });
       double e3 = 0;
       for (size_t i = 0; i < 4 * n; ++i) e3 = std::max(e3, std::fabs(f4[i] - fref[i]));
       const double ith = iterations(sh);
-      std::printf("kernel_bench: half sweep, double precision: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f x the full "
-                  "double sweep; %.4g iterations of %d lanes, %.3f ns each; max force difference %.2e of the largest\n",
-                  1e3 * bh, pairs / bh / 1e6, bs / bh, ith, sh.W, 1e9 * bh / ith, e3 / scale);
-    }
+      const char *prec = single ? "single" : "double";
+      std::printf("kernel_bench: half sweep, %s precision: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f x the full "
+                  "%s sweep; %.4g iterations of %d lanes, %.3f ns each; max force difference %.2e of the largest\n",
+                  prec, 1e3 * bh, pairs / bh / 1e6, full / bh, prec, ith, sh.W, 1e9 * bh / ith, e3 / scale);
+    };
+    half_sweep(false, bs);
     { // single precision, same bonds
       LatticeSweep sf;
       lattice_sweep_build(sf, st, n, n, pts, g, p, dx * dx * dx, true, &frame);
@@ -100,17 +103,7 @@ int main(int argc, char **argv) {
                   1e3 * bf, pairs / bf / 1e6, best / bf, e2 / scale);
       const double itf = iterations(sf);
       std::printf("kernel_bench: sweep, single precision: %.4g iterations of %d lanes, %.3f ns each\n", itf, sf.W, 1e9 * bf / itf);
-      // the half sweep: each pair once, its force added to both ends
-      LatticeSweep sh;
-      sh.half = true;
-      lattice_sweep_build(sh, st, n, n, pts, g, p, dx * dx * dx, true, &frame);
-      const double bh = time_kernel([&] { lattice_sweep_forces(sh, n, g, y4.data(), f4.data(), &over); });
-      double e3 = 0;
-      for (size_t i = 0; i < 4 * n; ++i) e3 = std::max(e3, std::fabs(f4[i] - fref[i]));
-      const double ith = iterations(sh);
-      std::printf("kernel_bench: half sweep, single precision: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f x the full "
-                  "single sweep; %.4g iterations of %d lanes, %.3f ns each; max force difference %.2e of the largest\n",
-                  1e3 * bh, pairs / bh / 1e6, bf / bh, ith, sh.W, 1e9 * bh / ith, e3 / scale);
+      half_sweep(true, bf);
     }
     std::printf("kernel_bench: load average %.2f\n", [] { double l[1]; return getloadavg(l, 1) == 1 ? l[0] : -1.0; }());
   }

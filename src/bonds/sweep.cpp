@@ -350,6 +350,16 @@ static inline void put_forces_avx512(const LatticeSweep &sw, int64_t c, __mmask1
   }
 }
 
+// The half sweep: a vector's own sums added to its cells in F (their partners' shares are there already).
+static inline void add_sums_avx512(double *const F[3], int64_t c, __m512d fx, __m512d fy, __m512d fz) {
+  const __m512d f[3] = {fx, fy, fz};
+  for (int a = 0; a < 3; ++a) _mm512_storeu_pd(F[a] + c, _mm512_add_pd(_mm512_loadu_pd(F[a] + c), f[a]));
+}
+static inline void add_sums_avx512(float *const F[3], int64_t c, __m512 fx, __m512 fy, __m512 fz) {
+  const __m512 f[3] = {fx, fy, fz};
+  for (int a = 0; a < 3; ++a) _mm512_storeu_ps(F[a] + c, _mm512_add_ps(_mm512_loadu_ps(F[a] + c), f[a]));
+}
+
 // The bonds past s0 a run noted, as (cell << 32 | entry << 16 | lanes), onto hits (after the run:
 // no call inside it, as above).
 static void note_run_hits(SweepHits &hits, const SweepEntry *e0, const uint64_t *pe, size_t np) {
@@ -457,11 +467,9 @@ static void sweep_double_avx512(const LatticeSweep &sw, double *f4, double *cons
           sm = _mm512_mask_max_pd(sm, intact, sm, share);
         }
       }
-      if constexpr (H) {
-        _mm512_storeu_pd(Fx + c, _mm512_add_pd(_mm512_loadu_pd(Fx + c), fx));
-        _mm512_storeu_pd(Fy + c, _mm512_add_pd(_mm512_loadu_pd(Fy + c), fy));
-        _mm512_storeu_pd(Fz + c, _mm512_add_pd(_mm512_loadu_pd(Fz + c), fz));
-      } else
+      if constexpr (H)
+        add_sums_avx512(F, c, fx, fy, fz);
+      else
         put_forces_avx512(sw, c, mine, fx, fy, fz, f4);
     }
     if (np) note_run_hits(hits, e0, pe, np);
@@ -569,11 +577,9 @@ static void sweep_single_avx512(const LatticeSweep &sw, double *f4, float *const
         cur = next;
       }
       back(ne - 1, cur);
-      if constexpr (H) {
-        _mm512_storeu_ps(Fx + c, _mm512_add_ps(_mm512_loadu_ps(Fx + c), fx));
-        _mm512_storeu_ps(Fy + c, _mm512_add_ps(_mm512_loadu_ps(Fy + c), fy));
-        _mm512_storeu_ps(Fz + c, _mm512_add_ps(_mm512_loadu_ps(Fz + c), fz));
-      } else
+      if constexpr (H)
+        add_sums_avx512(F, c, fx, fy, fz);
+      else
         put_forces_avx512(sw, c, mine, fx, fy, fz, f4);
     }
     if (np) note_run_hits(hits, e0, pe, np);
