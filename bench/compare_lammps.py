@@ -13,10 +13,15 @@ table (ms per step, pair-bond updates per second, memory per point) with the Ice
 ratios.  Speed is a measurement on a shared machine:
 compare the ratios, which come from one run.
 """
-import argparse, json, math, os, re, shutil, subprocess, sys, tempfile
+import argparse, json, os, re, shutil, subprocess, sys, tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-E, NU, RHO, DX, M = 5.0e9, 0.25, 900.0, 0.02, 4.0
+from icepd import ROOT
+from icepd.lammps import DX, ensure_lammps, lammps_lattice
+from icepd.launch import build, launcher as mpi
+
+
+def ensure_icepd(build_dir):
+    return os.path.join(build(build_dir), "icepd")
 
 
 def sh(cmd, **kw):
@@ -30,51 +35,6 @@ def timed(cmd, cwd=None):
         sys.exit("command failed: %s\n%s%s" % (" ".join(cmd), p.stdout[-3000:], p.stderr[-3000:]))
     rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stderr).group(1)) * 1024
     return p.stdout + p.stderr, rss
-
-
-def mpi(n):
-    if n == 1:
-        return []
-    extra = ["--allow-run-as-root", "--oversubscribe"] if os.geteuid() == 0 else ["--oversubscribe"]
-    return ["mpiexec", "-n", str(n)] + extra
-
-
-def ensure_lammps():
-    if shutil.which("lmp"):
-        return
-    print("LAMMPS not found: installing the Debian package 'lammps'", flush=True)
-    sudo = [] if os.geteuid() == 0 else ["sudo"]
-    subprocess.run(sudo + ["apt-get", "install", "-y", "-q", "lammps"], check=True)
-
-
-def ensure_icepd(build):
-    exe = os.path.join(build, "bin", "icepd")
-    subprocess.run(["cmake", "-S", ROOT, "-B", build, "-DCMAKE_BUILD_TYPE=Release"], check=True, stdout=subprocess.DEVNULL)
-    subprocess.run(["cmake", "--build", build, "-j2", "--target", "icepd"], check=True, stdout=subprocess.DEVNULL)
-    return exe
-
-
-def lammps_lattice(dx, nx, ny, nz, s0, cut_rel):
-    """LAMMPS input lines for a simple cubic block of nx x ny x nz points at cell centres, Table 1
-    ice in peri/pmb (c = 18 k / (pi delta^4), delta = M dx, alpha = 0).  The cut-off is
-    delta (1 + cut_rel) so the neighbours at exactly delta are in; their partial volume is then
-    1/2 + 4 cut_rel instead of IcePD's 1/2 (bench/lammps_fracture.py measures what that does)."""
-    k = E / (3 * (1 - 2 * NU))
-    delta = M * dx
-    c = 18 * k / (math.pi * delta ** 4)
-    return f"""units si
-atom_style peri
-atom_modify map array
-boundary s s s
-lattice sc {dx} origin 0.5 0.5 0.5
-region box block 0 {nx} 0 {ny} 0 {nz}
-create_box 1 box
-create_atoms 1 box
-pair_style peri/pmb
-pair_coeff * * {c:.17e} {delta * (1 + cut_rel):.17e} {s0} 0.0
-set group all density {RHO}
-set group all volume {dx ** 3:.9e}
-"""
 
 
 def lammps_input(nx, ny, nz, dt, steps, warmup, probe, every):

@@ -27,8 +27,10 @@ to show it).  Below the prediction the bracket halves down to 1/64 of it.
 """
 import argparse, glob, os, re, subprocess, sys, tempfile, time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-ICEPD = os.environ.get("ICEPD", os.path.join(ROOT, "build", "bin", "icepd"))
+from icepd import ROOT
+from icepd.launch import icepd_exe
+
+ICEPD = icepd_exe()
 
 
 TS = []  # --ts: integrator options for every run

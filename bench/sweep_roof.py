@@ -24,7 +24,7 @@ import subprocess
 import sys
 import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from icepd import ROOT
 VECTOR_OPS = re.compile(r"^\s*v(add|sub|mul|fmadd|fnmadd|fmsub|fnmsub|rsqrt14|rcp14|cmp|max|min|ptestm)\w*\s")
 
 

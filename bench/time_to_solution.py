@@ -18,8 +18,9 @@ in docs/ice_sheets.md from whole runs.  The machine is shared: compare the ratio
 """
 import argparse, os, re, subprocess, sys, tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-ICEPD = os.environ.get("ICEPD", os.path.join(ROOT, "build", "bin", "icepd"))
+from icepd.launch import icepd_exe
+
+ICEPD = icepd_exe()
 LEVERS = [("before", ["-pd_dt_limit", "silling_askari", "-pd_dt_safety", "0.8", "-pd_bond_kernel", "csr",
                       "-pd_repulsion_skin", "0"]),
           ("+ lattice step", ["-pd_dt_limit", "lattice", "-pd_bond_kernel", "csr", "-pd_repulsion_skin", "0"]),

@@ -30,10 +30,9 @@ each row.  Then a projection of the per-rank figures to 10^7-10^9 points (--proj
 """
 import argparse, os, re, subprocess, sys, tempfile, time
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from compare_lammps import mpi  # noqa: E402  (mpiexec with the flags this machine needs; nothing for 1 rank)
+from icepd import ROOT
+from icepd.launch import launcher as mpi
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def stage(log, name):

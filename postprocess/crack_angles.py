@@ -12,7 +12,7 @@ the thickness; a radial crack is a run of bins at or above D (default 0.35: Eq. 
 point whose half-family is cut, as on a crack face, is about 0.5).  Printed per ring, the
 cracks' directions in degrees from the world x axis, folded into [0, 90) (the square sheet and a
 cubic lattice both repeat every 90 degrees), and the same from the lattice's x axis
-(lattice_angle_deg of summary.txt).  A direction that stays put in the world column while the
+(lattice_angle_deg of summary.json).  A direction that stays put in the world column while the
 lattice turns follows the plate; one that stays put in the lattice column follows the grid.
 With --sheet (the clamped sheet's extent in x and y, m), also the cracks along its clamped edges,
 which no ring inside the sheet crosses: for each edge, the fraction of its length whose strip of
@@ -20,115 +20,32 @@ points within one spacing inside the edge is damaged at or above D.
 With --means (rings, m), also per run the crossings of those rings and their mean angle from the
 nearest lattice axis (random directions: 22.5 degrees), from the nearest lattice axis or
 diagonal (11.25), and from the sheet's diagonals (22.5), with the lattice's perturbation
-(lattice_perturb of summary.txt, in dx).
+(lattice_perturb of summary.json, in dx).
 Also writes RUN_DIR/crack_angles.md.
 """
-import math, os, sys
+import math, os
 
-import h5py
-import numpy as np
-
-
-def summary(d):
-    out = {}
-    with open(os.path.join(d, "summary.txt")) as f:
-        for line in f:
-            if ":" in line:
-                k, v = line.split(":", 1)
-                out[k.strip()] = v.strip()
-    return out
-
-
-def damage_of(d, t):
-    if t is None:
-        with h5py.File(os.path.join(d, "fields.h5"), "r") as f:
-            return np.array(f["reference_position"]), np.array(f["damage"]), None
-    with h5py.File(os.path.join(d, "snapshots.h5"), "r") as f:
-        snaps = [k for k in f if k.startswith("snap_")]
-        if not snaps:
-            sys.exit("crack_angles.py: %s/snapshots.h5 holds no snapshot" % d)
-        k = min(snaps, key=lambda k: abs(f[k].attrs["time"] - t))
-        return np.array(f["reference_position"]), np.array(f[k]["damage"]), float(f[k].attrs["time"])
-
-
-def cracks_on_ring(X, dmg, c, r, dx, thr):
-    """Centre angles (radians, world) of the runs of damaged bins on the ring of radius r."""
-    rho = np.hypot(X[:, 0] - c[0], X[:, 1] - c[1])
-    on = np.abs(rho - r) < dx / 2
-    nb = max(8, int(round(2 * math.pi * r / dx)))
-    th = np.mod(np.arctan2(X[on, 1] - c[1], X[on, 0] - c[0]), 2 * math.pi)
-    b = np.minimum((th / (2 * math.pi) * nb).astype(int), nb - 1)
-    val = np.full(nb, -1.0)
-    np.maximum.at(val, b, dmg[on])
-    hot = val >= thr
-    if hot.all() or not hot.any():
-        return [], hot.mean() if hot.size else 0.0
-    start = int(np.argmin(hot))  # an intact bin: runs do not wrap past it
-    runs, k = [], 0
-    while k < nb:
-        i = (start + k) % nb
-        if hot[i]:
-            j = k
-            while j < nb and hot[(start + j) % nb]:
-                j += 1
-            mid = start + 0.5 * (k + j - 1)
-            runs.append(2 * math.pi * ((mid % nb) + 0.5) / nb)
-            k = j
-        else:
-            k += 1
-    return runs, hot.mean()
-
-
-def edge_fractions(X, dmg, sheet, dx, thr):
-    """Per clamped edge (x low, x high, y low, y high): the fraction of its length, in bins of dx,
-    whose points within one spacing inside the edge reach the threshold."""
-    x0, y0, x1, y1 = sheet
-    out = []
-    for axis, at, lo, hi in ((0, x0, y0, y1), (0, x1, y0, y1), (1, y0, x0, x1), (1, y1, x0, x1)):
-        along = X[:, 1 - axis]
-        near = (np.abs(X[:, axis] - at) < dx) & (along > lo) & (along < hi)
-        nb = max(1, int(round((hi - lo) / dx)))
-        b = np.minimum(((along[near] - lo) / dx).astype(int), nb - 1)
-        val = np.full(nb, -1.0)
-        np.maximum.at(val, b, dmg[near])
-        filled = val >= 0
-        out.append(float((val[filled] >= thr).mean()) if filled.any() else float("nan"))
-    return out
-
-
-def fold(a_deg):
-    return a_deg % 90.0
+from icepd.cli import floats, parser
+from icepd.damage import cracks_on_ring, damage_of, edge_fractions, fold
+from icepd.results import summary
 
 
 def main():
-    args = sys.argv[1:]
-    c, radii, thr, t, sheet, means = (2.0, 2.0), [0.3, 0.5, 0.7], 0.35, None, None, None
-    dirs = []
-    while args:
-        a = args.pop(0)
-        if a == "--center":
-            c = tuple(float(v) for v in args.pop(0).split(","))
-        elif a == "--radii":
-            radii = [float(v) for v in args.pop(0).split(",")]
-        elif a == "--threshold":
-            thr = float(args.pop(0))
-        elif a == "--time":
-            t = float(args.pop(0))
-        elif a == "--sheet":
-            sheet = [float(v) for v in args.pop(0).split(",")]
-        elif a == "--means":
-            means = [float(v) for v in args.pop(0).split(",")]
-        elif a.startswith("-"):
-            sys.exit(__doc__)
-        else:
-            dirs.append(a)
-    if not dirs:
-        sys.exit(__doc__)
+    ap = parser(__doc__)
+    ap.add_argument("dirs", nargs="+", help="run folders")
+    ap.add_argument("--center", type=floats, default=[2.0, 2.0], help="X,Y of the rings' centre (m; default 2,2)")
+    ap.add_argument("--radii", type=floats, default=[0.3, 0.5, 0.7], help="ring radii (m; default 0.3,0.5,0.7)")
+    ap.add_argument("--threshold", type=float, default=0.35, help="damage of a cracked bin (default 0.35)")
+    ap.add_argument("--time", type=float, help="the snapshot nearest this time (s); default the end (fields.h5)")
+    ap.add_argument("--sheet", type=floats, help="X0,Y0,X1,Y1: the clamped sheet's extent (m), for the edge cracks")
+    ap.add_argument("--means", type=floats, help="rings (m) for the mean angles from the lattice's axes")
+    o = ap.parse_args()
+    c, radii, thr, t, sheet, means, dirs = tuple(o.center), o.radii, o.threshold, o.time, o.sheet, o.means, o.dirs
     lines = ["| run | lattice angle | time (s) | ring (m) | radial cracks | directions from world x, folded to [0, 90) (deg) | "
              "the same from the lattice's x (deg) | ring fraction damaged |", "|---|---|---|---|---|---|---|---|"]
     for d in dirs:
         S = summary(d)
-        dx, ang = float(S["dx_m"]), float(S.get("lattice_angle_deg", "0"))
+        dx, ang = float(S["dx_m"]), float(S.get("lattice_angle_deg") or 0)
         X, dmg, ts = damage_of(d, t)
         for r in radii:
             runs, frac = cracks_on_ring(X, dmg, c, r, dx, thr)
@@ -152,7 +69,7 @@ def main():
                   "|---|---|---|---|---|---|---|"]
         for d in dirs:
             S = summary(d)
-            dx, ang = float(S["dx_m"]), float(S.get("lattice_angle_deg", "0"))
+            dx, ang = float(S["dx_m"]), float(S.get("lattice_angle_deg") or 0)
             X, dmg, ts = damage_of(d, t)
             w, l = [], []
             for r in means:

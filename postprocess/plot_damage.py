@@ -10,7 +10,7 @@ count and each ring's cracked fraction against time, beside the vertical ice loa
     Always also OUTPUT_DIR/damage_deformed.png: every point at its deformed position (side view,
     x and z, true scale, no zoom), coloured by damage, so that flying fragments show where they are.
 """
-import csv, math, os, sys
+import math, os, sys
 
 import h5py
 import matplotlib
@@ -19,32 +19,18 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-
-def top_view(X0, dmg, dx, b=1):
-    """Largest damage over each lattice column along the axis other than x and b (b = 1: y, top view)."""
-    i = np.rint((X0[:, 0] - X0[:, 0].min()) / dx).astype(int)
-    j = np.rint((X0[:, b] - X0[:, b].min()) / dx).astype(int)
-    grid = np.full((j.max() + 1, i.max() + 1), np.nan)
-    order = np.argsort(dmg)  # larger damage written last wins
-    grid[j[order], i[order]] = dmg[order]
-    ext = [X0[:, 0].min() - dx / 2, X0[:, 0].max() + dx / 2, X0[:, b].min() - dx / 2, X0[:, b].max() + dx / 2]
-    u = (X0[:, 0] - X0[:, 0].min()) / dx
-    if np.abs(u - np.rint(u)).max() > 1e-3:  # a turned lattice (-pd_lattice_angle): binned into world cells of dx,
-        hole = np.isnan(grid)                # some cells get two points and some none: fill those from their neighbours
-        pad = np.pad(grid, 1, constant_values=np.nan)
-        near = np.stack([pad[:-2, 1:-1], pad[2:, 1:-1], pad[1:-1, :-2], pad[1:-1, 2:]])
-        fill = np.where(np.isnan(near).all(axis=0), np.nan, np.nanmax(np.where(np.isnan(near), -1, near), axis=0))
-        grid[hole] = fill[hole]
-    return grid, ext
+from icepd.cli import parser
+from icepd.damage import top_view
+from icepd.results import table
 
 
 def main():
-    args = sys.argv[1:]
-    if not args or args[0].startswith("-"):
-        sys.exit(__doc__)
-    d, zoom, side = args[0], None, "--side" in args
-    if "--zoom" in args:
-        zoom = float(args[args.index("--zoom") + 1])
+    ap = parser(__doc__)
+    ap.add_argument("output_dir", help="a run's folder with snapshots.h5")
+    ap.add_argument("--zoom", type=float, help="half-width (m) of the panels about the sheet's centre")
+    ap.add_argument("--side", action="store_true", help="side views (x, z) for a beam: damage_side.png")
+    o = ap.parse_args()
+    d, zoom, side = o.output_dir, o.zoom, o.side
     with h5py.File(os.path.join(d, "snapshots.h5"), "r") as f:
         X0, dx = f["reference_position"][...], float(f.attrs["dx"])
         snaps = sorted(k for k in f if k.startswith("snap_"))
@@ -99,21 +85,19 @@ def main():
 
     cpath, lpath = os.path.join(d, "cracks.csv"), os.path.join(d, "load.csv")
     if os.path.exists(cpath):
-        with open(cpath) as f:
-            rows_ = list(csv.DictReader(f))
-        t = [float(r["time_s"]) for r in rows_]
+        C = table(cpath)
+        t = C["time_s"]
         fig, ax = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-        ax[0].step(t, [int(r["radial_cracks"]) for r in rows_], where="post", color="k", label="radial cracks")
+        ax[0].step(t, C["radial_cracks"], where="post", color="k", label="radial cracks")
         ax[0].set_ylabel("radial cracks")
         if os.path.exists(lpath):
-            with open(lpath) as f:
-                L = list(csv.DictReader(f))
+            L = table(lpath)
             a2 = ax[0].twinx()
-            a2.plot([float(r["time_s"]) for r in L], [-float(r["body0_Fz_N"]) / 1e3 for r in L], color="tab:red", lw=0.8)
+            a2.plot(L["time_s"], -L["body0_Fz_N"] / 1e3, color="tab:red", lw=0.8)
             a2.set_ylabel("ice load on the structure, -Fz (kN)", color="tab:red")
-        for k in rows_[0]:
+        for k in C:
             if k.endswith("_cracked_fraction"):
-                ax[1].plot(t, [float(r[k]) for r in rows_], label="ring r = %s m" % k[1:].split("_")[0])
+                ax[1].plot(t, C[k], label="ring r = %s m" % k[1:].split("_")[0])
         ax[1].set_ylabel("cracked fraction of the ring")
         ax[1].set_xlabel("time (s)")
         ax[1].legend(fontsize=7)

@@ -10,18 +10,19 @@ No physics here: it only draws the files.
 
     postprocess/plot_history.py OUTPUT_DIR      -> OUTPUT_DIR/history.png   (time in s, as every plot)
 """
-import argparse, csv, os
+import argparse, os
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+from icepd.results import table
+
 
 def read(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
+    """A CSV history as lists a column (what matplotlib draws)."""
+    return {k: list(v) for k, v in table(path).items()}
 
 
 def main():

@@ -2,14 +2,14 @@
 """A sheet run beside the seed's figures: damage top views at the seed's instants (cylinder, its
 Fig. 5) or stages (SUBOFF, its Fig. 8), each panel titled with what the seed shows there and what
 the run shows, above the load history with the seed's events marked (Figs. 6 and 9).  No physics
-here: it reads snapshots.h5, cracks.csv, load.csv and summary.txt.
+here: it reads snapshots.h5, cracks.csv, load.csv and summary.json.
 
     python3 postprocess/seed_side_by_side.py cylinder RUN_DIR FIGURE.png
     python3 postprocess/seed_side_by_side.py suboff RUN_DIR FIGURE.png
 
 Also writes FIGURE.md: the table of the seed's statements against the run's numbers.
 """
-import math, os, sys, textwrap
+import math, os, textwrap
 
 import h5py
 import matplotlib
@@ -18,10 +18,10 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from fpb_primary import rows  # noqa: E402
-from plot_damage import top_view  # noqa: E402
-from sheet_report import summary  # noqa: E402
+from icepd.cli import parser
+from icepd.damage import top_view
+from icepd.results import rows, summary
+from icepd.series import window_mean
 
 # What the seed's text says of its figures (seed, section on each scene; its Figs. 5 and 8 give no
 # loads, its Figs. 6 and 9 no numbers in the text).
@@ -46,14 +46,17 @@ def load_history(d):
 
 
 def mean(F, t, a, b):
-    m = (t >= a) & (t <= b)
-    return F[m].mean() if m.any() else float("nan")
+    m = window_mean(t, F, a, b)
+    return float("nan") if m is None else m
 
 
 def main():
-    if len(sys.argv) != 4 or sys.argv[1] not in ("cylinder", "suboff"):
-        sys.exit(__doc__)
-    scene, d, fig_path = sys.argv[1:]
+    ap = parser(__doc__)
+    ap.add_argument("scene", choices=("cylinder", "suboff"))
+    ap.add_argument("run_dir")
+    ap.add_argument("figure", help="the figure (PNG); the table goes beside it as .md")
+    o = ap.parse_args()
+    scene, d, fig_path = o.scene, o.run_dir, o.figure
     with h5py.File(os.path.join(d, "snapshots.h5"), "r") as f:
         X0, dx = f["reference_position"][...], float(f.attrs["dx"])
         snaps = [(float(f[k].attrs["time"]), f[k]["damage"][...]) for k in sorted(k for k in f if k.startswith("snap_"))]
@@ -76,7 +79,7 @@ def main():
         for tt, text in CYLINDER:
             k = int(np.argmin([abs(a - tt) for a, _ in snaps]))
             panels.append((snaps[k], "t = %.2f s. Seed: %s.\nIcePD: %s radial cracks" % (snaps[k][0], text, radial_at(snaps[k][0]))))
-        num = lambda key: ("%.3f s" % float(s[key])) if key in s and float(s[key]) >= 0 else "none"
+        num = lambda key: ("%.3f s" % float(s[key])) if s.get(key) is not None and float(s[key]) >= 0 else "none"
         first, closed = num("cracks_first_radial_time_s"), num("cracks_closed_time_s")
         md += ["| the seed (Figs. 5, 6) | | IcePD |", "|---|---|---|"]
         for tt, text in CYLINDER:
@@ -87,7 +90,7 @@ def main():
                "| circumferential crack round the cylinder, load drop | at about 0.90 s | ring closed: %s; mean load 0.8-0.9 s %.1f kN, 1.0-1.2 s %.1f kN |" % (
                    closed, mean(F, t, 0.8, 0.9), mean(F, t, 1.0, 1.2)),
                "| (not in the seed) cracks along the clamped edges | | from %s, at most %.0f %% of the length of a square along them (half-widths 1.8, 1.97 m) |" % (
-                   num("cracks_edge_first_time_s"), 100 * float(s.get("cracks_edge_max_fraction", "nan")))]
+                   num("cracks_edge_first_time_s"), 100 * float(s.get("cracks_edge_max_fraction") or float("nan")))]
         events = [(0.40, "seed: peak"), (0.90, "seed: drop")]
         zoom = 2.0
     else:

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Tables of the ice-sheet runs (docs/ice_sheets.md), from each run's summary.txt, load.csv and
+"""Tables of the ice-sheet runs (docs/ice_sheets.md), from each run's summary.json, load.csv and
 cracks.csv, and a figure of the vertical ice load against time with the seed's marks.
 
     python3 postprocess/sheet_report.py cylinder OUT.png LABEL=DIR ...
@@ -14,7 +14,7 @@ meets the ice at t = 0.889 s (0.222 m at 0.25 m/s).  Both: wall time, steps, pai
 per second and seconds of wall time per simulated second.  The load is -Fz: the ice pushes the
 rising structure down.
 """
-import csv, os, sys
+import os
 
 import matplotlib
 
@@ -22,42 +22,32 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from icepd.cli import labelled_run, parser
+from icepd.results import load, summary
+
 T_HULL = 0.2223 / 0.25  # s: sail top to hull top at 0.25 m/s
 
 
-def summary(d):
-    return dict(l.split(": ", 1) for l in open(os.path.join(d, "summary.txt")).read().splitlines())
-
-
-def load(d):
-    with open(os.path.join(d, "load.csv")) as f:
-        r = list(csv.DictReader(f))
-    return np.array([float(x["time_s"]) for x in r]), -np.array([float(x["body0_Fz_N"]) for x in r])
-
-
-def bond_rate(d):
-    for line in open(d + ".log") if os.path.exists(d + ".log") else []:
-        if "pair-bond updates/s" in line:
-            return line.split("ms/step), ")[1].split(" pair")[0]
-    return "-"
-
-
 def main():
-    if len(sys.argv) < 4:
-        sys.exit(__doc__)
-    mode, out, runs = sys.argv[1], sys.argv[2], [a.rsplit("=", 1) for a in sys.argv[3:]]
+    ap = parser(__doc__)
+    ap.add_argument("mode", choices=("cylinder", "submarine"))
+    ap.add_argument("out", help="the figure (PNG); the table goes beside it as .md")
+    ap.add_argument("runs", nargs="+", type=labelled_run, metavar="LABEL=DIR")
+    o = ap.parse_args()
+    mode, out, runs = o.mode, o.out, o.runs
     fig, ax = plt.subplots(figsize=(8, 4.5))
     rows = []
     for label, d in runs:
         S = summary(d)
-        t, F = load(d)
+        t, Fv = load(d)
+        F = -Fv[:, 2]
         ax.plot(t, F / 1e3, lw=0.8, label=label)
         wall, tend = float(S["wall_s"]), float(t[-1])
         common = "%s | %s | %s | %.0f | %s | %s | %.0f |" % (S["dx_m"], S["s0"], S["mass_scale"], wall, S["steps"],
-                                                           bond_rate(d), wall / tend)
+                                                           "%.3g" % S["pair_bond_updates_per_s"], wall / tend)
         if mode == "cylinder":
             k = int(np.argmax(F))
-            f = lambda key: float(S.get(key, "-1"))
+            f = lambda key: -1.0 if S.get(key) is None else float(S[key])
             after = np.nonzero(F[k:] < 0.25 * F[k])[0]
             drop = "%.3f s" % t[k + after[0]] if len(after) else "not by %.2f s" % tend
             rows.append("| %s | %s %.4g kN at %.3f s | %s | %.3f s | %d (%.3f s) | %s |" % (

@@ -9,17 +9,17 @@ The load is -Fz of body 0 from load.csv in 10 ms means (a window of 10 ms of row
 - the impulse from 0 to 0.3 s (the sail's stage) and to the end;
 - the hull's peak: the largest mean after 0.84 s (the hull top meets the ice at 0.889 s).
 """
-import csv, os, sys
-
 import numpy as np
+
+from icepd.cli import labelled_run, parser
+from icepd.results import load
+from icepd.series import running_mean
 
 
 def stages(d):
-    r = list(csv.DictReader(open(os.path.join(d, "load.csv"))))
-    t = np.array([float(x["time_s"]) for x in r])
-    F = np.array([-float(x["body0_Fz_N"]) for x in r])
-    w = max(1, int(round(0.01 / np.median(np.diff(t)))))
-    Fm = np.convolve(F, np.ones(w) / w, mode="same")
+    t, Fv = load(d)
+    F = -Fv[:, 2]
+    Fm = running_mean(t, F, 0.01)
     i = int(np.argmax(np.where(t < 0.44, Fm, -np.inf)))
     below = np.nonzero((t > t[i]) & (Fm < 50))[0]
     j = int(np.argmax(np.where(t > 0.84, Fm, -np.inf)))
@@ -29,12 +29,12 @@ def stages(d):
 
 
 def main():
-    if len(sys.argv) < 2:
-        sys.exit(__doc__)
+    ap = parser(__doc__)
+    ap.add_argument("runs", nargs="+", type=labelled_run, metavar="LABEL=RUN_DIR")
+    o = ap.parse_args()
     print("| run | sail peak, 10 ms mean | the sail's load below 50 N from | impulse 0 to 0.3 s | hull peak, 10 ms mean | impulse to the end |")
     print("|---|---|---|---|---|---|")
-    for arg in sys.argv[1:]:
-        label, _, d = arg.partition("=")
+    for label, d in o.runs:
         s = stages(d)
         below = "%.3f s" % s["t_below"] if s["t_below"] is not None else "not by %.3f s" % s["t_end"]
         print("| %s | %.3f kN at %.3f s | %s | %.1f N s | %.3f kN at %.3f s | %.1f N s (to %.2f s) |" % (

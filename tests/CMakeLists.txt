@@ -12,7 +12,7 @@ add_test(NAME unit.test_sweep_portable COMMAND test_sweep_portable)
 set_tests_properties(unit.test_sweep_portable PROPERTIES LABELS "unit" TIMEOUT 60)
 
 # Command-line tests: run the icepd executable and check its output files.
-set(cli_env "ICEPD=$<TARGET_FILE:icepd>;ICEPD_STL=$<TARGET_FILE:icepd_stl>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/cli;ICEPD_OPTIONS_DIR=${CMAKE_SOURCE_DIR}/options;OMPI_MCA_rmaps_base_oversubscribe=1")
+set(cli_env "ICEPD=$<TARGET_FILE:icepd>;ICEPD_STL=$<TARGET_FILE:icepd_stl>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/cli:${CMAKE_SOURCE_DIR}/python;ICEPD_OPTIONS_DIR=${CMAKE_SOURCE_DIR}/options;OMPI_MCA_rmaps_base_oversubscribe=1")
 foreach(t wave ts_types energy failure bad_input eval_count repulsion options monitors write_failure energy_springs contact_cull checkpoint option_fuzz hard_cases foundation mesh_body precrack step_reach fragment_storm fill friction perturb fracture_step precision ensemble_compare ensemble compression adr)
   add_test(NAME cli.${t} COMMAND ${ICEPD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_${t}.py)
   set_tests_properties(cli.${t} PROPERTIES ENVIRONMENT "${cli_env}" LABELS "cli" TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -1,5 +1,8 @@
-"""Helpers for the command-line tests: run icepd, read its CSV files, check with reasons."""
-import csv, os, subprocess, sys, tempfile
+"""Helpers for the command-line tests: run icepd, read its files (through the icepd package, as
+postprocess/ and bench/ do), check with reasons."""
+import os, subprocess, sys, tempfile
+
+from icepd.results import summary, table
 
 ICEPD = os.environ.get("ICEPD", "icepd")
 failures = []
@@ -20,15 +23,15 @@ def outdir(name):
 
 
 def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+    """A CSV history as lists a column."""
+    return {k: list(v) for k, v in table(path).items()}
 
 
 def summary_json(d):
     """A run's summary.json (every key of summary.txt, numbers as numbers), flattened."""
-    import json
-    js = json.load(open(os.path.join(d, "summary.json")))
+    if not os.path.exists(os.path.join(d, "summary.json")):
+        raise FileNotFoundError("%s has no summary.json" % d)
+    js = summary(d)
     flat = {}
     for k, v in js.items():
         if isinstance(v, dict):

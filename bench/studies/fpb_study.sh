@@ -2,9 +2,9 @@
 # Four-point-bending study (benchmark, not a test): Table 1 against the calibrated s0, the
 # mass-scaling check, support radius and spacing sensitivity.  Runs one after another;
 # results in output/fpb_study/<case>/ and the table/plot from postprocess/plot_fpb.py.
-#   bash bench/fpb_study.sh [case ...]      (default: all cases below, in order)
+#   bash bench/studies/fpb_study.sh [case ...]      (default: all cases below, in order)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 ICEPD=${ICEPD:-build/bin/icepd}
 OUT=output/fpb_study
 RAMP="0,0,0,0,0.04,0,0,0.003" # rest to 3 mm/s over 0.04 s, about one period of the first bending mode

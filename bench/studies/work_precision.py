@@ -4,7 +4,7 @@ single precision, each against a reference run of the same discrete model at a f
 in double precision (the solver error), with its cost.  One figure, error against wall time,
 log-log, one curve per knob, the Pareto front circled and the noise floor drawn.
 
-    python3 bench/work_precision.py --scene four_point_bending_calibrated_dx040
+    python3 bench/studies/work_precision.py --scene four_point_bending_calibrated_dx040
         [--fractions 0.9,0.75,0.6,0.45,0.3] [--precisions double,single] [--ref 0.1]
         [--experiment-peak 6.286] [--bodies 0,1] [--out output/work_precision] [--figure docs/figures/wp_SCENE.png]
         [--fracture 0.9/0.6,0.9/0.45] [--reuse] [-- extra icepd options]
@@ -30,124 +30,18 @@ its bonds are far from s0).  Wall times are one rank's on a shared
 2-core machine (two runs at a time); the load average is printed at the start and the end:
 compare times within one run of this script.
 """
-import argparse, csv, os, subprocess, sys, time
+import argparse, os, sys, time
 import numpy as np
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "postprocess"))
-from compare_loads import fall_time  # noqa: E402
+from icepd import ROOT
+from icepd.launch import icepd_exe, split_extra
+from icepd.results import energy_error, rows, summary
+from icepd.series import fall_time
+from icepd.study import broken, first_break, probes, run_all, s0_of
+from icepd import study
 
-ICEPD = os.environ.get("ICEPD", os.path.join(ROOT, "build", "bin", "icepd"))
+ICEPD = icepd_exe()
 
-
-def rows(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
-
-
-def summary(d):
-    s = {}
-    for line in open(os.path.join(d, "summary.txt")):
-        k, _, v = line.partition(":")
-        s[k.strip()] = v.strip()
-    return s
-
-
-BODIES = [0]
-
-
-def load(d):
-    """Times and |F| of the sum of the --bodies' loads (the beam: its two loading supports), and summary.txt."""
-    r = rows(os.path.join(d, "load.csv"))
-    t = np.array([float(x["time_s"]) for x in r])
-    F = np.array([[sum(float(x["body%d_F%s_N" % (b, a)]) for b in BODIES) for a in "xyz"] for x in r])
-    return t, np.linalg.norm(F, axis=1), summary(d)
-
-
-def first_break(d):
-    """Time of the first energy.csv row with a broken bond (None if none broke)."""
-    b = broken(d)
-    if b is None or not (b[1] > 0).any():
-        return None
-    return float(b[0][np.argmax(b[1] > 0)])
-
-
-def probes(d):
-    r = rows(os.path.join(d, "probe.csv"))
-    keys = [k for k in r[0] if k.endswith("_m") and "_u" in k]
-    return np.array([float(x["time_s"]) for x in r]), np.array([[float(x[k]) for k in keys] for x in r])
-
-
-def energy_error(d):
-    r = rows(os.path.join(d, "energy.csv"))
-    bal = np.array([abs(float(x["balance_J"])) for x in r])
-    tot = np.array([float(x["kinetic_J"]) + float(x["strain_J"]) for x in r])
-    return bal.max() / max(tot.max(), 1e-300)
-
-
-def run_all(jobs, reuse):
-    """jobs: (dir, options) pairs, run two at a time (a pool: the next starts when either finishes), one rank each."""
-    todo = [(d, o) for d, o in jobs if not (reuse and os.path.exists(os.path.join(d, "summary.txt")))]
-    running = []
-
-    def finish(entry):
-        d, p = entry
-        text = p.communicate()[0]
-        if p.returncode:
-            sys.exit("run %s failed:\n%s" % (d, text[-2000:]))
-
-    for d, opts in todo:
-        while len(running) >= 2:
-            for e in running:
-                if e[1].poll() is not None:
-                    running.remove(e)
-                    finish(e)
-                    break
-            else:
-                time.sleep(1)
-        cmd = [ICEPD] + opts + ["-output_dir", d, "-monitor_progress", "0"]
-        running.append((d, subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)))
-    for e in running:
-        finish(e)
-
-
-def broken(d):
-    """Times and broken-bond counts of energy.csv (None if it has none)."""
-    p = os.path.join(d, "energy.csv")
-    if not os.path.exists(p):
-        return None
-    r = rows(p)
-    return np.array([float(x["time_s"]) for x in r]), np.array([float(x["broken_bonds"]) for x in r])
-
-
-def s0_of(out, base, reuse):
-    """s0 of the scene as given (the extra options may set it), from a one-step run in out/s0_probe."""
-    probe = os.path.join(out, "s0_probe")
-    run_all([(probe, base + ["-ts_max_steps", "1"])], reuse)
-    return float(summary(probe)["s0"])
-
-
-def write_table(lines, out, name):
-    """Print a markdown table and write it to out/name."""
-    text = "\n".join(lines)
-    print(text)
-    os.makedirs(out, exist_ok=True)
-    with open(os.path.join(out, name), "w") as f:
-        f.write(text + "\n")
-
-
-def save_figure(fig, path):
-    fig.tight_layout()
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    fig.savefig(path, dpi=120)
-    print("figure:", path)
-
-
-def split_extra(argv):
-    """The bench's own arguments, and the icepd options after a lone --."""
-    if "--" in argv:
-        return argv[:argv.index("--")], argv[argv.index("--") + 1:]
-    return argv, []
 
 
 def main():
@@ -170,7 +64,7 @@ def main():
         sys.exit("--fracture %s: Q/F pairs of fractions of the limit, comma-separated (0.9/0.6)" % a.fracture)
     if any(len(q) != 2 or not (0 < q[1] < q[0] <= 1) for q in fa):
         sys.exit("--fracture %s: each Q/F with 0 < F < Q <= 1" % a.fracture)
-    BODIES[:] = [int(b) for b in a.bodies.split(",")]
+    bodies = tuple(int(b) for b in a.bodies.split(","))
     fr = sorted((float(x) for x in a.fractions.split(",")), reverse=True)
     precs = a.precisions.split(",")
     for p in precs:
@@ -204,7 +98,7 @@ def main():
     def against(base):
         """The error measures of a run against the run in base."""
         if has_load:
-            tR, FR, _ = load(base)
+            tR, FR, _ = study.load(base, bodies)
             tf = fall_time(tR, FR)
             m = tR <= tf
             IR = np.trapz(FR[m], tR[m])
@@ -213,7 +107,7 @@ def main():
             bR = broken(base)
 
             def errors(d):
-                t, F, s = load(d)
+                t, F, s = study.load(d, bodies)
                 l1 = np.trapz(np.abs(np.interp(tR[m], t, F) - FR[m]), tR[m]) / IR
                 tb = first_break(d)
                 fb = float(np.interp(tb, t, F)) if tb is not None else None

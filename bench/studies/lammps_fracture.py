@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Fracture in IcePD and in LAMMPS peri/pmb with the same equations: bar_tension at several steps.
 
-    python3 bench/lammps_fracture.py [--dts 4e-6,2e-6,1e-6,5e-7] [--build build]
+    python3 bench/studies/lammps_fracture.py [--dts 4e-6,2e-6,1e-6,5e-7] [--build build]
 
 The bar_tension scene (0.6 x 0.1 x 0.1 m, dx = 0.01 m, delta = 4 dx, Table 1 ice, s0 = 0.0015;
 the three end layers of points move apart at 0.5 m/s each, from t = 0 to 2 ms) in both codes:
@@ -27,10 +27,14 @@ import argparse, os, re, subprocess, sys, tempfile
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from compare_lammps import ensure_icepd, ensure_lammps, lammps_lattice  # noqa: E402
+from icepd import ROOT
+from icepd.lammps import ensure_lammps, lammps_lattice
+from icepd.launch import build
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def ensure_icepd(build_dir):
+    return os.path.join(build(build_dir), "icepd")
 DX, S0 = 0.01, 0.0015
 NX, NY, NZ, GRIP, V, T_END = 60, 10, 10, 3, 0.5, 2.0e-3
 PROBE = 15  # probe point's layer: x = 0.15 m

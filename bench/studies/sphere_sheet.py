@@ -2,7 +2,7 @@
 """Issue 12's new-user case: a rigid sphere pushed up through a clamped sheet.  Where does the
 kinetic energy come from?
 
-    python3 bench/sphere_sheet.py [--out output/sphere_sheet]     (about 5 min on 2 cores)
+    python3 bench/studies/sphere_sheet.py [--out output/sphere_sheet]     (about 5 min on 2 cores)
 
 The scene, from options alone: a 2 x 2 x 0.2 m sheet with fixed edges, dx = 0.05 m, Table 1 ice,
 repulsion on; a sphere r = 0.15 m seated under its centre and pushed up at 0.2 m/s, to 0.6 s.
@@ -20,8 +20,10 @@ import argparse, os, subprocess, sys, time
 import numpy as np
 import h5py
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-ICEPD = os.environ.get("ICEPD", os.path.join(ROOT, "build", "bin", "icepd"))
+from icepd import ROOT
+from icepd.launch import icepd_exe
+
+ICEPD = icepd_exe()
 SCENE = ["-sheet_box", "0,0,0,2,2,0.2", "-sheet_edges", "fixed", "-pd_dx", "0.05", "-pd_repulsion", "1", "-body_0_shape",
          "sphere", "-body_0_center", "1,1,-0.5", "-body_0_radius", "0.15", "-body_0_velocity", "0,0,0.2", "-body_0_seat",
          "0,0,1", "-monitor_energy_every", "20", "-monitor_progress", "0", "-pd_energy_created_guard", "0", "-pd_speed_guard",

@@ -4,8 +4,8 @@ over the members (postprocess/ensemble_compare.py: the exact Mann-Whitney test a
 interval of the difference of the medians), so a difference is called real only where it
 exceeds fracture's own spread.
 
-    python3 bench/ensemble_study.py STUDY [STUDY ...] [--members N] [--ranks R] [--out DIR] [--fresh]
-    python3 bench/ensemble_study.py --list
+    python3 bench/studies/ensemble_study.py STUDY [STUDY ...] [--members N] [--ranks R] [--out DIR] [--fresh]
+    python3 bench/studies/ensemble_study.py --list
 
 Each setting runs as `mpiexec -n R build/bin/icepd -scene SCENE -ensemble_size N -output_dir
 DIR/STUDY/LABEL -write_fields 0 -monitor_progress 0 OPTIONS` (members side by side, one rank
@@ -21,9 +21,11 @@ import argparse, json, os, subprocess, sys, time
 
 import numpy as np
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "postprocess"))
-import ensemble_compare as ec  # noqa: E402
+from icepd import ROOT
+from icepd import fpb, stats as ec
+from icepd.launch import loadavg, mpiexec
+from icepd.results import table as read_csv
+from icepd.series import running_mean
 
 SHEET = [("peak_10ms_kN", "load peak, 10 ms mean (kN)"), ("peak_10ms_time_s", "its time (s)"),
          ("cracks_first_radial_time_s", "first radial crack (s)"), ("cracks_max_radial", "most radial cracks"),
@@ -89,28 +91,6 @@ STUDIES = {
 }
 
 
-def loadavg():
-    return open("/proc/loadavg").read().split()[0]
-
-
-def mpiexec(n):
-    """The launcher for n ranks (as root, OpenMPI wants to be told)."""
-    return ["mpiexec", "--oversubscribe", "-n", str(n)] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
-
-
-def running_mean(t, v, width):
-    dt = np.median(np.diff(t)) if len(t) > 1 else 1.0
-    k = max(1, int(round(width / dt)))
-    return np.convolve(v, np.ones(k) / k, mode="same")
-
-
-def read_csv(path):
-    with open(path) as f:
-        names = f.readline().strip().split(",")
-    d = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    return {n: d[:, i] for i, n in enumerate(names)}
-
-
 def member_metrics(d, keys):
     """A member's metrics: its summary.json's, and the load metrics from its load.csv."""
     s = json.load(open(os.path.join(d, "summary.json")))
@@ -136,9 +116,8 @@ def member_metrics(d, keys):
         f = np.abs(load["body0_Fz_N"] + load["body1_Fz_N"])
         i = int(np.argmax(f))
         out["supports_peak_kN"], out["supports_peak_time_s"] = f[i] / 1e3, t[i]
-        e = read_csv(os.path.join(d, "energy.csv"))
-        j = np.nonzero(e["broken_bonds"] > 0)[0]
-        out["first_break_kN"] = float(np.interp(e["time_s"][j[0]], t, f) / 1e3) if len(j) else None
+        ff = fpb.first_failure(d)  # the last state with every bond intact (icepd.fpb: one definition everywhere)
+        out["first_break_kN"] = ff[0] / 1e3 if ff else None
     return out
 
 

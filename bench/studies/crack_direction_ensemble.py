@@ -2,7 +2,7 @@
 """Do the cylinder sheet's radial cracks follow the lattice? As ensembles, with and without the
 strength scatter, on the regular lattice and on one turned under the sheet.
 
-    python3 bench/crack_direction_ensemble.py [--scene cylinder_penetration_dx050] [--members 4]
+    python3 bench/studies/crack_direction_ensemble.py [--scene cylinder_penetration_dx050] [--members 4]
         [--angles 0,22.5] [--scatter 0.1] [--time 0.9] [--out DIR] [--reuse]
 
 Each setting (lattice angle A, scatter off or R) is one ensemble, `mpiexec -n 2 build/bin/icepd
@@ -17,11 +17,10 @@ the lattice stays near its axes when it turns.  Writes DIR/crack_directions.md. 
 """
 import argparse, json, math, os, subprocess, sys, time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "postprocess"))
-import crack_angles as ca  # noqa: E402
-sys.path.insert(0, os.path.join(ROOT, "bench"))
-from ensemble_study import loadavg, mpiexec  # noqa: E402
+from icepd import ROOT
+from icepd import damage as ca
+from icepd.launch import loadavg, mpiexec
+from icepd.results import summary
 
 
 def main():
@@ -57,7 +56,7 @@ def main():
                 if m["ended_by"] != "end":
                     continue
                 md = os.path.join(d, m["folder"])
-                S = ca.summary(md)
+                S = summary(md)
                 dx, la = float(S["dx_m"]), float(S.get("lattice_angle_deg", "0"))
                 X, dmg, ts = ca.damage_of(md, a.time)
                 n0 = len(axis)

@@ -3,9 +3,9 @@
 # machine affords, Table 1 against the s0 calibrated on the four-point bending, mass scaling and
 # repulsion checks, and the through-thickness resolution of the SUBOFF sheet.  Results in
 # output/sheet_study/<case>/ (+ <case>.log); tables and figures from postprocess/sheet_report.py.
-#   bash bench/sheet_study.sh case ...        (cases below; NP=2 runs a case on 2 ranks)
+#   bash bench/studies/sheet_study.sh case ...        (cases below; NP=2 runs a case on 2 ranks)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 ICEPD=${ICEPD:-build/bin/icepd}
 OUT=output/sheet_study
 mkdir -p $OUT

@@ -2,7 +2,7 @@
 """The time step as an accuracy knob: one scene at several fractions of the stable limit, each
 against the smallest (the solver error of the same discrete model), with its cost.
 
-    python3 bench/dt_series.py --scene cylinder_penetration_dx050 [--fractions 0.9,0.75,0.6,0.45,0.3,0.15]
+    python3 bench/studies/dt_series.py --scene cylinder_penetration_dx050 [--fractions 0.9,0.75,0.6,0.45,0.3,0.15]
                                [--noise 0.6] [--reuse] [--out output/dt_series] [--figure docs/figures/dt_series_SCENE.png]
                                [-- extra icepd options]
 
@@ -18,22 +18,15 @@ model error.  The noise floor (--noise F): the run at F again with s0 times (1 +
 and on 2 ranks; a difference from the reference below that floor says nothing about the step.  The figure: each error against wall time, log-log, the Pareto front marked.  The
 load average is printed at the start and the end: compare times within one run of this script.
 """
-import argparse, csv, os, subprocess, sys, time
+import argparse, os, subprocess, sys, time
 import numpy as np
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "postprocess"))
-from compare_loads import load, fall_time  # noqa: E402
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from work_precision import split_extra  # noqa: E402
+from icepd import ROOT
+from icepd.launch import icepd_exe, split_extra
+from icepd.series import fall_time
+from icepd.study import broken, load
 
-ICEPD = os.environ.get("ICEPD", os.path.join(ROOT, "build", "bin", "icepd"))
-
-
-def broken(d):
-    with open(os.path.join(d, "energy.csv")) as f:
-        r = list(csv.DictReader(f))
-    return np.array([float(x["time_s"]) for x in r]), np.array([float(x["broken_bonds"]) for x in r])
+ICEPD = icepd_exe()
 
 
 def main():
@@ -91,7 +84,7 @@ def main():
             if p.returncode:
                 sys.exit("a noise run failed")
     ref = dirs[fr[-1]]
-    tR, FR, sR = load(ref, 0)
+    tR, FR, sR = load(ref)
     tfR = fall_time(tR, FR)
     m = tR <= tfR
     IR = np.trapz(FR[m], tR[m])
@@ -103,7 +96,7 @@ def main():
     print("|" + "---|" * 15)
     rows = []
     for f in fr:
-        t, F, s = load(dirs[f], 0)
+        t, F, s = load(dirs[f])
         k = int(np.argmax(F))
         l1 = np.trapz(np.abs(np.interp(tR[m], t, F) - FR[m]), tR[m]) / IR
         tb, b = broken(dirs[f])
@@ -117,7 +110,7 @@ def main():
             g("cracks_first_radial_time_s"), s.get("cracks_max_radial", "-"), g("cracks_closed_time_s")))
     if noise:
         f = a.noise
-        tN, FN, _ = load(dirs[f], 0)
+        tN, FN, _ = load(dirs[f])
         tfN = fall_time(tN, FN)
         mN = tN <= tfN
         IN = np.trapz(FN[mN], tN[mN])
@@ -127,7 +120,7 @@ def main():
         print("|---|---|---|---|---|---|---|")
         rows_noise = []
         for name, d in noise.items():
-            t, F, s = load(d, 0)
+            t, F, s = load(d)
             l1 = np.trapz(np.abs(np.interp(tN[mN], t, F) - FN[mN]), tN[mN]) / IN
             tb, b = broken(d)
             lb = np.trapz(np.abs(np.interp(tbN, tb, b) - bN), tbN) / max(np.trapz(bN, tbN), 1e-300)

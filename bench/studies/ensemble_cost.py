@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """What an ensemble costs against the same members run as separate jobs on the same ranks.
 
-    python3 bench/ensemble_cost.py [--scene cylinder_penetration_dx050] [--members 4] [--end 0.4] [--out DIR]
+    python3 bench/studies/ensemble_cost.py [--scene cylinder_penetration_dx050] [--members 4] [--end 0.4] [--out DIR]
 
 Three ways to run N members of SCENE to --end on 2 ranks, one after another in this order, each
 timed whole (wall clock of the jobs, start-up of MPI included):
@@ -15,9 +15,8 @@ only ratios measured in one invocation are compared.  A benchmark, not a test.
 """
 import argparse, json, os, subprocess, sys, time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "bench"))
-from ensemble_study import loadavg, mpiexec  # noqa: E402
+from icepd import ROOT
+from icepd.launch import loadavg, mpiexec
 
 
 def main():

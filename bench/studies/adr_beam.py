@@ -3,7 +3,7 @@
 the load on the lower supports in the last static state before the first bond breaks (the
 quasi-static first failure), the peak, their ratio, the travel at each.
 
-    python3 bench/adr_beam.py OUT [OUT ...]      (a run's folder, or an ensemble's: its member_k)
+    python3 bench/studies/adr_beam.py OUT [OUT ...]      (a run's folder, or an ensemble's: its member_k)
 
 Per run one line; over an ensemble's members median [min - max] (n).  Writes OUT/adr_beam.json.
 """
@@ -11,25 +11,21 @@ import argparse, glob, json, os
 
 import numpy as np
 
-
-def read_csv(path):
-    with open(path) as f:
-        names = f.readline().strip().split(",")
-    d = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    return {n: d[:, i] for i, n in enumerate(names)}
+from icepd import fpb
+from icepd.results import table
 
 
 def one(d):
-    e, L = read_csv(d + "/energy.csv"), read_csv(d + "/load.csv")
-    F = -(L["body0_Fz_N"] + L["body1_Fz_N"])
-    u = L["body0_uz_m"]
+    """The run's first failure and peak (icepd.fpb's definitions; the peak here is the largest static
+    state, no running mean: each row is a relaxed increment)."""
+    t, F, u = fpb.supports(d)
     i = int(np.argmax(F))
-    j = np.nonzero(e["broken_bonds"] > 0)[0]
-    r = {"peak_kN": F[i] / 1e3, "peak_time_s": L["time_s"][i], "peak_travel_mm": u[i] * 1e3}
-    if len(j) and j[0] > 0:
-        k = int(j[0]) - 1  # the last static state with every bond intact (rows are the same increments in both files)
-        r.update(first_break_kN=F[k] / 1e3, first_break_time_s=L["time_s"][k], first_break_travel_mm=u[k] * 1e3,
-                 bonds_at_first_break=int(e["broken_bonds"][j[0]]), peak_over_first=F[i] / F[k])
+    r = {"peak_kN": F[i] / 1e3, "peak_time_s": t[i], "peak_travel_mm": u[i] * 1e3}
+    ff = fpb.first_failure(d)
+    if ff:
+        e = table(os.path.join(d, "energy.csv"))
+        r.update(first_break_kN=ff[0] / 1e3, first_break_time_s=ff[1], first_break_travel_mm=ff[2] * 1e3,
+                 bonds_at_first_break=int(e["broken_bonds"][np.nonzero(e["broken_bonds"] > 0)[0][0]]), peak_over_first=F[i] / ff[0])
     return r
 
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Speed against error for the integrator (-ts_type), on the elastic wave (wave_block).
 
-    python3 bench/integrator_precision.py [--scene wave_block] [--fractions 0.9,0.6,0.3,0.15]
+    python3 bench/studies/integrator_precision.py [--scene wave_block] [--fractions 0.9,0.6,0.3,0.15]
         [--figure docs/figures/integrator_precision_wave_block.png] [--out output/integrator_precision]
 
 Each offered explicit method at fractions of its own stable step (velocity Verlet's limit times
@@ -17,15 +17,16 @@ import argparse, os, re, subprocess, sys, time
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import work_precision as wp  # noqa: E402
+from icepd import ROOT
+from icepd import study as wp
+from icepd.launch import icepd_exe
 
 METHODS = [("pdverlet", []), ("rk 3", ["-ts_type", "rk", "-ts_rk_type", "3"]), ("rk 4", ["-ts_type", "rk", "-ts_rk_type", "4"]),
            ("ssp rks3", ["-ts_type", "ssp", "-ts_ssp_type", "rks3"])]
 
 
 def run(cmd, d):
-    p = subprocess.run([wp.ICEPD] + cmd + ["-output_dir", d, "-monitor_progress", "0", "-log_view"], text=True, capture_output=True)
+    p = subprocess.run([icepd_exe()] + cmd + ["-output_dir", d, "-monitor_progress", "0", "-log_view"], text=True, capture_output=True)
     if p.returncode:
         sys.exit("run failed: %s\n%s" % (" ".join(cmd), (p.stdout + p.stderr)[-1500:]))
     m = re.search(r"--- Event Stage \d+: PD solve\n(?:(?!--- Event Stage).*\n)*?PDBondForce\s+(\d+)", p.stdout)
@@ -37,7 +38,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scene", default="wave_block")
     ap.add_argument("--fractions", default="0.9,0.6,0.3,0.15")
-    ap.add_argument("--out", default=os.path.join(wp.ROOT, "output", "integrator_precision"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "output", "integrator_precision"))
     ap.add_argument("--figure", default=None)
     a = ap.parse_args()
     fr = [float(x) for x in a.fractions.split(",")]

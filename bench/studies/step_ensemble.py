@@ -2,7 +2,7 @@
 """Step settings as ensembles: each setting run several times with s0 x (1 + k eps), k = 0 .. members-1,
 so that a difference between settings can be told from fracture's own branching.
 
-    python3 bench/step_ensemble.py --scene four_point_bending_calibrated_dx040 --bodies 0,1
+    python3 bench/studies/step_ensemble.py --scene four_point_bending_calibrated_dx040 --bodies 0,1
         [--settings 0.9,0.75,0.6,0.9/0.6,0.9/0.6@0.9] [--members 5] [--eps 1e-4] [--out output/step_ensemble]
         [--ref 7.196] [--figure F.png] [--reuse] [-- extra icepd options]
 
@@ -20,19 +20,20 @@ import argparse, os, sys, time
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import work_precision as wp  # noqa: E402
+from icepd import ROOT
+from icepd import study as wp
+from icepd.launch import split_extra
 
 
 def main():
-    argv, extra = wp.split_extra(sys.argv[1:])
+    argv, extra = split_extra(sys.argv[1:])
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scene", required=True)
     ap.add_argument("--bodies", default="0")
     ap.add_argument("--settings", default="0.9,0.75,0.6,0.9/0.6")
     ap.add_argument("--members", type=int, default=5)
     ap.add_argument("--eps", type=float, default=1e-4, help="the relative change of s0 between members")
-    ap.add_argument("--out", default=os.path.join(wp.ROOT, "output", "step_ensemble"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "output", "step_ensemble"))
     ap.add_argument("--ref", type=float, default=None, help="kN: a reference peak to draw")
     ap.add_argument("--figure", default=None)
     ap.add_argument("--reuse", action="store_true")
@@ -52,7 +53,7 @@ def main():
                 and (len(v) < 3 or 0 < v[2] <= 1)) or (on and "/" not in body):
             sys.exit("--settings %s: each F with 0 < F <= 1, Q/F with 0 < F < Q <= 1, or Q/F@A with 0 < A <= 1" % x)
         settings.append(tuple(v))
-    wp.BODIES[:] = [int(b) for b in a.bodies.split(",")]
+    bodies = tuple(int(b) for b in a.bodies.split(","))
     out = os.path.join(a.out, a.scene)
     base = ["-scene", a.scene] + extra
     s0 = wp.s0_of(out, base, a.reuse)
@@ -78,7 +79,7 @@ def main():
     for v in settings:
         P, N, S, W = [], [], [], []
         for k in range(a.members):
-            t, F, s = wp.load(where[(v, k)])
+            t, F, s = wp.load(where[(v, k)], bodies)
             i = int(np.argmax(F))
             P.append(F[i] / 1e3), N.append(float(s["broken_bonds"])), S.append(int(s["steps"])), W.append(float(s["wall_s"]))
             g = lambda key: s.get(key, "-")  # the crack monitor's, when the scene counts cracks

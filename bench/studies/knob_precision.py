@@ -4,7 +4,7 @@ one option, each at the default step, against a reference value (the knob's accu
 its cost; one figure, error against wall time, log-log, the Pareto front circled and the noise
 floor drawn.
 
-    python3 bench/knob_precision.py --scene four_point_bending_calibrated_dx040 --bodies 0,1
+    python3 bench/studies/knob_precision.py --scene four_point_bending_calibrated_dx040 --bodies 0,1
         --option=-contact_stiffness_factor --values 0.0625,0.125,0.25,0.5,1 --ref 2
         [--out output/knob_precision] [--figure docs/figures/knob_SCENE_OPTION.png] [--reuse] [-- extra icepd options]
 
@@ -20,12 +20,14 @@ each, on a shared 2-core machine: the load average is printed at the start and t
 import argparse, os, sys, time
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import work_precision as wp  # noqa: E402  (its runner and load readers)
+from icepd import ROOT
+from icepd import study as wp
+from icepd.launch import split_extra
+from icepd.series import fall_time
 
 
 def main():
-    argv, extra = wp.split_extra(sys.argv[1:])
+    argv, extra = split_extra(sys.argv[1:])
     ap = argparse.ArgumentParser()
     ap.add_argument("--scene", required=True)
     ap.add_argument("--option", required=True, help="the icepd option that is the knob, given as --option=-contact_stiffness_factor (its leading - would read as a flag)")
@@ -33,13 +35,13 @@ def main():
     ap.add_argument("--ref", required=True, help="the reference value (the knob's accurate end)")
     ap.add_argument("--default", default=None, help="the scene's own value, for the noise floor (default: the middle value)")
     ap.add_argument("--bodies", default="0", help="the structures whose loads are summed (the beam: 0,1)")
-    ap.add_argument("--out", default=os.path.join(wp.ROOT, "output", "knob_precision"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "output", "knob_precision"))
     ap.add_argument("--figure", default=None)
     ap.add_argument("--reuse", action="store_true")
     a = ap.parse_args(argv)
     if not a.option.startswith("-"):
         sys.exit("--option %s: an icepd option, starting with '-'" % a.option)
-    wp.BODIES[:] = [int(b) for b in a.bodies.split(",")]
+    bodies = tuple(int(b) for b in a.bodies.split(","))
     vals = [v for v in a.values.split(",") if v]
     default = a.default or vals[len(vals) // 2]
     out = os.path.join(a.out, a.scene, a.option.lstrip("-"))
@@ -59,8 +61,8 @@ def main():
           % (a.scene, a.option, a.ref, load0[0], load0[1], load0[2], os.getloadavg()[0], time.time() - t0))
 
     def against(bdir):
-        tR, FR, _ = wp.load(bdir)
-        tf = wp.fall_time(tR, FR)
+        tR, FR, _ = wp.load(bdir, bodies)
+        tf = fall_time(tR, FR)
         m = tR <= tf
         IR = np.trapz(FR[m], tR[m])
         pR = FR.max()
@@ -68,7 +70,7 @@ def main():
         fbR = float(np.interp(tbR, tR, FR)) if tbR is not None else None
 
         def errors(d):
-            t, F, s = wp.load(d)
+            t, F, s = wp.load(d, bodies)
             tb = wp.first_break(d)
             fb = float(np.interp(tb, t, F)) if tb is not None else None
             return dict(e1=np.trapz(np.abs(np.interp(tR[m], t, F) - FR[m]), tR[m]) / IR, peak=F.max(),

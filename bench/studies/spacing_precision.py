@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Discretisation error against cost: the spacing dx as a knob (issue "speed against error").
 
-For runs of one scene at several spacings (the runs of bench/sheet_study.sh, each with its
+For runs of one scene at several spacings (the runs of bench/studies/sheet_study.sh, each with its
 summary.txt, load.csv and cracks.csv), per run:
 - the mean vertical load over a window (--window, default 0.4-0.6 s, the loading phase),
 - the impulse (the load's integral over the whole run),
@@ -12,7 +12,7 @@ quantity a fit Q(dx) = Q0 + C dx^p through all the spacings (the observed order 
 is not in its asymptotic range and Q0 means nothing.  Writes a markdown table to stdout and a
 log-log figure of the error against the finest against wall time (one curve per quantity).
 
-    python3 bench/spacing_precision.py --figure docs/figures/spacing_precision_cylinder.png \
+    python3 bench/studies/spacing_precision.py --figure docs/figures/spacing_precision_cylinder.png \
         0.05=output/sheet_study/cyl050_t1 0.033=output/sheet_study/cyl033_t1 \
         0.025=output/sheet_study/cyl025_t1 0.02=output/cyl020_pr
 """

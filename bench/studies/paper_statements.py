@@ -8,8 +8,8 @@ three stages) prints the members' values (median [min - max]) and how many membe
 a criterion stated beside it.  The scene is the members' summary.json's.  Writes the table to
 ENSEMBLE/paper_statements.md and the numbers to ENSEMBLE/paper_statements.json.
 
-    python3 bench/paper_statements.py output/paper_cylinder_ensemble
-    python3 bench/paper_statements.py output/paper_suboff_ensemble
+    python3 bench/studies/paper_statements.py output/paper_cylinder_ensemble
+    python3 bench/studies/paper_statements.py output/paper_suboff_ensemble
 """
 import argparse
 import csv
@@ -47,7 +47,7 @@ def ten_ms_mean(t, F):
 
 def member_suboff(d):
     """SUBOFF: the sail's stage (the 10 ms mean's peak before 0.5 s), the hull's (its peak from 0.5 s,
-    as bench/ensemble_study.py takes them), the low stage between them (the time the 50 ms mean
+    as bench/studies/ensemble_study.py takes them), the low stage between them (the time the 50 ms mean
     spends below 5 % of the sail's peak: debris touching the hull makes single spikes), and the
     load at the end."""
     L = table(os.path.join(d, "load.csv"))
