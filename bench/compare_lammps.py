@@ -108,6 +108,7 @@ def main():
     ap.add_argument("--dt", type=float, default=8.0e-6, help="time step (s); 0.79 of the Silling-Askari bound at dx = 0.02")
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--out", default=os.path.join(ROOT, "output", "bench", "compare_lammps.md"))
+    ap.add_argument("--json", help="also write the figures here as JSON (what bench/report reads)")
     args = ap.parse_args()
     ensure_lammps()
     exe = ensure_icepd(args.build)
@@ -168,6 +169,16 @@ def main():
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
     with open(args.out, "w") as f:
         f.write(text + "\n")
+    if args.json:
+        fig = {"points": rows[0][3], "pairs": rows[0][4], "steps": args.steps, "dt_s": args.dt, "probe_agreement": agree,
+               "memory_ratio": (I1["rss"] - base_i) / (L1["rss"] - base_l) if 1 in ranks else None, "ranks": {}}
+        for n, L, I, npts, pairs, H in rows:
+            fig["ranks"][str(n)] = {c: {"ms_per_step": R["ms"], "pair_bond_updates_per_s": pairs / (R["ms"] * 1e-3),
+                                        "load_average": R["load"],
+                                        "bytes_per_point_above_tiny": (R["rss"] - b) / npts if n == 1 else None}
+                                    for c, R, b in (("lammps", L, base_l), ("icepd_full", I, base_i), ("icepd_half", H, base_i))}
+        with open(args.json, "w") as f:
+            json.dump(fig, f, indent=1)
     shutil.rmtree(work, ignore_errors=True)
     if agree is not None and agree > 1e-6:
         sys.exit("the two codes did not move the same way (relative difference %.2e > 1e-6)" % agree)

@@ -1,6 +1,7 @@
 // Bond-loop micro benchmark: the PMB force kernel alone on a box lattice, no PETSc.
-//   kernel_bench NX NY NZ [M] [REPEATS]    (defaults: the dx = 0.02 beam, 216 18 20, m = 4, 50)
-// Prints pair-bond updates per second and ns per pair for the kernel as built.
+//   kernel_bench NX NY NZ [M] [REPEATS] [JSON]    (defaults: the dx = 0.02 beam, 216 18 20, m = 4, 50)
+// Prints pair-bond updates per second and ns per pair for the kernel as built; with JSON, also writes
+// the figures there (what bench/report reads).
 #include "bonds/family.hpp"
 #include "bonds/sweep.hpp"
 #include "physics/pmb.hpp"
@@ -9,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
+#include <string>
 
 using namespace icepd;
 
@@ -16,7 +19,9 @@ int main(int argc, char **argv) {
   const int nx = argc > 1 ? atoi(argv[1]) : 216, ny = argc > 2 ? atoi(argv[2]) : 18, nz = argc > 3 ? atoi(argv[3]) : 20;
   const double m = argc > 4 ? atof(argv[4]) : 4.0;
   const int reps = argc > 5 ? atoi(argv[5]) : 50;
+  const char *json = argc > 6 ? argv[6] : nullptr;
   const double dx = 0.02;
+  std::map<std::string, double> fig; // the figures for JSON: name -> value
   std::vector<Ijk> pts;
   LatticeFrame frame;
   frame.dx = dx;
@@ -57,6 +62,7 @@ int main(int argc, char **argv) {
   std::printf("kernel_bench: %zu points, %.0f pairs, best of %d: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f ns/pair "
               "(CSR gather/scatter)\n",
               n, pairs, reps, 1e3 * best, pairs / best / 1e6, 1e9 * best / pairs);
+  fig["points"] = (double)n, fig["pairs"] = pairs, fig["csr_M_per_s"] = pairs / best / 1e6;
   { // the lattice-offset sweep on the same bonds, timed in the same run, and its forces against the CSR kernel's
     std::vector<double> fref(f4);
     LatticeSweep sw;
@@ -77,6 +83,7 @@ int main(int argc, char **argv) {
     std::printf("kernel_bench: sweep: best of %d: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f ns/pair, %.2f x the "
                 "CSR kernel; grid %lld cells for %zu points; max force difference %.2e of the largest\n",
                 reps, 1e3 * bs, pairs / bs / 1e6, 1e9 * bs / pairs, best / bs, (long long)sw.cells, n, err / scale);
+    fig["full_double_M_per_s"] = pairs / bs / 1e6, fig["full_double_force_error"] = err / scale;
     // the half sweep (each pair once, its force added to both ends), against the full sweep of its precision
     auto half_sweep = [&](bool single, double full) {
       LatticeSweep sh;
@@ -90,6 +97,7 @@ int main(int argc, char **argv) {
       std::printf("kernel_bench: half sweep, %s precision: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f x the full "
                   "%s sweep; %.4g iterations of %d lanes, %.3f ns each; max force difference %.2e of the largest\n",
                   prec, 1e3 * bh, pairs / bh / 1e6, full / bh, prec, ith, sh.W, 1e9 * bh / ith, e3 / scale);
+      fig[std::string("half_") + prec + "_M_per_s"] = pairs / bh / 1e6, fig[std::string("half_") + prec + "_force_error"] = e3 / scale;
     };
     half_sweep(false, bs);
     { // single precision, same bonds
@@ -101,11 +109,14 @@ int main(int argc, char **argv) {
       std::printf("kernel_bench: sweep, single precision: %.2f ms per evaluation, %.1f M pair-bond updates/s, %.2f x the CSR "
                   "kernel; max force difference %.2e of the largest\n",
                   1e3 * bf, pairs / bf / 1e6, best / bf, e2 / scale);
+      fig["full_single_M_per_s"] = pairs / bf / 1e6, fig["full_single_force_error"] = e2 / scale;
       const double itf = iterations(sf);
       std::printf("kernel_bench: sweep, single precision: %.4g iterations of %d lanes, %.3f ns each\n", itf, sf.W, 1e9 * bf / itf);
       half_sweep(true, bf);
     }
-    std::printf("kernel_bench: load average %.2f\n", [] { double l[1]; return getloadavg(l, 1) == 1 ? l[0] : -1.0; }());
+    const double load = [] { double l[1]; return getloadavg(l, 1) == 1 ? l[0] : -1.0; }();
+    std::printf("kernel_bench: load average %.2f\n", load);
+    fig["load_average"] = load;
   }
   // Broken bonds cost nothing: commit half of every row's bonds as broken and time again.
   for (size_t i = 0; i < n; ++i)
@@ -114,5 +125,17 @@ int main(int argc, char **argv) {
   const double half = time_it();
   std::printf("kernel_bench: with %.0f of the bonds broken: %.2f ms per evaluation (%.2f of the intact time)\n",
               pairs - (double)g.intact(), 1e3 * half, half / best);
+  fig["csr_half_broken_over_intact"] = half / best;
+  if (json) {
+    FILE *f = std::fopen(json, "w");
+    if (!f) {
+      std::fprintf(stderr, "kernel_bench: cannot write %s\n", json);
+      return 1;
+    }
+    std::fprintf(f, "{\"lattice\": [%d, %d, %d], \"horizon_factor\": %g, \"repeats\": %d", nx, ny, nz, m, reps);
+    for (const auto &kv : fig) std::fprintf(f, ", \"%s\": %.9g", kv.first.c_str(), kv.second);
+    std::fprintf(f, "}\n");
+    std::fclose(f);
+  }
   return 0;
 }

@@ -21,6 +21,15 @@ SEED = {0.015: (6.201e3, 0.430), 0.02: (6.226e3, 0.415), 0.025: (6.152e3, 0.425)
 BEAM_THEORY_KN_MM, EXP_STIFFNESS_KN_MM = 8.31, 5.1  # the 0.39 m span by beam theory; the experiment's effective
 
 
+def beam_theory_stiffness():
+    """The four-point-bending beam's stiffness on the lattice (4.32 x 0.36 x 0.40 m at dx = 0.04 m; span
+    L = 4.0 m, loads a = 1.5 m from the supports): Euler-Bernoulli travel F a^2 (3L - 4a) / (12 E I)
+    plus Timoshenko shear F a / (2 kappa G A), kappa = 5/6, G = E / 2.5 (N/m)."""
+    E, b, h, L, a = 5.0e9, 0.36, 0.40, 4.0, 1.5
+    I, A, G = b * h ** 3 / 12, b * h, E / 2.5
+    return 1.0 / (a * a * (3 * L - 4 * a) / (12 * E * I) + a / (2 * 5.0 / 6.0 * G * A))
+
+
 def supports(d):
     """Times (s), the force on the lower supports (N) and the loading support's travel (m, body 0's uz)."""
     L = table(os.path.join(d, "load.csv"))

@@ -199,8 +199,8 @@ PetscErrorCode write_whole(const std::string &path, const std::string &text) {
 }
 
 // Member k on this rank's group: its options set, run whole, the outcome and its message.
-PetscErrorCode run_member(MPI_Comm sub, const EnsembleOptions &e, const std::string &root, PetscInt k, Outcome *out,
-                          std::string *msg) {
+PetscErrorCode run_member(MPI_Comm sub, const EnsembleOptions &e, const std::string &root, const std::string &scene, PetscInt k,
+                          Outcome *out, std::string *msg) {
   PetscFunctionBeginUser;
   const std::string dir = member_dir(root, k);
   *out = kNotRun;
@@ -236,6 +236,7 @@ PetscErrorCode run_member(MPI_Comm sub, const EnsembleOptions &e, const std::str
   {
     Simulation s;
     s.member = true;
+    s.opt.scene = scene; // the preset's name, as a single run records it in summary.json
     s.model.comm = sub;
     ierr = sim_setup(s);
     if (!ierr)
@@ -494,7 +495,7 @@ PetscErrorCode ensemble_run(const std::vector<std::string> &args, const std::str
       break;
     Outcome o;
     std::string m;
-    PetscCall(run_member(sub, e, root, k, &o, &m));
+    PetscCall(run_member(sub, e, root, scene, k, &o, &m));
     if (subrank == 0) {
       outcome[k] = o;
       std::strncpy(msgs.data() + (size_t)k * kMsg, m.c_str(), kMsg - 1);

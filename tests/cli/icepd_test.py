@@ -2,6 +2,7 @@
 postprocess/ and bench/ do), check with reasons."""
 import os, subprocess, sys, tempfile
 
+from icepd.fpb import beam_theory_stiffness  # noqa: F401  (the tests use it from here)
 from icepd.results import summary, table
 
 ICEPD = os.environ.get("ICEPD", "icepd")
@@ -39,15 +40,6 @@ def summary_json(d):
         else:
             flat[k] = v
     return flat
-
-
-def beam_theory_stiffness():
-    """The four-point-bending beam's stiffness on the lattice (4.32 x 0.36 x 0.40 m at dx = 0.04 m; span
-    L = 4.0 m, loads a = 1.5 m from the supports): Euler-Bernoulli travel F a^2 (3L - 4a) / (12 E I)
-    plus Timoshenko shear F a / (2 kappa G A), kappa = 5/6, G = E / 2.5 (N/m)."""
-    E, b, h, L, a = 5.0e9, 0.36, 0.40, 4.0, 1.5
-    I, A, G = b * h ** 3 / 12, b * h, E / 2.5
-    return 1.0 / (a * a * (3 * L - 4 * a) / (12 * E * I) + a / (2 * 5.0 / 6.0 * G * A))
 
 
 def support_loads(d):
