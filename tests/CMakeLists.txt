@@ -13,7 +13,7 @@ set_tests_properties(unit.test_sweep_portable PROPERTIES LABELS "unit" TIMEOUT 6
 
 # Command-line tests: run the icepd executable and check its output files.
 set(cli_env "ICEPD=$<TARGET_FILE:icepd>;ICEPD_STL=$<TARGET_FILE:icepd_stl>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/cli:${CMAKE_SOURCE_DIR}/python;ICEPD_OPTIONS_DIR=${CMAKE_SOURCE_DIR}/options;OMPI_MCA_rmaps_base_oversubscribe=1")
-foreach(t wave ts_types energy failure bad_input eval_count repulsion options monitors write_failure energy_springs contact_cull checkpoint option_fuzz hard_cases foundation mesh_body precrack step_reach fragment_storm fill friction perturb fracture_step precision ensemble_compare ensemble compression adr)
+foreach(t wave ts_types energy failure bad_input eval_count repulsion options monitors write_failure energy_springs contact_cull checkpoint option_fuzz hard_cases foundation mesh_body precrack step_reach fragment_storm fill friction perturb fracture_step precision ensemble_compare ensemble compression adr warnings)
   add_test(NAME cli.${t} COMMAND ${ICEPD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_${t}.py)
   set_tests_properties(cli.${t} PROPERTIES ENVIRONMENT "${cli_env}" LABELS "cli" TIMEOUT 120 SKIP_RETURN_CODE 77)
 endforeach()
@@ -83,7 +83,7 @@ set(ICEPD_TEST_COST
     cli.fpb_regression 21 cli.sheet_submarine 18 cli.ts_types 14 unit.test_stability 12 cli.fragment_storm 12
     cli.perturb 11 cli.write_failure 11 cli.fpb_elastic_none 10 cli.options 9 cli.precrack 8 cli.energy_springs 8
     cli.ensemble 55 cli.sheet_cylinder 7 cli.wave 7 cli.precision 6 cli.step_reach 5 cli.repulsion 6 cli.fill 5
-    cli.adr 61 cli.compression 4)
+    cli.adr 61 cli.compression 4 cli.warnings 7)
 list(LENGTH ICEPD_TEST_COST n_cost)
 math(EXPR last "${n_cost} - 1")
 foreach(k RANGE 0 ${last} 2)

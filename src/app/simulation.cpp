@@ -392,6 +392,7 @@ static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, 
       std::fprintf(f, "precrack_bonds: %lu\n", m.precrack_bonds);
     if (!m.structures.empty())
       std::fprintf(f, "stable_step_penalty_points: %lu\ncontact_queries: %lu\ncontact_queries_skipped: %lu\n", m.structures.penalty_points, cq, cs);
+    std::fprintf(f, "debris_points: %lu\n", m.debris_out); // outside the ice's starting box grown by its largest side
     std::fprintf(f, "dt_method_factor: %.4f\n", m.step.method); // the TS method's stable step over velocity Verlet's
     if (m.mat.section != 1)
       std::fprintf(f, "section_fill_factor: %.9g\n", m.mat.section);

@@ -680,6 +680,54 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
   PetscCall(kinetic_energy(x, &ke, nullptr, &v2max)); // the point itself only if a guard trips
 
   PetscCall(check_guards(t, stepno, x, ke, v2max));
+  if (stepno % kDebrisEvery == 0)
+    PetscCall(check_debris(t, stepno, x));
+  PetscFunctionReturn(0);
+}
+
+// Debris leaving the scene: points farther outside the ice's starting box than its largest side.
+// They load nothing (no structure is there) and cost the repulsion's and the partition's upkeep; in
+// the sphere case (bench/studies/sphere_sheet.py) they were thrown by a crushed zone whose bonds do
+// not fail in compression (docs/reference.md).
+PetscErrorCode Model::check_debris(double t, PetscInt stepno, const double *x) {
+  const size_t n = n_own();
+  PointSet::Field<PetscReal> X0;
+  PetscFunctionBeginUser;
+  PetscCall(points.get("X0", X0));
+  if (!scene_box_) { // the reference positions' box (the same after a restart)
+    double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    for (size_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a)
+        lo[a] = std::min(lo[a], (double)X0[3 * i + a]), hi[a] = std::max(hi[a], (double)X0[3 * i + a]);
+    PetscCallMPI(MPI_Allreduce(lo, scene_lo_, 3, MPI_DOUBLE, MPI_MIN, comm));
+    PetscCallMPI(MPI_Allreduce(hi, scene_hi_, 3, MPI_DOUBLE, MPI_MAX, comm));
+    scene_box_ = true;
+  }
+  const double L = std::max({scene_hi_[0] - scene_lo_[0], scene_hi_[1] - scene_lo_[1], scene_hi_[2] - scene_lo_[2]});
+  unsigned long out = 0;
+  double v2 = 0;
+  for (size_t i = 0; i < n; ++i) {
+    bool far = false;
+    for (int a = 0; a < 3; ++a) {
+      const double p = X0[3 * i + a] + x[6 * i + a];
+      far = far || p < scene_lo_[a] - L || p > scene_hi_[a] + L;
+    }
+    if (far)
+      ++out, v2 = std::max(v2, x[6 * i + 3] * x[6 * i + 3] + x[6 * i + 4] * x[6 * i + 4] + x[6 * i + 5] * x[6 * i + 5]);
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &out, 1, MPI_UNSIGNED_LONG, MPI_SUM, comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &v2, 1, MPI_DOUBLE, MPI_MAX, comm));
+  debris_out = out;
+  if (out && !warned_debris_) {
+    warned_debris_ = true;
+    PetscCall(PetscPrintf(comm,
+                          "IcePD warning: debris leaves the scene at step %d, t = %.6g s: %lu points are more than %.3g m (the "
+                          "ice's largest side) outside its starting box, the fastest at %.3g m/s; they load no structure. "
+                          "Where a structure crushes the ice, bonds that fail in compression (-pd_s0_compression_ratio) let "
+                          "the crushed zone break instead of storing the energy that throws points; summary.json's "
+                          "debris_points counts them at the end\n",
+                          (int)stepno, t, out, L, std::sqrt(v2)));
+  }
   PetscFunctionReturn(0);
 }
 

@@ -55,6 +55,7 @@ struct Model {
   std::vector<double> accel_scale; // inv_mass, 0 on constrained points (their acceleration is zero)
   std::vector<double> mass;     // S rho V (kg), owned
   double total_volume = 0;      // m^3
+  unsigned long debris_out = 0; // points outside the scene's box (the ice's starting box grown by its largest side), last check
   size_t setup_points_max = 0;  // the most lattice points one rank held at set-up (generated or placed)
 
   // Every component's options (each in its own block of -help).
@@ -143,6 +144,12 @@ private:
   double reference_speed(); // the speed guard's reference (m/s)
   double v_ref_ = 0;
   bool warned_float_ = false;
+  // debris leaving the scene: the ice's starting box (m), the count outside it grown by its largest
+  // side (checked every kDebrisEvery steps; warned once), the first time any was
+  double scene_lo_[3] = {0, 0, 0}, scene_hi_[3] = {0, 0, 0};
+  bool scene_box_ = false, warned_debris_ = false;
+  static constexpr PetscInt kDebrisEvery = 200;
+  PetscErrorCode check_debris(double t, PetscInt step, const double *x);
   std::string stop_message_; // a guard's, once it tripped
   PetscErrorCode check_guards(double t, PetscInt step, const double *x, double ke, double v2max);
   PetscErrorCode locate_point(int owner, PetscInt i, double p[3]) const;

@@ -218,6 +218,11 @@ PetscErrorCode StructureSet::set_from_options(MPI_Comm comm) {
     body.seat = set;
     PetscCheck(!set || std::fabs(body.seat_dir[0]) + std::fabs(body.seat_dir[1]) + std::fabs(body.seat_dir[2]) > 0, comm,
                PETSC_ERR_USER_INPUT, "%s: the direction must not be zero", sname.c_str());
+    const std::string aname = std::string(pre) + "start_at_speed";
+    PetscCall(check_option_value(comm, aname.c_str(), "true or false", OptKind::boolean));
+    PetscCall(PetscOptionsBool(aname.c_str(),
+                               "The structure meets the ice at its full speed from t = 0 on purpose (the seed's scenes do): no "
+                               "warning of an impulsive start (bool)", NULL, body.start_at_speed, &body.start_at_speed, NULL));
     if (help_listing()) // the manual lists body 0's options; nothing is built
       break;
     specs.push_back(std::move(body));
@@ -368,6 +373,7 @@ PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk
     PetscFunctionReturn(0);
   const size_t before = pts.size();
   std::vector<uint64_t> pressed(bodies.size(), 0);
+  std::vector<double> gap(bodies.size(), HUGE_VAL); // each structure's nearest ice point at t = 0 (m)
   pts.erase(std::remove_if(pts.begin(), pts.end(),
                            [&](const Ijk &q) {
                              double p[3];
@@ -377,6 +383,7 @@ PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk
                              bool inside = false;
                              for (size_t b = 0; b < bodies.size(); ++b) {
                                const double d = bodies[b].shape->sdf(x, &n);
+                               gap[b] = std::min(gap[b], d);
                                if (d < 0)
                                  inside = true;
                                else if (d < cp.radius - 1e-6 * dx)
@@ -400,6 +407,20 @@ PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk
                             "radius %g m to its surface at t = 0 and start pressed (a preload, not a contact the loading made); "
                             "move it by at least dx/2 from the ice if that is not meant\n",
                             b, (size_t)pressed[b], cp.radius));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, gap.data(), (int)gap.size(), MPI_DOUBLE, MPI_MIN, comm));
+  // An impulsive start: a structure that moves at t = 0 and reaches the ice within 1 ms (or starts
+  // touching it) hits it at full speed; the contact force then jumps to the ice's wave-impedance
+  // force at once (an impulsive start split a floe in 10 ms).  A ramp from rest avoids that.
+  for (size_t b = 0; b < bodies.size() && b < specs.size(); ++b) {
+    const Vec3 v0 = bodies[b].motion.velocity(0.0);
+    const double speed = std::sqrt(v0.dot(v0)), reach = std::max(gap[b] - cp.radius, 0.0);
+    if (speed > 0 && !specs[b].start_at_speed && reach <= speed * 1e-3)
+      PetscCall(PetscPrintf(comm,
+                            "IcePD warning: structure %zu starts at %g m/s %s the ice (its nearest ice point %.3g m from its "
+                            "surface): it meets the ice impulsively, at full speed; a ramp from rest avoids that "
+                            "(-body_%zu_velocity 0,0,0,0,T,vx,vy,vz), and -body_%zu_start_at_speed says it is meant\n",
+                            b, speed, reach > 0 ? "within 1 ms of" : "against", std::max(gap[b], 0.0), b, b));
+  }
   PetscFunctionReturn(0);
 }
 

@@ -37,6 +37,7 @@ struct BodySpec {
   double friction = 0;
   bool seat = false;              // -body_N_seat: placed at contact in code (StructureSet::seat)
   double seat_dir[3] = {0, 0, 0}; // from the structure towards the ice (1)
+  PetscBool start_at_speed = PETSC_FALSE; // -body_N_start_at_speed: an impulsive start is meant (no warning)
 };
 
 class StructureSet : public Stateful {

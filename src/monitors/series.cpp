@@ -150,7 +150,8 @@ public:
 class LoadMonitor : public CsvMonitor {
 public:
   LoadMonitor(Model &m, PetscInt every)
-      : CsvMonitor(m, every, "load.csv"), peak_(m.structures.size(), 0.0), peak_t_(m.structures.size(), 0.0) {}
+      : CsvMonitor(m, every, "load.csv"), peak_(m.structures.size(), 0.0), peak_t_(m.structures.size(), 0.0),
+        last_t_(m.structures.size(), 0.0) {}
   PetscErrorCode open(const std::string &dir) override {
     FILE *f = nullptr;
     PetscFunctionBeginUser;
@@ -172,7 +173,10 @@ public:
         const double a = std::sqrt(F[3 * b] * F[3 * b] + F[3 * b + 1] * F[3 * b + 1] + F[3 * b + 2] * F[3 * b + 2]);
         if (a > peak_[b])
           peak_[b] = a, peak_t_[b] = t;
+        if (a >= kLoaded * peak_[b] && a > 0)
+          last_t_[b] = t;
       }
+    t_end_ = t;
     if (!due(ts, step))
       PetscFunctionReturn(0);
     if (FILE *f = file_.fp()) {
@@ -194,6 +198,7 @@ public:
     PetscCall(CsvMonitor::save(w, at));
     w.put((at + "/peak").c_str(), peak_);
     w.put((at + "/peak_time").c_str(), peak_t_);
+    w.put((at + "/last_loaded_time").c_str(), last_t_);
     PetscFunctionReturn(0);
   }
   PetscErrorCode load(const CheckpointReader &r, const std::string &at) override {
@@ -201,6 +206,10 @@ public:
     PetscCall(CsvMonitor::load(r, at));
     PetscCall(r.get((at + "/peak").c_str(), peak_));
     PetscCall(r.get((at + "/peak_time").c_str(), peak_t_));
+    if (r.has((at + "/last_loaded_time").c_str())) // an older checkpoint: counted from the restart on
+      PetscCall(r.get((at + "/last_loaded_time").c_str(), last_t_));
+    else
+      last_t_ = peak_t_;
     PetscCheck(peak_.size() == m_.structures.size() && peak_t_.size() == peak_.size(), m_.comm, PETSC_ERR_FILE_UNEXPECTED,
                "-restart %s: its load monitor has %zu structures, this model %zu", r.path().c_str(), peak_.size(),
                m_.structures.size());
@@ -210,11 +219,23 @@ public:
     PetscFunctionBeginUser;
     for (size_t b = 0; b < peak_.size(); ++b)
       PetscCall(PetscPrintf(comm, "IcePD load: structure %zu peak |F| = %.6g N at t = %.6g s\n", b, peak_[b], peak_t_[b]));
+    // contact lost for good: a structure that carried load, then none above kLoaded of its peak over
+    // the last fifth of the run or more (the rest of the history is zero)
+    for (size_t b = 0; b < peak_.size(); ++b)
+      if (peak_[b] > 0 && t_end_ > 0 && t_end_ - last_t_[b] > 0.2 * t_end_)
+        PetscCall(PetscPrintf(comm,
+                              "IcePD warning: structure %zu carried no load above %g of its peak after t = %.4g s, the last %.3g s "
+                              "(%.0f %%) of the run: contact was lost and not regained (a shorter -ts_max_time gives the same load "
+                              "history)\n",
+                              b, kLoaded, last_t_[b], t_end_ - last_t_[b], 100 * (t_end_ - last_t_[b]) / t_end_));
     PetscFunctionReturn(0);
   }
 
 private:
   std::vector<double> peak_, peak_t_; // largest |F| on each structure over the run (N, s)
+  std::vector<double> last_t_;        // the last time each carried at least kLoaded of its peak so far (s)
+  double t_end_ = 0;                   // the last state observed (s)
+  static constexpr double kLoaded = 0.01;
 };
 
 // probe.csv: the mean displacement and velocity of the points in each probe box.
