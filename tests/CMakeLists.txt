@@ -72,7 +72,7 @@ add_test(NAME unit.test_options COMMAND test_options)
 set_tests_properties(unit.test_options PROPERTIES LABELS "unit" TIMEOUT 60)
 
 # Time limits: 8 times each test's cost as measured in a whole-suite run here (ctest -j2, both
-# cores busy, 2026-12-23), at least 60 s.  A suite run on a machine loaded by other work (two
+# cores busy), at least 60 s.  A suite run on a machine loaded by other work (two
 # extra busy processes on these 2 cores: docs/verification.md) takes up to about 3 times as long;
 # 8 leaves room beyond that, and a hang still ends.  (OpenMPI's mpi_yield_when_idle is not set: on
 # these cores with two busy processes beside it, a 2-rank run took 13.0 s with it against 1.6 s

@@ -33,12 +33,12 @@ except ImportError:
     h5py = None
 
 MPI = ["mpiexec", "--oversubscribe", "--allow-run-as-root", "-n"]
-# -pd_dt_safety 0.6: the step these figures were measured at (the preset takes 0.75 since 2026-12-17).
+# -pd_dt_safety 0.6: the step these figures were measured at (the preset takes 0.75).
 # At 0.75, a 2-rank checkpoint resumed on 1 rank departs from the 2-rank run by 7.1e-3 within 200
 # steps (15 bonds more broken) while on 3, 4 and 5 ranks it stays within 8.1e-6, and with
 # -pd_repulsion 0 both stay within 7.7e-6.  Uninterrupted runs on 1, 2 and 3 ranks part from step
 # 1,700-1,800 on (rounding amplified by fracture with repulsion), so the 1-rank restart may be a
-# bond on the brink tipped early; not settled (README, "Long runs").
+# bond on the brink tipped early; not settled (docs/reference.md, "Long runs").
 ARGS = ["-scene", "cylinder_penetration_smoke", "-ts_max_time", "0.2", "-snapshot_times", "0.1,0.19", "-pd_repulsion", "1",
         "-monitor_progress", "0", "-pd_dt_safety", "0.6"]
 TEXT = ["load.csv", "energy.csv", "cracks.csv", "reactions.csv", "snapshots.xmf"]

@@ -13,7 +13,7 @@
    the sail stage's load history (0 to 0.1 s), the mesh must differ from the analytic body by no
    more than the larger of the two displaced bodies does.  The mean loads of the sail stage and of
    the hull stage (0.85 to 0.95 s) are printed, not judged: run at five steps (1.4e-4 to 1.5e-4 s,
-   2026-12-18, the preset's step having moved from 1.423e-4 to 1.476e-4 s), the mesh fell outside
+  , the preset's step having moved from 1.423e-4 to 1.476e-4 s), the mesh fell outside
    that yardstick in 3 of 5 for the sail stage's mean and 2 of 5 for the hull stage's, while the
    L1 stayed inside in all 5 (0.27 to 0.33 against 0.46 to 0.53): those means after fracture are
    chaos, not geometry.  (The load before the first broken bond is no yardstick either: the first
