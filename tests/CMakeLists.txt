@@ -97,3 +97,7 @@ foreach(k RANGE 0 ${last} 2)
   set_tests_properties(${name} PROPERTIES TIMEOUT ${limit})
 endforeach()
 
+
+# The Python package the scripts, the reports and these tests read runs with, on inputs known by hand
+add_test(NAME py.icepd_package COMMAND ${ICEPD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_icepd_package.py)
+set_tests_properties(py.icepd_package PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python" LABELS "python" TIMEOUT 60)
