@@ -13,7 +13,8 @@ at a = 0.1 m, l = 0.816 m).  The run: a 0.1 m sheet of Table 1 ice, free edges, 
 k = 1e6 N/m^3 (above sea water's 1.005e4 so that the characteristic length l = (D / k)^(1/4) is
 0.816 m and the plate, several l wide, stays small), no bond failure (s0 = 0.05), the cylinder
 seated on the sheet's bottom and moved 0.1 mm up in one increment of `-ts_type pdadr` (adaptive
-dynamic relaxation: a static state; the relaxation's stall window widened, as the plate's lowest mode is slow).  The plate's deflection is probe.csv's mean vertical
+dynamic relaxation: a static state, relaxed until the forces left on the free points sum to 1e-3 of
+the load; the stall window widened, as the plate's lowest mode is slow).  The plate's deflection is probe.csv's mean vertical
 displacement of the points over the cylinder (a 0.2 m square through the thickness), so the
 contact's penalty compliance does not enter; P is load.csv's -Fz.  Settings: the spacing (2, 3
 and 4 layers through the 0.1 m) and the surface correction (bond-based PD is softer than plate
@@ -51,7 +52,7 @@ def run(exe, d, dx, size, corr, reuse):
            "-sheet_foundation", str(K), "-pd_s0", "0.05", "-pd_surface_correction", corr,
            "-body_0_shape", "cylinder", "-body_0_center", "%g,%g,-0.2" % (c, c), "-body_0_axis", "0,0,1", "-body_0_radius", str(A),
            "-body_0_length", "0.4", "-body_0_seat", "0,0,1", "-body_0_velocity", "0,0,0.01", "-body_0_start_at_speed",
-           "-ts_type", "pdadr", "-ts_dt", "0.01", "-ts_max_time", "0.01", "-ts_pdadr_window", "100000", "-ts_pdadr_max_it", "1000000", "-pd_mass_scale", "1", "-contact_damping", "0",
+           "-ts_type", "pdadr", "-ts_dt", "0.01", "-ts_max_time", "0.01", "-ts_pdadr_window", "100000", "-ts_pdadr_max_it", "1000000", "-ts_pdadr_rtol", "1e-3", "-pd_mass_scale", "1", "-contact_damping", "0",
            "-probe_0_box", "%g,%g,0,%g,%g,%g" % (c - A, c - A, c + A, c + A, H), "-monitor_probe_every", "1",
            "-monitor_load_every", "1", "-monitor_progress", "0", "-output_dir", d]
     p = subprocess.run(cmd, capture_output=True, text=True)

@@ -364,8 +364,13 @@ PetscErrorCode Model::estimate_step() {
   PetscCall(run_end_time(&t_end, &has_end));
   std::vector<uint8_t> reach;
   unsigned long n_reach = 0;
+  std::vector<Vec3> ice_v; // the ice's own motion: its prescribed and initial velocities
+  for (const BCSpec &bc : conditions.bcs)
+    if ((bc.type == BCType::velocity || bc.type == BCType::initial_velocity) &&
+        (bc.value[0] != 0 || bc.value[1] != 0 || bc.value[2] != 0))
+      ice_v.push_back(Vec3(bc.value[0], bc.value[1], bc.value[2]));
   if (has_end)
-    n_reach = structures.reach(n, X0.data(), t_end, reach);
+    n_reach = structures.reach(n, X0.data(), t_end, reach, ice_v);
   else
     reach.assign(n, 0x3f), n_reach = structures.empty() ? 0 : n; // no end time: every point may touch, from any side
   if (structures.empty())

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace icepd {
 
@@ -411,7 +412,12 @@ PetscErrorCode StructureSet::clear_initial_volume(MPI_Comm comm, std::vector<Ijk
   // An impulsive start: a structure that moves at t = 0 and reaches the ice within 1 ms (or starts
   // touching it) hits it at full speed; the contact force then jumps to the ice's wave-impedance
   // force at once (an impulsive start split a floe in 10 ms).  A ramp from rest avoids that.
-  for (size_t b = 0; b < bodies.size() && b < specs.size(); ++b) {
+  // Under -ts_type pdadr the velocity only sets the load increments of static states: no impact.
+  char ts_type[64] = "";
+  PetscBool ts_set;
+  PetscCall(PetscOptionsGetString(NULL, NULL, "-ts_type", ts_type, sizeof(ts_type), &ts_set));
+  const bool quasi_static = ts_set && !std::strcmp(ts_type, "pdadr");
+  for (size_t b = 0; b < bodies.size() && b < specs.size() && !quasi_static; ++b) {
     const Vec3 v0 = bodies[b].motion.velocity(0.0);
     const double speed = std::sqrt(v0.dot(v0)), reach = std::max(gap[b] - cp.radius, 0.0);
     if (speed > 0 && !specs[b].start_at_speed && reach <= speed * 1e-3)
@@ -543,7 +549,8 @@ static uint8_t approach_sides(const Motion &m) {
   return (uint8_t)(1u << (2 * axis + (sign > 0 ? 0 : 1))); // from -e_a when moving +e_a
 }
 
-size_t StructureSet::reach(size_t n, const double *X0, double t_end, std::vector<uint8_t> &mark) const {
+size_t StructureSet::reach(size_t n, const double *X0, double t_end, std::vector<uint8_t> &mark,
+                           const std::vector<Vec3> &ice_v) const {
   mark.assign(n, 0);
   size_t count = 0;
   for (const RigidBody &B : bodies) {
@@ -553,20 +560,28 @@ size_t StructureSet::reach(size_t n, const double *X0, double t_end, std::vector
     for (int k = 0; k <= ns; ++k)
       ts.push_back(t_end * k / ns);
     Vec3 dlo = Vec3::Zero(), dhi = Vec3::Zero();
+    std::vector<Vec3> rel(1, Vec3::Zero()); // the structure's motion relative to the ice: itself, and minus each ice velocity
+    for (const Vec3 &v : ice_v)
+      rel.push_back(v);
+    double vice = 0;
+    for (const Vec3 &v : ice_v)
+      vice = std::max(vice, v.norm());
     for (double t : ts) {
       if (t < 0 || t > t_end)
         continue;
-      const Vec3 d = B.motion.displacement(t);
-      dlo = dlo.cwiseMin(d);
-      dhi = dhi.cwiseMax(d);
+      for (const Vec3 &w : rel) {
+        const Vec3 d = B.motion.displacement(t) - w * t;
+        dlo = dlo.cwiseMin(d);
+        dhi = dhi.cwiseMax(d);
+      }
     }
     // one sampling interval's travel at the largest speed, so nothing between samples is missed
     double vmax = 0;
     for (const Vec3 &v : B.motion.v)
       vmax = std::max(vmax, v.norm());
-    const double pad = cp.radius + vmax * t_end / ns;
+    const double pad = cp.radius + (vmax + vice) * t_end / ns;
     const Vec3 lo = B.lo + dlo - Vec3::Constant(pad), hi = B.hi + dhi + Vec3::Constant(pad);
-    const uint8_t sides = approach_sides(B.motion);
+    const uint8_t sides = vice > 0 ? (uint8_t)0x3f : approach_sides(B.motion);
     for (size_t i = 0; i < n; ++i) {
       const double *p = X0 + 3 * i;
       if (p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1] && p[2] >= lo[2] && p[2] <= hi[2]) {

@@ -86,7 +86,10 @@ public:
   // side it comes from (a structure moving +z: bit 4, -z); any other, from every side (all six).
   // The stable-step estimate puts the penalty spring on the points whose neighbour on a marked
   // side is missing.  Returns how many points are marked.
-  size_t reach(size_t n, const double *X0, double t_end, std::vector<uint8_t> &mark) const;
+  // ice_v: the ice's own prescribed and initial velocities (boundary regions): the structure is then
+  // reached in its frame along its motion minus each of them, from every side.
+  size_t reach(size_t n, const double *X0, double t_end, std::vector<uint8_t> &mark,
+               const std::vector<Vec3> &ice_v = {}) const;
 
   // Adds contact forces to f4 and sets the per-structure load (this rank's points).
   void forces(size_t n, const double *y4, const double *uv, const double *mass, double t, double *f4);

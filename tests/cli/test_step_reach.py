@@ -19,6 +19,10 @@ rises, not the top one (z = 0.075 m). The counts follow from the lattice alone, 
   (it rises 0.05 m by 0.5 s): 9,248.
 And the stable limit must not fall as points leave the set (fewer springs cannot raise
 lambda_max).
+A structure at rest that the ice drifts into (level_ice_cylinder: the sheet starts at 0.5 m/s and
+its trailing band is driven): the reach is along the structure's motion relative to the ice, so
+the springs sit on the sheet's points the cylinder meets by the end, and the limit is at most the
+one without them (the same scene with the ice at rest: no point in reach).
 """
 import re
 from icepd_test import *
@@ -47,5 +51,18 @@ check("the limit with the 68 points of the slide is at least the limit with the 
       got["sliding +x"][1] >= got["rising +z"][1], "%.4g against %.4g s" % (got["sliding +x"][1], got["rising +z"][1]))
 check("the limit with the 4,624 points is at least the limit with the 9,248",
       got["rising +z"][1] >= got["moving +x +z"][1], "%.4g against %.4g s" % (got["rising +z"][1], got["moving +x +z"][1]))
+
+level = ["-scene", "level_ice_cylinder", "-ts_max_steps", "1", "-monitor_progress", "0", "-write_fields", "0"]
+d = outdir("reach-level")
+run(*(level + ["-output_dir", d]))
+moving = summary_json(d)
+d = outdir("reach-level-still")
+run(*(level + ["-output_dir", d, "-bc_0_value", "0,0,0", "-bc_1_value", "0,0,0"]))
+still = summary_json(d)
+check("the ice drifting into a fixed cylinder: the springs on the points it meets",
+      moving["stable_step_penalty_points"] > 0 and still["stable_step_penalty_points"] == 0,
+      "%d moving, %d at rest" % (moving["stable_step_penalty_points"], still["stable_step_penalty_points"]))
+check("... and the limit with them at most the limit without", moving["dt_crit_s"] <= still["dt_crit_s"],
+      "%.4g against %.4g s" % (moving["dt_crit_s"], still["dt_crit_s"]))
 
 finish()
