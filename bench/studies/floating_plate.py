@@ -64,15 +64,17 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0], epilog=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default=os.path.join(ROOT, "output", "floating_plate"))
     ap.add_argument("--sizes", default="5,6", help="plate sides (m), comma-separated")
+    ap.add_argument("--finest-sizes", default="5", help="plate sides (m) at the finest spacing (its runs are the longest)")
     ap.add_argument("--dx", default="0.05,0.0333333333333,0.025", help="spacings (m): 2, 3 and 4 layers through 0.1 m")
     ap.add_argument("--reuse", action="store_true", help="keep the runs that finished in --out")
     a = ap.parse_args()
     exe = icepd_exe()
     K_point, K_disc, l = hertz()
     rows, out = [], []
-    for dx in [float(v) for v in a.dx.split(",")]:
+    spacings = [float(v) for v in a.dx.split(",")]
+    for dx in spacings:
         for corr in ("none", "directional"):
-            for size in [float(v) for v in a.sizes.split(",")]:
+            for size in [float(v) for v in (a.finest_sizes if dx == min(spacings) else a.sizes).split(",")]:
                 d = os.path.join(a.out, "dx%.4f_%s_L%g" % (dx, corr, size))
                 run(exe, d, dx, size, corr, a.reuse)
                 L, P = table(os.path.join(d, "load.csv")), table(os.path.join(d, "probe.csv"))
