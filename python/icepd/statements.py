@@ -1,6 +1,6 @@
 """The seed's statements on its two sheet scenes (the cylinder's Figs. 5 and 6, SUBOFF's three stages
 of Figs. 8 and 9), each with a criterion, judged member by member over an ensemble: k of n."""
-import glob, os
+import glob, json, os
 
 import numpy as np
 
@@ -62,9 +62,13 @@ STATEMENTS_SUBOFF = [
 ]
 
 
-def member(d):
+def member(d, scene=None):
+    """A member's values for the statements; the scene from its summary unless given (an ensemble's
+    members written before they recorded their scene's name say 'custom')."""
     s = summary(d)
-    if str(s.get("scene", "")).startswith("submarine"):
+    rec = os.path.join(d, "ensemble_member.txt")  # a member's options: its structure's shape says SUBOFF
+    suboff_shape = os.path.exists(rec) and any(l.split()[:2] == ["body_0_shape", "suboff"] for l in open(rec))
+    if str(scene or s.get("scene", "")).startswith("submarine") or suboff_shape:
         return member_suboff(d)
     c = table(os.path.join(d, "cracks.csv"))
     L = table(os.path.join(d, "load.csv"))
@@ -113,7 +117,9 @@ def judge(ensemble):
     dirs = [d for d in dirs if os.path.exists(os.path.join(d, "summary.json"))]
     if not dirs:
         return None
-    ms = [member(d) for d in dirs]
+    e = os.path.join(ensemble, "ensemble.json")
+    scene = json.load(open(e)).get("scene") if os.path.exists(e) else None
+    ms = [member(d, scene) for d in dirs]
     n = len(ms)
     suboff = "sail_peak_kN" in ms[0]
     statements = STATEMENTS_SUBOFF if suboff else STATEMENTS
