@@ -24,24 +24,13 @@ Writes OUT/floating_plate.md and .json.
 """
 import argparse, json, os, subprocess, sys
 
-import numpy as np
 
 from icepd import ROOT
 from icepd.launch import icepd_exe
+from icepd.references import hertz_floating_plate
 from icepd.results import summary, table
 
 E, NU, H, K, A = 5.0e9, 0.25, 0.1, 1.0e6, 0.1
-
-
-def hertz():
-    """The plate's stiffness P / w0 (N/m) for the point load and for the load spread on the disc."""
-    D = E * H ** 3 / (12 * (1 - NU ** 2))
-    l = (D / K) ** 0.25
-    tau = np.linspace(0, np.pi, 2001)
-    xi = np.linspace(1e-6, 60 / l, 60001)
-    j1 = np.trapz(np.cos(tau[None, :] - (xi * A)[:, None] * np.sin(tau[None, :])), tau, axis=1) / np.pi
-    w = np.trapz(2 * j1 / (xi * A) * xi / (D * xi ** 4 + K), xi) / (2 * np.pi)
-    return 8 * np.sqrt(K * D), 1 / w, l
 
 
 def run(exe, d, dx, size, corr, reuse):
@@ -69,7 +58,7 @@ def main():
     ap.add_argument("--reuse", action="store_true", help="keep the runs that finished in --out")
     a = ap.parse_args()
     exe = icepd_exe()
-    K_point, K_disc, l = hertz()
+    K_point, K_disc, l = hertz_floating_plate(E, NU, H, K, A)
     rows, out = [], []
     spacings = [float(v) for v in a.dx.split(",")]
     for dx in spacings:

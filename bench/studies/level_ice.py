@@ -19,38 +19,18 @@ formula is a fit to full-scale measurements of crushing against wide structures 
 at its narrow end), not a model of one sheet: it is the yardstick an ice engineer would hold a code to.
 Writes OUT/level_ice.md and .json.
 """
-import argparse, json, math, os, subprocess, sys
+import argparse, json, os, subprocess, sys
 
 import numpy as np
 
 from icepd import ROOT
 from icepd.ensemble import members
 from icepd.launch import icepd_exe, mpiexec, split_extra
-from icepd.results import load, summary
-from icepd.series import running_mean
+from icepd.references import ISO_C_R_MPA, iso19906_global_pressure
+from icepd.ice_loads import global_pressure
 from icepd.stats import median_range
 
 W, H = 0.3, 0.1  # m: the cylinder's width, the ice's thickness (the preset's)
-
-
-def iso19906(h, w, c_r):
-    n = -0.50 + h / 5.0
-    return c_r * ((h / 1.0) ** n * (w / h) ** -0.16 + math.exp(-w / (3 * h)) * math.sqrt(1 + 5 * h / w))
-
-
-def member(d):
-    t, F = load(d)
-    Fx = F[:, 0]
-    hit = np.nonzero(np.abs(Fx) > 0)[0]
-    if not len(hit):
-        return None
-    t0 = t[hit[0]]
-    m = t >= t0 + 0.1
-    p = Fx / (W * H)
-    return {"first_contact_s": float(t0), "mean_MPa": float(p[m].mean() / 1e6) if m.any() else None,
-            "peak_10ms_MPa": float(running_mean(t, p, 0.01).max() / 1e6), "peak_N": float(np.abs(Fx).max()),
-            "debris_points": summary(d).get("debris_points"), "vertical_over_horizontal": float(np.abs(F[m, 2]).mean() /
-                                                                                           max(np.abs(Fx[m]).mean(), 1e-300))}
 
 
 def main():
@@ -67,8 +47,8 @@ def main():
         p = subprocess.run(cmd, capture_output=True, text=True)
         if p.returncode not in (0, 3):
             sys.exit("level_ice: %s failed:\n%s" % (" ".join(cmd), (p.stdout + p.stderr)[-2000:]))
-    ms = [r for r in (member(m) for m in members(d)) if r]
-    baltic, arctic = iso19906(H, W, 1.8), iso19906(H, W, 2.8)
+    ms = [r for r in (global_pressure(m, W, H) for m in members(d)) if r]
+    baltic, arctic = (iso19906_global_pressure(H, W, ISO_C_R_MPA[k]) for k in ("Baltic", "Arctic"))
     md = ["Level ice, h = %g m, against a fixed vertical cylinder w = %g m at 0.5 m/s (`level_ice_cylinder`%s), %d members "
           "(median [min to max]); ISO 19906's p_G for this h and w: %.2f MPa (C_R = 1.8 MPa, Baltic) to %.2f MPa (2.8 MPa, "
           "Arctic)." % (H, W, " " + " ".join(extra) if extra else "", len(ms), baltic, arctic), "",
