@@ -111,10 +111,10 @@ def fmt(vals, time=False):
 
 
 def judge(ensemble):
-    """The statements over an ensemble folder's finished members: (the numbers as a dict, the table as
+    """The statements over an ensemble folder's finished members (a member a guard stopped is left out): (the numbers as a dict, the table as
     markdown); None when no member has finished."""
     dirs = sorted(glob.glob(os.path.join(ensemble, "member_*")), key=lambda p: int(p.rsplit("_", 1)[1]))
-    dirs = [d for d in dirs if os.path.exists(os.path.join(d, "summary.json"))]
+    dirs = [d for d in dirs if os.path.exists(os.path.join(d, "summary.json")) and summary(d).get("ended_by", "end") == "end"]
     if not dirs:
         return None
     e = os.path.join(ensemble, "ensemble.json")
