@@ -16,7 +16,7 @@ only ratios measured in one invocation are compared.  A benchmark, not a test.
 import argparse, json, os, subprocess, sys, time
 
 from icepd import ROOT
-from icepd.launch import loadavg, mpiexec
+from icepd.launch import icepd_exe, loadavg, mpiexec
 
 
 def main():
@@ -26,7 +26,7 @@ def main():
     ap.add_argument("--end", type=float, default=0.4)
     ap.add_argument("--out", default=os.path.join(ROOT, "output", "ensemble_cost"))
     a = ap.parse_args()
-    icepd = os.path.join(ROOT, "build", "bin", "icepd")
+    icepd = icepd_exe()
     mpi = mpiexec(2)
     base = ["-scene", a.scene, "-ts_max_time", str(a.end), "-monitor_progress", "0", "-write_fields", "0"]
     factors = ["%.17g" % (1 + 1e-4 * k) for k in range(a.members)]
