@@ -48,7 +48,14 @@ PetscErrorCode Checkpointer::set_from_options(MPI_Comm comm, const std::string &
                  "Continue the run of this checkpoint (the same options; only -ts_max_time, -ts_max_steps, -output_dir, "
                  "-checkpoint_*, -monitor_progress* and -pd_partition may change)",
                  "", restart));
+  ICEPD_OPT_BOOL("-restart_branch",
+                 "With -restart: continue the checkpoint as a branch, a controlled experiment from its state: the step "
+                 "(-ts_dt, -pd_dt_safety), the bond precision and sweep (-pd_bond_precision, -pd_bond_sweep), the guards and "
+                 "the snapshot times may differ from the checkpoint's; every other model option must be the same",
+                 &branch, NULL);
   PetscOptionsEnd();
+  PetscCheck(!branch || !restart.empty(), comm, PETSC_ERR_USER_INPUT,
+             "-restart_branch: a branch of what? It needs -restart FILE (the checkpoint to branch from)");
   // a test hook, not in -help (the -test_ prefix): after this step behave as if SIGTERM had arrived
   PetscCall(check_option_value(comm, "-test_stop_step", "", OptKind::integer));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-test_stop_step", &stop_at_step, NULL));
@@ -136,6 +143,20 @@ std::string model_options_text() {
   return s;
 }
 
+// Options a branch (-restart_branch) may change: how the same model is stepped and watched.  The
+// fracture-aware step is not among them: its controller's state is in the checkpoint or not.
+static bool branchable(const std::string &name) {
+  static const char *const exact[] = {"ts_dt", "pd_dt_safety", "pd_allow_unstable_dt", "pd_bond_precision", "pd_bond_sweep",
+                                      "pd_energy_guard", "pd_energy_created_guard", "pd_speed_guard", "pd_depth_guard",
+                                      "snapshot_times", "write_fields"};
+  for (const char *e : exact)
+    if (name == e)
+      return true;
+  // -body_N_start_at_speed says a structure meant to start at speed: a warning's switch, not the model
+  const size_t u = name.find('_', 5);
+  return !name.compare(0, 5, "body_") && u != std::string::npos && name.substr(u) == "_start_at_speed";
+}
+
 PetscErrorCode Checkpointer::read(MPI_Comm comm) {
   std::string opts, version;
   long long ranks;
@@ -153,19 +174,31 @@ PetscErrorCode Checkpointer::read(MPI_Comm comm) {
   PetscCall(in_.attr("ranks", &ranks));
   ranks_before_ = (int)ranks;
   const auto there = parse_options(opts), here = parse_options(model_options_text());
+  std::string changed; // a branch's changes, for its line
   for (const auto &kv : here) { // the first option that differs, either way
     const auto it = there.find(kv.first);
-    PetscCheck(it != there.end() && it->second == kv.second, comm, PETSC_ERR_USER_INPUT,
+    const bool same = it != there.end() && it->second == kv.second;
+    PetscCheck(same || (branch && branchable(kv.first)), comm, PETSC_ERR_USER_INPUT,
                "-restart %s: the checkpoint is of another model or run: -%s is %s there and %s here (a restart takes the same "
-               "options; only -ts_max_time, -ts_max_steps, -output_dir, -checkpoint_*, -monitor_progress* and -pd_partition may change)",
+               "options; only -ts_max_time, -ts_max_steps, -output_dir, -checkpoint_*, -monitor_progress* and -pd_partition may "
+               "change, and with -restart_branch the step, the bond precision and sweep, the guards and the snapshots)",
                restart.c_str(), kv.first.c_str(), it == there.end() ? "not set" : ("'" + it->second + "'").c_str(),
                ("'" + kv.second + "'").c_str());
+    if (!same)
+      changed += " -" + kv.first + (kv.second.empty() ? "" : " " + kv.second) + " (the checkpoint's: " +
+                 (it == there.end() ? "not set" : it->second.empty() ? "set" : it->second) + ")";
   }
-  for (const auto &kv : there)
-    PetscCheck(here.count(kv.first), comm, PETSC_ERR_USER_INPUT,
+  for (const auto &kv : there) {
+    PetscCheck(here.count(kv.first) || (branch && branchable(kv.first)), comm, PETSC_ERR_USER_INPUT,
                "-restart %s: the checkpoint is of another model or run: -%s is '%s' there and not set here (a restart takes the "
                "same options)",
                restart.c_str(), kv.first.c_str(), kv.second.c_str());
+    if (!here.count(kv.first))
+      changed += " -" + kv.first + " not set (the checkpoint's: " + (kv.second.empty() ? "set" : kv.second) + ")";
+  }
+  if (branch)
+    PetscCall(PetscPrintf(comm, "IcePD restart: a branch of %s:%s\n", restart.c_str(),
+                          changed.empty() ? " no option differs (the same run)" : changed.c_str()));
   { // where the first run was: its end must lie ahead of it
     StateRecord r;
     PetscCall(read_record(comm, "run", false, r));

@@ -26,6 +26,7 @@ public:
   double wall = 0;          // wall seconds between checkpoints (0: none)
   std::string file;         // default OUTPUT_DIR/checkpoint.h5
   std::string restart;      // -restart FILE ("" : a new run)
+  PetscBool branch = PETSC_FALSE; // -restart_branch: the step, precision, sweep and guards may differ from the checkpoint's
   PetscInt stop_at_step = -1; // for tests: behave as if SIGTERM arrived after this step
   PetscErrorCode set_from_options(MPI_Comm comm, const std::string &output_dir);
   bool restarting() const {

@@ -360,6 +360,26 @@ PetscErrorCode sim_setup(Simulation &s) {
   PetscFunctionReturn(0);
 }
 
+// A guard that tripped named the points with the most kinetic energy: where they started and are,
+// how fast they move, their damage (rank 0 holds the list).
+static PetscErrorCode write_guard_points(const Simulation &s) {
+  const Model &m = s.model;
+  PetscFunctionBeginUser;
+  if (m.guard_points.empty())
+    PetscFunctionReturn(0);
+  PartialFile out;
+  PetscCall(out.open(m.comm, s.opt.output_dir + "/guard_points.csv"));
+  if (FILE *f = out.fp()) {
+    std::fprintf(f, "x0_m,y0_m,z0_m,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,speed_m_s,kinetic_J,damage\n");
+    for (const HotPoint &h : m.guard_points)
+      std::fprintf(f, "%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6e,%.4f\n", h.x0[0], h.x0[1], h.x0[2],
+                   h.x0[0] + h.u[0], h.x0[1] + h.u[1], h.x0[2] + h.u[2], h.v[0], h.v[1], h.v[2],
+                   std::sqrt(h.v[0] * h.v[0] + h.v[1] * h.v[1] + h.v[2] * h.v[2]), h.ke, h.damage);
+  }
+  PetscCall(out.commit());
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode write_summary(Simulation &s, PetscInt steps, double wall, double t_end, double pairs) {
   const Model &m = s.model;
   size_t broken, ncomp;
@@ -556,6 +576,7 @@ PetscErrorCode sim_run(Simulation &s) {
   double pairs = m.bonds.intact_pairs(m.n_own()); // intact pairs at the end, over all ranks
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &pairs, 1, MPI_DOUBLE, MPI_SUM, m.comm));
   PetscCall(write_summary(s, steps, wall, t_end, pairs));
+  PetscCall(write_guard_points(s));
   for (const Monitor *mon : s.monitors)
     PetscCall(mon->report(m.comm));
   PetscCall(m.repulsion.report(m.comm, (long)steps));

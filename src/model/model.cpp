@@ -802,6 +802,49 @@ PetscErrorCode Model::locate_point(int owner, PetscInt i, double p[3]) const {
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode Model::hottest_points(const double *x, int n, std::vector<HotPoint> &out, double *share) const {
+  PetscMPIInt size, rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  const size_t own = n_own();
+  PointSet::Field<PetscReal> X0, dmg;
+  PetscCall(points.get("X0", X0));
+  PetscCall(points.get("damage", dmg));
+  std::vector<HotPoint> mine(own);
+  double ke = 0;
+  for (size_t i = 0; i < own; ++i) {
+    HotPoint &h = mine[i];
+    h.ke = 0;
+    for (int a = 0; a < 3; ++a) {
+      h.x0[a] = X0[3 * i + a], h.u[a] = x[6 * i + a], h.v[a] = x[6 * i + 3 + a];
+      h.ke += 0.5 * mass[i] * h.v[a] * h.v[a];
+    }
+    h.damage = dmg[i];
+    ke += h.ke;
+  }
+  const auto hotter = [](const HotPoint &a, const HotPoint &b) { return a.ke > b.ke; };
+  const size_t k = std::min<size_t>((size_t)n, own);
+  std::partial_sort(mine.begin(), mine.begin() + k, mine.end(), hotter);
+  mine.resize((size_t)n); // padded with ke = -1
+  for (size_t i = k; i < (size_t)n; ++i)
+    mine[i] = HotPoint();
+  static_assert(sizeof(HotPoint) == 11 * sizeof(double), "HotPoint travels as 11 doubles");
+  std::vector<HotPoint> all(rank == 0 ? (size_t)n * size : 0);
+  PetscCallMPI(MPI_Gather(mine.data(), 11 * n, MPI_DOUBLE, all.data(), 11 * n, MPI_DOUBLE, 0, comm));
+  double top = 0, whole = ke;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &whole, 1, MPI_DOUBLE, MPI_SUM, comm));
+  out.clear();
+  if (rank == 0) {
+    std::sort(all.begin(), all.end(), hotter);
+    for (size_t i = 0; i < all.size() && out.size() < (size_t)n && all[i].ke >= 0; ++i)
+      out.push_back(all[i]), top += all[i].ke;
+  }
+  PetscCallMPI(MPI_Bcast(&top, 1, MPI_DOUBLE, 0, comm));
+  *share = whole > 0 ? top / whole : 0;
+  PetscFunctionReturn(0);
+}
+
 // The guards, after the step's accounting: the kinetic energy against the budget, the fastest
 // point against the P-wave speed, the deepest point inside a structure, the energy balance.  A
 // guard that trips records its message (stop_run) for the TS to end the run with.
@@ -826,6 +869,8 @@ PetscErrorCode Model::check_guards(double t, PetscInt stepno, const double *x, d
   if (!std::isfinite(ke) || fast.v == HUGE_VAL || ledger.trips(ke, floor_J) || too_fast) {
     double ke2, v2, p[3];
     PetscCall(kinetic_energy(x, &ke2, &imax, &v2));
+    if (std::isfinite(ke2))
+      PetscCall(hottest_points(x, kGuardPoints, guard_points, &guard_points_share));
     PetscCall(locate_point(fast.r, imax, p));
     if (too_fast && std::isfinite(ke) && !ledger.trips(ke, floor_J))
       PetscFunctionReturn(stop_run("speed guard tripped at step %d, t = %.6g s: the point that started at (%.4g, %.4g, %.4g) m moves at %.4g m/s, "
@@ -878,11 +923,15 @@ PetscErrorCode Model::check_guards(double t, PetscInt stepno, const double *x, d
     PetscCall(spring_energy(&ue));
     PetscCall(bonds.fracture_totals(comm, &fr, nullptr));
     const double bal = ledger.balance(ke, se, ue, fr);
-    if (ledger.creates(bal, floor_J))
+    if (ledger.creates(bal, floor_J)) {
+      PetscCall(hottest_points(x, kGuardPoints, guard_points, &guard_points_share));
       PetscFunctionReturn(stop_run("created-energy guard tripped at step %d, t = %.6g s: the energy balance is %+.4g J, above %g x (initial "
-               "energy + |external work|) = %.4g J (-pd_energy_created_guard): the step creates energy. The time step %.4g s "
-               "vs stable limit %.4g s: reduce -ts_dt to at most the stable limit",
-               (int)stepno, (double)t, bal, ledger.created_guard, ledger.created_guard * ledger.budget(), step.dt, step.dt_crit));
+               "energy + |external work|) = %.4g J (-pd_energy_created_guard): the step creates energy; the %d points with the "
+               "most kinetic energy hold %.3g of it (guard_points.csv). The time step %.4g s vs stable limit %.4g s%s",
+               (int)stepno, (double)t, bal, ledger.created_guard, ledger.created_guard * ledger.budget(), kGuardPoints,
+               guard_points_share, step.dt, step.dt_crit,
+               step.dt > step.dt_crit ? ": reduce -ts_dt to at most the stable limit" : ""));
+    }
   }
   PetscFunctionReturn(0);
 }

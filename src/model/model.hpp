@@ -34,6 +34,12 @@ struct EnergyRows : public Stateful {
   PetscErrorCode load_state(MPI_Comm comm, const StateRecord &r) override;
 };
 
+// A point a guard names: where it started and is (m), its velocity (m/s), its kinetic energy (J)
+// and damage (Eq. 8).
+struct HotPoint {
+  double ke = -1, x0[3] = {0, 0, 0}, u[3] = {0, 0, 0}, v[3] = {0, 0, 0}, damage = 0;
+};
+
 struct Model {
   MPI_Comm comm = PETSC_COMM_WORLD;
   Material mat;
@@ -120,6 +126,12 @@ struct Model {
   // Commit the bonds the last evaluation found past s0 now, as the post-step would; *n: how many
   // over all ranks.
   PetscErrorCode commit_bonds(PetscInt *n);
+  // The n points that hold the most kinetic energy, over all ranks (collective; the list on rank 0,
+  // largest first), and the share of the whole kinetic energy they hold (every rank).
+  PetscErrorCode hottest_points(const double *x, int n, std::vector<HotPoint> &out, double *share) const;
+  static constexpr int kGuardPoints = 32;
+  std::vector<HotPoint> guard_points; // a tripped guard's hottest points (rank 0), for guard_points.csv
+  double guard_points_share = 0;
   const std::string &stopped() const {
     return stop_message_;
   }

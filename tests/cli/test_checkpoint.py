@@ -19,8 +19,10 @@ running state all matter.  Checked:
   late and resumed: load, energy and cracks byte for byte;
 * a stop one step before an energy row (step 3999) resumed: identical files (a SIGTERM that landed
   there once failed the test);
+* a branch (-restart_branch): with nothing changed, byte for byte the uninterrupted run; with
+  -pd_dt_safety 0.5, the rows up to the checkpoint kept and the step 0.5 of the checkpoint's limit;
 * refusals, each one line naming what does not fit, exit 1, the output folder untouched: a
-  checkpoint of another model (-pd_dx), a truncated file, a corrupted dataset (checksum), an
+  checkpoint of another model (-pd_dx; -pd_E in a branch), -restart_branch alone, a truncated file, a corrupted dataset (checksum), an
   unknown format version.
 """
 import os, shutil, signal, subprocess, time
@@ -191,12 +193,30 @@ proc.send_signal(signal.SIGTERM)
 proc.communicate(timeout=120)
 check("a second SIGTERM during the set-up: killed by it at once", proc.returncode == -signal.SIGTERM, "rc %d" % proc.returncode)
 
-# refusals: one line naming what does not fit, exit 1, nothing touched
+# a branch (-restart_branch): with no option changed it is the same run, byte for byte; with another
+# step it goes on from the checkpoint's state at that step (the stable limit is the checkpoint's)
 good = d("stop1") + "/checkpoint.h5"
+p = icepd(1, "-output_dir", d("branch_same"), "-restart", good, "-restart_branch")
+check("a branch with no option changed says so", "no option differs (the same run)" in p.stdout)
+identical("a branch with no option changed", d("full1"), d("branch_same"))
+p = icepd(1, "-output_dir", d("branch_dt"), "-restart", good, "-restart_branch", "-pd_dt_safety", "0.5")
+check("a branch names what it changed", "-pd_dt_safety 0.5 (the checkpoint's: 0.6)" in p.stdout,
+      [l for l in p.stdout.splitlines() if "branch" in l])
+sb, sf = summary_json(d("branch_dt")), summary_json(d("full1"))
+check("the branch steps at 0.5 of the checkpoint's stable limit", sb["dt_crit_s"] == sf["dt_crit_s"] and
+      abs(sb["dt_s"] - 0.5 * sf["dt_crit_s"]) <= 1e-9 * sf["dt_crit_s"], "dt %g, limit %g" % (sb["dt_s"], sf["dt_crit_s"]))
+eb, ef = read_csv(os.path.join(d("branch_dt"), "energy.csv")), read_csv(os.path.join(d("full1"), "energy.csv"))
+kb = [k for k, s in enumerate(eb["step"]) if s <= 4000]
+check("the branch keeps the first run's rows up to the checkpoint (step 4000) and runs to the end",
+      len(kb) > 10 and [eb["kinetic_J"][k] for k in kb] == ef["kinetic_J"][:len(kb)] and eb["step"][:len(kb)] == ef["step"][:len(kb)]
+      and eb["time_s"][-1] >= 0.2 - 1e-9, "%d rows, last t %g" % (len(kb), eb["time_s"][-1]))
+
+# refusals: one line naming what does not fit, exit 1, nothing touched
 shutil.copy(good, d("trunc.h5"))
 with open(d("trunc.h5"), "r+b") as f:
     f.truncate(os.path.getsize(good) // 2)
 cases = [("another model", ["-pd_dx", "0.04"], good, "-pd_dx is '0.05' there and '0.04' here"),
+         ("another model in a branch", ["-restart_branch", "-pd_E", "6e9"], good, "-pd_E is not set there and '6e9' here"),
          ("a truncated file", [], d("trunc.h5"), "not a readable HDF5 file")]
 if h5py:
     shutil.copy(good, d("corrupt.h5"))
@@ -212,6 +232,10 @@ if h5py:
         f.attrs.modify("format_version", 7)
     cases += [("a corrupted dataset", [], d("corrupt.h5"), "points/uv is missing, unreadable or fails its checksum"),
               ("an unknown format version", [], d("version.h5"), "format version 7; this IcePD reads version 3 only")]
+p = icepd(1, "-output_dir", d("untouched_b"), "-restart_branch", expect=1)
+errs = [l for l in p.stderr.splitlines() if l.startswith("icepd: error:")]
+check("refused: -restart_branch without -restart, in one line", len(errs) == 1 and "-restart_branch" in errs[0], errs)
+check("refused: -restart_branch without -restart writes nothing", not os.path.exists(d("untouched_b")))
 os.makedirs(d("untouched"))
 open(d("untouched") + "/load.csv", "w").write("an earlier run's file\n")
 for what, extra, f, msg in cases:

@@ -18,7 +18,7 @@ bar_tension (60 x 10 x 10 points, both ends pulled at 0.5 m/s, s0 = 0.0015), ene
   20 times the median jump (the bar has come apart there), and the points on both sides of
   that plane have mean damage above 0.4 (a point beside a full cut loses about half its family).
 """
-import os
+import os, re
 import h5py, numpy as np
 from icepd_test import *
 
@@ -63,4 +63,18 @@ check("unstable step: one error line from the created-energy guard",
       len(err) == 1 and err[0].startswith("icepd: error: created-energy guard tripped at step") and "balance is +" in err[0])
 check("unstable step: the history up to the trip written, and summary.txt says the created-energy guard ended the run",
       (os.path.exists(d2 + "/energy.csv") and "ended_by: created-energy guard\n" in open(d2 + "/summary.txt").read()))
+# the trip names the points that hold the kinetic energy (guard_points.csv, 32 rows, hottest first);
+# the share the message gives is their sum over the kinetic energy of the trip's energy row
+g = read_csv(d2 + "/guard_points.csv") if os.path.exists(d2 + "/guard_points.csv") else {"kinetic_J": []}
+m = re.search(r"the 32 points with the most kinetic energy hold ([0-9.eE+-]+) of it", err[0]) if err else None
+e2 = read_csv(d2 + "/energy.csv")
+ke = g["kinetic_J"]
+check("unstable step: guard_points.csv has the 32 hottest points, hottest first",
+      len(ke) == 32 and all(a >= b for a, b in zip(ke, ke[1:])), "%d rows" % len(ke))
+check("unstable step: the speeds are the velocities' norms",
+      len(ke) == 32 and all(abs(np.sqrt(g["vx_m_s"][k] ** 2 + g["vy_m_s"][k] ** 2 + g["vz_m_s"][k] ** 2) - g["speed_m_s"][k])
+                            <= 1e-5 * g["speed_m_s"][k] for k in range(32)))
+share = sum(ke) / e2["kinetic_J"][-1] if e2["kinetic_J"][-1] > 0 else -1
+check("unstable step: the message's share is the points' kinetic energy over the trip row's (3 digits)",
+      m is not None and abs(float(m.group(1)) - share) <= 1e-3 * max(share, 1e-3) + 5e-4, "%s vs %.4g" % (m and m.group(1), share))
 finish()
