@@ -57,6 +57,7 @@ static constexpr double kFar = 0.05; // m: beyond this from a profile only "far"
 // How far from 1 the length of a difference-quotient gradient may be and still be taken as the
 // distance's gradient (Suboff::sdf)
 static constexpr double kGradientTol = 0.25;
+static constexpr double kFinHalfMax = 0.1005; // the NACA 0020 law's largest half-thickness, 0.10003 c at t = 0.30, with room
 
 // n + 1 equal steps along a cumulative length S (increasing, from 0): emit(j, w) for each, the
 // step's place between samples j and j + 1 (weight w on j + 1).
@@ -115,12 +116,13 @@ double ProfileCurve::distance(double x, double r, double *cx, double *cr) const 
 }
 
 // signed distance in a half-plane (x, r >= 0) to a profile, and the outward normal (nx, nr)
-static double profile_sdf(const ProfileCurve &P, double x, double r, bool inside, double *nx, double *nr) {
+// far: what it returns beyond the profile's reach (the reach itself, in the profile's units)
+static double profile_sdf(const ProfileCurve &P, double x, double r, bool inside, double *nx, double *nr, double far = kFar) {
   double cx = 0, cr = 0;
   const double d = P.distance(x, r, &cx, &cr);
-  if (!std::isfinite(d)) { // far (at least kFar): only the sign and a rough direction matter
+  if (!std::isfinite(d)) { // far (at least the reach): only the sign and a rough direction matter
     *nx = 0, *nr = inside ? -1 : 1;
-    return inside ? -kFar : kFar;
+    return inside ? -far : far;
   }
   double gx = x - cx, gr = r - cr;
   const double g = std::hypot(gx, gr);
@@ -140,6 +142,9 @@ Suboff::Suboff(const Vec3 &bow, const Vec3 &axis, const Vec3 &up, double near) :
   R_.row(2) = ez;
   hull_ = ProfileCurve([](double x) { return kFt * hull_radius_ft(x / kFt); }, 0.0, kHullEnd * kFt, kFar);
   sail_ = ProfileCurve([](double x) { return kFt * sail_half_thickness_ft(x / kFt); }, kSailX0 * kFt, kSailX1 * kFt, kFar);
+  // the fins' unit section (chords), searched out to kFar at the smallest chord, the tip's
+  fin_reach_ = kFar / (kFt * fin_chord_ft(kRmax));
+  fin_ = ProfileCurve([](double t) { return fin_half_thickness_ft(t); }, 0.0, 1.0, fin_reach_);
 }
 
 // Hull: exact distance to the meridian polyline.
@@ -195,8 +200,14 @@ double Suboff::sail_sdf(const Vec3 &q, Vec3 *n) const {
 }
 
 // Four fins at 0, 90, 180, 270 degrees: in a fin's own coordinates s (out from the axis), w
-// (through its thickness) and x, a box-like combination of the thickness law, the tip, the
-// leading and the trailing edge.
+// (through its thickness) and x, the section at span s (the NACA thickness law over the chord
+// c(s) from the leading edge x_le(s)) by its exact distance in the section's plane (the unit
+// section's polyline, scaled by c), combined with the tip (s = Rmax) and the root (inside the
+// hull) as a prism's faces: outside, the root of the sum of the positive parts' squares; inside,
+// the largest.  The section's own distance matters at the leading edge, where the thickness grows
+// as sqrt(t): a lateral gap |w| - c h(t) there is no distance (its gradient is unbounded), and a
+// point in front of the nose was pushed sideways while the swept edge ran into it (the created
+// energy of two SUBOFF members at the paper's resolution: docs/ensembles.md).
 double Suboff::fin_sdf(const Vec3 &q, Vec3 *n) const {
   const double x = q[0] / kFt;
   double best = std::numeric_limits<double>::infinity();
@@ -208,14 +219,27 @@ double Suboff::fin_sdf(const Vec3 &q, Vec3 *n) const {
   for (int f = 0; f < 4; ++f) {
     const Vec3 es = f == 0 ? Vec3(0, 0, 1) : f == 1 ? Vec3(0, 0, -1) : f == 2 ? Vec3(0, 1, 0) : Vec3(0, -1, 0);
     const Vec3 ew = f < 2 ? Vec3(0, 1, 0) : Vec3(0, 0, 1);
-    const double s = q.dot(es) / kFt, w = q.dot(ew) / kFt;
+    const double s = q.dot(es) / kFt, w = q.dot(ew) / kFt, sw = w < 0 ? -1.0 : 1.0;
     const double sc = std::clamp(s, 0.0, kRmax), c = fin_chord_ft(sc), xle = kFinTE - c;
-    const double t = (x - xle) / c;
-    const double phi[5] = {std::fabs(w) - c * fin_half_thickness_ft(t), s - kRmax, xle - x, x - kFinTE, 0.1 - s};
-    const Vec3 dir[5] = {(w < 0 ? -1.0 : 1.0) * ew, es, Vec3(-1, 0, 0), Vec3(1, 0, 0), -es};
+    const double tx = (x - xle) / c, tw = std::fabs(w) / c; // the section's plane, in chords
+    // the section's bounding rectangle (t in [0, 1], |w| <= kFinHalfMax c): a lower bound, and the
+    // answer when far
+    const double ex = std::max({-tx, 0.0, tx - 1.0}), ey = std::max(tw - kFinHalfMax, 0.0);
+    double dsec = std::hypot(ex, ey), nx = 0, nr = 1;
+    if (dsec < fin_reach_) {
+      const bool inside = tx > 0 && tx < 1 && tw < fin_half_thickness_ft(tx);
+      const double d = profile_sdf(fin_, tx, tw, inside, &nx, &nr, fin_reach_);
+      if (std::fabs(d) < fin_reach_)
+        dsec = d;
+      else
+        nx = ex > 0 ? (tx < 0 ? -1.0 : 1.0) : 0.0, nr = ex > 0 ? 0.0 : 1.0; // far from the outline
+    } else
+      nx = ex > 0 ? (tx < 0 ? -1.0 : 1.0) * ex / dsec : 0.0, nr = ey / dsec;
+    const double phi[3] = {c * dsec, s - kRmax, 0.1 - s};
+    const Vec3 dir[3] = {Vec3(nx * Vec3(1, 0, 0) + nr * sw * ew), es, -es};
     double d2 = 0, dmax = -std::numeric_limits<double>::infinity();
     Vec3 g = Vec3::Zero(), gmax = Vec3::Zero();
-    for (int k = 0; k < 5; ++k) {
+    for (int k = 0; k < 3; ++k) {
       if (phi[k] > 0) {
         d2 += phi[k] * phi[k];
         g += phi[k] * dir[k];

@@ -60,6 +60,8 @@ private:
   double near_;
   Eigen::Matrix3d R_; // rows: body axes x, y, z in world coordinates
   ProfileCurve hull_, sail_; // hull meridian r(x) and sail planform y(x), in m
+  ProfileCurve fin_;         // the fins' section: half-thickness over the chord, both in chords
+  double fin_reach_ = 0;     // its search reach (chords)
 };
 
 // The same body as closed triangle shells in its frame (bow tip at the origin, x to the stern,

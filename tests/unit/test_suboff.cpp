@@ -82,6 +82,36 @@ int main() {
   check_close("top fin tip height (m)", tip, 0.254, 1e-6, "the fins reach r = Rmax");
   check_true("above the fin tip: the normal points up", n.z() > 0.999);
   check_close("fin chord at the tip (m)", suboff::fin_chord_ft(suboff::kRmax) * ft, 0.152, 5e-3, "docs/suboff_geometry.md: 0.152 m");
+  // the top fin's leading edge near its tip, where the thickness grows as sqrt(t) (a lateral gap
+  // there made a point in front of the nose be pushed sideways while the swept edge ran into it,
+  // and two SUBOFF members at dx = 0.01 m created 40-60 J): in the section's plane the distance is
+  // the section's own, and the difference-quotient gradient has unit length within the 25 % the
+  // contact takes it at (its normal then derives from a potential)
+  {
+    const double sf = suboff::kRmax - 0.02, c = suboff::fin_chord_ft(sf), xle = suboff::kFinTE - c; // ft
+    check_close("fin nose: 5 mm ahead of the leading edge, in the section's plane (m)",
+                sub.sdf(Vec3(xle * ft - 0.005, 0, sf * ft), &n), 0.005, 2e-5, "the unit section's polyline");
+    check_true("  its normal points forward", n.x() < -0.99);
+    double worst = 0;
+    for (int i = 0; i <= 40; ++i)
+      for (int j = 0; j <= 40; ++j) {
+        const double x = xle * ft - 0.01 + 0.02 * i / 40, y = -0.015 + 0.03 * j / 40, z = sf * ft;
+        const double d = sub.sdf(Vec3(x, y, z), &n);
+        if (d <= 0 || d > 0.01)
+          continue; // outside, within the contact's reach
+        Vec3 g;
+        const double h = 1e-6;
+        for (int a = 0; a < 3; ++a) {
+          Vec3 e = Vec3::Zero();
+          e[a] = h;
+          g[a] = (sub.sdf(Vec3(x, y, z) + e, &n) - sub.sdf(Vec3(x, y, z) - e, &n)) / (2 * h);
+        }
+        worst = std::max(worst, std::fabs(g.norm() - 1));
+      }
+    std::printf("      fin nose: largest | |grad d| - 1 | within 1 cm outside it %.4f\n", worst);
+    check_below("fin nose: the distance's gradient has unit length within 0.25 within 1 cm of it", worst, 0.25,
+                "the contact's kGradientTol; the sweep of the edge makes it 1 / cos(25 deg) - 1 = 0.10 at most");
+  }
   // the parallel middle body: distance from above, normal +z, and the sign inside
   check_close("distance 0.1 m above the hull top", sub.sdf(Vec3(2.0, 0, 0.354), &n), 0.1, 1e-6, "exact for a cylinder piece");
   check_true("  normal there is +z", (n - Vec3(0, 0, 1)).norm() < 1e-9);
