@@ -380,7 +380,8 @@ double BondSystem::intact_pairs(size_t n_own) const {
   return pairs;
 }
 
-PetscErrorCode BondSystem::rebase(MPI_Comm comm, size_t n_own, const double *x, double t, double *stretch_error) {
+PetscErrorCode BondSystem::rebase(MPI_Comm comm, size_t n_own, const double *x, const double *damage, double t,
+                                  double *stretch_error) {
   PetscFunctionBeginUser;
   *stretch_error = 0;
   if (!float_sweep())
@@ -398,7 +399,7 @@ PetscErrorCode BondSystem::rebase(MPI_Comm comm, size_t n_own, const double *x, 
       sum[a] += (int64_t)(u * unit), sum[3 + a] += (int64_t)(x[6 * i + 3 + a] * unit);
       e2 += (u - sweep_.uref[a]) * (u - sweep_.uref[a]);
     }
-    far = std::max(far, e2);
+    far = std::max(far, damage[i] < 1 - 1e-9 ? e2 : 0.0);
   }
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sum, 7, MPI_INT64_T, MPI_SUM, comm));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &far, 1, MPI_DOUBLE, MPI_MAX, comm));

@@ -98,8 +98,9 @@ public:
   // step (collective): the largest |u - uref| of the step just taken gives the rounding's bound on
   // a stretch, 2^-23 |u - uref| / |xi|min; uref becomes the points' mean displacement h ahead (at
   // their mean velocity: where the next evaluation finds them, h the step just taken; x: the
-  // state at time t, 6 a point).  Returns that bound (0 in double).
-  PetscErrorCode rebase(MPI_Comm comm, size_t n_own, const double *x, double t, double *stretch_error);
+  // state at time t, 6 a point).  Returns that bound (0 in double), over the points with an intact
+  // bond (damage, Eq. 8, below 1: a point with none has no stretch to round, however far it flew).
+  PetscErrorCode rebase(MPI_Comm comm, size_t n_own, const double *x, const double *damage, double t, double *stretch_error);
   bool float_sweep() const {
     return use_sweep && precision == BondPrecision::single;
   }

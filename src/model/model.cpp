@@ -668,11 +668,15 @@ PetscErrorCode Model::post_step(double t, PetscInt stepno, const double *x) {
   PetscCall(bonds.commit(points, dec, vol, y4.data(), y4_prev.data(), &repulsion));
   if (bonds.float_sweep()) { // single precision: rebase its displacements, warn once when their rounding nears s0
     double err;
-    PetscCall(bonds.rebase(comm, n_own(), x, t, &err));
+    {
+      PointSet::Field<PetscReal> dmg;
+      PetscCall(points.get("damage", dmg));
+      PetscCall(bonds.rebase(comm, n_own(), x, dmg.data(), t, &err));
+    }
     if (err > 0.01 * bonds.s0 && !warned_float_) {
       warned_float_ = true;
       PetscCall(PetscPrintf(comm,
-                            "IcePD warning: single precision at step %d, t = %.6g s: points have moved up to %.3g m from their "
+                            "IcePD warning: single precision at step %d, t = %.6g s: points with an intact bond have moved up to %.3g m from their "
                             "mean displacement, so the float sweep's rounding of a stretch reaches %.3g, %.2g of s0 "
                             "(bonds near s0 may break early or late); -pd_bond_precision double has no such error\n",
                             (int)stepno, (double)t, err * bonds.xi_tab[1] * std::ldexp(1.0, 23), err, err / bonds.s0));
