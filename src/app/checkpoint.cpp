@@ -46,7 +46,7 @@ PetscErrorCode Checkpointer::set_from_options(MPI_Comm comm, const std::string &
                  output_dir + "/checkpoint.h5", file));
   PetscCall(path("-restart",
                  "Continue the run of this checkpoint (the same options; only -ts_max_time, -ts_max_steps, -output_dir, "
-                 "-checkpoint_*, -monitor_progress* and -pd_partition may change)",
+                 "-checkpoint_*, -monitor_progress_interval and -pd_partition may change)",
                  "", restart));
   ICEPD_OPT_BOOL("-restart_branch",
                  "With -restart: continue the checkpoint as a branch, a controlled experiment from its state: the step "
@@ -180,7 +180,7 @@ PetscErrorCode Checkpointer::read(MPI_Comm comm) {
     const bool same = it != there.end() && it->second == kv.second;
     PetscCheck(same || (branch && branchable(kv.first)), comm, PETSC_ERR_USER_INPUT,
                "-restart %s: the checkpoint is of another model or run: -%s is %s there and %s here (a restart takes the same "
-               "options; only -ts_max_time, -ts_max_steps, -output_dir, -checkpoint_*, -monitor_progress* and -pd_partition may "
+               "options; only -ts_max_time, -ts_max_steps, -output_dir, -checkpoint_*, -monitor_progress_interval and -pd_partition may "
                "change, and with -restart_branch the step, the bond precision and sweep, the guards and the snapshots)",
                restart.c_str(), kv.first.c_str(), it == there.end() ? "not set" : ("'" + it->second + "'").c_str(),
                ("'" + kv.second + "'").c_str());
@@ -324,7 +324,9 @@ PetscErrorCode Checkpointer::restore_monitors(const std::vector<Monitor *> &mons
   PetscFunctionBeginUser;
   n = run_.monitors, step = run_.step;
   PetscCheck((size_t)n == mons.size(), PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
-             "-restart %s: the checkpoint has %lld monitors, this run %zu: a checkpoint of another run", restart.c_str(), n,
+             "-restart %s: the checkpoint has %lld monitors, this run %zu: a checkpoint of another run, or of this one with "
+             "another -monitor_progress (a restart takes the first run's)",
+             restart.c_str(), n,
              mons.size());
   for (size_t k = 0; k < mons.size(); ++k) {
     PetscCall(mons[k]->load(in_, "monitor_" + std::to_string(k)));

@@ -22,7 +22,7 @@ running state all matter.  Checked:
 * a branch (-restart_branch): with nothing changed, byte for byte the uninterrupted run; with
   -pd_dt_safety 0.5, the rows up to the checkpoint kept and the step 0.5 of the checkpoint's limit;
 * refusals, each one line naming what does not fit, exit 1, the output folder untouched: a
-  checkpoint of another model (-pd_dx; -pd_E in a branch), -restart_branch alone, a truncated file, a corrupted dataset (checksum), an
+  checkpoint of another model (-pd_dx; -pd_E in a branch), another -monitor_progress, -restart_branch alone, a truncated file, a corrupted dataset (checksum), an
   unknown format version.
 """
 import os, shutil, signal, subprocess, time
@@ -217,6 +217,7 @@ with open(d("trunc.h5"), "r+b") as f:
     f.truncate(os.path.getsize(good) // 2)
 cases = [("another model", ["-pd_dx", "0.04"], good, "-pd_dx is '0.05' there and '0.04' here"),
          ("another model in a branch", ["-restart_branch", "-pd_E", "6e9"], good, "-pd_E is not set there and '6e9' here"),
+         ("another -monitor_progress (one monitor more)", ["-monitor_progress", "1"], good, "or of this one with another -monitor_progress"),
          ("a truncated file", [], d("trunc.h5"), "not a readable HDF5 file")]
 if h5py:
     shutil.copy(good, d("corrupt.h5"))
